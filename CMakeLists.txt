@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.25)
+project(citywall VERSION 0.1.0 LANGUAGES C CXX)
+
+# Release unless told otherwise: the preprocessing benchmarks and the viewer are meaningless in Debug.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+option(CW_BUILD_TESTS "Build the test executables" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(CitywallModule)
+include(CitywallDependencies)
+
+# The module dependency graph, written down once (leaves first):
+#   generalization -> (CGAL, Clipper, osmium, GDAL/PROJ, citygml, assimp)
+#   render         -> (nothing of ours; reads the baked scene file it defines)
+#   tracking, calibration: their own issues
+#   app            -> generalization, render
+add_subdirectory(generalization)
+add_subdirectory(render)
+add_subdirectory(tracking)
+add_subdirectory(calibration)
+add_subdirectory(shaders)
+add_subdirectory(app)
+
+if(CW_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,1 @@
+# cw::calibration: camera and wall calibration with AprilTag displays (its own issue).

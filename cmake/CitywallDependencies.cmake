@@ -1,0 +1,25 @@
+# Every dependency is a Debian bookworm package; `./run` installs them (see the list there).
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+find_package(glm REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(CGAL REQUIRED)
+find_package(GDAL REQUIRED)
+find_package(PROJ REQUIRED CONFIG)
+find_package(assimp REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(citygml REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(BZip2 REQUIRED)
+find_package(EXPAT REQUIRED)
+find_package(GEOS REQUIRED)
+pkg_check_modules(CLIPPER REQUIRED IMPORTED_TARGET polyclipping)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+
+# libosmium is header-only and ships no CMake config in Debian; this target carries what its
+# readers need (zlib for PBF blobs, bzip2, expat for .osm XML, threads for its decoder pool).
+find_path(OSMIUM_INCLUDE_DIR osmium/version.hpp REQUIRED)
+add_library(cw_osmium INTERFACE)
+target_include_directories(cw_osmium SYSTEM INTERFACE ${OSMIUM_INCLUDE_DIR})
+target_link_libraries(cw_osmium INTERFACE ZLIB::ZLIB BZip2::BZip2 EXPAT::EXPAT Threads::Threads)

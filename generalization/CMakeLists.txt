@@ -1,0 +1,32 @@
+# cw::generalization: map data in, generalized LOA city out. Never includes GL.
+# CGAL, Clipper, GDAL/PROJ, osmium, citygml, assimp, tinygltf and cairo stay private to src/.
+cw_add_module(generalization
+  SOURCES
+    # --- common (lead) ---
+    src/AtomicFile.cpp
+    src/CrsTransform.cpp
+    src/ClipperConvert.cpp
+    # --- import (helper: import) ---
+    src/import/importInputs.cpp
+    src/import/OsmReader.cpp
+    src/import/GdalReader.cpp
+    src/import/CityGmlReader.cpp
+    src/import/CadManifestReader.cpp
+    src/import/heights.cpp
+    # --- synthetic city (helper: synthetic) ---
+    src/synthetic/generateSyntheticCity.cpp
+    # --- generalization core (helper: core) ---
+    src/core/generalize.cpp
+    src/core/RoadArrangement.cpp
+    src/core/blocks.cpp
+    src/core/hierarchy.cpp
+    # --- meshes and exports (helper: output) ---
+    src/output/bake.cpp
+    src/output/writeGeoJson.cpp
+    src/output/writeGlb.cpp
+    src/output/writePreviewPngs.cpp
+  PUBLIC_DEPS glm::glm
+  PRIVATE_DEPS
+    CGAL::CGAL PkgConfig::CLIPPER GDAL::GDAL PROJ::proj cw_osmium citygml assimp::assimp
+    TinyGLTF::TinyGLTF PkgConfig::CAIRO nlohmann_json::nlohmann_json Threads::Threads
+)

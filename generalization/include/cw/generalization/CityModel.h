@@ -1,0 +1,97 @@
+#pragma once
+/// \file
+/// The one data model every importer fills: buildings, roads, water and CAD landmark models in the
+/// local metric *city* frame (x east, y north, z up, metres, origin near the data's centre).
+///
+///     CityModel city = importInputs({"monaco.osm.pbf"}, {});
+///     for (const Building& building : city.buildings) use(building.footprint, building.height_m);
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+namespace cw::generalization {
+
+/// A point in the city frame, metres.
+using Point2 = glm::dvec2;
+
+/// A simple closed ring; the closing vertex is not repeated. Outer rings run counter-clockwise,
+/// holes clockwise (importers normalize this).
+using Ring = std::vector<Point2>;
+
+/// A polygon with holes in the city frame.
+struct Polygon {
+    Ring outer;
+    std::vector<Ring> holes;
+};
+
+/// Where a building's height came from; measured values always win over derived ones.
+enum class HeightSource : std::uint8_t {
+    Measured,  ///< an explicit height (OSM `height`, a GIS attribute, CityGML measuredHeight or geometry)
+    Levels,    ///< `building:levels` x metres per level
+    Rule,      ///< derived by the documented rule in assignMissingHeights()
+    CadModel,  ///< the extent of a placed CAD model
+};
+
+/// A footprint-plus-height building (LOD1 prism), possibly standing for a detailed CAD model.
+struct Building {
+    std::string sourceId;        ///< e.g. "osm:w123", "citygml:BLDG_0003", "manifest.json#2"
+    std::string name;            ///< the building's name where the data has one
+    Polygon footprint;           ///< city frame
+    double height_m = 0.0;       ///< above its base
+    double baseZ_m = 0.0;        ///< terrain height of the base (0 without terrain)
+    HeightSource heightSource = HeightSource::Rule;
+    std::int32_t cadModel = -1;  ///< index into CityModel::cadModels, or -1
+};
+
+/// A road centre line with a weight class: larger is more important. OSM classes map to
+/// 7 motorway, 6 trunk, 5 primary, 4 secondary, 3 tertiary, 2 residential/unclassified,
+/// 1 service/living_street (see roadWeightForHighway()); GIS inputs give the weight directly.
+struct Road {
+    std::string sourceId;
+    std::string name;
+    std::vector<Point2> line;  ///< city frame, at least two distinct points
+    int weight = 1;
+};
+
+/// A water area (lake, river bank, reservoir) as a land-use polygon.
+struct WaterArea {
+    std::string sourceId;
+    Polygon area;
+};
+
+/// A detailed CAD model placed in the city: the renderer draws it, generalization sees its footprint.
+struct CadModel {
+    std::string path;                    ///< absolute path of the model file (glTF/GLB, OBJ, 3DS, DAE, X3D)
+    glm::dvec3 position_m{0.0};          ///< city frame position of the model's origin
+    glm::dvec3 rotation_deg{0.0};        ///< intrinsic rotations about x, y, z, applied in that order
+    double scale = 1.0;                  ///< model units to metres
+    std::int32_t building = -1;          ///< index of the footprint building in CityModel::buildings
+};
+
+/// A feature that was skipped or repaired, with the reason; reported, never silent.
+struct Warning {
+    std::string source;   ///< file or input name
+    std::string feature;  ///< feature id within it, or empty
+    std::string reason;   ///< short, stable text: reports count warnings by it
+};
+
+/// The city frame's tie to the world: city = crs coordinates - origin.
+struct GeoFrame {
+    std::string crs = "EPSG:4326";  ///< any CRS string PROJ understands, projected and metric in practice
+    Point2 origin{0.0, 0.0};        ///< in crs units
+};
+
+struct CityModel {
+    GeoFrame frame;
+    std::vector<Building> buildings;
+    std::vector<Road> roads;
+    std::vector<WaterArea> water;
+    std::vector<CadModel> cadModels;
+    std::vector<Warning> warnings;
+};
+
+}  // namespace cw::generalization

@@ -1,0 +1,162 @@
+#pragma once
+/// \file
+/// The baked scene file (.cwscene): the contract between preprocessing and rendering.
+///
+/// Layout (little endian, every section 16-byte aligned):
+///   SceneFileHeader | SectionEntry[sectionCount] | section payloads
+/// The header's checksum is CRC-32 over everything after the header. Sections are arrays of the
+/// plain structs below, so a reader maps the file (one read) and points spans into it: no parsing
+/// per vertex. A reader rejects other magic, another major version, a bad checksum, or any section
+/// that runs past the end or has a size that is not a multiple of its element size.
+///
+///     std::string error;
+///     auto scene = SceneFile::open("city.cwscene", error);
+///     if (!scene) fail(error);
+///     upload(scene->vertices(), scene->indices());
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace cw::render {
+
+inline constexpr std::array<char, 8> kSceneMagic{'C', 'W', 'S', 'C', 'E', 'N', 'E', '\0'};
+inline constexpr std::uint32_t kSceneVersionMajor = 1;
+inline constexpr std::uint32_t kSceneVersionMinor = 0;
+
+/// What a mesh or feature is (values are stable: they are stored in files).
+enum class SceneKind : std::uint32_t { Building = 0, Cell = 1, Block = 2, Landmark = 3, Road = 4, Water = 5 };
+
+/// SceneVertex::flags bits.
+inline constexpr std::uint32_t kVertexLandmark = 1u << 0;         ///< isLandmark of seed 000 §4.4
+inline constexpr std::uint32_t kVertexDynamicLandmark = 1u << 1;  ///< scaled per frame
+
+struct SceneVertex {
+    float position_m[3];   ///< city frame: x east, y north, z up
+    float normal[3];
+    std::uint32_t featureId;
+    std::uint32_t flags;
+};
+static_assert(sizeof(SceneVertex) == 32);
+
+/// A draw range: one feature's triangles, and the LOAs that show it.
+struct SceneMesh {
+    std::uint32_t featureId;
+    SceneKind kind;
+    std::uint32_t loaMask;       ///< bit (level - 1)
+    std::uint32_t firstIndex;    ///< into indices()
+    std::uint32_t indexCount;
+    std::int32_t cadModel;       ///< index into cadModels(), or -1
+    float boundsMin_m[3];
+    float boundsMax_m[3];
+};
+static_assert(sizeof(SceneMesh) == 48);
+
+/// Every feature of every LOA with its generalizes-to link (seed 000 Fig. 4).
+struct SceneFeature {
+    std::uint32_t id;
+    std::uint32_t generalizesTo;   ///< 0xffffffff: none
+    SceneKind kind;
+    std::uint32_t loa;             ///< 1-based; 0 for source buildings
+    float height_m;
+    float centroid_m[2];
+    std::uint32_t hierarchyLevel;  ///< landmarks: highest hierarchy level reached; else 0
+};
+static_assert(sizeof(SceneFeature) == 32);
+
+struct SceneLoa {
+    std::uint32_t level;
+    std::uint32_t minRoadWeight;
+    std::uint32_t streets;
+    std::uint32_t cells;
+    std::uint32_t blocks;
+    std::uint32_t landmarks;
+    std::uint32_t slivers;
+    float coverage;
+};
+static_assert(sizeof(SceneLoa) == 32);
+
+struct SceneDynamicLandmark {
+    std::uint32_t featureId;
+    float centre_m[3];      ///< base centre: footprint centroid at the base height
+    float height_m;
+    float radius_m;
+    float dStart_m;
+    float dEnd_m;
+    std::uint32_t topLevel;
+    std::uint32_t reserved[3];
+};
+static_assert(sizeof(SceneDynamicLandmark) == 48);
+
+/// A landmark hierarchy entry: building feature id at one level.
+struct SceneHierarchyNode {
+    std::uint32_t level;
+    std::uint32_t featureId;
+};
+static_assert(sizeof(SceneHierarchyNode) == 8);
+
+struct SceneCadModel {
+    std::uint32_t featureId;     ///< the footprint building
+    std::uint32_t pathOffset;    ///< into the string table, NUL-terminated
+    std::uint32_t reserved[2];
+    float T_city_model[16];      ///< column-major 4x4
+};
+static_assert(sizeof(SceneCadModel) == 80);
+
+/// Everything a scene holds, as owned vectors: what the preprocessor fills and encodeScene() writes.
+struct SceneData {
+    std::string crs;               ///< the city frame's CRS (PROJ string), city = crs - origin
+    double origin[2] = {0.0, 0.0};
+    std::string inputKey;          ///< identifies inputs and options, so an unchanged run can reuse the file
+    std::vector<SceneVertex> vertices;
+    std::vector<std::uint32_t> indices;
+    std::vector<SceneMesh> meshes;
+    std::vector<SceneFeature> features;
+    std::vector<SceneLoa> loas;
+    std::vector<SceneDynamicLandmark> dynamicLandmarks;
+    std::vector<SceneHierarchyNode> hierarchy;
+    std::vector<SceneCadModel> cadModels;
+    std::vector<std::string> cadModelPaths;   ///< parallel to cadModels (encodeScene fills pathOffset)
+};
+
+/// The bytes of a scene file for data.
+std::vector<std::byte> encodeScene(const SceneData& data);
+
+/// A scene file held in memory, validated; spans point into its buffer.
+class SceneFile {
+public:
+    /// Reads and validates a file; on failure returns empty and sets error to one line naming the file.
+    static std::optional<SceneFile> open(const std::filesystem::path& path, std::string& error);
+    /// Validates bytes already in memory (takes ownership); source names them in errors.
+    static std::optional<SceneFile> fromBytes(std::vector<std::byte> bytes, std::string_view source,
+                                              std::string& error);
+
+    std::string_view crs() const;
+    std::array<double, 2> origin() const;
+    std::string_view inputKey() const;
+    std::span<const SceneVertex> vertices() const;
+    std::span<const std::uint32_t> indices() const;
+    std::span<const SceneMesh> meshes() const;
+    std::span<const SceneFeature> features() const;
+    std::span<const SceneLoa> loas() const;
+    std::span<const SceneDynamicLandmark> dynamicLandmarks() const;
+    std::span<const SceneHierarchyNode> hierarchy() const;
+    std::span<const SceneCadModel> cadModels() const;
+    /// The path of a CAD model, from the string table.
+    std::string_view cadModelPath(const SceneCadModel& model) const;
+
+private:
+    struct Sections;
+    SceneFile() = default;
+    std::vector<std::byte> m_bytes;
+    std::shared_ptr<const Sections> m_sections;
+};
+
+}  // namespace cw::render

@@ -1,0 +1,21 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Shared test support: where the real data lives (../shared/data or CITYWALL_TEST_DATA).
+add_library(cw_test_support INTERFACE)
+target_include_directories(cw_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_compile_definitions(cw_test_support INTERFACE
+  CW_DEFAULT_TEST_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+  CW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+function(cw_add_test_executable name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} cw_test_support GTest::gtest GTest::gtest_main)
+  cw_set_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "CW_TEST_BINARY_DIR=${PROJECT_BINARY_DIR}")
+endfunction()
+
+add_subdirectory(generalization)
+add_subdirectory(render)
+add_subdirectory(app)

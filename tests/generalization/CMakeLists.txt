@@ -1,0 +1,25 @@
+# Tests link the library's private dependencies only where a test builds its own fixtures with them.
+cw_add_test_executable(cw_generalization_tests
+  SOURCES
+    # --- common (lead) ---
+    AtomicFileTest.cpp
+    # --- import (helper: import) ---
+    ImportTest.cpp
+    OsmReaderTest.cpp
+    GdalReaderTest.cpp
+    CityGmlReaderTest.cpp
+    CadManifestReaderTest.cpp
+    # --- synthetic city (helper: synthetic) ---
+    SyntheticCityTest.cpp
+    # --- generalization core (helper: core) ---
+    RoadArrangementTest.cpp
+    LandmarkTest.cpp
+    HierarchyTest.cpp
+    BlocksTest.cpp
+    GeneralizeTest.cpp
+    # --- meshes and exports (helper: output) ---
+    BakeTest.cpp
+    ExportTest.cpp
+  DEPS cw::generalization GDAL::GDAL nlohmann_json::nlohmann_json
+)
+target_include_directories(cw_generalization_tests PRIVATE ${PROJECT_SOURCE_DIR}/generalization/src)

@@ -1,0 +1,1 @@
+# cw::tracking: device drivers, filtering and prediction (its own issue).
