@@ -1,1 +1,302 @@
-// placeholder: to be written by its owner
+#include <cw/render/SceneFile.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <cstring>
+#include <fstream>
+#include <type_traits>
+
+#include <zlib.h>
+
+namespace cw::render {
+namespace {
+
+// Section ids are stored in files: append, never renumber.
+enum class SectionId : std::uint32_t {
+    Vertices = 1,
+    Indices = 2,
+    Meshes = 3,
+    Features = 4,
+    Loas = 5,
+    DynamicLandmarks = 6,
+    Hierarchy = 7,
+    CadModels = 8,
+    Strings = 9,   // NUL-terminated UTF-8: crs, inputKey, then CAD model paths
+};
+
+struct SceneFileHeader {
+    std::array<char, 8> magic;
+    std::uint32_t versionMajor;
+    std::uint32_t versionMinor;
+    std::uint32_t sectionCount;
+    std::uint32_t checksum;      // CRC-32 of the whole file, this field taken as zero
+    std::uint64_t fileSize;
+    double origin[2];
+    std::uint32_t crsOffset;     // into the string section
+    std::uint32_t inputKeyOffset;
+    std::uint32_t reserved[2];
+};
+static_assert(sizeof(SceneFileHeader) == 64);
+static_assert(offsetof(SceneFileHeader, checksum) == 20);
+
+struct SectionEntry {
+    SectionId id;
+    std::uint32_t elementSize;
+    std::uint64_t offset;        // from the start of the file, 16-byte aligned
+    std::uint64_t size;          // bytes
+};
+static_assert(sizeof(SectionEntry) == 24);
+
+constexpr std::size_t kAlignment = 16;
+
+std::size_t alignUp(std::size_t value) { return (value + kAlignment - 1) / kAlignment * kAlignment; }
+
+std::uint32_t crc32Of(const std::byte* data, std::size_t size) {
+    uLong crc = crc32(0L, Z_NULL, 0);
+    // zlib takes uInt lengths: feed large buffers in chunks.
+    while (size > 0) {
+        const std::size_t chunk = std::min<std::size_t>(size, 1u << 30);
+        crc = crc32(crc, reinterpret_cast<const Bytef*>(data), static_cast<uInt>(chunk));
+        data += chunk;
+        size -= chunk;
+    }
+    return static_cast<std::uint32_t>(crc);
+}
+
+// CRC-32 of the file with the header's checksum field read as zero.
+std::uint32_t fileChecksum(std::span<const std::byte> bytes) {
+    constexpr std::size_t checksumOffset = 20;
+    const std::byte zeros[4] = {};
+    uLong crc = crc32Of(bytes.data(), checksumOffset);
+    crc = crc32_combine(crc, crc32Of(zeros, sizeof(zeros)), sizeof(zeros));
+    const std::size_t rest = checksumOffset + sizeof(zeros);
+    crc = crc32_combine(crc, crc32Of(bytes.data() + rest, bytes.size() - rest), static_cast<z_off_t>(bytes.size() - rest));
+    return static_cast<std::uint32_t>(crc);
+}
+
+class StringTable {
+public:
+    std::uint32_t add(std::string_view text) {
+        const auto offset = static_cast<std::uint32_t>(m_bytes.size());
+        m_bytes.insert(m_bytes.end(), text.begin(), text.end());
+        m_bytes.push_back('\0');
+        return offset;
+    }
+    std::span<const char> bytes() const { return m_bytes; }
+
+private:
+    std::vector<char> m_bytes;
+};
+
+struct PendingSection {
+    SectionId id;
+    std::uint32_t elementSize;
+    std::span<const std::byte> bytes;
+};
+
+template <typename T>
+PendingSection section(SectionId id, std::span<const T> elements) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    return {id, static_cast<std::uint32_t>(sizeof(T)), std::as_bytes(elements)};
+}
+
+}  // namespace
+
+struct SceneFile::Sections {
+    std::string_view crs;
+    std::string_view inputKey;
+    std::array<double, 2> origin{};
+    std::span<const SceneVertex> vertices;
+    std::span<const std::uint32_t> indices;
+    std::span<const SceneMesh> meshes;
+    std::span<const SceneFeature> features;
+    std::span<const SceneLoa> loas;
+    std::span<const SceneDynamicLandmark> dynamicLandmarks;
+    std::span<const SceneHierarchyNode> hierarchy;
+    std::span<const SceneCadModel> cadModels;
+    std::span<const char> strings;
+};
+
+std::vector<std::byte> encodeScene(const SceneData& data) {
+    StringTable strings;
+    const std::uint32_t crsOffset = strings.add(data.crs);
+    const std::uint32_t inputKeyOffset = strings.add(data.inputKey);
+    std::vector<SceneCadModel> cadModels = data.cadModels;
+    for (std::size_t i = 0; i < cadModels.size(); ++i) {
+        cadModels[i].pathOffset = strings.add(i < data.cadModelPaths.size() ? data.cadModelPaths[i] : std::string());
+    }
+
+    const PendingSection sections[] = {
+        section(SectionId::Vertices, std::span(data.vertices)),
+        section(SectionId::Indices, std::span(data.indices)),
+        section(SectionId::Meshes, std::span(data.meshes)),
+        section(SectionId::Features, std::span(data.features)),
+        section(SectionId::Loas, std::span(data.loas)),
+        section(SectionId::DynamicLandmarks, std::span(data.dynamicLandmarks)),
+        section(SectionId::Hierarchy, std::span(data.hierarchy)),
+        section(SectionId::CadModels, std::span<const SceneCadModel>(cadModels)),
+        section(SectionId::Strings, strings.bytes()),
+    };
+    constexpr std::size_t sectionCount = std::size(sections);
+
+    std::vector<SectionEntry> entries(sectionCount);
+    std::size_t offset = alignUp(sizeof(SceneFileHeader) + sectionCount * sizeof(SectionEntry));
+    for (std::size_t i = 0; i < sectionCount; ++i) {
+        entries[i] = {sections[i].id, sections[i].elementSize, offset, sections[i].bytes.size()};
+        offset = alignUp(offset + sections[i].bytes.size());
+    }
+
+    std::vector<std::byte> bytes(offset);
+    SceneFileHeader header{};
+    header.magic = kSceneMagic;
+    header.versionMajor = kSceneVersionMajor;
+    header.versionMinor = kSceneVersionMinor;
+    header.sectionCount = static_cast<std::uint32_t>(sectionCount);
+    header.fileSize = bytes.size();
+    header.origin[0] = data.origin[0];
+    header.origin[1] = data.origin[1];
+    header.crsOffset = crsOffset;
+    header.inputKeyOffset = inputKeyOffset;
+    std::memcpy(bytes.data() + sizeof(SceneFileHeader), entries.data(), entries.size() * sizeof(SectionEntry));
+    for (std::size_t i = 0; i < sectionCount; ++i) {
+        if (!sections[i].bytes.empty()) {
+            std::memcpy(bytes.data() + entries[i].offset, sections[i].bytes.data(), sections[i].bytes.size());
+        }
+    }
+    std::memcpy(bytes.data(), &header, sizeof(header));
+    header.checksum = fileChecksum(bytes);
+    std::memcpy(bytes.data(), &header, sizeof(header));
+    return bytes;
+}
+
+std::optional<SceneFile> SceneFile::open(const std::filesystem::path& path, std::string& error) {
+    std::ifstream stream(path, std::ios::binary | std::ios::ate);
+    if (!stream) {
+        error = path.string() + ": cannot open the scene file";
+        return std::nullopt;
+    }
+    const std::streamsize size = stream.tellg();
+    if (size < 0) {
+        error = path.string() + ": cannot read the scene file";
+        return std::nullopt;
+    }
+    std::vector<std::byte> bytes(static_cast<std::size_t>(size));
+    stream.seekg(0);
+    if (!stream.read(reinterpret_cast<char*>(bytes.data()), size)) {
+        error = path.string() + ": cannot read the scene file";
+        return std::nullopt;
+    }
+    return fromBytes(std::move(bytes), path.string(), error);
+}
+
+std::optional<SceneFile> SceneFile::fromBytes(std::vector<std::byte> bytes, std::string_view source, std::string& error) {
+    const auto fail = [&](const std::string& what) -> std::optional<SceneFile> {
+        error = std::string(source) + ": " + what;
+        return std::nullopt;
+    };
+    if (bytes.size() < sizeof(SceneFileHeader)) return fail("not a citywall scene file (too short)");
+    SceneFileHeader header;
+    std::memcpy(&header, bytes.data(), sizeof(header));
+    if (header.magic != kSceneMagic) return fail("not a citywall scene file (bad magic)");
+    if (header.versionMajor != kSceneVersionMajor) {
+        return fail("scene file version " + std::to_string(header.versionMajor) + " is not supported (expected " +
+                    std::to_string(kSceneVersionMajor) + "); bake it again with citywall preprocess");
+    }
+    if (header.fileSize != bytes.size()) {
+        return fail("truncated scene file (" + std::to_string(bytes.size()) + " of " + std::to_string(header.fileSize) +
+                    " bytes)");
+    }
+    if (fileChecksum(bytes) != header.checksum) {
+        return fail("scene file checksum mismatch (corrupted)");
+    }
+    const std::size_t tableEnd = sizeof(header) + std::size_t{header.sectionCount} * sizeof(SectionEntry);
+    if (header.sectionCount > 1024 || tableEnd > bytes.size()) return fail("corrupted section table");
+
+    auto sections = std::make_unique<Sections>();
+    sections->origin = {header.origin[0], header.origin[1]};
+    for (std::uint32_t i = 0; i < header.sectionCount; ++i) {
+        SectionEntry entry;
+        std::memcpy(&entry, bytes.data() + sizeof(header) + i * sizeof(SectionEntry), sizeof(entry));
+        if (entry.offset % kAlignment != 0 || entry.offset > bytes.size() || entry.size > bytes.size() - entry.offset) {
+            return fail("section " + std::to_string(static_cast<std::uint32_t>(entry.id)) + " runs past the end of the file");
+        }
+        const std::byte* begin = bytes.data() + entry.offset;
+        const auto bind = [&]<typename T>(std::span<const T>& target) -> bool {
+            if (entry.elementSize != sizeof(T) || entry.size % sizeof(T) != 0) return false;
+            target = std::span<const T>(reinterpret_cast<const T*>(begin), entry.size / sizeof(T));
+            return true;
+        };
+        bool ok = true;
+        switch (entry.id) {
+            case SectionId::Vertices: ok = bind(sections->vertices); break;
+            case SectionId::Indices: ok = bind(sections->indices); break;
+            case SectionId::Meshes: ok = bind(sections->meshes); break;
+            case SectionId::Features: ok = bind(sections->features); break;
+            case SectionId::Loas: ok = bind(sections->loas); break;
+            case SectionId::DynamicLandmarks: ok = bind(sections->dynamicLandmarks); break;
+            case SectionId::Hierarchy: ok = bind(sections->hierarchy); break;
+            case SectionId::CadModels: ok = bind(sections->cadModels); break;
+            case SectionId::Strings: ok = bind(sections->strings); break;
+            default: break;  // a newer minor version's section: ignored
+        }
+        if (!ok) return fail("section " + std::to_string(static_cast<std::uint32_t>(entry.id)) + " has a bad element size");
+    }
+
+    const auto stringAt = [&](std::uint32_t offset, std::string_view& target) -> bool {
+        if (offset >= sections->strings.size()) return false;
+        const char* begin = sections->strings.data() + offset;
+        const void* end = std::memchr(begin, '\0', sections->strings.size() - offset);
+        if (!end) return false;
+        target = std::string_view(begin, static_cast<const char*>(end) - begin);
+        return true;
+    };
+    if (!stringAt(header.crsOffset, sections->crs) || !stringAt(header.inputKeyOffset, sections->inputKey)) {
+        return fail("corrupted string table");
+    }
+    // Cross-references, so a reader can trust every range it is handed.
+    for (const SceneMesh& mesh : sections->meshes) {
+        if (std::uint64_t{mesh.firstIndex} + mesh.indexCount > sections->indices.size()) {
+            return fail("mesh of feature " + std::to_string(mesh.featureId) + " indexes past the index buffer");
+        }
+        if (mesh.cadModel >= 0 && static_cast<std::size_t>(mesh.cadModel) >= sections->cadModels.size()) {
+            return fail("mesh of feature " + std::to_string(mesh.featureId) + " names a missing CAD model");
+        }
+    }
+    const std::size_t vertexCount = sections->vertices.size();
+    if (std::any_of(sections->indices.begin(), sections->indices.end(),
+                    [&](std::uint32_t index) { return index >= vertexCount; })) {
+        return fail("an index points past the vertex buffer");
+    }
+    for (const SceneCadModel& model : sections->cadModels) {
+        std::string_view ignored;
+        if (!stringAt(model.pathOffset, ignored)) return fail("corrupted CAD model path");
+    }
+
+    SceneFile file;
+    file.m_bytes = std::move(bytes);
+    file.m_sections = std::move(sections);
+    return file;
+}
+
+SceneFile::~SceneFile() = default;
+SceneFile::SceneFile(SceneFile&&) noexcept = default;
+SceneFile& SceneFile::operator=(SceneFile&&) noexcept = default;
+
+std::string_view SceneFile::crs() const { return m_sections->crs; }
+std::array<double, 2> SceneFile::origin() const { return m_sections->origin; }
+std::string_view SceneFile::inputKey() const { return m_sections->inputKey; }
+std::span<const SceneVertex> SceneFile::vertices() const { return m_sections->vertices; }
+std::span<const std::uint32_t> SceneFile::indices() const { return m_sections->indices; }
+std::span<const SceneMesh> SceneFile::meshes() const { return m_sections->meshes; }
+std::span<const SceneFeature> SceneFile::features() const { return m_sections->features; }
+std::span<const SceneLoa> SceneFile::loas() const { return m_sections->loas; }
+std::span<const SceneDynamicLandmark> SceneFile::dynamicLandmarks() const { return m_sections->dynamicLandmarks; }
+std::span<const SceneHierarchyNode> SceneFile::hierarchy() const { return m_sections->hierarchy; }
+std::span<const SceneCadModel> SceneFile::cadModels() const { return m_sections->cadModels; }
+
+std::string_view SceneFile::cadModelPath(const SceneCadModel& model) const {
+    const char* begin = m_sections->strings.data() + model.pathOffset;
+    return std::string_view(begin);
+}
+
+}  // namespace cw::render

@@ -1,1 +1,137 @@
-// placeholder: to be written by its owner
+#include <cw/render/SceneFile.h>
+
+#include <cstring>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "TestData.h"
+
+namespace cw::render {
+namespace {
+
+SceneData smallScene() {
+    SceneData data;
+    data.crs = "EPSG:32633";
+    data.origin[0] = 391000.0;
+    data.origin[1] = 5820000.0;
+    data.inputKey = "synthetic:tiny|k=2";
+    for (std::uint32_t i = 0; i < 4; ++i) {
+        data.vertices.push_back({{float(i), float(i % 2), 0.0f}, {0.0f, 0.0f, 1.0f}, 7u, i == 0 ? kVertexLandmark : 0u});
+    }
+    data.indices = {0, 1, 2, 0, 2, 3};
+    data.meshes.push_back({7u, SceneKind::Landmark, 0b11u, 0u, 6u, 0, {0, 0, 0}, {3, 1, 0}});
+    data.features.push_back({7u, 0xffffffffu, SceneKind::Landmark, 1u, 42.0f, {1.5f, 0.5f}, 2u});
+    data.loas.push_back({1u, 1u, 10u, 4u, 3u, 1u, 0u, 0.5f});
+    data.dynamicLandmarks.push_back({7u, {1.5f, 0.5f, 0.0f}, 42.0f, 2.0f, 2500.0f, 6000.0f, 2u, {}});
+    data.hierarchy.push_back({0u, 7u});
+    SceneCadModel model{};
+    model.featureId = 7u;
+    model.T_city_model[0] = model.T_city_model[5] = model.T_city_model[10] = model.T_city_model[15] = 1.0f;
+    data.cadModels.push_back(model);
+    data.cadModelPaths.push_back("/data/models/castle.obj");
+    return data;
+}
+
+TEST(SceneFile, RoundTripKeepsEverySection) {
+    const SceneData data = smallScene();
+    std::string error;
+    auto file = SceneFile::fromBytes(encodeScene(data), "memory", error);
+    ASSERT_TRUE(file) << error;
+    EXPECT_EQ(file->crs(), "EPSG:32633");
+    EXPECT_EQ(file->origin()[0], 391000.0);
+    EXPECT_EQ(file->inputKey(), data.inputKey);
+    ASSERT_EQ(file->vertices().size(), 4u);
+    EXPECT_EQ(file->vertices()[0].flags, kVertexLandmark);
+    EXPECT_EQ(file->vertices()[3].position_m[0], 3.0f);
+    ASSERT_EQ(file->indices().size(), 6u);
+    EXPECT_EQ(file->indices()[5], 3u);
+    ASSERT_EQ(file->meshes().size(), 1u);
+    EXPECT_EQ(file->meshes()[0].loaMask, 0b11u);
+    ASSERT_EQ(file->features().size(), 1u);
+    EXPECT_EQ(file->features()[0].height_m, 42.0f);
+    ASSERT_EQ(file->loas().size(), 1u);
+    EXPECT_EQ(file->loas()[0].streets, 10u);
+    ASSERT_EQ(file->dynamicLandmarks().size(), 1u);
+    EXPECT_EQ(file->dynamicLandmarks()[0].dEnd_m, 6000.0f);
+    ASSERT_EQ(file->hierarchy().size(), 1u);
+    ASSERT_EQ(file->cadModels().size(), 1u);
+    EXPECT_EQ(file->cadModelPath(file->cadModels()[0]), "/data/models/castle.obj");
+}
+
+TEST(SceneFile, SectionsAreAlignedForDirectUse) {
+    std::string error;
+    auto file = SceneFile::fromBytes(encodeScene(smallScene()), "memory", error);
+    ASSERT_TRUE(file) << error;
+    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(file->vertices().data()) % 16, 0u);
+    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(file->meshes().data()) % 16, 0u);
+}
+
+TEST(SceneFile, MoveKeepsSpansValid) {
+    std::string error;
+    auto file = SceneFile::fromBytes(encodeScene(smallScene()), "memory", error);
+    ASSERT_TRUE(file);
+    const SceneVertex* before = file->vertices().data();
+    SceneFile moved = std::move(*file);
+    EXPECT_EQ(moved.vertices().data(), before);
+    EXPECT_EQ(moved.crs(), "EPSG:32633");
+}
+
+TEST(SceneFile, RejectsEveryFlippedByte) {
+    const std::vector<std::byte> good = encodeScene(smallScene());
+    for (std::size_t i = 0; i < good.size(); ++i) {
+        std::vector<std::byte> bad = good;
+        bad[i] ^= std::byte{0x5a};
+        std::string error;
+        EXPECT_FALSE(SceneFile::fromBytes(bad, "bad.cwscene", error)) << "byte " << i;
+        EXPECT_NE(error.find("bad.cwscene"), std::string::npos);
+    }
+}
+
+TEST(SceneFile, RejectsTruncatedAndForeignFiles) {
+    std::vector<std::byte> bytes = encodeScene(smallScene());
+    bytes.resize(bytes.size() - 16);
+    std::string error;
+    EXPECT_FALSE(SceneFile::fromBytes(bytes, "short.cwscene", error));
+    EXPECT_NE(error.find("truncated"), std::string::npos) << error;
+
+    std::vector<std::byte> text(100, std::byte{'x'});
+    EXPECT_FALSE(SceneFile::fromBytes(text, "text.cwscene", error));
+    EXPECT_NE(error.find("not a citywall scene file"), std::string::npos) << error;
+
+    EXPECT_FALSE(SceneFile::fromBytes({}, "empty.cwscene", error));
+}
+
+TEST(SceneFile, RejectsOtherMajorVersion) {
+    std::vector<std::byte> bytes = encodeScene(smallScene());
+    const std::uint32_t version = kSceneVersionMajor + 1;
+    std::memcpy(bytes.data() + 8, &version, sizeof(version));
+    std::string error;
+    EXPECT_FALSE(SceneFile::fromBytes(bytes, "future.cwscene", error));
+    EXPECT_NE(error.find("version"), std::string::npos) << error;
+}
+
+TEST(SceneFile, OpenReadsFromDiskAndNamesMissingFiles) {
+    const auto directory = cw::test::scratchDirectory("SceneFile.Open");
+    const auto path = directory / "scene.cwscene";
+    const std::vector<std::byte> bytes = encodeScene(smallScene());
+    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+    std::string error;
+    auto file = SceneFile::open(path, error);
+    ASSERT_TRUE(file) << error;
+    EXPECT_EQ(file->meshes().size(), 1u);
+    EXPECT_FALSE(SceneFile::open(directory / "missing.cwscene", error));
+    EXPECT_NE(error.find("missing.cwscene"), std::string::npos);
+}
+
+TEST(SceneFile, EmptySceneRoundTrips) {
+    SceneData empty;
+    std::string error;
+    auto file = SceneFile::fromBytes(encodeScene(empty), "empty", error);
+    ASSERT_TRUE(file) << error;
+    EXPECT_TRUE(file->vertices().empty());
+    EXPECT_TRUE(file->loas().empty());
+}
+
+}  // namespace
+}  // namespace cw::render

@@ -4,7 +4,7 @@
 ///
 /// Layout (little endian, every section 16-byte aligned):
 ///   SceneFileHeader | SectionEntry[sectionCount] | section payloads
-/// The header's checksum is CRC-32 over everything after the header. Sections are arrays of the
+/// The header's checksum is CRC-32 over the whole file (the checksum field read as zero). Sections are arrays of the
 /// plain structs below, so a reader maps the file (one read) and points spans into it: no parsing
 /// per vertex. A reader rejects other magic, another major version, a bad checksum, or any section
 /// that runs past the end or has a size that is not a multiple of its element size.
@@ -129,9 +129,13 @@ struct SceneData {
 /// The bytes of a scene file for data.
 std::vector<std::byte> encodeScene(const SceneData& data);
 
-/// A scene file held in memory, validated; spans point into its buffer.
+/// A scene file held in memory, validated; spans point into its buffer, so it is move-only.
 class SceneFile {
 public:
+    ~SceneFile();
+    SceneFile(SceneFile&&) noexcept;
+    SceneFile& operator=(SceneFile&&) noexcept;
+
     /// Reads and validates a file; on failure returns empty and sets error to one line naming the file.
     static std::optional<SceneFile> open(const std::filesystem::path& path, std::string& error);
     /// Validates bytes already in memory (takes ownership); source names them in errors.
@@ -156,7 +160,7 @@ private:
     struct Sections;
     SceneFile() = default;
     std::vector<std::byte> m_bytes;
-    std::shared_ptr<const Sections> m_sections;
+    std::unique_ptr<const Sections> m_sections;
 };
 
 }  // namespace cw::render
