@@ -3,6 +3,7 @@ add_executable(citywall
   src/main.cpp
   src/PreprocessCommand.cpp
   src/BenchCommand.cpp
+  src/Pipeline.cpp
   src/SceneBaking.cpp
   src/Report.cpp
 )

@@ -1,1 +1,107 @@
-// placeholder: to be written by its owner
+#include "Commands.h"
+#include "Pipeline.h"
+
+#include <array>
+#include <cstdio>
+#include <memory>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+#include <unistd.h>
+
+namespace cw::app {
+namespace {
+
+// Table 1 of Glander & Döllner (seed 000): Berlin, 61,792 buildings, 12,854 line features, one core
+// of a 2.4 GHz Core 2, seconds per LOA.
+struct PaperRow {
+    const char* name;
+    std::array<double, 4> seconds;
+};
+constexpr PaperRow kPaperTable[] = {
+    {"Arrangement", {7.44, 1.31, 0.70, 0.55}},
+    {"Point-in-polygon", {5.30, 0.38, 0.20, 0.16}},
+    {"Buffering", {19.81, 6.83, 3.94, 2.62}},
+    {"Boolean operations", {130.32, 50.70, 23.80, 17.39}},
+    {"Overall", {404.80, 67.91, 32.92, 22.91}},
+};
+constexpr double kPipelineTarget_s = 5.0;
+constexpr double kPeakRssTarget_mb = 2048.0;
+
+double ourSeconds(const generalization::LoaTimings& timings, std::size_t row) {
+    switch (row) {
+        case 0: return timings.arrangement_s;
+        case 1: return timings.pointInPolygon_s;
+        case 2: return timings.buffering_s;
+        case 3: return timings.booleanOps_s;
+        default: return timings.total_s;
+    }
+}
+
+void printTable(const PreprocessOptions& options, const PreprocessResult& best) {
+    const auto& loas = best.generalized.loas;
+    std::printf("citywall bench preprocess: %s, %zu buildings, %zu road features, %u hardware threads\n",
+                options.inputs.front().c_str(), best.city.buildings.size(), best.city.roads.size(),
+                std::thread::hardware_concurrency());
+    std::printf("%-20s", "seconds");
+    for (std::size_t l = 0; l < loas.size(); ++l) std::printf("   LOA %zu paper     ours", l + 1);
+    std::printf("\n");
+    for (std::size_t row = 0; row < std::size(kPaperTable); ++row) {
+        std::printf("%-20s", kPaperTable[row].name);
+        for (std::size_t l = 0; l < loas.size(); ++l) {
+            if (l < 4) {
+                std::printf("   %9.2f %8.3f", kPaperTable[row].seconds[l], ourSeconds(loas[l].seconds, row));
+            } else {
+                std::printf("   %9s %8.3f", "-", ourSeconds(loas[l].seconds, row));
+            }
+        }
+        std::printf("\n");
+    }
+    std::printf("LOA work runs in parallel, so the per-LOA figures add up to more than the wall time below.\n");
+    std::printf("stages: import %.3f s, generalize %.3f s, bake %.3f s, write %.3f s\n", best.seconds.import,
+                best.seconds.generalize, best.seconds.bake, best.seconds.write);
+    std::printf("input to baked file: %.3f s (target < %.1f s; paper %.2f s for LOA1-4)\n", best.seconds.total,
+                kPipelineTarget_s, 404.80 + 67.91 + 32.92 + 22.91);
+    std::printf("peak RSS: %.0f MiB (target < %.0f MiB)\n", peakRss_mb(), kPeakRssTarget_mb);
+}
+
+}  // namespace
+
+CommandRunner addBenchCommand(CLI::App& parent) {
+    CLI::App* bench = parent.add_subcommand("bench", "Benchmarks that print our figures beside the reference ones");
+    bench->require_subcommand(1);
+
+    auto options = std::make_shared<PreprocessOptions>();
+    auto runs = std::make_shared<int>(3);
+    options->inputs = {"synthetic:berlin"};
+    CLI::App* preprocess =
+        bench->add_subcommand("preprocess", "Input to baked file through LOA1-4, beside the paper's Table 1");
+    preprocess->add_option("--input", options->inputs, "Inputs to preprocess")->capture_default_str();
+    preprocess->add_option("--loas", options->generalization.loas, "Levels of abstraction")->capture_default_str();
+    preprocess->add_option("--threads", options->generalization.threads, "Worker threads (0: all cores)")
+        ->capture_default_str();
+    preprocess->add_option("--runs", *runs, "Runs; the fastest is reported")->check(CLI::Range(1, 100))->capture_default_str();
+    preprocess->add_option("-o,--output", options->output, "Keep the baked file here (default: a temporary file)");
+
+    return [options, runs, preprocess]() {
+        if (!preprocess->parsed()) return 2;
+        std::filesystem::path temporary;
+        if (options->output.empty()) {
+            temporary = std::filesystem::temp_directory_path() / ("citywall-bench-" + std::to_string(::getpid()) + ".cwscene");
+            options->output = temporary;
+        }
+        options->force = true;
+        options->quiet = true;
+        PreprocessResult best;
+        for (int run = 0; run < *runs; ++run) {
+            PreprocessResult result = runPreprocess(*options);
+            std::fprintf(stderr, "run %d: %.3f s\n", run + 1, result.seconds.total);
+            if (run == 0 || result.seconds.total < best.seconds.total) best = std::move(result);
+        }
+        if (!temporary.empty()) std::filesystem::remove(temporary);
+        printTable(*options, best);
+        return 0;
+    };
+}
+
+}  // namespace cw::app

@@ -1,1 +1,73 @@
-// placeholder: to be written by its owner
+#include "Commands.h"
+#include "Pipeline.h"
+#include "Report.h"
+
+#include <cw/generalization/AtomicFile.h>
+
+#include <cstdio>
+#include <memory>
+
+#include <CLI/CLI.hpp>
+#include <unistd.h>
+
+namespace cw::app {
+
+CommandRunner addPreprocessCommand(CLI::App& parent) {
+    auto options = std::make_shared<PreprocessOptions>();
+    CLI::App* command = parent.add_subcommand(
+        "preprocess", "Generalize map data into a baked scene with levels of abstraction LOA1..n");
+    command->add_option("inputs", options->inputs,
+                        "Map data: .osm.pbf/.osm, .shp/.gpkg, CityGML .gml, CAD manifest .json, or "
+                        "synthetic:tiny|small|berlin; several inputs merge")
+        ->required();
+    command->add_option("-o,--output", options->output, "The baked scene file to write (.cwscene)")->required();
+
+    auto& g = options->generalization;
+    command->add_option("--k", g.k, "Local landmark: height > mean + k sigma of its cell")->capture_default_str();
+    command->add_option("--loas", g.loas, "Number of levels of abstraction")
+        ->check(CLI::Range(1, 16))
+        ->capture_default_str();
+    command->add_option("--d-start", g.dStart_m, "Dynamic landmark scaling start distance, metres")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    command->add_option("--max-dynamic", g.maxDynamicLandmarks, "At most this many dynamic landmarks")
+        ->check(CLI::Range(0, 64))
+        ->capture_default_str();
+    command->add_option("--min-coverage", g.minCoverage, "Shrink blocks sparser than this to their built-up part")
+        ->check(CLI::Range(0.0, 1.0))
+        ->capture_default_str();
+    command->add_option("--sliver-width", g.sliverWidth_m, "Remove block parts thinner than this, metres")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    command->add_option("--threads", g.threads, "Worker threads (0: all cores)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+
+    auto& i = options->import;
+    command->add_option("--height-field", i.heightField, "GIS attribute holding building heights (metres)")
+        ->capture_default_str();
+    command->add_option("--weight-field", i.weightField, "GIS attribute holding road weight classes")
+        ->capture_default_str();
+    command->add_flag("--include-footways", i.includeMinorWays, "Also use footways, paths and tracks as roads");
+
+    command->add_option("--geojson", options->geojsonDirectory, "Write DIR/loaN.geojson (WGS84) per LOA");
+    command->add_option("--glb", options->glbFile, "Write all LOAs as one glTF 2.0 binary");
+    command->add_option("--preview", options->previewDirectory, "Write DIR/loaN.png plan views");
+    command->add_option("--preview-size", options->previewSize_px, "Preview size (longer side), pixels")
+        ->check(CLI::Range(64, 16384))
+        ->capture_default_str();
+    command->add_option("--report", options->reportFile, "Write a JSON report of counts, warnings and timings");
+    command->add_flag("--force", options->force, "Rebuild even when the output is up to date");
+    command->add_flag("-q,--quiet", options->quiet, "No progress or summary output");
+
+    return [options]() {
+        const PreprocessResult result = runPreprocess(*options);
+        if (options->reportFile) {
+            generalization::writeFileAtomically(*options->reportFile, makeReport(*options, result).dump(2) + "\n");
+        }
+        if (!options->quiet && !result.reused) std::fputs(summaryTable(result).c_str(), stdout);
+        return 0;
+    };
+}
+
+}  // namespace cw::app

@@ -1,1 +1,160 @@
-// placeholder: to be written by its owner
+#include "SceneBaking.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <glm/gtc/type_ptr.hpp>
+
+namespace cw::app {
+namespace {
+
+using generalization::FeatureKind;
+using generalization::kNoFeature;
+
+render::SceneKind sceneKind(FeatureKind kind) {
+    switch (kind) {
+        case FeatureKind::Building: return render::SceneKind::Building;
+        case FeatureKind::Cell: return render::SceneKind::Cell;
+        case FeatureKind::Block: return render::SceneKind::Block;
+        case FeatureKind::Landmark: return render::SceneKind::Landmark;
+        case FeatureKind::Road: return render::SceneKind::Road;
+        case FeatureKind::Water: return render::SceneKind::Water;
+    }
+    return render::SceneKind::Block;
+}
+
+glm::dvec2 centroidOf(const generalization::Ring& ring) {
+    glm::dvec2 sum(0.0);
+    for (const auto& point : ring) sum += point;
+    return ring.empty() ? sum : sum / static_cast<double>(ring.size());
+}
+
+void appendMesh(const generalization::FeatureMesh& feature, render::SceneData& scene) {
+    const auto& mesh = feature.mesh;
+    if (mesh.indices.empty()) return;
+    const auto baseVertex = static_cast<std::uint32_t>(scene.vertices.size());
+    std::uint32_t flags = 0;
+    if (feature.isLandmark) flags |= render::kVertexLandmark;
+    if (feature.isDynamicLandmark) flags |= render::kVertexDynamicLandmark;
+    glm::vec3 lower(std::numeric_limits<float>::max());
+    glm::vec3 upper(std::numeric_limits<float>::lowest());
+    for (std::size_t i = 0; i < mesh.positions_m.size(); ++i) {
+        const glm::vec3& position = mesh.positions_m[i];
+        const glm::vec3& normal = mesh.normals[i];
+        scene.vertices.push_back({{position.x, position.y, position.z}, {normal.x, normal.y, normal.z}, feature.id, flags});
+        lower = glm::min(lower, position);
+        upper = glm::max(upper, position);
+    }
+    render::SceneMesh range{};
+    range.featureId = feature.id;
+    range.kind = sceneKind(feature.kind);
+    range.loaMask = feature.loaMask;
+    range.firstIndex = static_cast<std::uint32_t>(scene.indices.size());
+    range.indexCount = static_cast<std::uint32_t>(mesh.indices.size());
+    range.cadModel = feature.cadModel;
+    std::copy_n(&lower.x, 3, range.boundsMin_m);
+    std::copy_n(&upper.x, 3, range.boundsMax_m);
+    for (std::uint32_t index : mesh.indices) scene.indices.push_back(baseVertex + index);
+    scene.meshes.push_back(range);
+}
+
+render::SceneFeature sceneFeature(generalization::FeatureId id, generalization::FeatureId generalizesTo,
+                                  FeatureKind kind, int loa, double height_m, glm::dvec2 centroid,
+                                  std::uint32_t hierarchyLevel = 0) {
+    return {id,
+            generalizesTo,
+            sceneKind(kind),
+            static_cast<std::uint32_t>(loa),
+            static_cast<float>(height_m),
+            {static_cast<float>(centroid.x), static_cast<float>(centroid.y)},
+            hierarchyLevel};
+}
+
+}  // namespace
+
+render::SceneData toSceneData(const generalization::CityModel& city,
+                              const generalization::GeneralizedCity& generalized,
+                              const std::vector<generalization::FeatureMesh>& meshes) {
+    render::SceneData scene;
+    scene.crs = city.frame.crs;
+    scene.origin[0] = city.frame.origin.x;
+    scene.origin[1] = city.frame.origin.y;
+
+    std::size_t vertexCount = 0;
+    std::size_t indexCount = 0;
+    for (const auto& feature : meshes) {
+        vertexCount += feature.mesh.positions_m.size();
+        indexCount += feature.mesh.indices.size();
+    }
+    scene.vertices.reserve(vertexCount);
+    scene.indices.reserve(indexCount);
+    scene.meshes.reserve(meshes.size());
+    for (const auto& feature : meshes) appendMesh(feature, scene);
+
+    // The highest hierarchy level each landmark reaches.
+    std::vector<std::uint32_t> topLevel(city.buildings.size(), 0);
+    for (std::size_t level = 0; level < generalized.hierarchy.levels.size(); ++level) {
+        for (std::uint32_t building : generalized.hierarchy.levels[level]) {
+            topLevel[building] = static_cast<std::uint32_t>(level);
+            scene.hierarchy.push_back({static_cast<std::uint32_t>(level), building});
+        }
+    }
+
+    for (std::size_t l = 0; l < generalized.loas.size(); ++l) {
+        const auto& loa = generalized.loas[l];
+        const auto* next = l + 1 < generalized.loas.size() ? &generalized.loas[l + 1] : nullptr;
+        for (const auto& cell : loa.cells) {
+            scene.features.push_back(sceneFeature(cell.id, cell.generalizesTo, FeatureKind::Cell, loa.level,
+                                                  cell.stats.meanHeight_m, centroidOf(cell.polygon.outer)));
+        }
+        for (const auto& block : loa.blocks) {
+            scene.features.push_back(sceneFeature(block.id, block.generalizesTo, FeatureKind::Block, loa.level,
+                                                  block.height_m, centroidOf(block.polygon.outer)));
+        }
+        for (std::uint32_t building : loa.landmarks) {
+            const auto& source = city.buildings[building];
+            const auto generalizesTo = next ? next->buildingGeneralizesTo[building] : kNoFeature;
+            scene.features.push_back(sceneFeature(building, generalizesTo, FeatureKind::Landmark, loa.level,
+                                                  source.height_m, centroidOf(source.footprint.outer),
+                                                  topLevel[building]));
+        }
+        for (const auto* areas : {&loa.roads, &loa.water}) {
+            for (const auto& area : *areas) {
+                scene.features.push_back(sceneFeature(area.id, kNoFeature, area.kind, loa.level, 0.0,
+                                                      centroidOf(area.polygon.outer)));
+            }
+        }
+        scene.loas.push_back({static_cast<std::uint32_t>(loa.level), static_cast<std::uint32_t>(loa.minRoadWeight),
+                              static_cast<std::uint32_t>(loa.streets), static_cast<std::uint32_t>(loa.cells.size()),
+                              static_cast<std::uint32_t>(loa.blocks.size()),
+                              static_cast<std::uint32_t>(loa.landmarks.size()), static_cast<std::uint32_t>(loa.slivers),
+                              static_cast<float>(loa.coverage)});
+    }
+
+    for (const auto& landmark : generalized.dynamicLandmarks) {
+        render::SceneDynamicLandmark entry{};
+        entry.featureId = landmark.id;
+        entry.centre_m[0] = static_cast<float>(landmark.centre.x);
+        entry.centre_m[1] = static_cast<float>(landmark.centre.y);
+        entry.centre_m[2] = static_cast<float>(landmark.baseZ_m);
+        entry.height_m = static_cast<float>(landmark.height_m);
+        entry.radius_m = static_cast<float>(landmark.radius_m);
+        entry.dStart_m = static_cast<float>(landmark.dStart_m);
+        entry.dEnd_m = static_cast<float>(landmark.dEnd_m);
+        entry.topLevel = static_cast<std::uint32_t>(landmark.topLevel);
+        scene.dynamicLandmarks.push_back(entry);
+    }
+
+    for (const auto& model : city.cadModels) {
+        render::SceneCadModel entry{};
+        entry.featureId = model.building >= 0 ? static_cast<std::uint32_t>(model.building) : kNoFeature;
+        const glm::mat4 single(generalization::cadModelTransform(model));
+        std::copy_n(glm::value_ptr(single), 16, entry.T_city_model);
+        scene.cadModels.push_back(entry);
+        scene.cadModelPaths.push_back(model.path);
+    }
+    return scene;
+}
+
+}  // namespace cw::app

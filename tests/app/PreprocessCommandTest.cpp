@@ -1,1 +1,211 @@
-// placeholder: to be written by its owner
+// End to end: the citywall executable as a user runs it, on the embedded city and on real data.
+
+#include <cw/render/SceneFile.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "TestData.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunResult {
+    int exitCode = -1;
+    std::string output;  // stdout and stderr together
+};
+
+std::string quoted(const std::string& text) { return "'" + text + "'"; }
+
+RunResult runCitywall(const std::string& arguments, const fs::path& scratch) {
+    const fs::path log = scratch / "citywall.log";
+    const std::string command = quoted(CW_CITYWALL_EXE) + " " + arguments + " > " + quoted(log.string()) + " 2>&1";
+    RunResult result;
+    const int status = std::system(command.c_str());
+    result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::ifstream stream(log);
+    std::stringstream text;
+    text << stream.rdbuf();
+    result.output = text.str();
+    return result;
+}
+
+nlohmann::json readJson(const fs::path& path) {
+    std::ifstream stream(path);
+    return nlohmann::json::parse(stream);
+}
+
+cw::render::SceneFile openScene(const fs::path& path) {
+    std::string error;
+    auto scene = cw::render::SceneFile::open(path, error);
+    if (!scene) throw std::runtime_error(error);
+    return std::move(*scene);
+}
+
+// Nothing but the expected outputs: no temporaries or half-written files left behind.
+std::vector<std::string> leftoverTemporaries(const fs::path& directory) {
+    std::vector<std::string> leftovers;
+    for (const auto& entry : fs::recursive_directory_iterator(directory)) {
+        if (entry.path().filename().string().find(".tmp") != std::string::npos) leftovers.push_back(entry.path());
+    }
+    return leftovers;
+}
+
+TEST(PreprocessCommand, HelpIsAvailableForEveryCommand) {
+    const fs::path scratch = cw::test::scratchDirectory("PreprocessCommand.Help");
+    for (const char* arguments : {"--help", "preprocess --help", "bench --help", "bench preprocess --help"}) {
+        const RunResult result = runCitywall(arguments, scratch);
+        EXPECT_EQ(result.exitCode, 0) << arguments << "\n" << result.output;
+        EXPECT_NE(result.output.find("Usage"), std::string::npos) << arguments;
+    }
+}
+
+TEST(PreprocessCommand, SyntheticCityEndToEndWithEveryOutput) {
+    const fs::path scratch = cw::test::scratchDirectory("PreprocessCommand.Synthetic");
+    const fs::path scene = scratch / "city.cwscene";
+    const RunResult result =
+        runCitywall("preprocess synthetic:tiny -o " + quoted(scene) + " --report " + quoted(scratch / "report.json") +
+                        " --geojson " + quoted(scratch / "geojson") + " --glb " + quoted(scratch / "city.glb") +
+                        " --preview " + quoted(scratch / "preview") + " --preview-size 512",
+                    scratch);
+    ASSERT_EQ(result.exitCode, 0) << result.output;
+
+    const auto report = readJson(scratch / "report.json");
+    for (const char* key : {"buildings", "roads", "warnings", "loas", "hierarchy", "dynamic_landmarks",
+                            "seconds_total", "peak_rss_mb"}) {
+        EXPECT_TRUE(report.contains(key)) << key;
+    }
+    EXPECT_GT(report["buildings"].get<int>(), 100);
+    ASSERT_EQ(report["loas"].size(), 4u);
+    for (const auto& loa : report["loas"]) {
+        for (const char* key : {"level", "streets", "cells", "blocks", "landmarks", "slivers_removed", "coverage"}) {
+            EXPECT_TRUE(loa.contains(key)) << key;
+        }
+        for (const char* key : {"arrangement", "point_in_polygon", "buffering", "boolean_ops", "total"}) {
+            EXPECT_TRUE(loa["seconds"].contains(key)) << key;
+        }
+    }
+    EXPECT_LE(report["dynamic_landmarks"].size(), 10u);
+
+    const auto file = openScene(scene);
+    EXPECT_EQ(file.loas().size(), 4u);
+    EXPECT_FALSE(file.vertices().empty());
+    EXPECT_FALSE(file.meshes().empty());
+    EXPECT_EQ(file.crs(), "EPSG:32633");
+    for (int level = 1; level <= 4; ++level) {
+        EXPECT_TRUE(fs::exists(scratch / "geojson" / ("loa" + std::to_string(level) + ".geojson"))) << level;
+        EXPECT_TRUE(fs::exists(scratch / "preview" / ("loa" + std::to_string(level) + ".png"))) << level;
+    }
+    EXPECT_TRUE(fs::exists(scratch / "city.glb"));
+    EXPECT_TRUE(leftoverTemporaries(scratch).empty());
+}
+
+TEST(PreprocessCommand, UnchangedInputsReuseTheSceneUnlessForced) {
+    const fs::path scratch = cw::test::scratchDirectory("PreprocessCommand.Reuse");
+    const fs::path scene = scratch / "city.cwscene";
+    const std::string arguments = "preprocess synthetic:tiny -o " + quoted(scene);
+    ASSERT_EQ(runCitywall(arguments, scratch).exitCode, 0);
+    const auto firstWrite = fs::last_write_time(scene);
+
+    const RunResult again = runCitywall(arguments, scratch);
+    ASSERT_EQ(again.exitCode, 0) << again.output;
+    EXPECT_NE(again.output.find("up to date"), std::string::npos) << again.output;
+    EXPECT_EQ(fs::last_write_time(scene), firstWrite);
+
+    const RunResult otherOptions = runCitywall(arguments + " --k 1.5", scratch);
+    ASSERT_EQ(otherOptions.exitCode, 0) << otherOptions.output;
+    EXPECT_EQ(otherOptions.output.find("up to date"), std::string::npos);
+
+    const RunResult forced = runCitywall(arguments + " --k 1.5 --force", scratch);
+    ASSERT_EQ(forced.exitCode, 0) << forced.output;
+    EXPECT_EQ(forced.output.find("up to date"), std::string::npos);
+}
+
+TEST(PreprocessCommand, BadInputFailsWithOneLineNamingTheFileAndWritesNothing) {
+    const fs::path scratch = cw::test::scratchDirectory("PreprocessCommand.BadInput");
+    std::ofstream(scratch / "garbage.osm.pbf") << "this is not a protocol buffer";
+    std::ofstream(scratch / "broken.osm") << "<?xml version='1.0'?><osm><node id='1' lat='1' lon=";
+    std::ofstream(scratch / "empty.osm") << "<?xml version='1.0'?><osm version='0.6'></osm>";
+    std::ofstream(scratch / "city.unknown") << "what is this";
+    for (const std::string input : {"garbage.osm.pbf", "broken.osm", "empty.osm", "city.unknown", "missing.osm.pbf"}) {
+        const fs::path scene = scratch / (input + ".cwscene");
+        const RunResult result = runCitywall("preprocess " + quoted(scratch / input) + " -o " + quoted(scene) +
+                                                 " --report " + quoted(scratch / (input + ".json")),
+                                             scratch);
+        EXPECT_NE(result.exitCode, 0) << input;
+        EXPECT_NE(result.output.find(input), std::string::npos) << input << ": " << result.output;
+        EXPECT_EQ(std::count(result.output.begin(), result.output.end(), '\n'), 1) << input << ": " << result.output;
+        EXPECT_FALSE(fs::exists(scene)) << input;
+        EXPECT_FALSE(fs::exists(scratch / (input + ".json"))) << input;
+    }
+    const RunResult unknownSynthetic = runCitywall("preprocess synthetic:atlantis -o " + quoted(scratch / "a.cwscene"), scratch);
+    EXPECT_NE(unknownSynthetic.exitCode, 0);
+    EXPECT_NE(unknownSynthetic.output.find("atlantis"), std::string::npos) << unknownSynthetic.output;
+    EXPECT_TRUE(leftoverTemporaries(scratch).empty());
+}
+
+// Every OSM extract and CityGML file of ../shared/data/SOURCES.md, end to end.
+class RealDataPreprocess : public testing::TestWithParam<const char*> {};
+
+TEST_P(RealDataPreprocess, ProducesAValidSceneAndReport) {
+    CW_REQUIRE_TEST_DATA(input, GetParam());
+    const std::string name = fs::path(GetParam()).filename().string();
+    const fs::path scratch = cw::test::scratchDirectory("RealDataPreprocess." + name);
+    const fs::path scene = scratch / "city.cwscene";
+    const RunResult result = runCitywall("preprocess " + quoted(input) + " -o " + quoted(scene) + " --report " +
+                                             quoted(scratch / "report.json") + " --geojson " + quoted(scratch / "geojson"),
+                                         scratch);
+    ASSERT_EQ(result.exitCode, 0) << result.output;
+    const auto report = readJson(scratch / "report.json");
+    EXPECT_GT(report["buildings"].get<int>(), 0);
+    ASSERT_GE(report["loas"].size(), 1u);
+    const auto file = openScene(scene);
+    EXPECT_EQ(file.loas().size(), report["loas"].size());
+    EXPECT_FALSE(file.meshes().empty());
+    EXPECT_TRUE(fs::exists(scratch / "geojson" / "loa1.geojson"));
+}
+
+INSTANTIATE_TEST_SUITE_P(SharedData, RealDataPreprocess,
+                         testing::Values("osm/monaco.osm.pbf", "osm/london_city.osm.pbf", "osm/munich_centre.osm.pbf",
+                                         "osm/nyc_west_village.osm.pbf", "osm/helsinki_centre.osm.pbf",
+                                         "citygml/berlin_lod2_3910_5820.gml", "citygml/berlin_lod2_3900_5820.gml",
+                                         "citygml/berlin_moabit_1bldg_lod2.gml",
+                                         "citygml/bavaria_lod2_1bldg_DEBY_LOD2_5744682.gml"),
+                         [](const testing::TestParamInfo<const char*>& info) {
+                             std::string name = fs::path(info.param).stem().stem().string();
+                             for (char& c : name) {
+                                 if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                             }
+                             return name;
+                         });
+
+TEST(PreprocessCommand, OsmAndCadManifestMerge) {
+    CW_REQUIRE_TEST_DATA(osm, "osm/monaco.osm.pbf");
+    CW_REQUIRE_TEST_DATA(turret, "models/raylib_medieval/turret.obj");
+    const fs::path scratch = cw::test::scratchDirectory("PreprocessCommand.Merge");
+    // The turret stands on the Place du Casino, given in longitude/latitude.
+    nlohmann::json manifest = {
+        {"crs", "EPSG:4326"},
+        {"models", {{{"file", turret.string()}, {"position", {7.4284, 43.7395, 0.0}}, {"scale", 3.0}, {"up", "y"},
+                     {"name", "Turret"}}}}};
+    std::ofstream(scratch / "landmarks.json") << manifest.dump(2);
+    const fs::path scene = scratch / "city.cwscene";
+    const RunResult result = runCitywall("preprocess " + quoted(osm) + " " + quoted(scratch / "landmarks.json") +
+                                             " -o " + quoted(scene) + " --report " + quoted(scratch / "report.json"),
+                                         scratch);
+    ASSERT_EQ(result.exitCode, 0) << result.output;
+    EXPECT_EQ(readJson(scratch / "report.json")["cad_models"].get<int>(), 1);
+    const auto file = openScene(scene);
+    ASSERT_EQ(file.cadModels().size(), 1u);
+    EXPECT_EQ(file.cadModelPath(file.cadModels()[0]), turret.string());
+    bool cadMeshShown = false;
+    for (const auto& mesh : file.meshes()) cadMeshShown |= mesh.cadModel == 0 && mesh.loaMask != 0;
+    EXPECT_TRUE(cadMeshShown);
+}
+
+}  // namespace

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/mat4x4.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
@@ -67,10 +69,19 @@ struct WaterArea {
 struct CadModel {
     std::string path;                    ///< absolute path of the model file (glTF/GLB, OBJ, 3DS, DAE, X3D)
     glm::dvec3 position_m{0.0};          ///< city frame position of the model's origin
-    glm::dvec3 rotation_deg{0.0};        ///< intrinsic rotations about x, y, z, applied in that order
+    glm::dvec3 rotation_deg{0.0};        ///< rotations about the city's x, then y, then z axis (see cadModelTransform)
     double scale = 1.0;                  ///< model units to metres
     std::int32_t building = -1;          ///< index of the footprint building in CityModel::buildings
 };
+
+/// T_city_model of a placed CAD model: scale, then rotate about x, y, z (fixed axes), then translate.
+inline glm::dmat4 cadModelTransform(const CadModel& model) {
+    glm::dmat4 T_city_model = glm::translate(glm::dmat4(1.0), model.position_m);
+    T_city_model = glm::rotate(T_city_model, glm::radians(model.rotation_deg.z), glm::dvec3(0.0, 0.0, 1.0));
+    T_city_model = glm::rotate(T_city_model, glm::radians(model.rotation_deg.y), glm::dvec3(0.0, 1.0, 0.0));
+    T_city_model = glm::rotate(T_city_model, glm::radians(model.rotation_deg.x), glm::dvec3(1.0, 0.0, 0.0));
+    return glm::scale(T_city_model, glm::dvec3(model.scale));
+}
 
 /// A feature that was skipped or repaired, with the reason; reported, never silent.
 struct Warning {

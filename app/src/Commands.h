@@ -1,0 +1,19 @@
+#pragma once
+// The subcommands of the citywall executable. Each registers its options on the parent app and
+// returns the function that runs it once the command line has been parsed.
+
+#include <functional>
+
+namespace CLI {
+class App;
+}
+
+namespace cw::app {
+
+/// Runs a parsed subcommand; returns the process exit code.
+using CommandRunner = std::function<int()>;
+
+CommandRunner addPreprocessCommand(CLI::App& parent);
+CommandRunner addBenchCommand(CLI::App& parent);
+
+}  // namespace cw::app

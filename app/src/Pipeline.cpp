@@ -1,0 +1,153 @@
+#include "Pipeline.h"
+
+#include "SceneBaking.h"
+
+#include <cw/generalization/AtomicFile.h>
+#include <cw/generalization/bake.h>
+#include <cw/generalization/export.h>
+#include <cw/render/SceneFile.h>
+
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+
+#include <sys/resource.h>
+#include <unistd.h>
+
+namespace cw::app {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point start) {
+    return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+class ProgressPrinter {
+public:
+    explicit ProgressPrinter(bool enabled) : m_enabled(enabled), m_start(Clock::now()) {}
+    void operator()(const std::string& stage) const {
+        if (m_enabled) std::fprintf(stderr, "[%7.3f s] %s\n", secondsSince(m_start), stage.c_str());
+    }
+
+private:
+    bool m_enabled;
+    Clock::time_point m_start;
+};
+
+bool isFileInput(const std::string& input) { return !input.starts_with("synthetic:"); }
+
+// The outputs a reuse must find in place; exports cannot be made from a scene file alone.
+bool requestedExportsExist(const PreprocessOptions& options, int loaCount) {
+    const auto loaFilesExist = [&](const std::filesystem::path& directory, const char* extension) {
+        for (int level = 1; level <= loaCount; ++level) {
+            if (!std::filesystem::exists(directory / ("loa" + std::to_string(level) + extension))) return false;
+        }
+        return true;
+    };
+    if (options.geojsonDirectory && !loaFilesExist(*options.geojsonDirectory, ".geojson")) return false;
+    if (options.previewDirectory && !loaFilesExist(*options.previewDirectory, ".png")) return false;
+    if (options.glbFile && !std::filesystem::exists(*options.glbFile)) return false;
+    return true;
+}
+
+}  // namespace
+
+std::string inputKeyFor(const PreprocessOptions& options) {
+    std::ostringstream key;
+    key.precision(17);
+    key << "citywall-preprocess-2";
+    for (const std::string& input : options.inputs) {
+        key << "|" << input;
+        if (isFileInput(input)) {
+            std::error_code error;
+            const auto size = std::filesystem::file_size(input, error);
+            const auto modified = std::filesystem::last_write_time(input, error);
+            key << ":" << size << ":" << modified.time_since_epoch().count();
+        }
+    }
+    const auto& g = options.generalization;
+    const auto& i = options.import;
+    key << "|k=" << g.k << "|loas=" << g.loas << "|dstart=" << g.dStart_m << "|dyn=" << g.maxDynamicLandmarks
+        << "|cov=" << g.minCoverage << "|builtup=" << g.builtUpRadius_m << "|sliver=" << g.sliverWidth_m
+        << "|minarea=" << g.minBlockArea_m2 << "|widths=";
+    for (double width : g.roadHalfWidth_m) key << width << ",";
+    key << "|height=" << i.heightField << "|weight=" << i.weightField << "|level=" << i.metresPerLevel
+        << "|minor=" << i.includeMinorWays;
+    return key.str();
+}
+
+PreprocessResult runPreprocess(const PreprocessOptions& options) {
+    const Clock::time_point start = Clock::now();
+    const ProgressPrinter progress(!options.quiet);
+    PreprocessResult result;
+    const std::string inputKey = inputKeyFor(options);
+
+    if (!options.force && std::filesystem::exists(options.output)) {
+        std::string error;
+        if (auto existing = render::SceneFile::open(options.output, error);
+            existing && existing->inputKey() == inputKey &&
+            requestedExportsExist(options, static_cast<int>(existing->loas().size()))) {
+            progress(options.output.string() + " is up to date (same inputs and options); --force rebuilds it");
+            result.reused = true;
+            result.sceneBytes = std::filesystem::file_size(options.output);
+            result.seconds.total = secondsSince(start);
+            return result;
+        }
+    }
+
+    progress("import: " + std::to_string(options.inputs.size()) + " input(s)");
+    Clock::time_point stage = Clock::now();
+    result.city = generalization::importInputs(options.inputs, options.import);
+    generalization::assignMissingHeights(result.city);
+    result.seconds.import = secondsSince(stage);
+    progress("import: " + std::to_string(result.city.buildings.size()) + " buildings, " +
+             std::to_string(result.city.roads.size()) + " roads, " + std::to_string(result.city.water.size()) +
+             " water areas in " + result.city.frame.crs);
+
+    stage = Clock::now();
+    result.generalized = generalization::generalize(
+        result.city, options.generalization, [&](const std::string& what) { progress(what); });
+    result.seconds.generalize = secondsSince(stage);
+
+    progress("bake: meshes");
+    stage = Clock::now();
+    const std::vector<generalization::FeatureMesh> meshes = generalization::bakeMeshes(result.city, result.generalized);
+    render::SceneData scene = toSceneData(result.city, result.generalized, meshes);
+    scene.inputKey = inputKey;
+    result.seconds.bake = secondsSince(stage);
+
+    progress("write: " + options.output.string());
+    stage = Clock::now();
+    if (options.output.has_parent_path()) std::filesystem::create_directories(options.output.parent_path());
+    const std::vector<std::byte> bytes = render::encodeScene(scene);
+    generalization::writeFileAtomically(options.output, bytes);
+    result.sceneBytes = bytes.size();
+    result.seconds.write = secondsSince(stage);
+
+    stage = Clock::now();
+    if (options.geojsonDirectory) {
+        progress("export: GeoJSON to " + options.geojsonDirectory->string());
+        generalization::writeGeoJson(*options.geojsonDirectory, result.city, result.generalized);
+    }
+    if (options.glbFile) {
+        progress("export: glTF to " + options.glbFile->string());
+        generalization::writeGlb(*options.glbFile, meshes, result.generalized);
+    }
+    if (options.previewDirectory) {
+        progress("export: previews to " + options.previewDirectory->string());
+        generalization::writePreviewPngs(*options.previewDirectory, result.city, result.generalized,
+                                         options.previewSize_px);
+    }
+    result.seconds.exports = secondsSince(stage);
+    result.seconds.total = secondsSince(start);
+    return result;
+}
+
+double peakRss_mb() {
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    return static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux reports KiB
+}
+
+}  // namespace cw::app

@@ -1,0 +1,56 @@
+#pragma once
+// The preprocessing pipeline shared by `citywall preprocess` and `citywall bench preprocess`:
+// import -> generalize -> bake -> scene file (+ exports), with the time of every stage.
+
+#include <cw/generalization/generalize.h>
+#include <cw/generalization/import.h>
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace cw::app {
+
+struct PreprocessOptions {
+    std::vector<std::string> inputs;
+    std::filesystem::path output;
+    generalization::ImportOptions import;
+    generalization::GeneralizationOptions generalization;
+    std::optional<std::filesystem::path> geojsonDirectory;
+    std::optional<std::filesystem::path> glbFile;
+    std::optional<std::filesystem::path> previewDirectory;
+    int previewSize_px = 2048;
+    std::optional<std::filesystem::path> reportFile;
+    bool force = false;
+    bool quiet = false;
+};
+
+struct StageSeconds {
+    double import = 0.0;
+    double generalize = 0.0;
+    double bake = 0.0;
+    double write = 0.0;
+    double exports = 0.0;
+    double total = 0.0;
+};
+
+struct PreprocessResult {
+    bool reused = false;   ///< the existing output was up to date; nothing was recomputed
+    generalization::CityModel city;
+    generalization::GeneralizedCity generalized;
+    StageSeconds seconds;
+    std::size_t sceneBytes = 0;
+};
+
+/// A string that changes whenever an input file, an option or the program version changes.
+std::string inputKeyFor(const PreprocessOptions& options);
+
+/// Runs the pipeline. Prints progress to stderr unless quiet.
+/// \throws generalization::InputError or std::runtime_error with a one-line message.
+PreprocessResult runPreprocess(const PreprocessOptions& options);
+
+/// Peak resident set size of this process so far, MiB.
+double peakRss_mb();
+
+}  // namespace cw::app
