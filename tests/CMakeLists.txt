@@ -16,6 +16,7 @@ function(cw_add_test_executable name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "CW_TEST_BINARY_DIR=${PROJECT_BINARY_DIR}")
 endfunction()
 
+add_subdirectory(headers)
 add_subdirectory(generalization)
 add_subdirectory(render)
 add_subdirectory(app)

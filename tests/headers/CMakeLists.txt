@@ -1,0 +1,22 @@
+# Every public header compiles on its own (includes what it uses): one generated translation unit each.
+set(cw_public_headers
+  generalization/include/cw/generalization/AtomicFile.h
+  generalization/include/cw/generalization/CityModel.h
+  generalization/include/cw/generalization/bake.h
+  generalization/include/cw/generalization/export.h
+  generalization/include/cw/generalization/generalize.h
+  generalization/include/cw/generalization/import.h
+  generalization/include/cw/generalization/synthetic.h
+  render/include/cw/render/SceneFile.h
+)
+set(cw_header_sources)
+foreach(header IN LISTS cw_public_headers)
+  string(REGEX REPLACE "^.*/include/" "" include_name ${header})
+  string(MAKE_C_IDENTIFIER ${include_name} identifier)
+  set(source ${CMAKE_CURRENT_BINARY_DIR}/${identifier}.cpp)
+  file(CONFIGURE OUTPUT ${source} CONTENT "#include <${include_name}>\n")
+  list(APPEND cw_header_sources ${source})
+endforeach()
+add_library(cw_headers_compile_alone OBJECT ${cw_header_sources})
+target_link_libraries(cw_headers_compile_alone PRIVATE cw::generalization cw::render)
+cw_set_warnings(cw_headers_compile_alone)
