@@ -99,7 +99,6 @@ PreprocessResult runPreprocess(const PreprocessOptions& options) {
     progress("import: " + std::to_string(options.inputs.size()) + " input(s)");
     Clock::time_point stage = Clock::now();
     result.city = generalization::importInputs(options.inputs, options.import);
-    generalization::assignMissingHeights(result.city);
     result.seconds.import = secondsSince(stage);
     progress("import: " + std::to_string(result.city.buildings.size()) + " buildings, " +
              std::to_string(result.city.roads.size()) + " roads, " + std::to_string(result.city.water.size()) +

@@ -15,9 +15,11 @@ namespace {
 
 std::filesystem::path temporaryPathFor(const std::filesystem::path& path) {
     // Beside the target so the rename stays on one file system; random so concurrent writers don't collide.
+    // The name is cut so that a legal target name never makes an illegal temporary one (NAME_MAX 255).
+    constexpr std::size_t kMaxStem = 200;
     std::random_device device;
     std::string name = ".";
-    name += path.filename().string();
+    name += path.filename().string().substr(0, kMaxStem);
     name += ".tmp";
     name += std::to_string(::getpid());
     name += '-';

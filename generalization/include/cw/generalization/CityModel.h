@@ -69,17 +69,18 @@ struct WaterArea {
 struct CadModel {
     std::string path;                    ///< absolute path of the model file (glTF/GLB, OBJ, 3DS, DAE, X3D)
     glm::dvec3 position_m{0.0};          ///< city frame position of the model's origin
-    glm::dvec3 rotation_deg{0.0};        ///< rotations about the city's x, then y, then z axis (see cadModelTransform)
+    glm::dvec3 rotation_deg{0.0};        ///< intrinsic rotations about x, then y, then z (see cadModelTransform)
     double scale = 1.0;                  ///< model units to metres
     std::int32_t building = -1;          ///< index of the footprint building in CityModel::buildings
 };
 
-/// T_city_model of a placed CAD model: scale, then rotate about x, y, z (fixed axes), then translate.
+/// T_city_model of a placed CAD model: scale, rotate R = Rx * Ry * Rz (intrinsic x, then y, then z),
+/// translate.
 inline glm::dmat4 cadModelTransform(const CadModel& model) {
     glm::dmat4 T_city_model = glm::translate(glm::dmat4(1.0), model.position_m);
-    T_city_model = glm::rotate(T_city_model, glm::radians(model.rotation_deg.z), glm::dvec3(0.0, 0.0, 1.0));
-    T_city_model = glm::rotate(T_city_model, glm::radians(model.rotation_deg.y), glm::dvec3(0.0, 1.0, 0.0));
     T_city_model = glm::rotate(T_city_model, glm::radians(model.rotation_deg.x), glm::dvec3(1.0, 0.0, 0.0));
+    T_city_model = glm::rotate(T_city_model, glm::radians(model.rotation_deg.y), glm::dvec3(0.0, 1.0, 0.0));
+    T_city_model = glm::rotate(T_city_model, glm::radians(model.rotation_deg.z), glm::dvec3(0.0, 0.0, 1.0));
     return glm::scale(T_city_model, glm::dvec3(model.scale));
 }
 
@@ -94,6 +95,7 @@ struct Warning {
 struct GeoFrame {
     std::string crs = "EPSG:4326";  ///< any CRS string PROJ understands, projected and metric in practice
     Point2 origin{0.0, 0.0};        ///< in crs units
+    double originZ_m = 0.0;         ///< elevation of city z = 0 in the data's vertical datum
 };
 
 struct CityModel {
