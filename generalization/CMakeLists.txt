@@ -20,8 +20,10 @@ cw_add_module(generalization
     src/core/RoadArrangement.cpp
     src/core/blocks.cpp
     src/core/hierarchy.cpp
+    src/core/geometry.cpp
     # --- meshes and exports (helper: output) ---
     src/output/bake.cpp
+    src/output/PolygonTriangulation.cpp
     src/output/writeGeoJson.cpp
     src/output/writeGlb.cpp
     src/output/writePreviewPngs.cpp

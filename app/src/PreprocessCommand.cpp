@@ -36,6 +36,10 @@ CommandRunner addPreprocessCommand(CLI::App& parent) {
     command->add_option("--min-coverage", g.minCoverage, "Shrink blocks sparser than this to their built-up part")
         ->check(CLI::Range(0.0, 1.0))
         ->capture_default_str();
+    command->add_option("--built-up-radius", g.builtUpRadius_m,
+                        "Closing radius that joins footprints into the built-up part of a sparse cell, metres")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
     command->add_option("--sliver-width", g.sliverWidth_m, "Remove block parts thinner than this, metres")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();

@@ -23,3 +23,5 @@ cw_add_test_executable(cw_generalization_tests
   DEPS cw::generalization GDAL::GDAL nlohmann_json::nlohmann_json
 )
 target_include_directories(cw_generalization_tests PRIVATE ${PROJECT_SOURCE_DIR}/generalization/src)
+# ExportTest loads the GLB back with tinygltf and reads the PNG previews with cairo.
+target_link_libraries(cw_generalization_tests PRIVATE TinyGLTF::TinyGLTF PkgConfig::CAIRO)

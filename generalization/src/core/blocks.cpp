@@ -1,1 +1,305 @@
-// placeholder: to be written by its owner
+#include "core/blocks.h"
+
+#include "ClipperConvert.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace cw::generalization::core {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+ClipperLib::Path linePath(const std::vector<Point2>& line, std::size_t first, std::size_t last) {
+    ClipperLib::Path path;
+    for (std::size_t i = first; i <= last; ++i) {
+        const ClipperLib::IntPoint point = toClipper(line[i]);
+        if (path.empty() || path.back() != point) path.push_back(point);
+    }
+    return path;
+}
+
+ClipperLib::Paths offsetOpen(const ClipperLib::Path& path, double halfWidth_m) {
+    ClipperLib::ClipperOffset offset(2.0, kArcTolerance_m * kClipperUnitsPerMetre);
+    offset.AddPath(path, ClipperLib::jtRound, ClipperLib::etOpenRound);
+    ClipperLib::Paths result;
+    offset.Execute(result, halfWidth_m * kClipperUnitsPerMetre);
+    return result;
+}
+
+// Mitred offset of closed paths: erosion/dilation that keeps right-angled block corners square.
+ClipperLib::Paths offsetClosed(const ClipperLib::Paths& paths, double delta_m) {
+    ClipperLib::ClipperOffset offset(2.0, kArcTolerance_m * kClipperUnitsPerMetre);
+    offset.AddPaths(paths, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
+    ClipperLib::Paths result;
+    offset.Execute(result, delta_m * kClipperUnitsPerMetre);
+    return result;
+}
+
+ClipperLib::Paths boolean(ClipperLib::ClipType type, const ClipperLib::Paths& subject, const ClipperLib::Paths& clip) {
+    ClipperLib::Clipper clipper;
+    clipper.AddPaths(subject, ClipperLib::ptSubject, true);
+    clipper.AddPaths(clip, ClipperLib::ptClip, true);
+    ClipperLib::Paths result;
+    clipper.Execute(type, result, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+    return result;
+}
+
+std::vector<Polygon> polygonsOf(const ClipperLib::Paths& paths) {
+    ClipperLib::Clipper clipper;
+    clipper.AddPaths(paths, ClipperLib::ptSubject, true);
+    ClipperLib::PolyTree tree;
+    clipper.Execute(ClipperLib::ctUnion, tree, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+    return polygonsFromTree(tree);
+}
+
+// Footprints per tile above which the closing runs tile by tile (see builtUpArea()).
+constexpr std::size_t kBuildingsPerClosingTile = 300;
+
+}  // namespace
+
+ClipperLib::Paths builtUpArea(const std::vector<CellBuilding>& buildings, double radius_m) {
+    auto close = [&](const ClipperLib::Paths& footprints) {
+        // The offset's union resolves overlapping footprints (all oriented positive) itself.
+        return offsetClosed(offsetClosed(footprints, radius_m), -0.5 * radius_m);
+    };
+    ClipperLib::Paths all;
+    Box2 extent;
+    std::vector<Box2> boxes;
+    boxes.reserve(buildings.size());
+    for (const CellBuilding& building : buildings) {
+        boxes.push_back(building.footprint ? boundsOf(*building.footprint) : Box2{});
+        extent.add(boxes.back());
+    }
+    if (buildings.size() <= kBuildingsPerClosingTile) {
+        for (const CellBuilding& building : buildings)
+            if (building.footprint) all.insert(all.end(), building.footprint->begin(), building.footprint->end());
+        return close(all);
+    }
+    // One union of thousands of grown footprints is quadratic in Clipper's sweep (every scanbeam
+    // crosses many of them). The closing is local, so tiles give the same result: a point's
+    // membership depends only on footprints within 3 radii (growth by R, mitred corners reaching up
+    // to 2R at the miter limit of 2, then the shrink by R/2 with corners up to R). Each tile closes
+    // the footprints within that margin and keeps its own square; the squares abut exactly on the
+    // integer grid, so the pieces together are the closing (callers use them under non-zero filling).
+    extent = extent.expanded(2.0 * radius_m);  // the closing reaches this far beyond the footprints
+    const double area_m2 = (extent.max.x - extent.min.x) * (extent.max.y - extent.min.y);
+    const double tile_m = std::max(8.0 * radius_m,
+                                   std::sqrt(area_m2 * kBuildingsPerClosingTile / static_cast<double>(buildings.size())));
+    const double margin_m = 3.0 * radius_m;
+    BoxGrid grid(extent, tile_m);
+    for (std::uint32_t i = 0; i < boxes.size(); ++i) grid.insert(i, boxes[i]);
+    std::vector<std::uint32_t> near;
+    const int columns = std::max(1, static_cast<int>(std::ceil((extent.max.x - extent.min.x) / tile_m)));
+    const int rows = std::max(1, static_cast<int>(std::ceil((extent.max.y - extent.min.y) / tile_m)));
+    for (int row = 0; row < rows; ++row)
+        for (int column = 0; column < columns; ++column) {
+            // Corners from the tile indices, so neighbouring tiles share their edges exactly.
+            auto corner = [&](int i, int j) { return extent.min + Point2{i * tile_m, j * tile_m}; };
+            const Point2 low = corner(column, row);
+            const Point2 high = corner(column + 1, row + 1);
+            const Box2 tile{low, high};
+            grid.query(tile.expanded(margin_m), near);
+            ClipperLib::Paths footprints;
+            bool touchesTile = false;
+            for (std::uint32_t i : near) {
+                if (!buildings[i].footprint || !boxes[i].overlaps(tile.expanded(margin_m))) continue;
+                touchesTile = touchesTile || boxes[i].overlaps(tile.expanded(2.0 * radius_m));
+                footprints.insert(footprints.end(), buildings[i].footprint->begin(), buildings[i].footprint->end());
+            }
+            if (!touchesTile) continue;  // nothing grows into this tile
+            const ClipperLib::IntPoint a = toClipper(low), c = toClipper(high);
+            const ClipperLib::Paths square{{a, {c.X, a.Y}, c, {a.X, c.Y}}};
+            const ClipperLib::Paths piece = boolean(ClipperLib::ctIntersection, close(footprints), square);
+            all.insert(all.end(), piece.begin(), piece.end());
+        }
+    return all;
+}
+
+RoadBuffer bufferRoad(const std::vector<Point2>& line, double halfWidth_m) {
+    RoadBuffer buffer;
+    const ClipperLib::Path whole = linePath(line, 0, line.empty() ? 0 : line.size() - 1);
+    if (line.empty() || whole.size() < 2 || !(halfWidth_m > 0.0)) return buffer;
+    std::vector<Polygon> pieces = polygonsOf(offsetOpen(whole, halfWidth_m));
+    if (!pieces.empty()) {
+        auto largest = std::max_element(pieces.begin(), pieces.end(),
+                                        [](const Polygon& a, const Polygon& b) { return area_m2(a) < area_m2(b); });
+        buffer.area = std::move(*largest);
+    }
+    if (whole.size() - 1 <= kSegmentsPerChunk) {
+        buffer.chunks.push_back(toOrientedClipperPaths(buffer.area));
+        return buffer;
+    }
+    for (std::size_t first = 0; first + 1 < whole.size(); first += kSegmentsPerChunk) {
+        const std::size_t last = std::min(first + kSegmentsPerChunk, whole.size() - 1);
+        ClipperLib::Path chunk(whole.begin() + static_cast<std::ptrdiff_t>(first),
+                               whole.begin() + static_cast<std::ptrdiff_t>(last) + 1);
+        buffer.chunks.push_back(offsetOpen(chunk, halfWidth_m));
+    }
+    return buffer;
+}
+
+BoxGrid::BoxGrid(const Box2& extent, double cellSize_m) : m_extent(extent), m_cellSize_m(cellSize_m) {
+    if (m_extent.empty()) m_extent = Box2{Point2{0.0}, Point2{0.0}};
+    if (!(m_cellSize_m > 0.0)) m_cellSize_m = 100.0;
+    const Point2 size = m_extent.max - m_extent.min;
+    // Cap the grid at 4M buckets: beyond that the index costs more memory than it saves time.
+    constexpr double kMaxCellsPerAxis = 2048.0;
+    m_cellSize_m = std::max({m_cellSize_m, size.x / kMaxCellsPerAxis, size.y / kMaxCellsPerAxis});
+    m_columns = std::max(1, static_cast<int>(std::ceil(size.x / m_cellSize_m)));
+    m_rows = std::max(1, static_cast<int>(std::ceil(size.y / m_cellSize_m)));
+    m_buckets.resize(static_cast<std::size_t>(m_columns) * static_cast<std::size_t>(m_rows));
+}
+
+void BoxGrid::cellRange(const Box2& box, int& x0, int& y0, int& x1, int& y1) const {
+    auto column = [&](double x) {
+        return std::clamp(static_cast<int>(std::floor((x - m_extent.min.x) / m_cellSize_m)), 0, m_columns - 1);
+    };
+    auto row = [&](double y) {
+        return std::clamp(static_cast<int>(std::floor((y - m_extent.min.y) / m_cellSize_m)), 0, m_rows - 1);
+    };
+    x0 = column(box.min.x);
+    x1 = column(box.max.x);
+    y0 = row(box.min.y);
+    y1 = row(box.max.y);
+}
+
+void BoxGrid::insert(std::uint32_t item, const Box2& box) {
+    if (box.empty() || !isFinite(box.min) || !isFinite(box.max)) return;
+    int x0, y0, x1, y1;
+    cellRange(box, x0, y0, x1, y1);
+    for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) m_buckets[static_cast<std::size_t>(y) * m_columns + x].push_back(item);
+}
+
+void BoxGrid::query(const Box2& box, std::vector<std::uint32_t>& items) const {
+    items.clear();
+    if (box.empty()) return;
+    int x0, y0, x1, y1;
+    cellRange(box, x0, y0, x1, y1);
+    for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) {
+            const auto& bucket = m_buckets[static_cast<std::size_t>(y) * m_columns + x];
+            items.insert(items.end(), bucket.begin(), bucket.end());
+        }
+    std::sort(items.begin(), items.end());
+    items.erase(std::unique(items.begin(), items.end()), items.end());
+}
+
+CellBlocks buildCellBlocks(const ClipperLib::Paths& cell, const std::vector<const ClipperLib::Paths*>& obstacles,
+                           const std::vector<CellBuilding>& buildings, const BlockParameters& parameters) {
+    CellBlocks result;
+    result.pieceOfBuilding.assign(buildings.size(), -1);
+    if (buildings.empty() || cell.empty()) return result;
+
+    Clock::time_point start = Clock::now();
+    ClipperLib::Paths clip;
+    for (const ClipperLib::Paths* obstacle : obstacles) clip.insert(clip.end(), obstacle->begin(), obstacle->end());
+    ClipperLib::Paths block = clip.empty() ? cell : boolean(ClipperLib::ctDifference, cell, clip);
+    result.booleanOps_s += secondsSince(start);
+
+    double footprintArea_m2 = 0.0;
+    double heightSum_m = 0.0;
+    for (const CellBuilding& building : buildings) {
+        footprintArea_m2 += building.area_m2;
+        heightSum_m += building.height_m;
+    }
+    const double cellMeanHeight_m = heightSum_m / static_cast<double>(buildings.size());
+    const double blockArea_m2 = pathsArea_m2(block);
+    if (!(blockArea_m2 > 0.0)) return result;
+
+    // (a) coverage: a sparse cell becomes its built-up area.
+    if (footprintArea_m2 / blockArea_m2 < parameters.minCoverage && parameters.builtUpRadius_m > 0.0) {
+        start = Clock::now();
+        const ClipperLib::Paths builtUp = builtUpArea(buildings, parameters.builtUpRadius_m);
+        result.buffering_s += secondsSince(start);
+        start = Clock::now();
+        block = boolean(ClipperLib::ctIntersection, block, builtUp);
+        result.booleanOps_s += secondsSince(start);
+        result.shrunk = true;
+    }
+
+    // (b) slivers: an opening removes what is thinner than sliverWidth_m.
+    ClipperLib::Paths opened = block;
+    const double sliverArea_m2 = parameters.sliverWidth_m * parameters.sliverWidth_m;
+    if (parameters.sliverWidth_m > 0.0) {
+        start = Clock::now();
+        opened = offsetClosed(offsetClosed(block, -0.5 * parameters.sliverWidth_m), 0.5 * parameters.sliverWidth_m);
+        result.buffering_s += secondsSince(start);
+        // The opening also trims acute corners a little; only a loss of a sliver's area or more can
+        // contain a sliver, so the difference is computed only then.
+        if (pathsArea_m2(block) - pathsArea_m2(opened) >= sliverArea_m2) {
+            start = Clock::now();
+            const ClipperLib::Paths removed = boolean(ClipperLib::ctDifference, block, opened);
+            for (const Polygon& part : polygonsOf(removed))
+                if (area_m2(part) >= sliverArea_m2) ++result.slivers;
+            result.booleanOps_s += secondsSince(start);
+        }
+    }
+
+    start = Clock::now();
+    ClipperLib::CleanPolygons(opened, kBlockSimplification_m * kClipperUnitsPerMetre);
+    for (Polygon& polygon : polygonsOf(opened)) {
+        const double area = area_m2(polygon);
+        if (area < parameters.minBlockArea_m2) {
+            if (area > 0.0) ++result.slivers;
+            continue;
+        }
+        BlockPiece piece;
+        piece.paths = toOrientedClipperPaths(polygon);
+        piece.polygon = std::move(polygon);
+        piece.area_m2 = area;
+        result.pieces.push_back(std::move(piece));
+    }
+    result.booleanOps_s += secondsSince(start);
+    if (result.pieces.empty()) return result;
+
+    start = Clock::now();
+    std::vector<double> heightSums(result.pieces.size(), 0.0);
+    std::vector<Box2> pieceBoxes;
+    for (const BlockPiece& piece : result.pieces) pieceBoxes.push_back(boundsOf(piece.polygon.outer));
+    auto boxDistance2 = [](const Box2& box, Point2 point) {
+        const double dx = std::max({box.min.x - point.x, 0.0, point.x - box.max.x});
+        const double dy = std::max({box.min.y - point.y, 0.0, point.y - box.max.y});
+        return dx * dx + dy * dy;
+    };
+    for (std::size_t b = 0; b < buildings.size(); ++b) {
+        const Point2 where = buildings[b].point;
+        const ClipperLib::IntPoint point = toClipper(where);
+        int found = -1;
+        for (std::size_t p = 0; p < result.pieces.size() && found < 0; ++p)
+            if (boxDistance2(pieceBoxes[p], where) == 0.0 && pointInPaths(point, result.pieces[p].paths) != 0)
+                found = static_cast<int>(p);
+        if (found < 0) {
+            // Outside every piece (its ground was cut away): the nearest piece aggregates it.
+            double best = std::numeric_limits<double>::infinity();
+            for (std::size_t p = 0; p < result.pieces.size(); ++p) {
+                if (boxDistance2(pieceBoxes[p], where) >= best) continue;  // cannot be nearer
+                const double distance2 = squaredDistanceToBoundary(result.pieces[p].polygon, where);
+                if (distance2 < best) {
+                    best = distance2;
+                    found = static_cast<int>(p);
+                }
+            }
+        }
+        result.pieceOfBuilding[b] = found;
+        BlockPiece& piece = result.pieces[static_cast<std::size_t>(found)];
+        ++piece.buildingCount;
+        piece.footprintArea_m2 += buildings[b].area_m2;
+        heightSums[static_cast<std::size_t>(found)] += buildings[b].height_m;
+    }
+    for (std::size_t p = 0; p < result.pieces.size(); ++p) {
+        BlockPiece& piece = result.pieces[p];
+        // A piece no representative point fell into still stands for buildings of this cell (split off
+        // by the opening, or holding parts of footprints): it gets the cell's mean height.
+        piece.height_m = piece.buildingCount > 0 ? heightSums[p] / piece.buildingCount : cellMeanHeight_m;
+    }
+    result.pointInPolygon_s += secondsSince(start);
+    return result;
+}
+
+}  // namespace cw::generalization::core

@@ -125,8 +125,8 @@ struct GeneralizationOptions {
     int loas = 4;                    ///< LOA1 uses all streets; each next drops the lowest weight class
     double dStart_m = 2500.0;
     int maxDynamicLandmarks = 10;
-    double minCoverage = 0.35;       ///< cells sparser than this are shrunk to their built-up part
-    double builtUpRadius_m = 12.0;   ///< closing radius that joins neighbouring footprints into a built-up area
+    double minCoverage = 0.3;        ///< cells sparser than this are shrunk to their built-up part
+    double builtUpRadius_m = 30.0;   ///< closing radius that joins neighbouring footprints into a built-up area
     double sliverWidth_m = 2.0;      ///< parts thinner than this are removed after the Boolean operations
     double minBlockArea_m2 = 30.0;
     /// Half the buffered road width per weight class (index = weight, clamped to the table).

@@ -1,0 +1,109 @@
+#pragma once
+// Blocks (seed §4.2 and the fixes of §6.2): a cell minus the buffered roads, water and landmark
+// footprints around it, shrunk to its built-up part where it is sparse, with thin slivers removed.
+//
+//     RoadBuffer road = bufferRoad(line, 4.0);
+//     CellBlocks blocks = buildCellBlocks(cellPaths, obstacles, buildings, BlockParameters{});
+
+#include <cw/generalization/CityModel.h>
+
+#include "core/geometry.h"
+
+#include <cstdint>
+#include <vector>
+
+#include <polyclipping/clipper.hpp>
+
+namespace cw::generalization::core {
+
+/// Arc tolerance of round joins and ends: 0.4 m keeps a 5 m road end at about 8 vertices. Finer arcs
+/// multiply the vertices of every block they cut (the synthetic Berlin's scene grew fourfold at 0.1 m)
+/// with no visible gain at the scales where blocks are shown.
+inline constexpr double kArcTolerance_m = 0.4;
+/// Block outlines drop vertices closer than this to their neighbours or to the line through them.
+inline constexpr double kBlockSimplification_m = 0.3;
+/// Long roads are cut into pieces of this many segments for clipping, so a cell only subtracts the
+/// parts of a long road that are near it, not the road's whole outline.
+inline constexpr std::size_t kSegmentsPerChunk = 4;
+
+/// A road centre line buffered to a width: whole (for drawing) and in chunks (for clipping).
+struct RoadBuffer {
+    Polygon area;                          ///< the buffered road, the largest piece (a line's buffer is connected)
+    std::vector<ClipperLib::Paths> chunks; ///< buffers of consecutive runs of kSegmentsPerChunk segments
+};
+
+/// Buffers a polyline by halfWidth_m with round joins and round ends. The chunks' union equals the
+/// area (round ends at the cuts reproduce the round join there). Empty for fewer than two distinct points.
+RoadBuffer bufferRoad(const std::vector<Point2>& line, double halfWidth_m);
+
+/// A uniform grid over item bounding boxes: which items may touch a box.
+class BoxGrid {
+public:
+    BoxGrid(const Box2& extent, double cellSize_m);
+    void insert(std::uint32_t item, const Box2& box);
+    /// Items whose box overlaps the grid cells under `box`, sorted, each once (appended to `items`
+    /// after clearing it).
+    void query(const Box2& box, std::vector<std::uint32_t>& items) const;
+
+private:
+    void cellRange(const Box2& box, int& x0, int& y0, int& x1, int& y1) const;
+    Box2 m_extent;
+    double m_cellSize_m;
+    int m_columns;
+    int m_rows;
+    std::vector<std::vector<std::uint32_t>> m_buckets;
+};
+
+struct BlockParameters {
+    double minCoverage = 0.3;
+    double builtUpRadius_m = 30.0;
+    double sliverWidth_m = 2.0;
+    double minBlockArea_m2 = 30.0;
+};
+
+/// A non-landmark building of the cell as the block builder sees it.
+struct CellBuilding {
+    const ClipperLib::Paths* footprint = nullptr;  ///< oriented (outer positive), Clipper units
+    Point2 point{0.0};                             ///< representative point, inside the footprint
+    double area_m2 = 0.0;
+    double height_m = 0.0;
+};
+
+struct BlockPiece {
+    Polygon polygon;
+    ClipperLib::Paths paths;       ///< the same, oriented, Clipper units
+    double area_m2 = 0.0;
+    std::uint32_t buildingCount = 0;
+    double footprintArea_m2 = 0.0; ///< of the buildings assigned to it
+    double height_m = 0.0;         ///< their mean height; the cell's mean for a piece with none
+};
+
+struct CellBlocks {
+    std::vector<BlockPiece> pieces;
+    std::vector<int> pieceOfBuilding;  ///< per input building: index into pieces, or -1 (no piece)
+    bool shrunk = false;               ///< coverage was under minCoverage: cut to the built-up area
+    std::size_t slivers = 0;           ///< thin parts the opening removed + fragments under minBlockArea_m2
+    double buffering_s = 0.0;          ///< Clipper offsets (closing, opening)
+    double booleanOps_s = 0.0;         ///< Clipper Boolean operations
+    double pointInPolygon_s = 0.0;     ///< assigning buildings to pieces
+};
+
+/// The built-up area of footprints: grown by radius_m and shrunk back by radius_m / 2 (see
+/// buildCellBlocks()). Large sets are closed tile by tile (same result, pieces abutting on tile
+/// edges): read the paths under non-zero filling.
+ClipperLib::Paths builtUpArea(const std::vector<CellBuilding>& buildings, double radius_m);
+
+/// The blocks of one cell. `cell` is the cell polygon, `obstacles` the oriented buffered roads,
+/// water and landmark footprints that may overlap it (non-zero union), `buildings` the cell's
+/// non-landmark buildings. No buildings: no blocks.
+///
+/// Coverage: if the buildings' footprint area / the remaining area < minCoverage, the block is cut to
+/// the built-up area, the union of the footprints grown by builtUpRadius_m and shrunk back by half
+/// that: the growth joins footprints closer than 2 radii into one area (a closing), the partial shrink
+/// leaves a margin of radius/2 around the buildings so the block reads as the built-up ground, not as
+/// a footprint outline. Slivers: a morphological opening with mitred joins (square corners stay square)
+/// of width sliverWidth_m removes thinner parts; each removed part of at least sliverWidth_m^2 counts.
+CellBlocks buildCellBlocks(const ClipperLib::Paths& cell, const std::vector<const ClipperLib::Paths*>& obstacles,
+                           const std::vector<CellBuilding>& buildings, const BlockParameters& parameters);
+
+}  // namespace cw::generalization::core

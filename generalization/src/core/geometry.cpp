@@ -1,0 +1,198 @@
+#include "core/geometry.h"
+
+#include "ClipperConvert.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace cw::generalization::core {
+
+void Box2::add(Point2 point) {
+    min = {std::min(min.x, point.x), std::min(min.y, point.y)};
+    max = {std::max(max.x, point.x), std::max(max.y, point.y)};
+}
+
+void Box2::add(const Box2& box) {
+    if (box.empty()) return;
+    add(box.min);
+    add(box.max);
+}
+
+Box2 Box2::expanded(double margin_m) const {
+    if (empty()) return *this;
+    return {min - Point2{margin_m}, max + Point2{margin_m}};
+}
+
+bool Box2::overlaps(const Box2& other) const {
+    return !empty() && !other.empty() && min.x <= other.max.x && other.min.x <= max.x && min.y <= other.max.y &&
+           other.min.y <= max.y;
+}
+
+Box2 boundsOf(const Ring& ring) {
+    Box2 box;
+    for (const Point2& point : ring) box.add(point);
+    return box;
+}
+
+Box2 boundsOf(const ClipperLib::Paths& paths) {
+    Box2 box;
+    for (const ClipperLib::Path& path : paths)
+        for (const ClipperLib::IntPoint& point : path) box.add(fromClipper(point));
+    return box;
+}
+
+bool isFinite(Point2 point) { return std::isfinite(point.x) && std::isfinite(point.y); }
+
+bool isFinite(const Polygon& polygon) {
+    auto finiteRing = [](const Ring& ring) {
+        return std::all_of(ring.begin(), ring.end(), [](Point2 p) { return isFinite(p); });
+    };
+    return finiteRing(polygon.outer) && std::all_of(polygon.holes.begin(), polygon.holes.end(), finiteRing);
+}
+
+namespace {
+
+// Accumulates the first moments of one ring relative to `origin` (keeps precision far from 0).
+void accumulateMoments(const Ring& ring, Point2 origin, double sign, double& twiceArea, Point2& moment) {
+    double ringArea = 0.0;
+    Point2 ringMoment{0.0};
+    const std::size_t n = ring.size();
+    for (std::size_t i = 0; i < n; ++i) {
+        const Point2 a = ring[i] - origin;
+        const Point2 b = ring[(i + 1) % n] - origin;
+        const double cross = a.x * b.y - b.x * a.y;
+        ringArea += cross;
+        ringMoment += (a + b) * cross;
+    }
+    // Holes subtract whatever their orientation: make each ring's contribution sign * |area|.
+    const double orientation = ringArea < 0.0 ? -1.0 : 1.0;
+    twiceArea += sign * orientation * ringArea;
+    moment += sign * orientation * ringMoment;
+}
+
+bool insideRing(const Ring& ring, Point2 point) {
+    bool inside = false;
+    const std::size_t n = ring.size();
+    for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+        const Point2& a = ring[i];
+        const Point2& b = ring[j];
+        if ((a.y > point.y) != (b.y > point.y) && point.x < (b.x - a.x) * (point.y - a.y) / (b.y - a.y) + a.x)
+            inside = !inside;
+    }
+    return inside;
+}
+
+double squaredDistanceToSegment(Point2 point, Point2 a, Point2 b) {
+    const Point2 ab = b - a;
+    const double length2 = ab.x * ab.x + ab.y * ab.y;
+    double t = length2 > 0.0 ? ((point.x - a.x) * ab.x + (point.y - a.y) * ab.y) / length2 : 0.0;
+    t = std::clamp(t, 0.0, 1.0);
+    const Point2 d = point - (a + ab * t);
+    return d.x * d.x + d.y * d.y;
+}
+
+double squaredDistanceToRing(const Ring& ring, Point2 point) {
+    double best = std::numeric_limits<double>::infinity();
+    const std::size_t n = ring.size();
+    for (std::size_t i = 0; i < n; ++i) best = std::min(best, squaredDistanceToSegment(point, ring[i], ring[(i + 1) % n]));
+    return best;
+}
+
+}  // namespace
+
+Point2 centroidOf(const Polygon& polygon) {
+    if (polygon.outer.empty()) return Point2{0.0};
+    const Point2 origin = polygon.outer.front();
+    double twiceArea = 0.0;
+    Point2 moment{0.0};
+    accumulateMoments(polygon.outer, origin, 1.0, twiceArea, moment);
+    for (const Ring& hole : polygon.holes) accumulateMoments(hole, origin, -1.0, twiceArea, moment);
+    if (std::abs(twiceArea) > 1e-12) return origin + moment / (3.0 * twiceArea);
+    Point2 mean{0.0};
+    for (const Point2& point : polygon.outer) mean += point;
+    return mean / static_cast<double>(polygon.outer.size());
+}
+
+bool containsStrictly(const Polygon& polygon, Point2 point) {
+    if (!insideRing(polygon.outer, point)) return false;
+    for (const Ring& hole : polygon.holes)
+        if (insideRing(hole, point)) return false;
+    // The crossing test is ambiguous exactly on an edge: demand a small clearance.
+    constexpr double kClearance_m = 1e-6;
+    return squaredDistanceToBoundary(polygon, point) > kClearance_m * kClearance_m;
+}
+
+double squaredDistanceToBoundary(const Polygon& polygon, Point2 point) {
+    double best = squaredDistanceToRing(polygon.outer, point);
+    for (const Ring& hole : polygon.holes) best = std::min(best, squaredDistanceToRing(hole, point));
+    return best;
+}
+
+std::optional<Point2> interiorPointOf(const Polygon& polygon) {
+    if (polygon.outer.size() < 3) return std::nullopt;
+    const Point2 centroid = centroidOf(polygon);
+    if (containsStrictly(polygon, centroid)) return centroid;
+    const Box2 box = boundsOf(polygon.outer);
+    // Scanlines at irrational-ish fractions of the height avoid running exactly through vertices.
+    constexpr double kFractions[] = {0.5, 0.3819660113, 0.6180339887, 0.2360679775, 0.7639320225, 0.1458980338};
+    std::vector<double> crossings;
+    for (double fraction : kFractions) {
+        const double y = box.min.y + fraction * (box.max.y - box.min.y);
+        crossings.clear();
+        auto addCrossings = [&](const Ring& ring) {
+            const std::size_t n = ring.size();
+            for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+                const Point2& a = ring[i];
+                const Point2& b = ring[j];
+                if ((a.y > y) != (b.y > y)) crossings.push_back(a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y));
+            }
+        };
+        addCrossings(polygon.outer);
+        for (const Ring& hole : polygon.holes) addCrossings(hole);
+        std::sort(crossings.begin(), crossings.end());
+        double bestWidth = 0.0;
+        std::optional<Point2> best;
+        for (std::size_t i = 0; i + 1 < crossings.size(); i += 2) {
+            const double width = crossings[i + 1] - crossings[i];
+            if (width > bestWidth) {
+                bestWidth = width;
+                best = Point2{0.5 * (crossings[i] + crossings[i + 1]), y};
+            }
+        }
+        if (best && containsStrictly(polygon, *best)) return best;
+    }
+    return std::nullopt;
+}
+
+ClipperLib::Paths toOrientedClipperPaths(const Polygon& polygon) {
+    ClipperLib::Paths paths;
+    paths.reserve(1 + polygon.holes.size());
+    auto add = [&](const Ring& ring, bool positive) {
+        ClipperLib::Path path = toClipperPath(ring);
+        if (path.size() < 3) return;
+        if (ClipperLib::Orientation(path) != positive) std::reverse(path.begin(), path.end());
+        paths.push_back(std::move(path));
+    };
+    add(polygon.outer, true);
+    if (paths.empty()) return paths;
+    for (const Ring& hole : polygon.holes) add(hole, false);
+    return paths;
+}
+
+int pointInPaths(const ClipperLib::IntPoint& point, const ClipperLib::Paths& paths) {
+    int winding = 0;
+    for (const ClipperLib::Path& path : paths) {
+        const int where = ClipperLib::PointInPolygon(point, path);
+        if (where < 0) return -1;
+        if (where > 0) winding += ClipperLib::Orientation(path) ? 1 : -1;
+    }
+    return winding != 0 ? 1 : 0;
+}
+
+double pathsArea_m2(const ClipperLib::Paths& paths) {
+    double area = 0.0;
+    for (const ClipperLib::Path& path : paths) area += ClipperLib::Area(path);
+    return std::abs(area) / (kClipperUnitsPerMetre * kClipperUnitsPerMetre);
+}
+
+}  // namespace cw::generalization::core

@@ -1,0 +1,58 @@
+#pragma once
+// Small polygon helpers shared by the generalization core: interior points, centroids, bounding
+// boxes and orientation-normalized conversion to Clipper paths.
+
+#include <cw/generalization/CityModel.h>
+
+#include <limits>
+#include <optional>
+
+#include <polyclipping/clipper.hpp>
+
+namespace cw::generalization::core {
+
+/// Axis-aligned box in the city frame; empty until something is added.
+struct Box2 {
+    Point2 min{std::numeric_limits<double>::infinity()};
+    Point2 max{-std::numeric_limits<double>::infinity()};
+
+    bool empty() const { return !(min.x <= max.x && min.y <= max.y); }
+    void add(Point2 point);
+    void add(const Box2& box);
+    Box2 expanded(double margin_m) const;
+    bool overlaps(const Box2& other) const;
+};
+
+Box2 boundsOf(const Ring& ring);
+Box2 boundsOf(const ClipperLib::Paths& paths);
+
+bool isFinite(Point2 point);
+/// True when every vertex of the polygon is finite.
+bool isFinite(const Polygon& polygon);
+
+/// Area centroid of the polygon (holes subtracted); the vertex mean for a zero-area polygon.
+Point2 centroidOf(const Polygon& polygon);
+
+/// Strictly inside (holes excluded), boundary excluded.
+bool containsStrictly(const Polygon& polygon, Point2 point);
+
+/// A point guaranteed inside a polygon of positive area: the centroid where it is inside, else the
+/// midpoint of the widest interior span of a horizontal scanline through the polygon (tried at a few
+/// heights, so a scanline running along an edge cannot defeat it). nullopt for empty polygons.
+std::optional<Point2> interiorPointOf(const Polygon& polygon);
+
+/// Squared distance from a point to the polygon's rings (0 if on them).
+double squaredDistanceToBoundary(const Polygon& polygon, Point2 point);
+
+/// Clipper paths with the outer ring counter-clockwise (positive) and holes clockwise, whatever the
+/// input's orientation: obstacles from different sources then union correctly under non-zero filling.
+ClipperLib::Paths toOrientedClipperPaths(const Polygon& polygon);
+
+/// Clipper's point-in-polygon over a polygon with holes as paths (outer positive, holes negative):
+/// 1 inside, 0 outside, -1 on a boundary.
+int pointInPaths(const ClipperLib::IntPoint& point, const ClipperLib::Paths& paths);
+
+/// Absolute area of Clipper paths with signed (orientation) semantics, m^2.
+double pathsArea_m2(const ClipperLib::Paths& paths);
+
+}  // namespace cw::generalization::core
