@@ -79,7 +79,8 @@ std::string inputKeyFor(const PreprocessOptions& options) {
 
 PreprocessResult runPreprocess(const PreprocessOptions& options) {
     const Clock::time_point start = Clock::now();
-    const ProgressPrinter progress(!options.quiet);
+    // Progress is for a person watching a terminal; logs and pipes get only the outcome.
+    const ProgressPrinter progress(!options.quiet && ::isatty(STDERR_FILENO));
     PreprocessResult result;
     const std::string inputKey = inputKeyFor(options);
 
@@ -88,7 +89,10 @@ PreprocessResult runPreprocess(const PreprocessOptions& options) {
         if (auto existing = render::SceneFile::open(options.output, error);
             existing && existing->inputKey() == inputKey &&
             requestedExportsExist(options, static_cast<int>(existing->loas().size()))) {
-            progress(options.output.string() + " is up to date (same inputs and options); --force rebuilds it");
+            if (!options.quiet) {
+                std::fprintf(stderr, "%s is up to date (same inputs and options); --force rebuilds it\n",
+                             options.output.string().c_str());
+            }
             result.reused = true;
             result.sceneBytes = std::filesystem::file_size(options.output);
             result.seconds.total = secondsSince(start);

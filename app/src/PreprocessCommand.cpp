@@ -69,7 +69,7 @@ CommandRunner addPreprocessCommand(CLI::App& parent) {
         if (options->reportFile) {
             generalization::writeFileAtomically(*options->reportFile, makeReport(*options, result).dump(2) + "\n");
         }
-        if (!options->quiet && !result.reused) std::fputs(summaryTable(result).c_str(), stdout);
+        if (!options->quiet && !result.reused && ::isatty(STDOUT_FILENO)) std::fputs(summaryTable(result).c_str(), stdout);
         return 0;
     };
 }
