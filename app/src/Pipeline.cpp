@@ -9,6 +9,8 @@
 
 #include <chrono>
 #include <cstdio>
+#include <fstream>
+#include <stdexcept>
 #include <sstream>
 
 #include <sys/resource.h>
@@ -123,9 +125,15 @@ PreprocessResult runPreprocess(const PreprocessOptions& options) {
     progress("write: " + options.output.string());
     stage = Clock::now();
     if (options.output.has_parent_path()) std::filesystem::create_directories(options.output.parent_path());
-    const std::vector<std::byte> bytes = render::encodeScene(scene);
-    generalization::writeFileAtomically(options.output, bytes);
-    result.sceneBytes = bytes.size();
+    generalization::writeFileAtomically(options.output, [&](const std::filesystem::path& temporary) {
+        std::ofstream stream(temporary, std::ios::binary | std::ios::trunc);
+        render::encodeScene(scene, [&](std::span<const std::byte> piece) {
+            stream.write(reinterpret_cast<const char*>(piece.data()), static_cast<std::streamsize>(piece.size()));
+            result.sceneBytes += piece.size();
+        });
+        stream.close();
+        if (!stream) throw std::runtime_error("cannot write " + options.output.string() + ": write failed (disk full?)");
+    });
     result.seconds.write = secondsSince(stage);
 
     stage = Clock::now();

@@ -42,7 +42,8 @@ void appendMesh(const generalization::FeatureMesh& feature, render::SceneData& s
     for (std::size_t i = 0; i < mesh.positions_m.size(); ++i) {
         const glm::vec3& position = mesh.positions_m[i];
         const glm::vec3& normal = mesh.normals[i];
-        scene.vertices.push_back({{position.x, position.y, position.z}, {normal.x, normal.y, normal.z}, feature.id, flags});
+        scene.vertices.push_back(
+            {{position.x, position.y, position.z}, render::packNormalAndFlags(normal.x, normal.y, normal.z, flags), feature.id});
         lower = glm::min(lower, position);
         upper = glm::max(upper, position);
     }

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <type_traits>
 
 #include <zlib.h>
@@ -117,7 +118,7 @@ struct SceneFile::Sections {
     std::span<const char> strings;
 };
 
-std::vector<std::byte> encodeScene(const SceneData& data) {
+void encodeScene(const SceneData& data, const std::function<void(std::span<const std::byte>)>& write) {
     StringTable strings;
     const std::uint32_t crsOffset = strings.add(data.crs);
     const std::uint32_t inputKeyOffset = strings.add(data.inputKey);
@@ -139,33 +140,49 @@ std::vector<std::byte> encodeScene(const SceneData& data) {
     };
     constexpr std::size_t sectionCount = std::size(sections);
 
-    std::vector<SectionEntry> entries(sectionCount);
-    std::size_t offset = alignUp(sizeof(SceneFileHeader) + sectionCount * sizeof(SectionEntry));
+    std::array<SectionEntry, sectionCount> entries{};
+    const std::size_t tableEnd = sizeof(SceneFileHeader) + sectionCount * sizeof(SectionEntry);
+    std::size_t offset = alignUp(tableEnd);
     for (std::size_t i = 0; i < sectionCount; ++i) {
         entries[i] = {sections[i].id, sections[i].elementSize, offset, sections[i].bytes.size()};
         offset = alignUp(offset + sections[i].bytes.size());
     }
 
-    std::vector<std::byte> bytes(offset);
     SceneFileHeader header{};
     header.magic = kSceneMagic;
     header.versionMajor = kSceneVersionMajor;
     header.versionMinor = kSceneVersionMinor;
     header.sectionCount = static_cast<std::uint32_t>(sectionCount);
-    header.fileSize = bytes.size();
+    header.fileSize = offset;
     header.origin[0] = data.origin[0];
     header.origin[1] = data.origin[1];
     header.crsOffset = crsOffset;
     header.inputKeyOffset = inputKeyOffset;
-    std::memcpy(bytes.data() + sizeof(SceneFileHeader), entries.data(), entries.size() * sizeof(SectionEntry));
+
+    // The file in order, as spans into the data: the checksum pass and the write pass share it.
+    static constexpr std::byte kZeros[kAlignment] = {};
+    std::vector<std::span<const std::byte>> pieces;
+    pieces.push_back(std::as_bytes(std::span(&header, 1)));
+    pieces.push_back(std::as_bytes(std::span(entries)));
+    std::size_t position = tableEnd;
     for (std::size_t i = 0; i < sectionCount; ++i) {
-        if (!sections[i].bytes.empty()) {
-            std::memcpy(bytes.data() + entries[i].offset, sections[i].bytes.data(), sections[i].bytes.size());
-        }
+        pieces.push_back(std::span(kZeros, entries[i].offset - position));
+        pieces.push_back(sections[i].bytes);
+        position = entries[i].offset + sections[i].bytes.size();
     }
-    std::memcpy(bytes.data(), &header, sizeof(header));
-    header.checksum = fileChecksum(bytes);
-    std::memcpy(bytes.data(), &header, sizeof(header));
+    pieces.push_back(std::span(kZeros, offset - position));
+
+    uLong crc = crc32(0L, Z_NULL, 0);
+    for (const auto& piece : pieces) crc = crc32_combine(crc, crc32Of(piece.data(), piece.size()), static_cast<z_off_t>(piece.size()));
+    header.checksum = static_cast<std::uint32_t>(crc);
+    for (const auto& piece : pieces) {
+        if (!piece.empty()) write(piece);
+    }
+}
+
+std::vector<std::byte> encodeScene(const SceneData& data) {
+    std::vector<std::byte> bytes;
+    encodeScene(data, [&](std::span<const std::byte> piece) { bytes.insert(bytes.end(), piece.begin(), piece.end()); });
     return bytes;
 }
 

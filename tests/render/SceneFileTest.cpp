@@ -17,7 +17,7 @@ SceneData smallScene() {
     data.origin[1] = 5820000.0;
     data.inputKey = "synthetic:tiny|k=2";
     for (std::uint32_t i = 0; i < 4; ++i) {
-        data.vertices.push_back({{float(i), float(i % 2), 0.0f}, {0.0f, 0.0f, 1.0f}, 7u, i == 0 ? kVertexLandmark : 0u});
+        data.vertices.push_back({{float(i), float(i % 2), 0.0f}, packNormalAndFlags(0.0f, 0.0f, 1.0f, i == 0 ? kVertexLandmark : 0u), 7u});
     }
     data.indices = {0, 1, 2, 0, 2, 3};
     data.meshes.push_back({7u, SceneKind::Landmark, 0b11u, 0u, 6u, 0, {0, 0, 0}, {3, 1, 0}});
@@ -42,7 +42,9 @@ TEST(SceneFile, RoundTripKeepsEverySection) {
     EXPECT_EQ(file->origin()[0], 391000.0);
     EXPECT_EQ(file->inputKey(), data.inputKey);
     ASSERT_EQ(file->vertices().size(), 4u);
-    EXPECT_EQ(file->vertices()[0].flags, kVertexLandmark);
+    EXPECT_EQ(vertexFlags(file->vertices()[0].normalAndFlags), kVertexLandmark);
+    EXPECT_EQ(vertexFlags(file->vertices()[1].normalAndFlags), 0u);
+    EXPECT_EQ(file->vertices()[0].featureId, 7u);
     EXPECT_EQ(file->vertices()[3].position_m[0], 3.0f);
     ASSERT_EQ(file->indices().size(), 6u);
     EXPECT_EQ(file->indices()[5], 3u);
@@ -122,6 +124,33 @@ TEST(SceneFile, OpenReadsFromDiskAndNamesMissingFiles) {
     EXPECT_EQ(file->meshes().size(), 1u);
     EXPECT_FALSE(SceneFile::open(directory / "missing.cwscene", error));
     EXPECT_NE(error.find("missing.cwscene"), std::string::npos);
+}
+
+TEST(SceneFile, NormalsAndFlagsPackIntoOneWord) {
+    const float normals[][3] = {{0, 0, 1}, {0, 0, -1}, {1, 0, 0}, {-0.6f, 0.8f, 0}, {0.267f, -0.535f, 0.802f}};
+    for (const auto& n : normals) {
+        for (std::uint32_t flags = 0; flags < 4; ++flags) {
+            const std::uint32_t packed = packNormalAndFlags(n[0], n[1], n[2], flags);
+            const auto unpacked = unpackNormal(packed);
+            for (int i = 0; i < 3; ++i) EXPECT_NEAR(unpacked[i], n[i], 1.0f / 511.0f) << i;
+            EXPECT_EQ(vertexFlags(packed), flags);
+        }
+    }
+    // The packing is GL_INT_2_10_10_10_REV: +1 is 511, -1 is -511 (two's complement in 10 bits).
+    EXPECT_EQ(packNormalAndFlags(1, 0, 0, 0), 511u);
+    EXPECT_EQ(packNormalAndFlags(-1, 0, 0, 0), 0x3ffu - 510u);
+}
+
+TEST(SceneFile, StreamedEncodingEqualsTheBuffer) {
+    const SceneData data = smallScene();
+    std::vector<std::byte> streamed;
+    std::size_t pieces = 0;
+    encodeScene(data, [&](std::span<const std::byte> piece) {
+        ++pieces;
+        streamed.insert(streamed.end(), piece.begin(), piece.end());
+    });
+    EXPECT_GT(pieces, 1u);
+    EXPECT_EQ(streamed, encodeScene(data));
 }
 
 TEST(SceneFile, EmptySceneRoundTrips) {

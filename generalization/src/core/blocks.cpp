@@ -60,12 +60,46 @@ std::vector<Polygon> polygonsOf(const ClipperLib::Paths& paths) {
 // Footprints per tile above which the closing runs tile by tile (see builtUpArea()).
 constexpr std::size_t kBuildingsPerClosingTile = 300;
 
+// The convex hull of a footprint's outer rings (Andrew's monotone chain), counter-clockwise.
+ClipperLib::Path convexHull(const ClipperLib::Paths& footprint) {
+    ClipperLib::Path points;
+    for (const ClipperLib::Path& ring : footprint)
+        if (ClipperLib::Orientation(ring)) points.insert(points.end(), ring.begin(), ring.end());
+    std::sort(points.begin(), points.end(), [](const ClipperLib::IntPoint& a, const ClipperLib::IntPoint& b) {
+        return a.X < b.X || (a.X == b.X && a.Y < b.Y);
+    });
+    points.erase(std::unique(points.begin(), points.end()), points.end());
+    if (points.size() < 3) return points;
+    const auto cross = [](const ClipperLib::IntPoint& o, const ClipperLib::IntPoint& a, const ClipperLib::IntPoint& b) {
+        return static_cast<double>(a.X - o.X) * static_cast<double>(b.Y - o.Y) -
+               static_cast<double>(a.Y - o.Y) * static_cast<double>(b.X - o.X);
+    };
+    ClipperLib::Path hull(2 * points.size());
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        while (k >= 2 && cross(hull[k - 2], hull[k - 1], points[i]) <= 0.0) --k;
+        hull[k++] = points[i];
+    }
+    for (std::size_t i = points.size() - 1, lower = k + 1; i > 0; --i) {
+        while (k >= lower && cross(hull[k - 2], hull[k - 1], points[i - 1]) <= 0.0) --k;
+        hull[k++] = points[i - 1];
+    }
+    hull.resize(k - 1);
+    return hull;
+}
+
 }  // namespace
 
 ClipperLib::Paths builtUpArea(const std::vector<CellBuilding>& buildings, double radius_m) {
-    auto close = [&](const ClipperLib::Paths& footprints) {
-        // The offset's union resolves overlapping footprints (all oriented positive) itself.
-        return offsetClosed(offsetClosed(footprints, radius_m), -0.5 * radius_m);
+    auto close = [&](const std::vector<const ClipperLib::Paths*>& footprints) {
+        // The built-up ground is coarse by design (a 30 m closing): each footprint's convex hull
+        // gives the same area with a fraction of the edges, and Clipper's union of the grown shapes,
+        // which dominates the run, scales with the edges that cross. The offset's union resolves
+        // overlapping hulls (all counter-clockwise) itself.
+        ClipperLib::Paths hulls;
+        hulls.reserve(footprints.size());
+        for (const ClipperLib::Paths* footprint : footprints) hulls.push_back(convexHull(*footprint));
+        return offsetClosed(offsetClosed(hulls, radius_m), -0.5 * radius_m);
     };
     ClipperLib::Paths all;
     Box2 extent;
@@ -76,9 +110,10 @@ ClipperLib::Paths builtUpArea(const std::vector<CellBuilding>& buildings, double
         extent.add(boxes.back());
     }
     if (buildings.size() <= kBuildingsPerClosingTile) {
+        std::vector<const ClipperLib::Paths*> footprints;
         for (const CellBuilding& building : buildings)
-            if (building.footprint) all.insert(all.end(), building.footprint->begin(), building.footprint->end());
-        return close(all);
+            if (building.footprint) footprints.push_back(building.footprint);
+        return close(footprints);
     }
     // One union of thousands of grown footprints is quadratic in Clipper's sweep (every scanbeam
     // crosses many of them). The closing is local, so tiles give the same result: a point's
@@ -104,12 +139,12 @@ ClipperLib::Paths builtUpArea(const std::vector<CellBuilding>& buildings, double
             const Point2 high = corner(column + 1, row + 1);
             const Box2 tile{low, high};
             grid.query(tile.expanded(margin_m), near);
-            ClipperLib::Paths footprints;
+            std::vector<const ClipperLib::Paths*> footprints;
             bool touchesTile = false;
             for (std::uint32_t i : near) {
                 if (!buildings[i].footprint || !boxes[i].overlaps(tile.expanded(margin_m))) continue;
                 touchesTile = touchesTile || boxes[i].overlaps(tile.expanded(2.0 * radius_m));
-                footprints.insert(footprints.end(), buildings[i].footprint->begin(), buildings[i].footprint->end());
+                footprints.push_back(buildings[i].footprint);
             }
             if (!touchesTile) continue;  // nothing grows into this tile
             const ClipperLib::IntPoint a = toClipper(low), c = toClipper(high);

@@ -387,6 +387,14 @@ GeneralizedCity generalize(const CityModel& city, const GeneralizationOptions& o
         work[loa].cellBlocks.resize(work[loa].arrangement->cells().size());
         for (std::uint32_t c = 0; c < work[loa].cellBlocks.size(); ++c) cellTasks.emplace_back(static_cast<std::uint32_t>(loa), c);
     }
+    // Largest cells first: a few cells of thousands of buildings dominate, and handed out last they
+    // would leave one worker finishing alone.
+    const auto cellSize = [&](const std::pair<std::uint32_t, std::uint32_t>& task) {
+        const LoaWork& w = work[task.first];
+        return w.cellStart[task.second + 1] - w.cellStart[task.second];
+    };
+    std::stable_sort(cellTasks.begin(), cellTasks.end(),
+                     [&](const auto& a, const auto& b) { return cellSize(a) > cellSize(b); });
     struct Scratch {
         std::vector<std::uint32_t> items;
         std::vector<const ClipperLib::Paths*> obstacles;

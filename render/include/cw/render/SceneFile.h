@@ -18,6 +18,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -28,23 +29,49 @@
 namespace cw::render {
 
 inline constexpr std::array<char, 8> kSceneMagic{'C', 'W', 'S', 'C', 'E', 'N', 'E', '\0'};
-inline constexpr std::uint32_t kSceneVersionMajor = 1;
+inline constexpr std::uint32_t kSceneVersionMajor = 2;
 inline constexpr std::uint32_t kSceneVersionMinor = 0;
 
 /// What a mesh or feature is (values are stable: they are stored in files).
 enum class SceneKind : std::uint32_t { Building = 0, Cell = 1, Block = 2, Landmark = 3, Road = 4, Water = 5 };
 
-/// SceneVertex::flags bits.
+/// Vertex flags, stored in the two top bits of SceneVertex::normalAndFlags.
 inline constexpr std::uint32_t kVertexLandmark = 1u << 0;         ///< isLandmark of seed 000 §4.4
 inline constexpr std::uint32_t kVertexDynamicLandmark = 1u << 1;  ///< scaled per frame
 
+/// 20 bytes: scene files of large cities are hundreds of MB, and every byte is read, uploaded and
+/// drawn. The normal is GL_INT_2_10_10_10_REV (signed normalized x, y, z in bits 0-29), which GL
+/// reads directly as a normalized vertex attribute; the 2-bit w holds the flags.
 struct SceneVertex {
-    float position_m[3];   ///< city frame: x east, y north, z up
-    float normal[3];
+    float position_m[3];          ///< city frame: x east, y north, z up
+    std::uint32_t normalAndFlags;  ///< see packNormalAndFlags()
     std::uint32_t featureId;
-    std::uint32_t flags;
 };
-static_assert(sizeof(SceneVertex) == 32);
+static_assert(sizeof(SceneVertex) == 20);
+
+/// Packs a unit normal (components in [-1, 1]) and two flag bits.
+constexpr std::uint32_t packNormalAndFlags(float x, float y, float z, std::uint32_t flags) {
+    const auto snorm10 = [](float value) {
+        const float clamped = value < -1.0f ? -1.0f : (value > 1.0f ? 1.0f : value);
+        const float scaled = clamped * 511.0f;
+        const auto rounded = static_cast<std::int32_t>(scaled < 0.0f ? scaled - 0.5f : scaled + 0.5f);
+        return static_cast<std::uint32_t>(rounded) & 0x3ffu;
+    };
+    return snorm10(x) | (snorm10(y) << 10) | (snorm10(z) << 20) | ((flags & 0x3u) << 30);
+}
+
+/// The normal of packNormalAndFlags(), each component within 1/511 of the packed one.
+inline std::array<float, 3> unpackNormal(std::uint32_t normalAndFlags) {
+    const auto snorm10 = [](std::uint32_t bits) {
+        const std::int32_t value = static_cast<std::int32_t>(bits << 22) >> 22;  // sign-extend 10 bits
+        const float scaled = static_cast<float>(value) / 511.0f;
+        return scaled < -1.0f ? -1.0f : scaled;
+    };
+    return {snorm10(normalAndFlags & 0x3ffu), snorm10((normalAndFlags >> 10) & 0x3ffu),
+            snorm10((normalAndFlags >> 20) & 0x3ffu)};
+}
+
+constexpr std::uint32_t vertexFlags(std::uint32_t normalAndFlags) { return normalAndFlags >> 30; }
 
 /// A draw range: one feature's triangles, and the LOAs that show it.
 struct SceneMesh {
@@ -126,7 +153,10 @@ struct SceneData {
     std::vector<std::string> cadModelPaths;   ///< parallel to cadModels (encodeScene fills pathOffset)
 };
 
-/// The bytes of a scene file for data.
+/// Writes the scene file for data through `write`, piece by piece, with no copy of the payload:
+/// a large city's scene is hundreds of MB, and copying it costs as much as writing it.
+void encodeScene(const SceneData& data, const std::function<void(std::span<const std::byte>)>& write);
+/// The bytes of a scene file for data, in one buffer.
 std::vector<std::byte> encodeScene(const SceneData& data);
 
 /// A scene file held in memory, validated; spans point into its buffer, so it is move-only.
