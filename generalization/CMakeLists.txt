@@ -13,8 +13,19 @@ cw_add_module(generalization
     src/import/CityGmlReader.cpp
     src/import/CadManifestReader.cpp
     src/import/heights.cpp
-    # --- synthetic city (helper: synthetic) ---
+    # --- synthetic city ---
     src/synthetic/generateSyntheticCity.cpp
+    src/synthetic/buildSkeleton.cpp
+    src/synthetic/buildWater.cpp
+    src/synthetic/buildStreetGrids.cpp
+    src/synthetic/emitStreets.cpp
+    src/synthetic/streetNames.cpp
+    src/synthetic/footprintShapes.cpp
+    src/synthetic/placeFootprints.cpp
+    src/synthetic/placeRows.cpp
+    src/synthetic/fillBlocks.cpp
+    src/synthetic/placeLandmarks.cpp
+    src/synthetic/assignHeights.cpp
     # --- generalization core (helper: core) ---
     src/core/generalize.cpp
     src/core/RoadArrangement.cpp

@@ -1,6 +1,7 @@
 #include "ClipperConvert.h"
 
 #include <cw/generalization/generalize.h>
+#include <cw/generalization/synthetic.h>
 
 #include <gtest/gtest.h>
 
@@ -94,9 +95,7 @@ TEST(Generalize, StopsAtTheLoaWithoutStreets) {
     EXPECT_TRUE(result.loas.back().roads.empty());
 }
 
-TEST(Generalize, EveryOrdinaryBuildingIsInABlockOrReportedSkipped) {
-    const CityModel city = smallCity();
-    const GeneralizedCity& result = smallResult();
+void expectEveryOrdinaryBuildingInABlockOrSkipped(const CityModel& city, const GeneralizedCity& result) {
     std::unordered_set<std::string> skipped;
     for (const Warning& warning : result.warnings)
         if (warning.reason == "building not in any block") skipped.insert(warning.feature);
@@ -125,6 +124,10 @@ TEST(Generalize, EveryOrdinaryBuildingIsInABlockOrReportedSkipped) {
         EXPECT_GT(assigned, 0u);
         EXPECT_GT(loa.coverage, 0.0);
     }
+}
+
+TEST(Generalize, EveryOrdinaryBuildingIsInABlockOrReportedSkipped) {
+    expectEveryOrdinaryBuildingInABlockOrSkipped(smallCity(), smallResult());
 }
 
 TEST(Generalize, IdsAreUniqueAndLinksPointIntoTheNextLoa) {
@@ -168,26 +171,60 @@ TEST(Generalize, IdsAreUniqueAndLinksPointIntoTheNextLoa) {
         for (const Block& block : result.loas[i].blocks) EXPECT_NE(block.generalizesTo, kNoFeature);
 }
 
+// Blocks and buffered roads or water overlap by at most maxOverlap_m2 (rounding on Clipper's grid).
+void expectBlocksOffTheRoadsAndWater(const Loa& loa, double maxOverlap_m2) {
+    ClipperLib::Paths obstacles;
+    for (const Area& road : loa.roads) appendClipperPaths(road.polygon, obstacles);
+    for (const Area& water : loa.water) appendClipperPaths(water.polygon, obstacles);
+    ClipperLib::Paths blocks;
+    for (const Block& block : loa.blocks) appendClipperPaths(block.polygon, blocks);
+    ClipperLib::Clipper clipper;
+    clipper.AddPaths(blocks, ClipperLib::ptSubject, true);
+    clipper.AddPaths(obstacles, ClipperLib::ptClip, true);
+    ClipperLib::Paths overlap;
+    clipper.Execute(ClipperLib::ctIntersection, overlap, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+    double area = 0.0;
+    for (const ClipperLib::Path& path : overlap) {
+        const double pieceArea_m2 = std::abs(ClipperLib::Area(path)) / 1e6;
+        area += pieceArea_m2;
+        // Whatever overlaps is a seam of rounding on Clipper's millimetre grid, never a real piece.
+        double perimeter_m = 0.0;
+        for (std::size_t i = 0; i < path.size(); ++i) {
+            const ClipperLib::IntPoint& a = path[i];
+            const ClipperLib::IntPoint& b = path[(i + 1) % path.size()];
+            perimeter_m += std::hypot(double(b.X - a.X), double(b.Y - a.Y)) / 1e3;
+        }
+        EXPECT_LT(2.0 * pieceArea_m2 / perimeter_m, 0.02) << "LOA" << loa.level << ": a block overlaps a road";
+    }
+    EXPECT_LT(area, maxOverlap_m2) << "LOA" << loa.level;
+}
+
 TEST(Generalize, BlocksStayOffTheRoadsAndWater) {
     const GeneralizedCity& result = smallResult();
     for (const Loa& loa : {result.loas.front(), result.loas.back()}) {
-        ClipperLib::Paths obstacles;
-        for (const Area& road : loa.roads) appendClipperPaths(road.polygon, obstacles);
-        for (const Area& water : loa.water) appendClipperPaths(water.polygon, obstacles);
-        ClipperLib::Paths blocks;
-        for (const Block& block : loa.blocks) appendClipperPaths(block.polygon, blocks);
-        ClipperLib::Clipper clipper;
-        clipper.AddPaths(blocks, ClipperLib::ptSubject, true);
-        clipper.AddPaths(obstacles, ClipperLib::ptClip, true);
-        ClipperLib::Paths overlap;
-        clipper.Execute(ClipperLib::ctIntersection, overlap, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
-        double area = 0.0;
-        for (const ClipperLib::Path& path : overlap) area += std::abs(ClipperLib::Area(path));
-        EXPECT_LT(area / 1e6, 0.5) << "LOA" << loa.level;
+        expectBlocksOffTheRoadsAndWater(loa, 0.5);
         EXPECT_EQ(loa.water.size(), 1u);
         EXPECT_EQ(loa.roads.size(), loa.streets);
     }
 }
+
+// The same properties on the embedded generated cities, whose roads curve, meet at odd angles and
+// cross a river.
+class GeneralizeGeneratedCity : public testing::TestWithParam<const char*> {};
+
+TEST_P(GeneralizeGeneratedCity, BlocksStayOffRoadsAndEveryBuildingIsInABlockOrSkipped) {
+    const CityModel city = generateSyntheticCity(*syntheticCityPreset(GetParam()));
+    const GeneralizedCity result = generalize(city, GeneralizationOptions{});
+    ASSERT_EQ(result.loas.size(), 4u);
+    expectEveryOrdinaryBuildingInABlockOrSkipped(city, result);
+    for (const Loa& loa : result.loas) {
+        EXPECT_FALSE(loa.blocks.empty());
+        // A block may touch a buffered road only within Clipper's rounding: under 0.05 m^2 per block.
+        expectBlocksOffTheRoadsAndWater(loa, 0.05 * static_cast<double>(loa.blocks.size()));
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Synthetic, GeneralizeGeneratedCity, testing::Values("tiny", "small"));
 
 TEST(Generalize, HierarchyFeedsTheLoasAndTheDynamicLandmarks) {
     const GeneralizedCity& result = smallResult();

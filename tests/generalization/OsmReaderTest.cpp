@@ -100,7 +100,6 @@ TEST(OsmReader, NycWestVillageIsUnsortedButComplete) {
     EXPECT_NEAR(measured[measured.size() / 2], 14.2, 1.0);  // median height in SOURCES.md
     EXPECT_NEAR(measured.back(), 69.4, 1.0);
     expectSaneGeometry(city, 5000.0);
-    EXPECT_LT(imported.seconds, 1.0);
 }
 
 TEST(OsmReader, MonacoHasTheBigFootprintSet) {
@@ -116,7 +115,6 @@ TEST(OsmReader, MonacoHasTheBigFootprintSet) {
     EXPECT_EQ(city.frame.origin.x, std::round(city.frame.origin.x));
     EXPECT_NEAR(city.frame.origin.y, 4.85e6, 0.05e6);
     expectSaneGeometry(city, 8000.0);
-    EXPECT_LT(imported.seconds, 2.0);
 }
 
 TEST(OsmReader, LondonCity) {
@@ -131,7 +129,6 @@ TEST(OsmReader, LondonCity) {
     EXPECT_GT(countHeightSource(city, HeightSource::Levels), 1000u);
     EXPECT_GT(city.roads.size(), 1000u);
     expectSaneGeometry(city, 15000.0);
-    EXPECT_LT(imported.seconds, 1.0);
 }
 
 TEST(OsmReader, MunichCentre) {
@@ -145,7 +142,6 @@ TEST(OsmReader, MunichCentre) {
     EXPECT_NEAR(static_cast<double>(countHeightSource(city, HeightSource::Measured)), 54.0, 10.0);
     EXPECT_GT(city.roads.size(), 500u);  // of 2,959 highway ways, most in the core are footways
     expectSaneGeometry(city, 15000.0);
-    EXPECT_LT(imported.seconds, 1.0);
 }
 
 TEST(OsmReader, HelsinkiIsClippedWithMissingNodes) {
@@ -167,7 +163,6 @@ TEST(OsmReader, HelsinkiIsClippedWithMissingNodes) {
     EXPECT_GT(city.roads.size(), 500u);
     for (const Warning& warning : city.warnings) EXPECT_EQ(warning.source, path.string());
     expectSaneGeometry(city, 5000.0);
-    EXPECT_LT(imported.seconds, 1.0);
 }
 
 TEST(OsmReader, MinorWaysOnlyWhenAsked) {

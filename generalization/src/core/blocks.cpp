@@ -49,14 +49,6 @@ ClipperLib::Paths boolean(ClipperLib::ClipType type, const ClipperLib::Paths& su
     return result;
 }
 
-std::vector<Polygon> polygonsOf(const ClipperLib::Paths& paths) {
-    ClipperLib::Clipper clipper;
-    clipper.AddPaths(paths, ClipperLib::ptSubject, true);
-    ClipperLib::PolyTree tree;
-    clipper.Execute(ClipperLib::ctUnion, tree, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
-    return polygonsFromTree(tree);
-}
-
 // Footprints per tile above which the closing runs tile by tile (see builtUpArea()).
 constexpr std::size_t kBuildingsPerClosingTile = 300;
 
@@ -159,21 +151,22 @@ RoadBuffer bufferRoad(const std::vector<Point2>& line, double halfWidth_m) {
     RoadBuffer buffer;
     const ClipperLib::Path whole = linePath(line, 0, line.empty() ? 0 : line.size() - 1);
     if (line.empty() || whole.size() < 2 || !(halfWidth_m > 0.0)) return buffer;
-    std::vector<Polygon> pieces = polygonsOf(offsetOpen(whole, halfWidth_m));
-    if (!pieces.empty()) {
-        auto largest = std::max_element(pieces.begin(), pieces.end(),
-                                        [](const Polygon& a, const Polygon& b) { return area_m2(a) < area_m2(b); });
-        buffer.area = std::move(*largest);
-    }
-    if (whole.size() - 1 <= kSegmentsPerChunk) {
-        buffer.chunks.push_back(toOrientedClipperPaths(buffer.area));
-        return buffer;
-    }
+    // The drawn area is the union of the very chunks that blocks subtract: buffering the whole line
+    // separately approximates the round joins with other vertices, and blocks would overlap the drawn
+    // road by up to the arc tolerance.
+    ClipperLib::Paths all;
     for (std::size_t first = 0; first + 1 < whole.size(); first += kSegmentsPerChunk) {
         const std::size_t last = std::min(first + kSegmentsPerChunk, whole.size() - 1);
         ClipperLib::Path chunk(whole.begin() + static_cast<std::ptrdiff_t>(first),
                                whole.begin() + static_cast<std::ptrdiff_t>(last) + 1);
         buffer.chunks.push_back(offsetOpen(chunk, halfWidth_m));
+        all.insert(all.end(), buffer.chunks.back().begin(), buffer.chunks.back().end());
+    }
+    std::vector<Polygon> pieces = polygonsFromPaths(all);
+    if (!pieces.empty()) {
+        auto largest = std::max_element(pieces.begin(), pieces.end(),
+                                        [](const Polygon& a, const Polygon& b) { return area_m2(a) < area_m2(b); });
+        buffer.area = std::move(*largest);
     }
     return buffer;
 }
@@ -265,20 +258,24 @@ CellBlocks buildCellBlocks(const ClipperLib::Paths& cell, const std::vector<cons
         start = Clock::now();
         opened = offsetClosed(offsetClosed(block, -0.5 * parameters.sliverWidth_m), 0.5 * parameters.sliverWidth_m);
         result.buffering_s += secondsSince(start);
+        // Mitred growth keeps square corners square, but where the shrink split a neck it grows new
+        // corners that can poke out of the block, into the road beside it: clip them back.
+        start = Clock::now();
+        opened = boolean(ClipperLib::ctIntersection, opened, block);
+        result.booleanOps_s += secondsSince(start);
         // The opening also trims acute corners a little; only a loss of a sliver's area or more can
         // contain a sliver, so the difference is computed only then.
         if (pathsArea_m2(block) - pathsArea_m2(opened) >= sliverArea_m2) {
             start = Clock::now();
             const ClipperLib::Paths removed = boolean(ClipperLib::ctDifference, block, opened);
-            for (const Polygon& part : polygonsOf(removed))
+            for (const Polygon& part : polygonsFromPaths(removed))
                 if (area_m2(part) >= sliverArea_m2) ++result.slivers;
             result.booleanOps_s += secondsSince(start);
         }
     }
 
     start = Clock::now();
-    ClipperLib::CleanPolygons(opened, kBlockSimplification_m * kClipperUnitsPerMetre);
-    for (Polygon& polygon : polygonsOf(opened)) {
+    for (Polygon& polygon : polygonsFromPaths(opened)) {
         const double area = area_m2(polygon);
         if (area < parameters.minBlockArea_m2) {
             if (area > 0.0) ++result.slivers;

@@ -20,8 +20,6 @@ namespace cw::generalization::core {
 /// multiply the vertices of every block they cut (the synthetic Berlin's scene grew fourfold at 0.1 m)
 /// with no visible gain at the scales where blocks are shown.
 inline constexpr double kArcTolerance_m = 0.4;
-/// Block outlines drop vertices closer than this to their neighbours or to the line through them.
-inline constexpr double kBlockSimplification_m = 0.3;
 /// Long roads are cut into pieces of this many segments for clipping, so a cell only subtracts the
 /// parts of a long road that are near it, not the road's whole outline.
 inline constexpr std::size_t kSegmentsPerChunk = 4;
