@@ -202,7 +202,7 @@ TEST(PreprocessCommand, OsmAndCadManifestMerge) {
     EXPECT_EQ(readJson(scratch / "report.json")["cad_models"].get<int>(), 1);
     const auto file = openScene(scene);
     ASSERT_EQ(file.cadModels().size(), 1u);
-    EXPECT_EQ(fs::path(file.cadModelPath(file.cadModels()[0])), fs::weakly_canonical(turret));
+    EXPECT_TRUE(fs::equivalent(fs::path(file.cadModelPath(file.cadModels()[0])), turret));
     bool cadMeshShown = false;
     for (const auto& mesh : file.meshes()) cadMeshShown |= mesh.cadModel == 0 && mesh.loaMask != 0;
     EXPECT_TRUE(cadMeshShown);

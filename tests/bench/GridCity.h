@@ -52,7 +52,8 @@ inline generalization::CityModel makeGridCity(int blocksPerSide = 62, int buildi
                     if (side == 0 && std::abs(cx - (x0 + 50.0)) < 8.0) cx += 10.0;  // keep off the service road
                     const double hw = 0.45 * step, hd = 6.0;
                     Building building;
-                    building.sourceId = "b" + std::to_string(city.buildings.size());
+                    building.sourceId = std::to_string(city.buildings.size());
+                    building.sourceId.insert(0, 1, 'b');  // not "b" + ...: GCC 12 warns falsely (-Wrestrict)
                     building.footprint.outer = {{cx - hw, cy - hd}, {cx + hw, cy - hd}, {cx + hw, cy + hd}, {cx - hw, cy + hd}};
                     building.height_m = height(random);
                     if ((bx * 7 + by * 13) % 40 == 0 && side == 1 && i == 1) building.height_m = 60.0 + bx + by;
