@@ -118,6 +118,7 @@ PreprocessResult runPreprocess(const PreprocessOptions& options) {
     progress("bake: meshes");
     stage = Clock::now();
     const std::vector<generalization::FeatureMesh> meshes = generalization::bakeMeshes(result.city, result.generalized);
+    progress("bake: scene buffers");
     render::SceneData scene = toSceneData(result.city, result.generalized, meshes);
     scene.inputKey = inputKey;
     result.seconds.bake = secondsSince(stage);

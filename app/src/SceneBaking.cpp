@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <thread>
 
 #include <glm/gtc/type_ptr.hpp>
 
@@ -30,34 +31,66 @@ glm::dvec2 centroidOf(const generalization::Ring& ring) {
     return ring.empty() ? sum : sum / static_cast<double>(ring.size());
 }
 
-void appendMesh(const generalization::FeatureMesh& feature, render::SceneData& scene) {
+// Where one feature's mesh goes in the scene's shared buffers.
+struct MeshSlot {
+    std::uint32_t firstVertex = 0;
+    std::uint32_t firstIndex = 0;
+};
+
+// Writes one feature's vertices and indices into its slot and returns its draw range.
+render::SceneMesh writeMesh(const generalization::FeatureMesh& feature, MeshSlot slot, render::SceneData& scene) {
     const auto& mesh = feature.mesh;
-    if (mesh.indices.empty()) return;
-    const auto baseVertex = static_cast<std::uint32_t>(scene.vertices.size());
     std::uint32_t flags = 0;
     if (feature.isLandmark) flags |= render::kVertexLandmark;
     if (feature.isDynamicLandmark) flags |= render::kVertexDynamicLandmark;
     glm::vec3 lower(std::numeric_limits<float>::max());
     glm::vec3 upper(std::numeric_limits<float>::lowest());
+    render::SceneVertex* vertex = scene.vertices.data() + slot.firstVertex;
     for (std::size_t i = 0; i < mesh.positions_m.size(); ++i) {
         const glm::vec3& position = mesh.positions_m[i];
         const glm::vec3& normal = mesh.normals[i];
-        scene.vertices.push_back(
-            {{position.x, position.y, position.z}, render::packNormalAndFlags(normal.x, normal.y, normal.z, flags), feature.id});
+        *vertex++ = {{position.x, position.y, position.z},
+                     render::packNormalAndFlags(normal.x, normal.y, normal.z, flags),
+                     feature.id};
         lower = glm::min(lower, position);
         upper = glm::max(upper, position);
     }
+    std::uint32_t* index = scene.indices.data() + slot.firstIndex;
+    for (std::uint32_t local : mesh.indices) *index++ = slot.firstVertex + local;
     render::SceneMesh range{};
     range.featureId = feature.id;
     range.kind = sceneKind(feature.kind);
     range.loaMask = feature.loaMask;
-    range.firstIndex = static_cast<std::uint32_t>(scene.indices.size());
+    range.firstIndex = slot.firstIndex;
     range.indexCount = static_cast<std::uint32_t>(mesh.indices.size());
     range.cadModel = feature.cadModel;
     std::copy_n(&lower.x, 3, range.boundsMin_m);
     std::copy_n(&upper.x, 3, range.boundsMax_m);
-    for (std::uint32_t index : mesh.indices) scene.indices.push_back(baseVertex + index);
-    scene.meshes.push_back(range);
+    return range;
+}
+
+// All meshes into one vertex and one index buffer. The buffers of a large city are hundreds of MB
+// and filling them is bound by first-touch page faults, so two threads fill one half each.
+void writeMeshes(const std::vector<generalization::FeatureMesh>& meshes, render::SceneData& scene) {
+    std::vector<const generalization::FeatureMesh*> drawn;
+    std::vector<MeshSlot> slots;
+    MeshSlot end;
+    for (const auto& feature : meshes) {
+        if (feature.mesh.indices.empty()) continue;
+        drawn.push_back(&feature);
+        slots.push_back(end);
+        end.firstVertex += static_cast<std::uint32_t>(feature.mesh.positions_m.size());
+        end.firstIndex += static_cast<std::uint32_t>(feature.mesh.indices.size());
+    }
+    scene.vertices.resize(end.firstVertex);
+    scene.indices.resize(end.firstIndex);
+    scene.meshes.resize(drawn.size());
+    const auto fill = [&](std::size_t begin, std::size_t stop) {
+        for (std::size_t i = begin; i < stop; ++i) scene.meshes[i] = writeMesh(*drawn[i], slots[i], scene);
+    };
+    const std::size_t half = drawn.size() / 2;
+    std::jthread firstHalf(fill, 0, half);
+    fill(half, drawn.size());
 }
 
 render::SceneFeature sceneFeature(generalization::FeatureId id, generalization::FeatureId generalizesTo,
@@ -82,16 +115,7 @@ render::SceneData toSceneData(const generalization::CityModel& city,
     scene.origin[0] = city.frame.origin.x;
     scene.origin[1] = city.frame.origin.y;
 
-    std::size_t vertexCount = 0;
-    std::size_t indexCount = 0;
-    for (const auto& feature : meshes) {
-        vertexCount += feature.mesh.positions_m.size();
-        indexCount += feature.mesh.indices.size();
-    }
-    scene.vertices.reserve(vertexCount);
-    scene.indices.reserve(indexCount);
-    scene.meshes.reserve(meshes.size());
-    for (const auto& feature : meshes) appendMesh(feature, scene);
+    writeMeshes(meshes, scene);
 
     // The highest hierarchy level each landmark reaches.
     std::vector<std::uint32_t> topLevel(city.buildings.size(), 0);

@@ -259,10 +259,13 @@ CellBlocks buildCellBlocks(const ClipperLib::Paths& cell, const std::vector<cons
         opened = offsetClosed(offsetClosed(block, -0.5 * parameters.sliverWidth_m), 0.5 * parameters.sliverWidth_m);
         result.buffering_s += secondsSince(start);
         // Mitred growth keeps square corners square, but where the shrink split a neck it grows new
-        // corners that can poke out of the block, into the road beside it: clip them back.
-        start = Clock::now();
-        opened = boolean(ClipperLib::ctIntersection, opened, block);
-        result.booleanOps_s += secondsSince(start);
+        // corners that can poke out of the block, into the road beside it: clip them back. A block the
+        // opening left as it was (the same area to a square millimetre) has nothing to clip.
+        if (std::abs(pathsArea_m2(opened) - pathsArea_m2(block)) > 1e-6) {
+            start = Clock::now();
+            opened = boolean(ClipperLib::ctIntersection, opened, block);
+            result.booleanOps_s += secondsSince(start);
+        }
         // The opening also trims acute corners a little; only a loss of a sliver's area or more can
         // contain a sliver, so the difference is computed only then.
         if (pathsArea_m2(block) - pathsArea_m2(opened) >= sliverArea_m2) {
