@@ -1,6 +1,8 @@
 // CAD manifests: real models from shared/data/models placed by a manifest the test writes into
 // its scratch directory (the models themselves are never copied).
 
+#include "ClipperConvert.h"
+
 #include <cw/generalization/import.h>
 
 #include <TestData.h>
@@ -31,18 +33,6 @@ CityModel importManifest(const fs::path& path) {
     return importInputs(inputs, {});
 }
 
-double areaOf(const Polygon& polygon) {
-    auto ringArea = [](const Ring& ring) {
-        double twice = 0.0;
-        for (std::size_t i = 0; i < ring.size(); ++i) {
-            twice += ring[i].x * ring[(i + 1) % ring.size()].y - ring[(i + 1) % ring.size()].x * ring[i].y;
-        }
-        return 0.5 * twice;
-    };
-    double area = ringArea(polygon.outer);
-    for (const Ring& hole : polygon.holes) area += ringArea(hole);  // holes are clockwise: negative
-    return area;
-}
 
 Point2 bboxSize(const Ring& ring) {
     Point2 low(1e300), high(-1e300);
@@ -63,7 +53,7 @@ void expectCadBuilding(const CityModel& city, std::size_t model) {
     const Building& building = city.buildings[static_cast<std::size_t>(cad.building)];
     EXPECT_EQ(building.cadModel, static_cast<std::int32_t>(model));
     EXPECT_EQ(building.heightSource, HeightSource::CadModel);
-    EXPECT_GT(areaOf(building.footprint), 0.0);
+    EXPECT_GT(area_m2(building.footprint), 0.0);
     EXPECT_TRUE(fs::path(cad.path).is_absolute());
     EXPECT_TRUE(fs::exists(cad.path));
 }
@@ -95,8 +85,8 @@ TEST(CadManifestReader, PlacesRealModels) {
     // The castle is 30.92 units high along its y axis (y up).
     EXPECT_NEAR(buildingOf(0).height_m, 30.92 * 0.5, 0.05);
     EXPECT_EQ(buildingOf(0).name, "Castle");
-    EXPECT_GT(areaOf(buildingOf(0).footprint), 0.25 * 400.0);
-    EXPECT_LT(areaOf(buildingOf(0).footprint), 0.25 * 42.3 * 32.7);
+    EXPECT_GT(area_m2(buildingOf(0).footprint), 0.25 * 400.0);
+    EXPECT_LT(area_m2(buildingOf(0).footprint), 0.25 * 42.3 * 32.7);
     EXPECT_EQ(city.cadModels[0].rotation_deg, glm::dvec3(90.0, 0.0, 0.0));  // y up turned to z up
     // The duck spans 0.0993 to 1.6397 units in y.
     EXPECT_NEAR(buildingOf(1).height_m, (1.6397 - 0.0993) * 10.0, 0.01);
@@ -105,7 +95,7 @@ TEST(CadManifestReader, PlacesRealModels) {
     const Building& box = buildingOf(2);
     EXPECT_NEAR(box.height_m, 2.0, 1e-3);
     EXPECT_NEAR(box.baseZ_m, 4.0, 1e-3);
-    EXPECT_NEAR(areaOf(box.footprint), 4.0, 0.02);
+    EXPECT_NEAR(area_m2(box.footprint), 4.0, 0.02);
     EXPECT_NEAR(bboxSize(box.footprint.outer).x, 2.0 * std::numbers::sqrt2, 0.02);
     EXPECT_NEAR(glm::distance(bboxCentre(box.footprint.outer), Point2(10, 20)), 0.0, 0.01);
     EXPECT_NEAR(city.cadModels[2].rotation_deg.x, 90.0, 1e-9);
@@ -114,7 +104,7 @@ TEST(CadManifestReader, PlacesRealModels) {
     EXPECT_EQ(city.cadModels[3].rotation_deg, glm::dvec3(0.0));
     // HelloWorld.x3d's unit sphere: a 2 m tall disc of area pi from above.
     EXPECT_NEAR(buildingOf(4).height_m, 2.0, 0.01);
-    EXPECT_NEAR(areaOf(buildingOf(4).footprint), std::numbers::pi, 0.1);
+    EXPECT_NEAR(area_m2(buildingOf(4).footprint), std::numbers::pi, 0.1);
 }
 
 TEST(CadManifestReader, RelativePathsAndRotationAboutZ) {
@@ -131,7 +121,7 @@ TEST(CadManifestReader, RelativePathsAndRotationAboutZ) {
     EXPECT_EQ(fs::path(city.cadModels[0].path), fs::weakly_canonical(castle));
     const Building& plain = city.buildings[0];
     const Building& turned = city.buildings[1];
-    EXPECT_NEAR(areaOf(plain.footprint), areaOf(turned.footprint), 0.01 * areaOf(plain.footprint));
+    EXPECT_NEAR(area_m2(plain.footprint), area_m2(turned.footprint), 0.01 * area_m2(plain.footprint));
     // A quarter turn about z swaps the footprint's width and depth.
     EXPECT_NEAR(bboxSize(plain.footprint.outer).x, bboxSize(turned.footprint.outer).y, 0.05);
     EXPECT_NEAR(bboxSize(plain.footprint.outer).y, bboxSize(turned.footprint.outer).x, 0.05);
@@ -146,7 +136,7 @@ TEST(CadManifestReader, GeographicPositionsAreProjected) {
     EXPECT_EQ(city.frame.crs, "EPSG:32633");
     ASSERT_EQ(city.buildings.size(), 1u);
     // The model stays rigid: a 10 x 10 m square at the origin (the centre of the data).
-    EXPECT_NEAR(areaOf(city.buildings[0].footprint), 100.0, 0.1);
+    EXPECT_NEAR(area_m2(city.buildings[0].footprint), 100.0, 0.1);
     EXPECT_NEAR(city.cadModels[0].position_m.x, 0.0, 1.0);
     EXPECT_NEAR(city.cadModels[0].position_m.y, 0.0, 1.0);
     EXPECT_NEAR(city.frame.origin.x, 391'440.0, 20.0);

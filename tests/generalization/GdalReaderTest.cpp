@@ -1,5 +1,7 @@
 // The GDAL/OGR importer on a shapefile and a GeoPackage that the test writes with the GDAL API.
 
+#include "ClipperConvert.h"
+
 #include <cw/generalization/import.h>
 
 #include <TestData.h>
@@ -104,18 +106,6 @@ void addLineLayer(GDALDataset& dataset, const char* name, const std::vector<Line
     }
 }
 
-double areaOf(const Polygon& polygon) {
-    auto ringArea = [](const Ring& ring) {
-        double twice = 0.0;
-        for (std::size_t i = 0; i < ring.size(); ++i) {
-            twice += ring[i].x * ring[(i + 1) % ring.size()].y - ring[(i + 1) % ring.size()].x * ring[i].y;
-        }
-        return 0.5 * twice;
-    };
-    double area = ringArea(polygon.outer);
-    for (const Ring& hole : polygon.holes) area += ringArea(hole);
-    return area;
-}
 
 const Building* named(const CityModel& city, const std::string& name) {
     for (const Building& building : city.buildings) {
@@ -161,15 +151,15 @@ TEST(GdalReader, ShapefileWithHeightsAndWeights) {
     ASSERT_TRUE(a && b && c);
     EXPECT_DOUBLE_EQ(a->height_m, 15.0);
     EXPECT_EQ(a->heightSource, HeightSource::Measured);
-    EXPECT_NEAR(areaOf(a->footprint), 200.0, 1e-6);
+    EXPECT_NEAR(area_m2(a->footprint), 200.0, 1e-6);
     Point2 low(1e300);
     for (Point2 p : a->footprint.outer) low = glm::min(low, p);
     EXPECT_NEAR(low.x + city.frame.origin.x - kE0, 0.0, 1e-6);
     EXPECT_NEAR(low.y + city.frame.origin.y - kN0, 0.0, 1e-6);
-    EXPECT_NEAR(areaOf(b->footprint), 100.0, 1e-6);  // counter-clockwise now
+    EXPECT_NEAR(area_m2(b->footprint), 100.0, 1e-6);  // counter-clockwise now
     EXPECT_DOUBLE_EQ(b->height_m, 7.5);
     ASSERT_EQ(c->footprint.holes.size(), 1u);
-    EXPECT_NEAR(areaOf(c->footprint), 800.0, 1e-6);
+    EXPECT_NEAR(area_m2(c->footprint), 800.0, 1e-6);
     ASSERT_EQ(city.roads.size(), 2u);
     EXPECT_EQ(city.roads[0].weight, 5);
     EXPECT_EQ(city.roads[1].weight, 3);
@@ -252,7 +242,7 @@ TEST(GdalReader, GeoJsonInLonLatGetsItsUtmZone) {
     ASSERT_EQ(city.buildings.size(), 1u);
     EXPECT_DOUBLE_EQ(city.buildings[0].height_m, 30.0);
     // 0.0002 degrees square at 48.86 N: about 14.7 m x 22.2 m.
-    EXPECT_NEAR(areaOf(city.buildings[0].footprint), 14.68 * 22.24, 5.0);
+    EXPECT_NEAR(area_m2(city.buildings[0].footprint), 14.68 * 22.24, 5.0);
 }
 
 }  // namespace
