@@ -24,6 +24,8 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace cw::render {
@@ -137,13 +139,39 @@ struct SceneCadModel {
 };
 static_assert(sizeof(SceneCadModel) == 80);
 
+/// An allocator whose resize() leaves new elements default-initialized: a city's vertex buffer is
+/// hundreds of MB that is written right after it is sized, and zeroing it first is a second pass
+/// over memory touched for the first time.
+template <typename T>
+struct UninitializedAllocator : std::allocator<T> {
+    template <typename U>
+    struct rebind {
+        using other = UninitializedAllocator<U>;
+    };
+    UninitializedAllocator() = default;
+    template <typename U>
+    UninitializedAllocator(const UninitializedAllocator<U>&) noexcept {}
+    template <typename U>
+    void construct(U* where) noexcept(std::is_nothrow_default_constructible_v<U>) {
+        ::new (static_cast<void*>(where)) U;
+    }
+    template <typename U, typename... Args>
+    void construct(U* where, Args&&... args) {
+        ::new (static_cast<void*>(where)) U(std::forward<Args>(args)...);
+    }
+};
+
+/// A large scene buffer (see UninitializedAllocator).
+template <typename T>
+using SceneBuffer = std::vector<T, UninitializedAllocator<T>>;
+
 /// Everything a scene holds, as owned vectors: what the preprocessor fills and encodeScene() writes.
 struct SceneData {
     std::string crs;               ///< the city frame's CRS (PROJ string), city = crs - origin
     double origin[2] = {0.0, 0.0};
     std::string inputKey;          ///< identifies inputs and options, so an unchanged run can reuse the file
-    std::vector<SceneVertex> vertices;
-    std::vector<std::uint32_t> indices;
+    SceneBuffer<SceneVertex> vertices;
+    SceneBuffer<std::uint32_t> indices;
     std::vector<SceneMesh> meshes;
     std::vector<SceneFeature> features;
     std::vector<SceneLoa> loas;
