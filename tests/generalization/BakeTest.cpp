@@ -4,6 +4,7 @@
 #include "OutputFixture.h"
 
 #include <algorithm>
+#include <limits>
 #include <array>
 #include <cmath>
 #include <map>
@@ -113,13 +114,20 @@ TEST(BakeTriangulate, SelfCrossingRingDoesNotCrash) {
 using Position = std::tuple<float, float, float>;
 Position key(const glm::vec3& p) { return {p.x, p.y, p.z}; }
 
-/// Checks closedness, orientation and flat normals of a prism; returns its signed volume.
-double checkClosedPrism(const TriangleMesh& mesh) {
+/// Checks closedness (with Floor::Omit: open only along its base), orientation and flat normals of a
+/// prism; returns its signed volume (for an open prism exact when its base is at z = 0, where the
+/// missing floor contributes nothing).
+double checkPrism(const TriangleMesh& mesh, Floor floor) {
+    float baseZ_m = std::numeric_limits<float>::max();
+    for (const glm::vec3& position : mesh.positions_m) baseZ_m = std::min(baseZ_m, position.z);
+    std::vector<float> zOfId;
     // Weld by position: flat shading duplicates vertices, the surface must still close.
     std::map<Position, int> welded;
     std::vector<int> id(mesh.positions_m.size());
     for (std::size_t i = 0; i < mesh.positions_m.size(); ++i) {
-        id[i] = welded.emplace(key(mesh.positions_m[i]), static_cast<int>(welded.size())).first->second;
+        const auto [where, added] = welded.emplace(key(mesh.positions_m[i]), static_cast<int>(welded.size()));
+        if (added) zOfId.push_back(mesh.positions_m[i].z);
+        id[i] = where->second;
     }
     std::map<std::pair<int, int>, int> directed;
     double volume = 0.0;
@@ -138,10 +146,15 @@ double checkClosedPrism(const TriangleMesh& mesh) {
         // Manifold and consistently oriented: each directed edge once, its twin once.
         EXPECT_EQ(count, 1) << "edge " << edge.first << "-" << edge.second;
         const auto twin = directed.find({edge.second, edge.first});
-        EXPECT_TRUE(twin != directed.end() && twin->second == 1) << "open edge " << edge.first << "-" << edge.second;
+        const bool alongTheOpenBase =
+            floor == Floor::Omit && zOfId[edge.first] == baseZ_m && zOfId[edge.second] == baseZ_m;
+        EXPECT_TRUE((twin != directed.end() && twin->second == 1) || alongTheOpenBase)
+            << "open edge " << edge.first << "-" << edge.second;
     }
     return volume;
 }
+
+double checkClosedPrism(const TriangleMesh& mesh) { return checkPrism(mesh, Floor::Include); }
 
 TEST(BakeExtrude, PrismIsClosedManifoldAndOutward) {
     const Polygon polygon{{{0, 0}, {30, 0}, {30, 10}, {10, 10}, {10, 25}, {0, 25}}, {reversed(rectangle(2, 2, 6, 6))}};
@@ -186,6 +199,15 @@ const FeatureMesh* find(const std::vector<FeatureMesh>& meshes, FeatureId id) {
     return it == meshes.end() ? nullptr : &*it;
 }
 
+TEST(BakeExtrude, WithoutFloorIsOpenOnlyAtItsBase) {
+    const Polygon polygon{rectangle(0, 0, 4, 2), {}};
+    const TriangleMesh open = extrudePolygon(polygon, 0, 3, Floor::Omit);
+    const TriangleMesh closed = extrudePolygon(polygon, 0, 3);
+    EXPECT_NEAR(checkPrism(open, Floor::Omit), 24.0, 1e-9);
+    EXPECT_EQ(closed.indices.size() - open.indices.size(), 6u);  // the floor's two triangles
+    for (const glm::vec3& normal : open.normals) EXPECT_GT(normal.z, -0.5f);  // nothing faces down
+}
+
 TEST(BakeMeshes, FlagsMasksAndHeights) {
     const CityModel city = test::outputTestCity();
     const GeneralizedCity generalized = test::outputTestGeneralization();
@@ -219,7 +241,7 @@ TEST(BakeMeshes, FlagsMasksAndHeights) {
         EXPECT_FALSE(block->isLandmark);
         EXPECT_FALSE(block->isDynamicLandmark);
         EXPECT_EQ(block->loaMask, id == 14u ? 0b10u : 0b01u);
-        checkClosedPrism(block->mesh);
+        checkPrism(block->mesh, Floor::Omit);
     }
     // Block 10 aggregates building 3, whose base is at 2 m: the block stands on it.
     const FeatureMesh* raised = find(meshes, 10);
@@ -260,7 +282,7 @@ TEST(BakeMeshes, ResultDoesNotDependOnThreads) {
     }
     const FeatureMesh* last = find(first, 2099);
     ASSERT_NE(last, nullptr);
-    EXPECT_NEAR(checkClosedPrism(last->mesh), 5.0 * (3 + 1999 % 4) * (5.0 + 1999 % 7), 1e-3);
+    EXPECT_NEAR(checkPrism(last->mesh, Floor::Omit), 5.0 * (3 + 1999 % 4) * (5.0 + 1999 % 7), 1e-3);
 }
 
 }  // namespace

@@ -56,7 +56,7 @@ TriangleMesh runJob(const BakeJob& job) {
     if (job.kind == FeatureKind::Road || job.kind == FeatureKind::Water) {
         return triangulatePolygon(*job.polygon, job.topZ_m);
     }
-    return extrudePolygon(*job.polygon, job.baseZ_m, job.topZ_m);
+    return extrudePolygon(*job.polygon, job.baseZ_m, job.topZ_m, Floor::Omit);
 }
 
 }  // namespace
@@ -68,7 +68,7 @@ TriangleMesh triangulatePolygon(const Polygon& polygon, double z_m) {
     return mesh;
 }
 
-TriangleMesh extrudePolygon(const Polygon& polygon, double baseZ_m, double topZ_m) {
+TriangleMesh extrudePolygon(const Polygon& polygon, double baseZ_m, double topZ_m, Floor floor) {
     TriangleMesh mesh;
     if (!(topZ_m > baseZ_m) || !std::isfinite(baseZ_m) || !std::isfinite(topZ_m)) return mesh;
     const Triangulation triangulation = triangulateDomain(polygon, true);
@@ -82,7 +82,7 @@ TriangleMesh extrudePolygon(const Polygon& polygon, double baseZ_m, double topZ_
     mesh.normals.reserve(mesh.positions_m.capacity());
     mesh.indices.reserve(6 * triangulation.triangles.size() + 6 * triangulation.boundary.size());
     appendFlat(mesh, triangulation, top, true);
-    appendFlat(mesh, triangulation, base, false);
+    if (floor == Floor::Include) appendFlat(mesh, triangulation, base, false);
 
     // Walls come from the triangulation's own boundary rather than the input rings, so each wall's
     // bottom and top edge is exactly an edge of the floor and roof: merged duplicates, split

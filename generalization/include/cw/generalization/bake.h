@@ -33,11 +33,17 @@ struct FeatureMesh {
 /// Triangulates a polygon with holes at height z (normal +z). Degenerate input gives an empty mesh.
 TriangleMesh triangulatePolygon(const Polygon& polygon, double z_m);
 
-/// A closed prism: floor (normal -z), roof (normal +z) and walls between baseZ and topZ.
-TriangleMesh extrudePolygon(const Polygon& polygon, double baseZ_m, double topZ_m);
+/// Whether a prism gets its floor: closed meshes (volumes, simulations) need it, drawn cities do not.
+enum class Floor : bool { Omit, Include };
+
+/// A prism: roof (normal +z) and walls between baseZ and topZ, and with Floor::Include a floor
+/// (normal -z) that makes it closed.
+TriangleMesh extrudePolygon(const Polygon& polygon, double baseZ_m, double topZ_m, Floor floor = Floor::Include);
 
 /// All meshes of a generalized city: one per block of each LOA, one per landmark building (shared by
-/// the LOAs that show it), and flat road (z = 0.05 m) and water (z = 0.02 m) areas per LOA.
+/// the LOAs that show it), and flat road (z = 0.05 m) and water (z = 0.02 m) areas per LOA. Prisms have
+/// no floor: it lies on the ground, never seen, and would be a sixth of the vertices and a quarter of
+/// the triangles of a city.
 std::vector<FeatureMesh> bakeMeshes(const CityModel& city, const GeneralizedCity& generalized);
 
 }  // namespace cw::generalization
