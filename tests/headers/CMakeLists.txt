@@ -7,7 +7,9 @@ set(cw_public_headers
   generalization/include/cw/generalization/generalize.h
   generalization/include/cw/generalization/import.h
   generalization/include/cw/generalization/synthetic.h
+  render/include/cw/render/DynamicLandmarks.h
   render/include/cw/render/SceneFile.h
+  render/include/cw/render/StereoViews.h
 )
 set(cw_header_sources)
 foreach(header IN LISTS cw_public_headers)
