@@ -54,7 +54,7 @@ private:
 
 struct BlockParameters {
     double minCoverage = 0.3;
-    double builtUpRadius_m = 30.0;
+    double builtUpRadius_m = 40.0;  // see GeneralizationOptions
     double sliverWidth_m = 2.0;
     double minBlockArea_m2 = 30.0;
 };

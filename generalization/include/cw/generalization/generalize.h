@@ -126,7 +126,11 @@ struct GeneralizationOptions {
     double dStart_m = 2500.0;
     int maxDynamicLandmarks = 10;
     double minCoverage = 0.3;        ///< cells sparser than this are shrunk to their built-up part
-    double builtUpRadius_m = 30.0;   ///< closing radius that joins neighbouring footprints into a built-up area
+    /// Closing radius that joins neighbouring footprints into a built-up area. 40 m joins what lies
+    /// less than 80 m apart (a street with front yards on both sides, a courtyard) and leaves a 20 m
+    /// margin round the buildings; larger empty ground (parks, yards, the open edge of a cell) is cut
+    /// away. Smaller radii break ordinary blocks into building groups that no longer read as blocks.
+    double builtUpRadius_m = 40.0;
     double sliverWidth_m = 2.0;      ///< parts thinner than this are removed after the Boolean operations
     double minBlockArea_m2 = 30.0;
     /// Half the buffered road width per weight class (index = weight, clamped to the table).
