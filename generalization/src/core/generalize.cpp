@@ -440,11 +440,22 @@ GeneralizedCity generalize(const CityModel& city, const GeneralizationOptions& o
 
     // --- D: assemble, ids, generalizes-to -------------------------------------------------------
     report("assembling LOAs");
-    FeatureId nextId = firstId;
-    result.loas.resize(loaCount);
+    // Each LOA takes a contiguous id range, known before any is assembled, so the LOAs are assembled
+    // side by side: most of the work is copying polygons.
+    std::vector<FeatureId> firstIdOfLoa(loaCount + 1, firstId);
     for (std::size_t loa = 0; loa < loaCount; ++loa) {
+        std::size_t ids = work[loa].arrangement->cells().size() + water.size();
+        for (const CellBlocks& blocks : work[loa].cellBlocks) ids += blocks.pieces.size();
+        for (std::uint32_t r : plans[loa].roads) ids += roads[r].buffer.area.outer.empty() ? 0 : 1;
+        firstIdOfLoa[loa + 1] = firstIdOfLoa[loa] + static_cast<FeatureId>(ids);
+    }
+    result.loas.resize(loaCount);
+    std::vector<std::vector<Warning>> loaWarnings(loaCount);
+    parallelFor(loaCount, threads, [&](std::size_t loa, unsigned) {
         LoaWork& w = work[loa];
         Loa& out = result.loas[loa];
+        std::vector<Warning>& warnings = loaWarnings[loa];
+        FeatureId nextId = firstIdOfLoa[loa];
         const Clock::time_point start = Clock::now();
         out.level = static_cast<int>(loa) + 1;
         out.minRoadWeight = plans[loa].minRoadWeight;
@@ -490,13 +501,13 @@ GeneralizedCity generalize(const CityModel& city, const GeneralizationOptions& o
                 const int piece = ordinary < blocks.pieceOfBuilding.size() ? blocks.pieceOfBuilding[ordinary] : -1;
                 ++ordinary;
                 if (piece >= 0) out.buildingGeneralizesTo[b] = firstBlockId + static_cast<FeatureId>(piece);
-                else result.warnings.push_back({kSource, city.buildings[b].sourceId, "building not in any block"});
+                else warnings.push_back({kSource, city.buildings[b].sourceId, "building not in any block"});
             }
         }
         w.blockStart[cellPolygons.size()] = static_cast<std::uint32_t>(out.blocks.size());
         for (std::size_t b = 0; b < buildingCount; ++b)
             if (buildings[b].valid && w.cellOfBuilding[b] < 0 && !w.isLandmark[b])
-                result.warnings.push_back({kSource, city.buildings[b].sourceId, "building not in any cell"});
+                warnings.push_back({kSource, city.buildings[b].sourceId, "building not in any cell"});
         out.coverage = blockArea_m2 > 0.0 ? footprintInBlocks_m2 / blockArea_m2 : 0.0;
         for (std::uint32_t r : plans[loa].roads) {
             if (roads[r].buffer.area.outer.empty()) continue;
@@ -505,7 +516,10 @@ GeneralizedCity generalize(const CityModel& city, const GeneralizationOptions& o
         for (const PreparedWater& area : water)
             out.water.push_back({nextId++, FeatureKind::Water, city.water[area.water].area, 0});
         w.seconds.total_s += secondsSince(start);
-    }
+    });
+    for (const std::vector<Warning>& warnings : loaWarnings)
+        result.warnings.insert(result.warnings.end(), warnings.begin(), warnings.end());
+    const FeatureId nextId = firstIdOfLoa[loaCount];
     work[0].seconds.buffering_s += roadBuffering_s;  // the shared road buffers serve every LOA; LOA1 made them
     result.nextFeatureId = nextId;
 
