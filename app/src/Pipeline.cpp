@@ -39,7 +39,7 @@ private:
 
 bool isFileInput(const std::string& input) { return !input.starts_with("synthetic:"); }
 
-// The outputs a reuse must find in place; exports cannot be made from a scene file alone.
+// The outputs a reuse must find in place: exports and the report cannot be made from a scene file alone.
 bool requestedExportsExist(const PreprocessOptions& options, int loaCount) {
     const auto loaFilesExist = [&](const std::filesystem::path& directory, const char* extension) {
         for (int level = 1; level <= loaCount; ++level) {
@@ -50,6 +50,7 @@ bool requestedExportsExist(const PreprocessOptions& options, int loaCount) {
     if (options.geojsonDirectory && !loaFilesExist(*options.geojsonDirectory, ".geojson")) return false;
     if (options.previewDirectory && !loaFilesExist(*options.previewDirectory, ".png")) return false;
     if (options.glbFile && !std::filesystem::exists(*options.glbFile)) return false;
+    if (options.reportFile && !std::filesystem::exists(*options.reportFile)) return false;
     return true;
 }
 

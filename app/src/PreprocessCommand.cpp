@@ -66,7 +66,7 @@ CommandRunner addPreprocessCommand(CLI::App& parent) {
 
     return [options]() {
         const PreprocessResult result = runPreprocess(*options);
-        if (options->reportFile) {
+        if (options->reportFile && !result.reused) {  // a reused run keeps the report of the run that made it
             generalization::writeFileAtomically(*options->reportFile, makeReport(*options, result).dump(2) + "\n");
         }
         if (!options->quiet && !result.reused && ::isatty(STDOUT_FILENO)) std::fputs(summaryTable(result).c_str(), stdout);

@@ -60,7 +60,6 @@ nlohmann::json makeReport(const PreprocessOptions& options, const PreprocessResu
     return {
         {"inputs", options.inputs},
         {"output", options.output.string()},
-        {"reused", result.reused},
         {"crs", city.frame.crs},
         {"origin", {city.frame.origin.x, city.frame.origin.y}},
         {"buildings", city.buildings.size()},

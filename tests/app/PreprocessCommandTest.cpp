@@ -108,14 +108,24 @@ TEST(PreprocessCommand, SyntheticCityEndToEndWithEveryOutput) {
 TEST(PreprocessCommand, UnchangedInputsReuseTheSceneUnlessForced) {
     const fs::path scratch = cw::test::scratchDirectory("PreprocessCommand.Reuse");
     const fs::path scene = scratch / "city.cwscene";
-    const std::string arguments = "preprocess synthetic:tiny -o " + quoted(scene);
+    const fs::path report = scratch / "report.json";
+    const std::string arguments = "preprocess synthetic:tiny -o " + quoted(scene) + " --report " + quoted(report);
     ASSERT_EQ(runCitywall(arguments, scratch).exitCode, 0);
     const auto firstWrite = fs::last_write_time(scene);
+    const int buildings = readJson(report)["buildings"].get<int>();
 
     const RunResult again = runCitywall(arguments, scratch);
     ASSERT_EQ(again.exitCode, 0) << again.output;
     EXPECT_NE(again.output.find("up to date"), std::string::npos) << again.output;
     EXPECT_EQ(fs::last_write_time(scene), firstWrite);
+    EXPECT_EQ(readJson(report)["buildings"].get<int>(), buildings);  // the report still describes the scene
+
+    // A requested output that is missing is made again, so the scene is rebuilt with it.
+    fs::remove(report);
+    const RunResult missingReport = runCitywall(arguments, scratch);
+    ASSERT_EQ(missingReport.exitCode, 0) << missingReport.output;
+    EXPECT_EQ(missingReport.output.find("up to date"), std::string::npos);
+    EXPECT_EQ(readJson(report)["buildings"].get<int>(), buildings);
 
     const RunResult otherOptions = runCitywall(arguments + " --k 1.5", scratch);
     ASSERT_EQ(otherOptions.exitCode, 0) << otherOptions.output;
