@@ -6,6 +6,7 @@ cw_add_module(generalization
     src/AtomicFile.cpp
     src/CrsTransform.cpp
     src/ClipperConvert.cpp
+    src/polygon.cpp
     # --- import (helper: import) ---
     src/import/importInputs.cpp
     src/import/OsmReader.cpp

@@ -1,5 +1,7 @@
 #include "SceneBaking.h"
 
+#include <cw/generalization/polygon.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -23,12 +25,6 @@ render::SceneKind sceneKind(FeatureKind kind) {
         case FeatureKind::Water: return render::SceneKind::Water;
     }
     return render::SceneKind::Block;
-}
-
-glm::dvec2 centroidOf(const generalization::Ring& ring) {
-    glm::dvec2 sum(0.0);
-    for (const auto& point : ring) sum += point;
-    return ring.empty() ? sum : sum / static_cast<double>(ring.size());
 }
 
 // Where one feature's mesh goes in the scene's shared buffers.
@@ -131,23 +127,23 @@ render::SceneData toSceneData(const generalization::CityModel& city,
         const auto* next = l + 1 < generalized.loas.size() ? &generalized.loas[l + 1] : nullptr;
         for (const auto& cell : loa.cells) {
             scene.features.push_back(sceneFeature(cell.id, cell.generalizesTo, FeatureKind::Cell, loa.level,
-                                                  cell.stats.meanHeight_m, centroidOf(cell.polygon.outer)));
+                                                  cell.stats.meanHeight_m, generalization::centroidOf(cell.polygon)));
         }
         for (const auto& block : loa.blocks) {
             scene.features.push_back(sceneFeature(block.id, block.generalizesTo, FeatureKind::Block, loa.level,
-                                                  block.height_m, centroidOf(block.polygon.outer)));
+                                                  block.height_m, generalization::centroidOf(block.polygon)));
         }
         for (std::uint32_t building : loa.landmarks) {
             const auto& source = city.buildings[building];
             const auto generalizesTo = next ? next->buildingGeneralizesTo[building] : kNoFeature;
             scene.features.push_back(sceneFeature(building, generalizesTo, FeatureKind::Landmark, loa.level,
-                                                  source.height_m, centroidOf(source.footprint.outer),
+                                                  source.height_m, generalization::centroidOf(source.footprint),
                                                   topLevel[building]));
         }
         for (const auto* areas : {&loa.roads, &loa.water}) {
             for (const auto& area : *areas) {
                 scene.features.push_back(sceneFeature(area.id, kNoFeature, area.kind, loa.level, 0.0,
-                                                      centroidOf(area.polygon.outer)));
+                                                      generalization::centroidOf(area.polygon)));
             }
         }
         scene.loas.push_back({static_cast<std::uint32_t>(loa.level), static_cast<std::uint32_t>(loa.minRoadWeight),

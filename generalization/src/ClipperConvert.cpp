@@ -76,21 +76,4 @@ std::vector<Polygon> polygonsFromPaths(const ClipperLib::Paths& paths) {
     return polygonsFromTree(tree);
 }
 
-double signedArea_m2(const Ring& ring) {
-    double twiceArea = 0.0;
-    const std::size_t n = ring.size();
-    for (std::size_t i = 0; i < n; ++i) {
-        const Point2& a = ring[i];
-        const Point2& b = ring[(i + 1) % n];
-        twiceArea += (a.x - b.x) * (a.y + b.y);  // shoelace, shifted form: fewer cancellations far from the origin
-    }
-    return 0.5 * twiceArea;
-}
-
-double area_m2(const Polygon& polygon) {
-    double area = std::abs(signedArea_m2(polygon.outer));
-    for (const Ring& hole : polygon.holes) area -= std::abs(signedArea_m2(hole));
-    return area;
-}
-
 }  // namespace cw::generalization

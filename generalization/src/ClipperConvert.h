@@ -9,6 +9,7 @@
 // One unit is 1/1000 m, so coordinates up to +-9e12 m fit the 62-bit range Clipper guarantees.
 
 #include <cw/generalization/CityModel.h>
+#include <cw/generalization/polygon.h>
 
 #include <vector>
 
@@ -31,9 +32,5 @@ std::vector<Polygon> polygonsFromTree(const ClipperLib::PolyTree& tree);
 /// The same from flat paths, resolved with the non-zero rule (runs a union).
 std::vector<Polygon> polygonsFromPaths(const ClipperLib::Paths& paths);
 
-/// Signed area of a ring in m^2 (positive counter-clockwise).
-double signedArea_m2(const Ring& ring);
-/// Area of a polygon: outer minus holes, m^2.
-double area_m2(const Polygon& polygon);
 
 }  // namespace cw::generalization

@@ -6,6 +6,7 @@ set(cw_public_headers
   generalization/include/cw/generalization/export.h
   generalization/include/cw/generalization/generalize.h
   generalization/include/cw/generalization/import.h
+  generalization/include/cw/generalization/polygon.h
   generalization/include/cw/generalization/synthetic.h
   render/include/cw/render/DynamicLandmarks.h
   render/include/cw/render/SceneFile.h

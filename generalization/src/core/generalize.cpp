@@ -14,7 +14,7 @@
 #include "core/blocks.h"
 #include "core/geometry.h"
 #include "core/hierarchy.h"
-#include "core/parallel.h"
+#include "parallel.h"
 
 #include <algorithm>
 #include <chrono>

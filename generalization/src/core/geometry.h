@@ -3,6 +3,7 @@
 // boxes and orientation-normalized conversion to Clipper paths.
 
 #include <cw/generalization/CityModel.h>
+#include <cw/generalization/polygon.h>
 
 #include <limits>
 #include <optional>
@@ -29,9 +30,6 @@ Box2 boundsOf(const ClipperLib::Paths& paths);
 bool isFinite(Point2 point);
 /// True when every vertex of the polygon is finite.
 bool isFinite(const Polygon& polygon);
-
-/// Area centroid of the polygon (holes subtracted); the vertex mean for a zero-area polygon.
-Point2 centroidOf(const Polygon& polygon);
 
 /// Strictly inside (holes excluded), boundary excluded.
 bool containsStrictly(const Polygon& polygon, Point2 point);

@@ -1,6 +1,7 @@
 // Road weight classes for OSM highways and the rule that fills in missing building heights.
 
 #include <cw/generalization/import.h>
+#include <cw/generalization/polygon.h>
 
 #include "ClipperConvert.h"
 
@@ -63,27 +64,6 @@ double heightFromArea_m(double area_m2) {
     return 5.0 * kMetresPerFloor;
 }
 
-Point2 centroidOf(const Ring& ring) {
-    // Area centroid; the vertex mean for degenerate rings. Relative to the first vertex, for precision.
-    if (ring.empty()) return Point2(0.0);
-    const Point2 base = ring.front();
-    double twiceArea = 0.0;
-    Point2 sum(0.0);
-    for (std::size_t i = 0; i < ring.size(); ++i) {
-        const Point2 a = ring[i] - base;
-        const Point2 b = ring[(i + 1) % ring.size()] - base;
-        const double cross = a.x * b.y - b.x * a.y;
-        twiceArea += cross;
-        sum += (a + b) * cross;
-    }
-    if (std::abs(twiceArea) < 1e-9) {
-        Point2 mean(0.0);
-        for (const Point2& point : ring) mean += point - base;
-        return base + mean / static_cast<double>(ring.size());
-    }
-    return base + sum / (3.0 * twiceArea);
-}
-
 std::int64_t cellKey(std::int64_t cx, std::int64_t cy) { return (cx << 32) ^ (cy & 0xffffffff); }
 
 }  // namespace
@@ -99,7 +79,7 @@ void assignMissingHeights(CityModel& city) {
         const Building& building = city.buildings[i];
         const bool known = building.heightSource == HeightSource::Measured || building.heightSource == HeightSource::Levels;
         if (!known && building.heightSource == HeightSource::CadModel) continue;
-        centroids[i] = centroidOf(building.footprint.outer);
+        centroids[i] = centroidOf(building.footprint);
         if (known) {
             if (!(building.height_m > 0.0)) continue;
             const auto cx = static_cast<std::int64_t>(std::floor(centroids[i].x / kNeighbourRadius_m));

@@ -1,13 +1,12 @@
 #include <cw/generalization/bake.h>
 
 #include "output/PolygonTriangulation.h"
+#include "parallel.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <exception>
-#include <thread>
 #include <unordered_map>
+#include <tuple>
 #include <utility>
 
 #include <glm/geometric.hpp>
@@ -162,48 +161,25 @@ std::vector<FeatureMesh> bakeMeshes(const CityModel& city, const GeneralizedCity
             jobs.push_back({FeatureKind::Block, &block.polygon, baseZ_m,
                             baseZ_m + std::max(block.height_m, kMinimumPrismHeight_m)});
         }
-        for (const Area& road : loa.roads) {
-            FeatureMesh& feature = meshes.emplace_back();
-            feature.id = road.id;
-            feature.kind = FeatureKind::Road;
-            feature.loaMask = mask;
-            jobs.push_back({FeatureKind::Road, &road.polygon, 0.0, kRoadZ_m});
-        }
-        for (const Area& water : loa.water) {
-            FeatureMesh& feature = meshes.emplace_back();
-            feature.id = water.id;
-            feature.kind = FeatureKind::Water;
-            feature.loaMask = mask;
-            jobs.push_back({FeatureKind::Water, &water.polygon, 0.0, kWaterZ_m});
+        const std::tuple<const std::vector<Area>*, FeatureKind, float> flatAreas[] = {
+            {&loa.roads, FeatureKind::Road, kRoadZ_m}, {&loa.water, FeatureKind::Water, kWaterZ_m}};
+        for (const auto& [areas, kind, z_m] : flatAreas) {
+            for (const Area& area : *areas) {
+                FeatureMesh& feature = meshes.emplace_back();
+                feature.id = area.id;
+                feature.kind = kind;
+                feature.loaMask = mask;
+                jobs.push_back({kind, &area.polygon, 0.0, z_m});
+            }
         }
     }
 
     // Every job writes only its own slot, so the result does not depend on the schedule.
-    std::atomic<std::size_t> next{0};
-    const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
-    const unsigned threads = jobs.size() > 4 * kBakeChunk ? std::min(kBakeThreads, hardware) : 1u;
-    std::vector<std::exception_ptr> failures(threads);
-    const auto work = [&](unsigned thread) {
-        try {
-            for (;;) {
-                const std::size_t begin = next.fetch_add(kBakeChunk, std::memory_order_relaxed);
-                if (begin >= jobs.size()) return;
-                const std::size_t end = std::min(begin + kBakeChunk, jobs.size());
-                for (std::size_t i = begin; i < end; ++i) meshes[i].mesh = runJob(jobs[i]);
-            }
-        } catch (...) {
-            failures[thread] = std::current_exception();  // out of memory: rethrown below, not terminate()
-            next.store(jobs.size());
-        }
-    };
-    {
-        std::vector<std::jthread> helpers;
-        for (unsigned t = 1; t < threads; ++t) helpers.emplace_back(work, t);
-        work(0);
-    }  // joins
-    for (const std::exception_ptr& failure : failures) {
-        if (failure) std::rethrow_exception(failure);
-    }
+    const unsigned threads = jobs.size() > 4 * kBakeChunk ? kBakeThreads : 1u;
+    parallelFor((jobs.size() + kBakeChunk - 1) / kBakeChunk, threads, [&](std::size_t chunk, unsigned) {
+        const std::size_t end = std::min((chunk + 1) * kBakeChunk, jobs.size());
+        for (std::size_t i = chunk * kBakeChunk; i < end; ++i) meshes[i].mesh = runJob(jobs[i]);
+    });
     return meshes;
 }
 

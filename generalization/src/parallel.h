@@ -1,6 +1,6 @@
 #pragma once
-// A minimal parallel-for over independent work items, for the generalization's per-LOA and per-cell
-// loops. No global pool: each call starts its threads and joins them, which costs microseconds next
+// A minimal parallel-for over independent work items, for the library's per-LOA, per-cell and
+// per-mesh loops. No global pool: each call starts its threads and joins them, which costs microseconds next
 // to work items of milliseconds, and keeps the library free of global mutable state.
 
 #include <algorithm>
@@ -11,7 +11,7 @@
 #include <thread>
 #include <vector>
 
-namespace cw::generalization::core {
+namespace cw::generalization {
 
 /// Threads to use for `requested` (0: all hardware threads), at least 1.
 inline unsigned resolveThreadCount(int requested) {
@@ -50,4 +50,4 @@ void parallelFor(std::size_t count, unsigned threads, Work&& work) {
     if (failure) std::rethrow_exception(failure);
 }
 
-}  // namespace cw::generalization::core
+}  // namespace cw::generalization
