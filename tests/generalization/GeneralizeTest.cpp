@@ -238,7 +238,9 @@ TEST(Generalize, HierarchyFeedsTheLoasAndTheDynamicLandmarks) {
     EXPECT_LE(result.dynamicLandmarks.size(), 10u);
     for (const DynamicLandmark& landmark : result.dynamicLandmarks) {
         EXPECT_GT(landmark.dEnd_m, 0.0);
-        EXPECT_EQ(landmark.dStart_m, 2500.0);
+        // The small city's reference regions are far smaller than Berlin's: d_start follows d_end.
+        EXPECT_DOUBLE_EQ(landmark.dStart_m, std::min(2500.0, landmark.dEnd_m / kMinEndToStartRatio));
+        EXPECT_GT(landmark.dEnd_m, landmark.dStart_m) << "every dynamic landmark is exaggerated somewhere";
         EXPECT_EQ(landmark.id, landmark.building);
         EXPECT_GT(landmark.radius_m, 0.0);
         EXPECT_GT(landmark.height_m, 0.0);

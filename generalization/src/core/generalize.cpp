@@ -585,9 +585,9 @@ GeneralizedCity generalize(const CityModel& city, const GeneralizationOptions& o
         landmark.height_m = building.height_m;
         for (const Point2& vertex : building.footprint.outer)
             landmark.radius_m = std::max(landmark.radius_m, std::hypot(vertex.x - landmark.centre.x, vertex.y - landmark.centre.y));
-        landmark.dStart_m = options.dStart_m;
         // A landmark without neighbours at any level is the only one: its reference region is the city.
         landmark.dEnd_m = pick.dEnd_m > 0.0 ? pick.dEnd_m : frameDiagonal_m;
+        landmark.dStart_m = std::min(options.dStart_m, landmark.dEnd_m / kMinEndToStartRatio);
         landmark.topLevel = pick.topLevel;
         result.dynamicLandmarks.push_back(landmark);
     }

@@ -100,7 +100,7 @@ struct DynamicLandmark {
     double baseZ_m = 0.0;
     double height_m = 0.0;
     double radius_m = 0.0;   ///< radius of the footprint's enclosing circle about centre
-    double dStart_m = 0.0;
+    double dStart_m = 0.0;   ///< GeneralizationOptions::dStart_m, lowered for small reference regions
     double dEnd_m = 0.0;     ///< seed eq. 2 at the highest level where the landmark has neighbours
     int topLevel = 0;        ///< highest hierarchy level the landmark reaches
 };
@@ -120,9 +120,17 @@ using SalienceLess = std::function<bool(const Building& a, const Building& b)>;
 /// The default salience: height.
 bool lessTall(const Building& a, const Building& b);
 
+/// See GeneralizationOptions::dStart_m.
+inline constexpr double kMinEndToStartRatio = 4.0;
+
 struct GeneralizationOptions {
     double k = 2.0;                  ///< landmark if height > mean + k sigma of its cell
     int loas = 4;                    ///< LOA1 uses all streets; each next drops the lowest weight class
+    /// Where exaggeration starts (seed §5.1: 2500 m for all of Berlin's landmarks). A landmark whose
+    /// d_end (eq. 2) is less than kMinEndToStartRatio times this has a reference region too small
+    /// for it (a district, a small town): its d_start becomes d_end / kMinEndToStartRatio, so that
+    /// it is still exaggerated, up to 1 + (ratio - 1) / 4 = 1.75 times, over the outer three
+    /// quarters of its interval, instead of never.
     double dStart_m = 2500.0;
     int maxDynamicLandmarks = 10;
     double minCoverage = 0.3;        ///< cells sparser than this are shrunk to their built-up part
