@@ -25,14 +25,15 @@ include(CitywallDependencies)
 
 # The module dependency graph, written down once (leaves first):
 #   generalization -> (CGAL, Clipper, osmium, GDAL/PROJ, citygml, assimp)
-#   render         -> (nothing of ours; reads the baked scene file it defines)
+#   shaders        -> (nothing: the GLSL sources, embedded)
+#   render         -> shaders (reads the baked scene file it defines)
 #   tracking, calibration: their own issues
 #   app            -> generalization, render
 add_subdirectory(generalization)
+add_subdirectory(shaders)
 add_subdirectory(render)
 add_subdirectory(tracking)
 add_subdirectory(calibration)
-add_subdirectory(shaders)
 add_subdirectory(app)
 
 if(CW_BUILD_TESTS)

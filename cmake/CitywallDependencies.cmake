@@ -16,6 +16,14 @@ find_package(EXPAT REQUIRED)
 find_package(GEOS REQUIRED)
 pkg_check_modules(CLIPPER REQUIRED IMPORTED_TARGET polyclipping)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+# The renderer: GLFW for windows and input, libepoxy as the GL loader (no init call, and it
+# resolves core and extension entry points lazily for whichever context is current), OpenImageIO
+# for the frames it writes and the golden images it compares.
+find_package(glfw3 3.3 REQUIRED)
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+# Its CMake config insists on the command-line tools (openimageio-tools); pkg-config does not.
+pkg_check_modules(OPENIMAGEIO REQUIRED IMPORTED_TARGET OpenImageIO)
+find_package(OpenGL REQUIRED COMPONENTS OpenGL)
 
 # libosmium is header-only and ships no CMake config in Debian; this target carries what its
 # readers need (zlib for PBF blobs, bzip2, expat for .osm XML, threads for its decoder pool).

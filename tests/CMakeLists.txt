@@ -18,6 +18,8 @@ endfunction()
 
 add_subdirectory(headers)
 add_subdirectory(generalization)
+add_subdirectory(shaders)
 add_subdirectory(render)
+add_subdirectory(render_gl)
 add_subdirectory(app)
 add_subdirectory(bench)

@@ -8,7 +8,10 @@ set(cw_public_headers
   generalization/include/cw/generalization/import.h
   generalization/include/cw/generalization/polygon.h
   generalization/include/cw/generalization/synthetic.h
+  shaders/include/cw/shaders/ShaderLibrary.h
   render/include/cw/render/DynamicLandmarks.h
+  render/include/cw/render/GlWindow.h
+  render/include/cw/render/ImageFile.h
   render/include/cw/render/SceneFile.h
   render/include/cw/render/StereoViews.h
 )
@@ -21,5 +24,5 @@ foreach(header IN LISTS cw_public_headers)
   list(APPEND cw_header_sources ${source})
 endforeach()
 add_library(cw_headers_compile_alone OBJECT ${cw_header_sources})
-target_link_libraries(cw_headers_compile_alone PRIVATE cw::generalization cw::render)
+target_link_libraries(cw_headers_compile_alone PRIVATE cw::generalization cw::render cw::shaders)
 cw_set_warnings(cw_headers_compile_alone)

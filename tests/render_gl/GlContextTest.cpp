@@ -1,0 +1,51 @@
+#include <cw/render/GlWindow.h>
+#include <cw/render/ImageFile.h>
+#include <cw/shaders/ShaderLibrary.h>
+
+#include <gtest/gtest.h>
+
+#include "GlTestContext.h"
+
+TEST(GlContext, IsOpenGl45Core) {
+    CW_REQUIRE_GL();
+    std::string error;
+    const cw::render::GlWindow* window = cw::test::glTestWindow(error);
+    EXPECT_NE(window->glVersion().find("4."), std::string::npos) << window->glVersion();
+    EXPECT_FALSE(window->glRenderer().empty());
+}
+
+TEST(ImageFile, WritesAtomicallyAndReadsBack) {
+    const auto dir = cw::test::scratchDirectory("image_file");
+    cw::render::Image image;
+    image.width = 3;
+    image.height = 2;
+    image.channels = 3;
+    for (int i = 0; i < 18; ++i) image.pixels.push_back(static_cast<std::uint8_t>(i * 14));
+    std::string error;
+    ASSERT_TRUE(cw::render::writeImage(dir / "a.png", image, error)) << error;
+    const auto back = cw::render::readImage(dir / "a.png", error);
+    ASSERT_TRUE(back) << error;
+    EXPECT_EQ(back->pixels, image.pixels);
+    EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()), 1)
+        << "no temporary file left behind";
+    EXPECT_FALSE(cw::render::writeImage(dir / "missing-dir" / "b.png", image, error));
+    EXPECT_NE(error.find("b.png"), std::string::npos) << error;
+    EXPECT_FALSE(cw::render::readImage(dir / "none.png", error));
+}
+
+TEST(ImageFile, ComparesAndCountsPixelsAboveTheThreshold) {
+    cw::render::Image a;
+    a.width = 2;
+    a.height = 1;
+    a.channels = 3;
+    a.pixels = {10, 10, 10, 200, 200, 200};
+    cw::render::Image b = a;
+    b.pixels[3] = 100;
+    const auto diff = cw::render::compareImages(a, b, 8);
+    ASSERT_TRUE(diff);
+    EXPECT_EQ(diff->maxAbsolute, 100);
+    EXPECT_DOUBLE_EQ(diff->fractionAbove, 0.5);
+    EXPECT_EQ(diff->diff.pixels[3], 255);
+    b.width = 1;
+    EXPECT_FALSE(cw::render::compareImages(a, b, 8));
+}
