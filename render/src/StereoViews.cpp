@@ -115,7 +115,21 @@ EyeView offAxisView(const Screen& screen, const glm::dvec3& eye_wall_m, double n
     view.T_eye_wall = R_eye_wall * glm::translate(glm::dmat4(1.0), -eye_wall_m);
     view.eye_wall_m = eye_wall_m;
     view.eye = eye;
+    view.frustum = frustum;
     return view;
+}
+
+glm::dmat4 reversedZProjection(const Frustum& frustum) noexcept {
+    const double width = frustum.right_m - frustum.left_m;
+    const double height = frustum.top_m - frustum.bottom_m;
+    glm::dmat4 projection(0.0);  // GLM indexes [column][row]
+    projection[0][0] = 2.0 * frustum.near_m / width;
+    projection[1][1] = 2.0 * frustum.near_m / height;
+    projection[2][0] = (frustum.right_m + frustum.left_m) / width;
+    projection[2][1] = (frustum.top_m + frustum.bottom_m) / height;
+    projection[2][3] = -1.0;
+    projection[3][2] = frustum.near_m;
+    return projection;
 }
 
 glm::dmat4 viewOfCity(const EyeView& view, const glm::dmat4& T_wall_city) noexcept {

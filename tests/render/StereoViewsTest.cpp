@@ -360,3 +360,24 @@ TEST(StereoViews, GiantModeScalesTheCityNotTheWall) {
 }
 
 }  // namespace
+
+TEST(ReversedZProjection, MapsNearToOneInfinityToZeroAndKeepsTheOffAxisEdges) {
+    Frustum frustum;
+    frustum.left_m = -0.2;
+    frustum.right_m = 0.1;
+    frustum.bottom_m = -0.05;
+    frustum.top_m = 0.15;
+    frustum.near_m = 0.5;
+    const glm::dmat4 projection = reversedZProjection(frustum);
+    const auto ndc = [&](const glm::dvec3& p) {
+        const glm::dvec4 clip = projection * glm::dvec4(p, 1.0);
+        return glm::dvec3(clip) / clip.w;
+    };
+    EXPECT_NEAR(ndc({0.0, 0.0, -0.5}).z, 1.0, 1e-12);
+    EXPECT_NEAR(ndc({0.0, 0.0, -5.0}).z, 0.1, 1e-12);
+    EXPECT_LT(ndc({0.0, 0.0, -1e9}).z, 1e-8);
+    EXPECT_NEAR(ndc({-0.2, -0.05, -0.5}).x, -1.0, 1e-12);
+    EXPECT_NEAR(ndc({-0.2, -0.05, -0.5}).y, -1.0, 1e-12);
+    EXPECT_NEAR(ndc({0.2, 0.3, -1.0}).x, 1.0, 1e-12);   // right edge scaled to twice the near distance
+    EXPECT_NEAR(ndc({0.2, 0.3, -1.0}).y, 1.0, 1e-12);
+}

@@ -101,6 +101,7 @@ struct EyeView {
     glm::dmat4 T_eye_wall{1.0};
     glm::dvec3 eye_wall_m{0.0};  ///< the eye position, wall frame, metres
     Eye eye = Eye::Mono;
+    Frustum frustum;             ///< what `projection` was made from (reversedZProjection() takes it)
 };
 
 /// Kooima's off-axis frustum for `screen` seen from `eye_wall_m`; near_m and far_m are positive
@@ -111,6 +112,12 @@ Frustum offAxisFrustum(const Screen& screen, const glm::dvec3& eye_wall_m, doubl
 /// T_eye_wall = rotation into the screen basis * translation(-eye_wall_m).
 EyeView offAxisView(const Screen& screen, const glm::dvec3& eye_wall_m, double near_m, double far_m,
                     Eye eye = Eye::Mono) noexcept;
+
+/// The projection the renderer draws with: the same off-axis frustum with reversed Z for
+/// glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE): depth n / -z_eye, 1 at the near plane falling to 0
+/// at infinity (no far plane). Floating-point depth then keeps its precision from a giant's
+/// table-top view to the horizon of a city, where a [-1, 1] depth range loses it all near the far plane.
+glm::dmat4 reversedZProjection(const Frustum& frustum) noexcept;
 
 /// The view of the city: T_eye_city = T_eye_wall * T_wall_city, where T_wall_city is the
 /// navigation transform (rotation, translation, uniform scale). Clip = projection * T_eye_city * p_city.
