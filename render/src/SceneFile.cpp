@@ -7,6 +7,12 @@
 #include <functional>
 #include <type_traits>
 
+#include <cerrno>
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <zlib.h>
 
 namespace cw::render {
@@ -187,26 +193,41 @@ std::vector<std::byte> encodeScene(const SceneData& data) {
 }
 
 std::optional<SceneFile> SceneFile::open(const std::filesystem::path& path, std::string& error) {
-    std::ifstream stream(path, std::ios::binary | std::ios::ate);
-    if (!stream) {
-        error = path.string() + ": cannot open the scene file";
+    const int descriptor = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (descriptor < 0) {
+        error = path.string() + ": cannot open the scene file (" + std::strerror(errno) + ")";
         return std::nullopt;
     }
-    const std::streamsize size = stream.tellg();
-    if (size < 0) {
-        error = path.string() + ": cannot read the scene file";
+    struct stat status {};
+    if (::fstat(descriptor, &status) != 0 || !S_ISREG(status.st_mode)) {
+        ::close(descriptor);
+        error = path.string() + ": not a regular file";
         return std::nullopt;
     }
-    std::vector<std::byte> bytes(static_cast<std::size_t>(size));
-    stream.seekg(0);
-    if (!stream.read(reinterpret_cast<char*>(bytes.data()), size)) {
-        error = path.string() + ": cannot read the scene file";
+    const auto size = static_cast<std::size_t>(status.st_size);
+    if (size == 0) {
+        ::close(descriptor);
+        error = path.string() + ": not a citywall scene file (empty)";
         return std::nullopt;
     }
-    return fromBytes(std::move(bytes), path.string(), error);
+    void* mapping = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, descriptor, 0);
+    ::close(descriptor);  // the mapping keeps the file open
+    if (mapping == MAP_FAILED) {
+        error = path.string() + ": cannot map the scene file (" + std::strerror(errno) + ")";
+        return std::nullopt;
+    }
+    std::shared_ptr<const void> storage(mapping, [size](const void* address) { ::munmap(const_cast<void*>(address), size); });
+    return fromStorage(std::span(static_cast<const std::byte*>(mapping), size), std::move(storage), path.string(), error);
 }
 
 std::optional<SceneFile> SceneFile::fromBytes(std::vector<std::byte> bytes, std::string_view source, std::string& error) {
+    auto owned = std::make_shared<const std::vector<std::byte>>(std::move(bytes));
+    const std::span<const std::byte> view(*owned);
+    return fromStorage(view, std::move(owned), source, error);
+}
+
+std::optional<SceneFile> SceneFile::fromStorage(std::span<const std::byte> bytes, std::shared_ptr<const void> storage,
+                                                std::string_view source, std::string& error) {
     const auto fail = [&](const std::string& what) -> std::optional<SceneFile> {
         error = std::string(source) + ": " + what;
         return std::nullopt;
@@ -290,7 +311,7 @@ std::optional<SceneFile> SceneFile::fromBytes(std::vector<std::byte> bytes, std:
     }
 
     SceneFile file;
-    file.m_bytes = std::move(bytes);
+    file.m_storage = std::move(storage);
     file.m_sections = std::move(sections);
     return file;
 }

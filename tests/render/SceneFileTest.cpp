@@ -124,6 +124,26 @@ TEST(SceneFile, OpenReadsFromDiskAndNamesMissingFiles) {
     EXPECT_EQ(file->meshes().size(), 1u);
     EXPECT_FALSE(SceneFile::open(directory / "missing.cwscene", error));
     EXPECT_NE(error.find("missing.cwscene"), std::string::npos);
+    EXPECT_FALSE(SceneFile::open(directory, error)) << "a directory";
+    EXPECT_NE(error.find("regular file"), std::string::npos) << error;
+    std::ofstream(directory / "empty.cwscene").flush();
+    EXPECT_FALSE(SceneFile::open(directory / "empty.cwscene", error));
+    EXPECT_NE(error.find("empty.cwscene"), std::string::npos) << error;
+}
+
+TEST(SceneFile, AnOpenSceneSurvivesItsFileBeingReplaced) {
+    // preprocess renames a new file into place while a viewer may hold the old one mapped.
+    const auto directory = cw::test::scratchDirectory("SceneFile.Replace");
+    const auto path = directory / "scene.cwscene";
+    const std::vector<std::byte> bytes = encodeScene(smallScene());
+    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+    std::string error;
+    auto file = SceneFile::open(path, error);
+    ASSERT_TRUE(file) << error;
+    std::ofstream(directory / "new.cwscene", std::ios::binary) << "replacement";
+    std::filesystem::rename(directory / "new.cwscene", path);
+    EXPECT_EQ(file->vertices()[3].position_m[0], 3.0f);
+    EXPECT_EQ(file->crs(), "EPSG:32633");
 }
 
 TEST(SceneFile, NormalsAndFlagsPackIntoOneWord) {

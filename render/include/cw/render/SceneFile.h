@@ -194,7 +194,11 @@ public:
     SceneFile(SceneFile&&) noexcept;
     SceneFile& operator=(SceneFile&&) noexcept;
 
-    /// Reads and validates a file; on failure returns empty and sets error to one line naming the file.
+    /// Maps (read-only) and validates a file; on failure returns empty and sets error to one line
+    /// naming the file. Mapping instead of reading hands out the page cache's own pages: a large
+    /// city's file is not copied into fresh memory before it is uploaded, which costs as much as
+    /// the upload. A file replaced after open() (preprocess renames a new one into place) leaves
+    /// this mapping intact.
     static std::optional<SceneFile> open(const std::filesystem::path& path, std::string& error);
     /// Validates bytes already in memory (takes ownership); source names them in errors.
     static std::optional<SceneFile> fromBytes(std::vector<std::byte> bytes, std::string_view source,
@@ -217,7 +221,9 @@ public:
 private:
     struct Sections;
     SceneFile() = default;
-    std::vector<std::byte> m_bytes;
+    static std::optional<SceneFile> fromStorage(std::span<const std::byte> bytes, std::shared_ptr<const void> storage,
+                                                std::string_view source, std::string& error);
+    std::shared_ptr<const void> m_storage;  // owns the bytes the spans point into: a vector or a mapping
     std::unique_ptr<const Sections> m_sections;
 };
 
