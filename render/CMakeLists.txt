@@ -6,9 +6,26 @@ cw_add_module(render
     src/SceneFile.cpp
     src/DynamicLandmarks.cpp
     src/StereoViews.cpp
+    src/SceneLayout.cpp
+    src/FrustumCulling.cpp
+    src/Navigation.cpp
+    src/CameraPath.cpp
+    src/LoaSelection.cpp
     src/GlWindow.cpp
     src/ImageFile.cpp
     src/gl/GlProgram.cpp
+    src/passes/SsaoPass.cpp
+    src/passes/FxaaPass.cpp
+    src/passes/LegendOverlay.cpp
+    src/Effects.cpp
+    src/ShadowCascades.cpp
+    src/GpuScene.cpp
+    src/GBuffer.cpp
+    src/ShadowMaps.cpp
+    src/LightingPass.cpp
+    src/StereoComposer.cpp
+    src/GpuTimer.cpp
+    src/Renderer.cpp
   PUBLIC_DEPS glm::glm
-  PRIVATE_DEPS ZLIB::ZLIB cw::shaders glfw PkgConfig::EPOXY OpenGL::GL PkgConfig::OPENIMAGEIO
+  PRIVATE_DEPS ZLIB::ZLIB cw::shaders glfw PkgConfig::EPOXY OpenGL::GL PkgConfig::OPENIMAGEIO nlohmann_json::nlohmann_json PkgConfig::CAIRO
 )

@@ -14,6 +14,12 @@ set(cw_public_headers
   render/include/cw/render/ImageFile.h
   render/include/cw/render/SceneFile.h
   render/include/cw/render/StereoViews.h
+  render/include/cw/render/Renderer.h
+  render/include/cw/render/SceneLayout.h
+  render/include/cw/render/FrustumCulling.h
+  render/include/cw/render/Navigation.h
+  render/include/cw/render/CameraPath.h
+  render/include/cw/render/LoaSelection.h
 )
 set(cw_header_sources)
 foreach(header IN LISTS cw_public_headers)

@@ -3,5 +3,13 @@ cw_add_test_executable(cw_render_tests
     SceneFileTest.cpp
     DynamicLandmarksTest.cpp
     StereoViewsTest.cpp
+    SceneLayoutTest.cpp
+    NavigationTest.cpp
+    CameraPathTest.cpp
+    LoaSelectionTest.cpp
+    ShadowCascadesTest.cpp
+    EffectsTest.cpp
   DEPS cw::render
 )
+# ShadowCascadesTest tests the renderer's private cascade math (render/src/ShadowCascades.h).
+target_include_directories(cw_render_tests PRIVATE ${PROJECT_SOURCE_DIR}/render/src)

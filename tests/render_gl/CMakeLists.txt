@@ -3,5 +3,11 @@
 cw_add_test_executable(cw_render_gl_tests
   SOURCES
     GlContextTest.cpp
+    PassesTest.cpp
+    LandmarkDepictionTest.cpp
+    RendererTest.cpp
   DEPS cw::render cw::shaders
 )
+# PassesTest reaches the renderer's private passes (render/src), as generalization's tests do.
+target_include_directories(cw_render_gl_tests PRIVATE ${PROJECT_SOURCE_DIR}/render/src)
+target_link_libraries(cw_render_gl_tests PRIVATE PkgConfig::EPOXY)

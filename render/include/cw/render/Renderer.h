@@ -1,0 +1,157 @@
+#pragma once
+/// \file
+/// The deferred stereo renderer (seed 001 §5): a baked scene uploaded once as one vertex and one
+/// index buffer, culled per frame into a few glMultiDrawElementsIndirect calls, drawn per eye into a
+/// G-buffer (depth, albedo + specular level, normal, feature id), lit in one screen pass (sun with
+/// cascaded shadow maps, hemisphere ambient with SSAO, sky, fog), tone mapped, anti-aliased and
+/// composed for the stereo mode. Dynamic landmarks are scaled and displaced in the vertex shaders
+/// and the blocks around them clipped (seed 000 §5).
+///
+///     std::string error;
+///     auto renderer = Renderer::create(*scene, {.stereo = StereoMode::SideBySide, .width_px = 1920,
+///                                               .height_px = 1080}, error);
+///     if (!renderer) fail(error);
+///     FrameView view{.eyes = stereoViews(screen, head, ipd_m, StereoMode::SideBySide, 0.05, 1e4),
+///                    .T_wall_city = navigator.T_wall_city(head), .landmarks = layout.instances()};
+///     const FrameStats stats = renderer->render(view);
+///     renderer->present(window->framebufferSize().x, window->framebufferSize().y, false);
+///
+/// Every member needs the GL 4.5 core context that was current at create() to be current on the
+/// calling thread, and the renderer must be destroyed before that context. Not thread-safe.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include <cw/render/DynamicLandmarks.h>
+#include <cw/render/ImageFile.h>
+#include <cw/render/SceneFile.h>
+#include <cw/render/StereoViews.h>
+
+namespace cw::render {
+
+/// The switchable parts of the image; everything on is the full look, everything off is flat
+/// albedo lit by the sun and a hemisphere ambient (what golden-image tests compare).
+struct Effects {
+    bool shadows = true;  ///< cascaded sun shadow maps
+    bool ssao = true;     ///< screen-space ambient occlusion on the ambient term
+    bool sky = true;      ///< sky gradient with sun disc (off: one flat sky colour)
+    bool fog = true;      ///< exponential distance fog toward the sky colour
+    bool tonemap = true;  ///< ACES-fitted tone curve (off: clamp)
+    bool fxaa = true;     ///< FXAA 3.11 on the tone-mapped image
+    bool legend = true;   ///< "landmarks exaggerated" note per eye while a landmark is enlarged
+
+    friend bool operator==(const Effects&, const Effects&) = default;
+};
+
+/// "all", "none", or a comma list of names ("shadows,ssao,sky,fog,tonemap,fxaa,legend"). A list of
+/// plain names switches on just those; a list whose words all start with "-" switches those off
+/// from "all" ("-fxaa,-legend"); "all" or "none" may start a list that then adds or removes names
+/// ("none,sky,fog", "all,-ssao"). Spaces around words are ignored. std::nullopt and a one-line
+/// `error` naming the bad word and the accepted ones otherwise.
+std::optional<Effects> parseEffects(std::string_view text, std::string& error);
+
+/// The canonical text of `effects` that parseEffects() reads back: "all", "none", or the comma
+/// list of the names switched on, in the order of the struct.
+std::string toString(const Effects& effects);
+
+/// Fixed at Renderer::create() (only the size changes later, through resize()).
+struct RendererSettings {
+    StereoMode stereo = StereoMode::Mono;
+    int width_px = 1280;   ///< the composed output (whole window; both eyes in side-by-side), > 0
+    int height_px = 720;
+    Effects effects;
+    int shadowMapSize_px = 2048;  ///< edge of each cascade's square map, 256 to 8192
+    int shadowCascades = 2;       ///< 2 to 4 (values outside are clamped)
+    glm::dvec3 sunDirection_city{-0.4, -0.6, 0.7};  ///< toward the sun, city frame; normalised inside
+};
+
+/// What one frame shows.
+struct FrameView {
+    /// From stereoViews(): one for Mono, Left then Right otherwise (Anaglyph, QuadBuffer,
+    /// SideBySide, TopBottom). Each eye is drawn with reversedZProjection(eye.frustum) and
+    /// viewOfCity(eye, T_wall_city) at its eyeViewport() size.
+    std::vector<EyeView> eyes;
+    glm::dmat4 T_wall_city{1.0};            ///< navigation (rotation, translation, uniform scale)
+    std::uint32_t loaFrom = 1, loaTo = 1;   ///< LOA levels (1-based) shown; equal when not blending
+    /// 0: only loaFrom, 1: only loaTo; in between a screen-door (4x4 Bayer) cross-fade in the
+    /// G-buffer pass: no sorting, no pop. Shadows follow the nearer of the two.
+    float loaBlend = 0.0f;
+    /// This frame's LandmarkLayout::instances(), in scene.dynamicLandmarks() order; empty draws
+    /// every landmark unscaled. At most kMaxDynamicLandmarks are used.
+    std::span<const LandmarkInstance> landmarks;
+    double legendMaxScale = 1.0;            ///< the legend shows "... up to 1.6x" while above 1
+};
+
+/// Dynamic landmarks the shaders scale (the seed limits them to ten); later ones stay unscaled.
+inline constexpr std::size_t kMaxDynamicLandmarks = 64;
+
+/// What render() did. Draw calls and triangles count geometry only (G-buffer and shadow passes);
+/// a glMultiDrawElementsIndirect is one draw call however many commands it holds.
+struct FrameStats {
+    std::uint32_t drawCalls = 0;       ///< gbufferDrawCalls + shadowDrawCalls
+    std::uint32_t triangles = 0;       ///< gbufferTriangles + shadowTriangles
+    std::uint32_t nodesVisible = 0;    ///< layout clusters drawn in the G-buffer (summed over LOAs)
+    std::uint32_t nodesCulled = 0;     ///< layout clusters of the shown LOAs culled for every eye
+    double cpu_ms = 0;                 ///< wall time of render() on the calling thread
+    double gpu_ms = 0;                 ///< GL_TIME_ELAPSED of a recent frame (read without waiting), 0 if none yet
+    std::uint32_t gbufferDrawCalls = 0;
+    std::uint32_t shadowDrawCalls = 0;
+    std::uint32_t gbufferTriangles = 0;  ///< all eyes, ground plane included
+    std::uint32_t shadowTriangles = 0;   ///< all cascades
+    std::uint32_t shadowCascades = 0;    ///< cascades drawn (0 with shadows off)
+};
+
+/// The deferred stereo renderer of one scene; see the file comment.
+class Renderer {
+public:
+    /// Builds the scene's draw layout, uploads it (the SceneFile may be destroyed afterwards),
+    /// compiles the programs of settings.effects and allocates the targets. Needs a current GL 4.5
+    /// core context. nullptr and `error` on failure: one line for bad settings or a scene too large
+    /// for 32-bit indices; for a shader that does not compile, a first line naming it followed by
+    /// the compiler's log (file:line).
+    static std::unique_ptr<Renderer> create(const SceneFile& scene, const RendererSettings& settings,
+                                            std::string& error);
+    ~Renderer();
+    Renderer(const Renderer&) = delete;
+    Renderer& operator=(const Renderer&) = delete;
+
+    /// Draws one frame into the renderer's own composed RGBA8 target of width_px x height_px
+    /// (sRGB-encoded colour). Leaves the default framebuffer untouched; see present().
+    FrameStats render(const FrameView& view) noexcept;
+
+    /// Copies the composed image onto the default framebuffer, scaled to the window. quadBuffer:
+    /// the left eye goes to GL_BACK_LEFT and the right eye to GL_BACK_RIGHT (in QuadBuffer mode;
+    /// other modes put their composed image into both); otherwise to GL_BACK.
+    void present(int windowWidth_px, int windowHeight_px, bool quadBuffer) noexcept;
+
+    /// The composed image as RGB, 8 bits, top row first (what PNG frames are made of). QuadBuffer
+    /// mode gives the left eye. Waits for the GPU.
+    Image readComposed() const;
+
+    /// A new composed size (> 0); targets are reallocated at the next render().
+    void resize(int width_px, int height_px);
+
+    const RendererSettings& settings() const noexcept;
+
+    /// The ground height under city (x, y), metres: 0 (no terrain yet).
+    double groundHeight(double x_m, double y_m) const noexcept;
+
+    /// The centre and half diagonal of the scene's baked bounds, city frame, metres (a default
+    /// camera); an empty scene gives the origin and 100 m.
+    glm::dvec3 sceneCentre_m() const noexcept;
+    double sceneRadius_m() const noexcept;
+
+private:
+    struct Impl;
+    explicit Renderer(std::unique_ptr<Impl> impl) noexcept;
+    std::unique_ptr<Impl> m_impl;
+};
+
+}  // namespace cw::render

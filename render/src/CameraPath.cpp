@@ -1,0 +1,231 @@
+#include <cw/render/CameraPath.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+namespace cw::render {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDegToRad = kPi / 180.0;
+
+// Into (-pi, pi].
+double wrapAngle(double angle_rad) noexcept {
+    double wrapped = std::remainder(angle_rad, 2.0 * kPi);
+    if (wrapped <= -kPi) wrapped += 2.0 * kPi;
+    return wrapped;
+}
+
+bool isFinite(const glm::dvec3& v) noexcept { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+std::string keyLabel(std::size_t index) { return "keys[" + std::to_string(index) + "]"; }
+
+// Hermite tangents for values v at times t: Catmull-Rom inside, one-sided at the ends.
+template <typename T>
+std::vector<T> hermiteTangents(const std::vector<double>& t_s, const std::vector<T>& v) {
+    const std::size_t n = v.size();
+    std::vector<T> tangents(n, T(0.0));
+    if (n < 2) return tangents;
+    tangents.front() = (v[1] - v[0]) / (t_s[1] - t_s[0]);
+    tangents.back() = (v[n - 1] - v[n - 2]) / (t_s[n - 1] - t_s[n - 2]);
+    for (std::size_t i = 1; i + 1 < n; ++i) tangents[i] = (v[i + 1] - v[i - 1]) / (t_s[i + 1] - t_s[i - 1]);
+    return tangents;
+}
+
+template <typename T>
+T hermite(const T& p0, const T& m0, const T& p1, const T& m1, double h_s, double s) noexcept {
+    const double s2 = s * s;
+    const double s3 = s2 * s;
+    const double h00 = 2.0 * s3 - 3.0 * s2 + 1.0;
+    const double h10 = s3 - 2.0 * s2 + s;
+    const double h01 = -2.0 * s3 + 3.0 * s2;
+    const double h11 = s3 - s2;
+    return h00 * p0 + (h10 * h_s) * m0 + h01 * p1 + (h11 * h_s) * m1;
+}
+
+// A finite number field of a key object; appends a message to `error` and returns nullopt if not.
+std::optional<double> numberField(const nlohmann::json& key, const char* name, const std::string& label,
+                                  std::string& error) {
+    const auto it = key.find(name);
+    if (it == key.end()) {
+        error = label + ": missing \"" + name + "\"";
+        return std::nullopt;
+    }
+    if (!it->is_number()) {
+        error = label + ": \"" + name + "\" is not a number";
+        return std::nullopt;
+    }
+    const double value = it->get<double>();
+    if (!std::isfinite(value)) {
+        error = label + ": \"" + name + "\" is not finite";
+        return std::nullopt;
+    }
+    return value;
+}
+
+}  // namespace
+
+std::optional<CameraPath> CameraPath::create(std::vector<CameraKey> keys, std::string& error) {
+    if (keys.empty()) {
+        error = "camera path has no keys";
+        return std::nullopt;
+    }
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+        const CameraKey& key = keys[i];
+        const char* field = !std::isfinite(key.t_s)                 ? "t"
+                            : !isFinite(key.pose.position_city_m) ? "position"
+                            : !std::isfinite(key.pose.yaw_rad)    ? "yaw"
+                            : !std::isfinite(key.pose.pitch_rad)  ? "pitch"
+                                                                  : nullptr;
+        if (field) {
+            error = keyLabel(i) + ": " + field + " is not finite";
+            return std::nullopt;
+        }
+        if (i > 0 && !(key.t_s > keys[i - 1].t_s)) {
+            char buffer[128];
+            std::snprintf(buffer, sizeof buffer, ": t = %.9g s is not after %s's t = %.9g s (t must increase)",
+                          key.t_s, keyLabel(i - 1).c_str(), keys[i - 1].t_s);
+            error = keyLabel(i) + buffer;
+            return std::nullopt;
+        }
+    }
+
+    CameraPath path;
+    const std::size_t n = keys.size();
+    std::vector<double> t_s(n);
+    std::vector<glm::dvec3> position_m(n);
+    std::vector<double> pitch_rad(n);
+    path.m_unwrappedYaw_rad.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        CameraKey& key = keys[i];
+        key.pose.pitch_rad = std::clamp(key.pose.pitch_rad, -kMaxPitch_rad, kMaxPitch_rad);
+        key.pose.yaw_rad = wrapAngle(key.pose.yaw_rad);
+        t_s[i] = key.t_s;
+        position_m[i] = key.pose.position_city_m;
+        pitch_rad[i] = key.pose.pitch_rad;
+        // Each key's yaw taken the shorter way round from the previous one, so the spline never
+        // turns the long way (350 -> 10 degrees through 0).
+        path.m_unwrappedYaw_rad[i] = i == 0 ? key.pose.yaw_rad
+                                            : path.m_unwrappedYaw_rad[i - 1] +
+                                                  wrapAngle(key.pose.yaw_rad - path.m_unwrappedYaw_rad[i - 1]);
+    }
+    path.m_positionTangent_mps = hermiteTangents(t_s, position_m);
+    path.m_yawTangent_radps = hermiteTangents(t_s, path.m_unwrappedYaw_rad);
+    path.m_pitchTangent_radps = hermiteTangents(t_s, pitch_rad);
+    path.m_keys = std::move(keys);
+    return path;
+}
+
+CameraPose CameraPath::at(double t_s) const noexcept {
+    if (!std::isfinite(t_s) || t_s <= m_keys.front().t_s) return m_keys.front().pose;
+    if (t_s >= m_keys.back().t_s) return m_keys.back().pose;
+    // The segment [i, i + 1] with t[i] <= t_s < t[i + 1]; at a key's own time s = 0 returns it exactly.
+    const auto next = std::upper_bound(m_keys.begin(), m_keys.end(), t_s,
+                                       [](double t, const CameraKey& key) { return t < key.t_s; });
+    const std::size_t i = static_cast<std::size_t>(next - m_keys.begin()) - 1;
+    const CameraKey& k0 = m_keys[i];
+    const CameraKey& k1 = m_keys[i + 1];
+    const double h_s = k1.t_s - k0.t_s;
+    const double s = (t_s - k0.t_s) / h_s;
+    CameraPose pose;
+    pose.position_city_m = hermite(k0.pose.position_city_m, m_positionTangent_mps[i], k1.pose.position_city_m,
+                                   m_positionTangent_mps[i + 1], h_s, s);
+    pose.yaw_rad = wrapAngle(hermite(m_unwrappedYaw_rad[i], m_yawTangent_radps[i], m_unwrappedYaw_rad[i + 1],
+                                     m_yawTangent_radps[i + 1], h_s, s));
+    pose.pitch_rad = std::clamp(hermite(k0.pose.pitch_rad, m_pitchTangent_radps[i], k1.pose.pitch_rad,
+                                        m_pitchTangent_radps[i + 1], h_s, s),
+                                -kMaxPitch_rad, kMaxPitch_rad);
+    return pose;
+}
+
+std::optional<CameraPath> loadCameraPath(const std::filesystem::path& file, std::string& error) {
+    const std::string name = file.string();
+    std::ifstream stream(file, std::ios::binary);
+    if (!stream) {
+        error = name + ": cannot open camera path file";
+        return std::nullopt;
+    }
+    std::ostringstream text;
+    text << stream.rdbuf();
+
+    nlohmann::json document;
+    try {
+        document = nlohmann::json::parse(text.str());
+    } catch (const nlohmann::json::exception& e) {
+        // e.what() is one line: "[json.exception.parse_error.101] parse error at line 3, column 5: ...".
+        error = name + ": not valid JSON: " + e.what();
+        return std::nullopt;
+    }
+    if (!document.is_object()) {
+        error = name + ": expected a JSON object with a \"keys\" array";
+        return std::nullopt;
+    }
+    const auto keysIt = document.find("keys");
+    if (keysIt == document.end() || !keysIt->is_array()) {
+        error = name + ": missing \"keys\" array";
+        return std::nullopt;
+    }
+    if (keysIt->empty()) {
+        error = name + ": \"keys\" is empty";
+        return std::nullopt;
+    }
+
+    std::vector<CameraKey> keys;
+    keys.reserve(keysIt->size());
+    std::string fieldError;
+    for (std::size_t i = 0; i < keysIt->size(); ++i) {
+        const nlohmann::json& entry = (*keysIt)[i];
+        const std::string label = keyLabel(i);
+        if (!entry.is_object()) {
+            error = name + ": " + label + " is not an object";
+            return std::nullopt;
+        }
+        const std::optional<double> t_s = numberField(entry, "t", label, fieldError);
+        if (!t_s) {
+            error = name + ": " + fieldError;
+            return std::nullopt;
+        }
+        const auto positionIt = entry.find("position");
+        if (positionIt == entry.end()) {
+            error = name + ": " + label + ": missing \"position\"";
+            return std::nullopt;
+        }
+        if (!positionIt->is_array() || positionIt->size() != 3 ||
+            !std::all_of(positionIt->begin(), positionIt->end(), [](const nlohmann::json& v) { return v.is_number(); })) {
+            error = name + ": " + label + ": \"position\" is not an array of three numbers [x, y, z]";
+            return std::nullopt;
+        }
+        CameraKey key;
+        key.t_s = *t_s;
+        key.pose.position_city_m = {(*positionIt)[0].get<double>(), (*positionIt)[1].get<double>(),
+                                    (*positionIt)[2].get<double>()};
+        if (!isFinite(key.pose.position_city_m)) {
+            error = name + ": " + label + ": \"position\" is not finite";
+            return std::nullopt;
+        }
+        const std::optional<double> yaw_deg = numberField(entry, "yaw_deg", label, fieldError);
+        if (!yaw_deg) {
+            error = name + ": " + fieldError;
+            return std::nullopt;
+        }
+        const std::optional<double> pitch_deg = numberField(entry, "pitch_deg", label, fieldError);
+        if (!pitch_deg) {
+            error = name + ": " + fieldError;
+            return std::nullopt;
+        }
+        key.pose.yaw_rad = *yaw_deg * kDegToRad;
+        key.pose.pitch_rad = *pitch_deg * kDegToRad;
+        keys.push_back(key);
+    }
+    std::optional<CameraPath> path = CameraPath::create(std::move(keys), fieldError);
+    if (!path) error = name + ": " + fieldError;
+    return path;
+}
+
+}  // namespace cw::render

@@ -1,0 +1,113 @@
+#pragma once
+/// \file
+/// The scene on the GPU: one vertex buffer (SceneVertex unchanged), one index buffer (SceneLayout's
+/// reordered indices), one vertex array, the material buffer read at baseInstance, the ground plane
+/// (four vertices of its own), the dynamic landmark uniform blocks, and the per-frame indirect
+/// command buffer every geometry pass draws from.
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <glm/vec4.hpp>
+
+#include <cw/render/DynamicLandmarks.h>
+#include <cw/render/SceneFile.h>
+#include <cw/render/SceneLayout.h>
+
+#include "gl/GlObjects.h"
+
+namespace cw::render::detail {
+
+/// The renderer's own material after SceneLayout's seven: the ground plane.
+inline constexpr std::uint32_t kMaterialGround = 7;
+inline constexpr std::uint32_t kMaterialCount = 8;
+
+/// Bit (1 << material) sets of materials.
+using MaterialMask = std::uint32_t;
+inline constexpr MaterialMask kAllMaterials = (1u << kMaterialCount) - 1u;
+/// What the landmark clip zones cut (landmarks.glsl clippedMaterial()): drawn double-sided while
+/// a zone is active, so their cut-open insides show.
+inline constexpr MaterialMask kClippedMaterials = (1u << static_cast<std::uint32_t>(Material::Block)) |
+                                                  (1u << static_cast<std::uint32_t>(Material::Cell)) |
+                                                  (1u << static_cast<std::uint32_t>(Material::Building));
+/// Flat materials that cast no shadow worth drawing.
+inline constexpr MaterialMask kFlatMaterials = (1u << static_cast<std::uint32_t>(Material::Road)) |
+                                               (1u << static_cast<std::uint32_t>(Material::Water));
+
+/// A range of this frame's commands: one glMultiDrawElementsIndirect.
+struct DrawRange {
+    std::uint32_t first = 0;
+    std::uint32_t count = 0;
+    std::uint64_t triangles = 0;
+    bool empty() const noexcept { return count == 0; }
+};
+
+class GpuScene {
+public:
+    /// Builds the layout and uploads everything; std::nullopt and a one-line error when the
+    /// scene does not fit (more vertices than 32-bit indices reach).
+    static std::optional<GpuScene> create(const SceneFile& scene, std::string& error);
+
+    const SceneLayout& layout() const noexcept { return m_layout; }
+    /// The scene's baked bounds (city frame); empty for a scene with nothing to draw.
+    const Aabb& bounds() const noexcept { return m_bounds; }
+    /// The bounds of what may cast shadows in `level`: cull bounds, which include the room a dynamic
+    /// landmark may grow into.
+    Aabb casterBounds(std::uint32_t level) const noexcept;
+
+    /// Uploads this frame's landmark instances (at most kMaxDynamicLandmarks; empty: none scaled)
+    /// and the clip circles of the enlarged ones.
+    void setLandmarks(std::span<const LandmarkInstance> instances) noexcept;
+    /// Whether a landmark is enlarged this frame, so the clip zones cut something.
+    bool clipping() const noexcept { return m_clipCircles > 0; }
+
+    /// Starts a frame's command list.
+    void beginCommands() noexcept { m_commands.clear(); }
+    /// Appends culled commands (cullLoa()) to the frame's list, cluster by cluster, keeping those
+    /// of `materials`. While a clip zone is active, the clusters of clipped materials that reach
+    /// into one go to `clipped` (to be drawn with a discarding program: only they pay for it), all
+    /// others to `plain`. With `sortFrom_city_m`, each range is ordered front to back from that
+    /// point, so the depth test rejects hidden fragments before they are shaded; without, index
+    /// order is kept. Neighbouring clusters that stay neighbours are merged into one command.
+    void addCommands(std::span<const DrawCommand> commands, MaterialMask materials, const glm::vec3* sortFrom_city_m,
+                     DrawRange& plain, DrawRange& clipped);
+    /// Uploads the frame's command list (one orphaning upload per frame).
+    void uploadCommands() noexcept;
+
+    /// Binds the vertex array, the landmark block and the indirect buffer for the geometry passes.
+    void bind() const noexcept;
+    /// One glMultiDrawElementsIndirect of an uploaded range (nothing for an empty one).
+    void draw(const DrawRange& range) const noexcept;
+    /// The ground plane (two triangles) with one instanced draw, through its own vertex array
+    /// (the scene's is bound again afterwards).
+    void drawGround() const noexcept;
+
+private:
+    GpuScene() = default;
+
+    SceneLayout m_layout;
+    Aabb m_bounds;
+    gl::Buffer m_vertices;
+    gl::Buffer m_indices;
+    gl::Buffer m_materials;
+    gl::Buffer m_landmarkBlock;        // per frame: instances and clip circles
+    gl::Buffer m_landmarkCentreBlock;  // once: base centres
+    gl::Buffer m_indirect;
+    gl::VertexArray m_vertexArray;
+    gl::Buffer m_groundVertices;
+    gl::Buffer m_groundIndices;
+    gl::VertexArray m_groundVertexArray;
+    std::size_t m_landmarkCount = 0;           // dynamic landmarks the shaders know (at most kMaxDynamicLandmarks)
+    std::vector<std::byte> m_landmarkScratch;  // the per-frame uniform block as uploaded
+    std::uint32_t m_clipCircles = 0;
+    std::vector<glm::vec3> m_circles_m;  // this frame's clip zones: centre xy, radius
+    std::vector<DrawCommand> m_commands;
+    std::vector<std::pair<float, DrawCommand>> m_sortScratch[2];
+    std::size_t m_indirectCapacity = 0;
+};
+
+}  // namespace cw::render::detail

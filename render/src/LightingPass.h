@@ -1,0 +1,73 @@
+#pragma once
+/// \file
+/// The deferred lighting of one eye (lighting.frag.glsl): G-buffer in, RGBA16F linear colour out.
+/// One program, compiled for the effects chosen at creation.
+
+#include <array>
+#include <optional>
+#include <string>
+
+#include <glm/glm.hpp>
+
+#include <cw/render/Renderer.h>
+
+#include "GBuffer.h"
+#include "gl/GlObjects.h"
+
+namespace cw::render::detail {
+
+inline constexpr int kMaxShadowCascades = 4;
+
+/// Everything lighting.frag.glsl needs of one eye and frame. View space is the eye frame (wall
+/// metres); the shadow matrices map it to each cascade map's [0, 1]^3.
+struct LightingInputs {
+    /// The reversed-Z projection's view ray: x / -z = (ndc.x + ray.z) * ray.x, y / -z = (ndc.y + ray.w) * ray.y.
+    glm::vec4 ray{1.0f, 1.0f, 0.0f, 0.0f};
+    float near_view = 1.0f;  ///< depth = near_view / -z_view
+    glm::mat3 cityFromView{1.0f};  ///< rotation only
+    glm::vec3 sun_view{0.0f, 0.0f, 1.0f};
+    glm::vec3 up_view{0.0f, 1.0f, 0.0f};
+    glm::vec3 sun_city{0.0f, 0.0f, 1.0f};
+    float cityPerView = 1.0f;
+    float fogDensity_perCity_m = 0.0f;
+    GLuint aoTexture = 0;      ///< R8, 1 = unoccluded (with SSAO)
+    GLuint shadowTexture = 0;  ///< the cascades (with shadows)
+    int shadowMapSize_px = 1;
+    std::array<glm::mat4, kMaxShadowCascades> shadowFromView{};
+    std::array<float, kMaxShadowCascades> shadowNormalOffset_view{};
+    float shadowFadeStart_view = 0.0f;
+    float shadowFadeEnd_view = 0.0f;
+};
+
+class LightingPass {
+public:
+    /// `effects` picks the variant (shadows, ssao, sky, fog); `cascades` is the shadow layers.
+    static std::optional<LightingPass> create(const Effects& effects, int cascades, std::string& error);
+
+    /// Lights `gbuffer` into its HDR target.
+    void run(const GBuffer& gbuffer, const LightingInputs& inputs) const noexcept;
+
+private:
+    LightingPass() = default;
+    gl::Program m_program;
+    gl::VertexArray m_emptyVertexArray;
+    Effects m_effects;
+    int m_cascades = 0;
+};
+
+/// Tone mapping (tonemap.frag.glsl): RGBA16F linear to RGBA8 sRGB-encoded, into the bound
+/// framebuffer's viewport, one texel per pixel.
+class TonemapPass {
+public:
+    static std::optional<TonemapPass> create(bool tonemap, std::string& error);
+
+    /// Draws `hdrTexture` over the current viewport, whose lower-left corner is origin_px.
+    void run(GLuint hdrTexture, glm::ivec2 origin_px) const noexcept;
+
+private:
+    TonemapPass() = default;
+    gl::Program m_program;
+    gl::VertexArray m_emptyVertexArray;
+};
+
+}  // namespace cw::render::detail

@@ -1,0 +1,531 @@
+#include <cw/render/Renderer.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include <epoxy/gl.h>
+#include <glm/gtc/type_ptr.hpp>
+
+#include <cw/render/FrustumCulling.h>
+
+#include "GBuffer.h"
+#include "GpuScene.h"
+#include "GpuTimer.h"
+#include "LightingPass.h"
+#include "ShadowCascades.h"
+#include "ShadowMaps.h"
+#include "StereoComposer.h"
+#include "gl/GlProgram.h"
+#include "passes/FxaaPass.h"
+#include "passes/LegendOverlay.h"
+#include "passes/SsaoPass.h"
+
+namespace cw::render {
+namespace {
+
+using detail::DrawRange;
+using detail::GBuffer;
+using detail::GpuScene;
+
+// G-buffer program uniform locations (gbuffer.vert.glsl / gbuffer.frag.glsl).
+constexpr GLint kClipFromCity = 0;
+constexpr GLint kViewFromCityNormal = 1;
+constexpr GLint kDitherMode = 2;
+constexpr GLint kLoaBlend = 3;
+constexpr GLint kClip = 4;
+
+// The sun's shadow reaches three times the camera height (see shadowDistance_m); the first split
+// starts at a fifth of the height, nearer than which a view rarely shows ground.
+constexpr double kShadowNearPerHeight = 0.2;
+// Cascade split blend between logarithmic (1) and uniform (0).
+constexpr double kShadowSplitLambda = 0.7;
+// Normal offset of shadow lookups, in texels of the cascade.
+constexpr double kShadowNormalOffset_texels = 1.5;
+// The SSAO radius in city metres: a storey.
+constexpr double kSsaoRadius_m = 3.0;
+// Fog: 1 - exp(-0.3) = 26 % at one scene radius, 45 % at two (the far edge of a default view).
+constexpr double kFogOpticalDepthPerRadius = 0.3;
+// The legend shows while a landmark is enlarged by more than this.
+constexpr double kLegendMinScale = 1.005;
+
+/// One eye's targets; eyes of one size share them (drawn one after the other).
+struct EyeTargets {
+    GBuffer gbuffer;
+    std::optional<passes::SsaoPass> ssao;
+};
+
+/// What one LOA contributes to the G-buffer pass of a frame.
+struct LoaPass {
+    std::uint32_t level = 1;
+    int ditherMode = 0;       // gbuffer.frag.glsl uDitherMode
+    DrawRange singleSided;    // back faces culled, no clip zone reached
+    DrawRange doubleSided;    // clusters of clipped materials reaching into a clip zone
+};
+
+struct EyeFrame {
+    Eye eye = Eye::Mono;
+    const EyeView* view = nullptr;
+    glm::dmat4 T_eye_city{1.0};
+    glm::dmat4 projection{1.0};
+    glm::dmat4 clip_city{1.0};
+    double scale = 1.0;  // wall metres per city metre
+};
+
+glm::mat3 rotationOf(const glm::dmat4& T, double scale) { return glm::mat3(glm::dmat3(T) / scale); }
+
+}  // namespace
+
+struct Renderer::Impl {
+    RendererSettings settings;
+    GpuScene scene;
+    detail::LightingPass lighting;
+    detail::TonemapPass tonemap;
+    detail::StereoComposer composer;
+    std::optional<detail::ShadowMaps> shadowMaps;
+    std::optional<passes::FxaaPass> fxaa;
+    std::optional<passes::LegendOverlay> legend;
+    gl::Program gbufferProgram;
+    gl::Program gbufferDiscardProgram;
+    std::vector<std::unique_ptr<EyeTargets>> targets;
+    detail::GpuTimer timer;
+    glm::dvec3 sun_city{0.0, 0.0, 1.0};
+    double fogDensity_perCity_m = 0.0;
+    std::string legendText;
+    // Per-frame scratch, kept so that a frame allocates nothing once warm.
+    std::vector<DrawCommand> culled;
+    std::vector<EyeFrame> eyes;
+    std::vector<glm::dmat4> clips;
+    std::vector<LoaPass> loaPasses;
+    std::vector<DrawRange> shadowRanges;         // per cascade: without clip zones
+    std::vector<DrawRange> shadowClippedRanges;  // per cascade: clusters reaching into a clip zone
+    std::vector<glm::dmat4> shadowClips;
+    std::vector<detail::ShadowCascade> cascades;
+    std::vector<detail::CascadeEye> cascadeEyes;
+    // What the shadow maps hold: they are drawn again only when one of these changes.
+    bool shadowsReused = false;
+    bool shadowsValid = false;
+    std::vector<glm::dmat4> drawnShadowClips;
+    std::uint32_t drawnShadowLevel = 0;
+    std::vector<LandmarkInstance> drawnLandmarks;
+
+    Impl(RendererSettings settings_, GpuScene scene_, detail::LightingPass lighting_, detail::TonemapPass tonemap_,
+         detail::StereoComposer composer_)
+        : settings(std::move(settings_)), scene(std::move(scene_)), lighting(std::move(lighting_)),
+          tonemap(std::move(tonemap_)), composer(std::move(composer_)) {}
+
+    bool allocateTargets(std::string& error);
+    double prepareShadows(const FrameView& view, const glm::dvec3& head_city, std::uint32_t level);
+    EyeTargets& targetsFor(const Viewport& viewport);
+    void drawGeometry(const EyeFrame& eye, FrameStats& stats);
+    void finishEye(const EyeFrame& eye, EyeTargets& targets, std::span<const detail::ShadowCascade> cascades,
+                   double shadowFar_m, const FrameView& view);
+};
+
+bool Renderer::Impl::allocateTargets(std::string& error) {
+    std::vector<Viewport> sizes;
+    for (const Eye eye : eyesOf(settings.stereo)) {
+        const Viewport viewport = eyeViewport(settings.stereo, eye, settings.width_px, settings.height_px);
+        const bool known = std::any_of(sizes.begin(), sizes.end(), [&](const Viewport& size) {
+            return size.width_px == viewport.width_px && size.height_px == viewport.height_px;
+        });
+        if (!known) sizes.push_back(viewport);
+    }
+    targets.clear();
+    for (const Viewport& size : sizes) {
+        auto eyeTargets =
+            std::make_unique<EyeTargets>(EyeTargets{GBuffer(size.width_px, size.height_px), std::nullopt});
+        if (settings.effects.ssao) {
+            eyeTargets->ssao = passes::SsaoPass::create(error);
+            if (!eyeTargets->ssao) return false;
+            eyeTargets->ssao->resize(size.width_px, size.height_px);
+        }
+        targets.push_back(std::move(eyeTargets));
+    }
+    return true;
+}
+
+EyeTargets& Renderer::Impl::targetsFor(const Viewport& viewport) {
+    for (const auto& eyeTargets : targets)
+        if (eyeTargets->gbuffer.width_px() == viewport.width_px &&
+            eyeTargets->gbuffer.height_px() == viewport.height_px)
+            return *eyeTargets;
+    return *targets.front();  // unreachable: allocateTargets() made one per eye size
+}
+
+std::unique_ptr<Renderer> Renderer::create(const SceneFile& scene, const RendererSettings& settingsIn,
+                                           std::string& error) {
+    RendererSettings settings = settingsIn;
+    if (settings.width_px <= 0 || settings.height_px <= 0) {
+        error = "renderer: output size " + std::to_string(settings.width_px) + "x" +
+                std::to_string(settings.height_px) + " is not positive";
+        return nullptr;
+    }
+    if ((settings.stereo == StereoMode::SideBySide && settings.width_px < 2) ||
+        (settings.stereo == StereoMode::TopBottom && settings.height_px < 2)) {
+        error = "renderer: output size " + std::to_string(settings.width_px) + "x" +
+                std::to_string(settings.height_px) + " is too small to split between two eyes";
+        return nullptr;
+    }
+    if (settings.shadowMapSize_px < 256 || settings.shadowMapSize_px > 8192) {
+        error = "renderer: shadow map size " + std::to_string(settings.shadowMapSize_px) + " is outside 256 to 8192";
+        return nullptr;
+    }
+    const glm::dvec3 sun = settings.sunDirection_city;
+    if (!(glm::length(sun) > 0.0) || !std::isfinite(sun.x + sun.y + sun.z)) {
+        error = "renderer: the sun direction is zero or not finite";
+        return nullptr;
+    }
+    settings.shadowCascades = std::clamp(settings.shadowCascades, 2, detail::kMaxShadowCascades);
+
+    auto gpuScene = GpuScene::create(scene, error);
+    if (!gpuScene) return nullptr;
+    auto lighting = detail::LightingPass::create(settings.effects, settings.shadowCascades, error);
+    if (!lighting) return nullptr;
+    auto tonemap = detail::TonemapPass::create(settings.effects.tonemap, error);
+    if (!tonemap) return nullptr;
+    auto composer = detail::StereoComposer::create(settings.stereo, settings.width_px, settings.height_px, error);
+    if (!composer) return nullptr;
+    auto impl = std::make_unique<Impl>(settings, std::move(*gpuScene), std::move(*lighting), std::move(*tonemap),
+                                       std::move(*composer));
+
+    auto gbuffer = gl::buildProgram("gbuffer.vert.glsl", "gbuffer.frag.glsl", {}, error);
+    if (!gbuffer) return nullptr;
+    const std::string discardDefines[] = {"CW_DISCARD"};
+    auto gbufferDiscard = gl::buildProgram("gbuffer.vert.glsl", "gbuffer.frag.glsl", discardDefines, error);
+    if (!gbufferDiscard) return nullptr;
+    impl->gbufferProgram = std::move(*gbuffer);
+    impl->gbufferDiscardProgram = std::move(*gbufferDiscard);
+
+    if (settings.effects.shadows) {
+        impl->shadowMaps = detail::ShadowMaps::create(settings.shadowMapSize_px, settings.shadowCascades, error);
+        if (!impl->shadowMaps) return nullptr;
+    }
+    if (settings.effects.fxaa) {
+        impl->fxaa = passes::FxaaPass::create(error);
+        if (!impl->fxaa) return nullptr;
+    }
+    if (settings.effects.legend) {
+        impl->legend = passes::LegendOverlay::create(error);
+        if (!impl->legend) return nullptr;
+    }
+    if (!impl->allocateTargets(error)) return nullptr;
+
+    impl->sun_city = glm::normalize(sun);
+    std::unique_ptr<Renderer> renderer(new Renderer(std::move(impl)));
+    renderer->m_impl->fogDensity_perCity_m = kFogOpticalDepthPerRadius / std::max(200.0, renderer->sceneRadius_m());
+    return renderer;
+}
+
+Renderer::Renderer(std::unique_ptr<Impl> impl) noexcept : m_impl(std::move(impl)) {}
+Renderer::~Renderer() = default;
+
+const RendererSettings& Renderer::settings() const noexcept { return m_impl->settings; }
+
+double Renderer::groundHeight(double, double) const noexcept { return 0.0; }
+
+glm::dvec3 Renderer::sceneCentre_m() const noexcept {
+    const Aabb& bounds = m_impl->scene.bounds();
+    if (bounds.empty()) return glm::dvec3(0.0);
+    return 0.5 * (glm::dvec3(bounds.min_m) + glm::dvec3(bounds.max_m));
+}
+
+double Renderer::sceneRadius_m() const noexcept {
+    const Aabb& bounds = m_impl->scene.bounds();
+    if (bounds.empty()) return 100.0;
+    return std::max(0.5 * glm::distance(glm::dvec3(bounds.min_m), glm::dvec3(bounds.max_m)), 1.0);
+}
+
+void Renderer::resize(int width_px, int height_px) {
+    if (width_px <= 0 || height_px <= 0) return;
+    Impl& d = *m_impl;
+    if (width_px == d.settings.width_px && height_px == d.settings.height_px) return;
+    d.settings.width_px = width_px;
+    d.settings.height_px = height_px;
+    d.composer.resize(width_px, height_px);
+    std::string error;
+    if (!d.allocateTargets(error)) {
+        // The SSAO programs compiled at create(); should they fail now, draw without occlusion.
+        std::fprintf(stderr, "citywall: renderer: %s; SSAO off\n", error.c_str());
+        d.settings.effects.ssao = false;
+        std::string retry;
+        d.allocateTargets(retry);
+    }
+}
+
+/// Fits this frame's cascades and, unless the maps already hold them (same light volumes, LOA and
+/// landmark instances as when they were drawn), culls each cascade into the frame's commands.
+/// Returns the shadowed view distance, city metres (0 without shadows).
+double Renderer::Impl::prepareShadows(const FrameView& view, const glm::dvec3& head_city, std::uint32_t level) {
+    cascades.clear();
+    shadowRanges.clear();
+    shadowClippedRanges.clear();
+    shadowClips.clear();
+    shadowsReused = false;
+    if (!shadowMaps) return 0.0;
+    const double height_m = head_city.z;  // above the flat ground (see Renderer::groundHeight())
+    const double shadowFar_m = detail::shadowDistance_m(height_m);
+    const double viewNear_m = eyes.front().view->frustum.near_m / eyes.front().scale;
+    Aabb casters = scene.casterBounds(level);
+    if (casters.empty()) casters = Aabb{glm::vec3(0.0f), glm::vec3(0.0f)};
+    detail::CascadeSettings cascadeSettings;
+    cascadeSettings.cascades = shadowMaps->cascades();
+    cascadeSettings.lambda = kShadowSplitLambda;
+    cascadeSettings.mapSize_px = shadowMaps->size_px();
+    cascadeSettings.towardSun_city = sun_city;
+    cascadeSettings.far_m = shadowFar_m;
+    cascadeSettings.near_m =
+        std::min(std::max(viewNear_m, kShadowNearPerHeight * std::abs(height_m)), 0.5 * shadowFar_m);
+    cascadeSettings.casterMin_m = glm::dvec3(casters.min_m);
+    cascadeSettings.casterMax_m = glm::dvec3(casters.max_m);
+    cascadeEyes.clear();
+    for (const EyeFrame& eye : eyes) cascadeEyes.push_back({eye.T_eye_city, eye.view->frustum});
+    cascades = detail::fitCascades(cascadeEyes, cascadeSettings);
+    for (const detail::ShadowCascade& cascade : cascades) shadowClips.push_back(cascade.clip_city);
+
+    const std::size_t landmarkCount = std::min(view.landmarks.size(), kMaxDynamicLandmarks);
+    const bool sameLandmarks =
+        landmarkCount == drawnLandmarks.size() &&
+        (landmarkCount == 0 ||
+         std::memcmp(view.landmarks.data(), drawnLandmarks.data(), landmarkCount * sizeof(LandmarkInstance)) == 0);
+    shadowsReused = shadowsValid && level == drawnShadowLevel && shadowClips == drawnShadowClips && sameLandmarks;
+    if (shadowsReused) return shadowFar_m;
+
+    const SceneLayout& layout = scene.layout();
+    for (const glm::dmat4& clip : shadowClips) {
+        cullLoa(layout, level, std::span(&clip, 1), culled, ClipDepth::ZeroToOne);
+        DrawRange plain, clipped;
+        scene.addCommands(culled, detail::kAllMaterials & ~detail::kFlatMaterials, nullptr, plain, clipped);
+        shadowRanges.push_back(plain);
+        shadowClippedRanges.push_back(clipped);
+    }
+    shadowsValid = true;
+    drawnShadowLevel = level;
+    drawnShadowClips = shadowClips;
+    drawnLandmarks.assign(view.landmarks.begin(), view.landmarks.begin() + static_cast<std::ptrdiff_t>(landmarkCount));
+    return shadowFar_m;
+}
+
+void Renderer::Impl::drawGeometry(const EyeFrame& eye, FrameStats& stats) {
+    const glm::mat4 clip(eye.clip_city);
+    const glm::mat3 normalMatrix = rotationOf(eye.T_eye_city, eye.scale);
+    for (const gl::Program* program : {&gbufferProgram, &gbufferDiscardProgram}) {
+        glProgramUniformMatrix4fv(program->id(), kClipFromCity, 1, GL_FALSE, glm::value_ptr(clip));
+        glProgramUniformMatrix3fv(program->id(), kViewFromCityNormal, 1, GL_FALSE, glm::value_ptr(normalMatrix));
+    }
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_GREATER);  // reversed Z
+    glEnable(GL_CULL_FACE);
+    glCullFace(GL_BACK);
+    scene.bind();
+
+    for (const LoaPass& pass : loaPasses) {
+        const GLuint discard = gbufferDiscardProgram.id();
+        glProgramUniform1i(discard, kDitherMode, pass.ditherMode);
+        if (!pass.singleSided.empty()) {
+            glProgramUniform1i(discard, kClip, 0);
+            glUseProgram(pass.ditherMode != 0 ? discard : gbufferProgram.id());
+            scene.draw(pass.singleSided);
+            ++stats.gbufferDrawCalls;
+            stats.gbufferTriangles += static_cast<std::uint32_t>(pass.singleSided.triangles);
+        }
+        if (!pass.doubleSided.empty()) {
+            glProgramUniform1i(discard, kClip, 1);
+            glUseProgram(discard);
+            glDisable(GL_CULL_FACE);
+            scene.draw(pass.doubleSided);
+            glEnable(GL_CULL_FACE);
+            ++stats.gbufferDrawCalls;
+            stats.gbufferTriangles += static_cast<std::uint32_t>(pass.doubleSided.triangles);
+        }
+    }
+    // The ground last, where the depth test rejects most of it before shading, pushed back by a
+    // constant depth offset (negative: reversed Z) so roads and water a few centimetres above it win.
+    glUseProgram(gbufferProgram.id());
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(0.0f, -1.0f);
+    scene.drawGround();
+    glDisable(GL_POLYGON_OFFSET_FILL);
+    ++stats.gbufferDrawCalls;
+    stats.gbufferTriangles += 2;
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_DEPTH_TEST);
+}
+
+void Renderer::Impl::finishEye(const EyeFrame& eye, EyeTargets& eyeTargets,
+                               std::span<const detail::ShadowCascade> cascades, double shadowFar_m,
+                               const FrameView& view) {
+    const GBuffer& gbuffer = eyeTargets.gbuffer;
+    const Effects& effects = settings.effects;
+    detail::LightingInputs inputs;
+    if (effects.ssao && eyeTargets.ssao)
+        inputs.aoTexture = eyeTargets.ssao->run(gbuffer.depth(), gbuffer.normal(), glm::mat4(eye.projection),
+                                                static_cast<float>(kSsaoRadius_m * eye.scale));
+    const glm::dmat4 T_city_eye = glm::inverse(eye.T_eye_city);
+    // reversedZProjection(): clip x = P00 x + P20 z, w = -z, so x / -z = (ndc.x + P20) / P00.
+    inputs.ray = glm::vec4(1.0 / eye.projection[0][0], 1.0 / eye.projection[1][1], eye.projection[2][0],
+                           eye.projection[2][1]);
+    inputs.near_view = static_cast<float>(eye.projection[3][2]);
+    inputs.cityFromView = rotationOf(T_city_eye, 1.0 / eye.scale);
+    const glm::dmat3 R_eye_city = glm::dmat3(eye.T_eye_city) / eye.scale;
+    inputs.sun_view = glm::vec3(glm::normalize(R_eye_city * sun_city));
+    inputs.up_view = glm::vec3(glm::normalize(R_eye_city * glm::dvec3(0.0, 0.0, 1.0)));
+    inputs.sun_city = glm::vec3(sun_city);
+    inputs.cityPerView = static_cast<float>(1.0 / eye.scale);
+    inputs.fogDensity_perCity_m = static_cast<float>(fogDensity_perCity_m);
+    if (shadowMaps) {
+        // Light clip space [-1, 1]^2 x [0, 1] to texture coordinates [0, 1]^3.
+        const glm::dmat4 bias(0.5, 0.0, 0.0, 0.0, 0.0, 0.5, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.5, 0.5, 0.0, 1.0);
+        for (std::size_t c = 0; c < cascades.size() && c < inputs.shadowFromView.size(); ++c) {
+            inputs.shadowFromView[c] = glm::mat4(bias * cascades[c].clip_city * T_city_eye);
+            inputs.shadowNormalOffset_view[c] =
+                static_cast<float>(kShadowNormalOffset_texels * cascades[c].texel_m * eye.scale);
+        }
+        inputs.shadowTexture = shadowMaps->texture();
+        inputs.shadowMapSize_px = shadowMaps->size_px();
+        inputs.shadowFadeStart_view = static_cast<float>(0.85 * shadowFar_m * eye.scale);
+        inputs.shadowFadeEnd_view = static_cast<float>((cascades.empty() ? 0.0 : shadowFar_m) * eye.scale);
+    }
+    lighting.run(gbuffer, inputs);
+
+    const detail::EyeDestination destination = composer.destination(eye.eye);
+    const Viewport& viewport = destination.viewport;
+    if (fxaa) {
+        gbuffer.bindLdr();
+        tonemap.run(gbuffer.hdr(), {0, 0});
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, destination.framebuffer);
+        glViewport(viewport.x_px, viewport.y_px, viewport.width_px, viewport.height_px);
+        fxaa->run(gbuffer.ldr(), viewport.width_px, viewport.height_px);
+    } else {
+        // No FXAA: tone map straight into the destination, no copy.
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, destination.framebuffer);
+        glViewport(viewport.x_px, viewport.y_px, viewport.width_px, viewport.height_px);
+        tonemap.run(gbuffer.hdr(), {viewport.x_px, viewport.y_px});
+    }
+    if (legend && settings.stereo != StereoMode::Anaglyph && view.legendMaxScale > kLegendMinScale)
+        legend->draw(viewport.x_px, viewport.y_px, viewport.width_px, viewport.height_px);
+}
+
+FrameStats Renderer::render(const FrameView& view) noexcept {
+    const auto start = std::chrono::steady_clock::now();
+    Impl& d = *m_impl;
+    FrameStats stats;
+    d.timer.begin();
+    glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
+    glDisable(GL_BLEND);
+    glDisable(GL_SCISSOR_TEST);
+    glDisable(GL_STENCIL_TEST);
+    glDepthMask(GL_TRUE);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+
+    // The eyes this mode draws, each with its view (a short list repeats its last eye).
+    const std::vector<Eye> slots = eyesOf(d.settings.stereo);
+    d.eyes.clear();
+    d.clips.clear();
+    for (std::size_t i = 0; i < slots.size() && !view.eyes.empty(); ++i) {
+        EyeFrame eye;
+        eye.eye = slots[i];
+        eye.view = &view.eyes[std::min(i, view.eyes.size() - 1)];
+        eye.T_eye_city = viewOfCity(*eye.view, view.T_wall_city);
+        eye.projection = reversedZProjection(eye.view->frustum);
+        eye.clip_city = eye.projection * eye.T_eye_city;
+        eye.scale = std::max(uniformScale(view.T_wall_city), 1e-12);
+        d.eyes.push_back(eye);
+        d.clips.push_back(eye.clip_city);
+    }
+    if (d.eyes.empty()) {
+        const float black[4] = {0.0f, 0.0f, 0.0f, 1.0f};
+        glClearNamedFramebufferfv(d.composer.composedFramebuffer(), GL_COLOR, 0, black);
+        d.timer.end();
+        glClipControl(GL_LOWER_LEFT, GL_NEGATIVE_ONE_TO_ONE);
+        return stats;
+    }
+    d.scene.setLandmarks(view.landmarks);
+    glm::dvec3 head_city(0.0);  // between the eyes, city frame
+    for (const EyeFrame& eye : d.eyes) head_city += glm::dvec3(glm::inverse(eye.T_eye_city)[3]);
+    head_city /= static_cast<double>(d.eyes.size());
+
+    // The LOAs drawn: one, or both with complementary dithers while blending.
+    const float blend = std::isfinite(view.loaBlend) ? std::clamp(view.loaBlend, 0.0f, 1.0f) : 0.0f;
+    d.loaPasses.clear();
+    if (view.loaFrom == view.loaTo || blend <= 0.0f) d.loaPasses.push_back({view.loaFrom, 0, {}, {}});
+    else if (blend >= 1.0f) d.loaPasses.push_back({view.loaTo, 0, {}, {}});
+    else {
+        d.loaPasses.push_back({view.loaFrom, 1, {}, {}});
+        d.loaPasses.push_back({view.loaTo, 2, {}, {}});
+    }
+    glProgramUniform1f(d.gbufferDiscardProgram.id(), kLoaBlend, blend);
+
+    // Cull once per LOA with every eye's view: one command list draws all eyes.
+    d.scene.beginCommands();
+    const SceneLayout& layout = d.scene.layout();
+    for (LoaPass& pass : d.loaPasses) {
+        const CullStats cull = cullLoa(layout, pass.level, d.clips, d.culled, ClipDepth::ZeroToOne);
+        stats.nodesVisible += cull.clustersVisible;
+        stats.nodesCulled += cull.clustersCulled;
+        const glm::vec3 sortFrom(head_city);
+        d.scene.addCommands(d.culled, detail::kAllMaterials, &sortFrom, pass.singleSided, pass.doubleSided);
+    }
+
+    // Shadows: cascades fitted to the eyes' views, each culled with its light volume.
+    const double shadowFar_m = d.prepareShadows(view, head_city, blend < 0.5f ? view.loaFrom : view.loaTo);
+    d.scene.uploadCommands();
+
+    if (d.shadowMaps) {
+        stats.shadowCascades = static_cast<std::uint32_t>(d.cascades.size());
+        if (!d.shadowsReused) {
+            stats.shadowDrawCalls = d.shadowMaps->render(d.scene, d.shadowClips, d.shadowRanges, d.shadowClippedRanges);
+            for (std::size_t c = 0; c < d.shadowRanges.size(); ++c)
+                stats.shadowTriangles +=
+                    static_cast<std::uint32_t>(d.shadowRanges[c].triangles + d.shadowClippedRanges[c].triangles);
+        }
+    }
+    if (d.legend) {
+        char text[96];
+        std::snprintf(text, sizeof text, "Landmarks exaggerated up to %.1f\u00d7", view.legendMaxScale);
+        if (d.legendText != text) {
+            d.legendText = text;
+            d.legend->setText(d.legendText);
+        }
+    }
+
+    for (const EyeFrame& eye : d.eyes) {
+        const Viewport viewport = eyeViewport(d.settings.stereo, eye.eye, d.settings.width_px, d.settings.height_px);
+        EyeTargets& eyeTargets = d.targetsFor(viewport);
+        eyeTargets.gbuffer.bindGeometry();
+        d.drawGeometry(eye, stats);
+        d.finishEye(eye, eyeTargets, d.cascades, shadowFar_m, view);
+    }
+    d.composer.compose();
+    if (d.legend && d.settings.stereo == StereoMode::Anaglyph && view.legendMaxScale > kLegendMinScale) {
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, d.composer.composedFramebuffer());
+        d.legend->draw(0, 0, d.settings.width_px, d.settings.height_px);
+    }
+
+    d.timer.end();
+    // Leave GL as a plain context expects it.
+    glClipControl(GL_LOWER_LEFT, GL_NEGATIVE_ONE_TO_ONE);
+    glDepthFunc(GL_LESS);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_BLEND);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glBindVertexArray(0);
+    glUseProgram(0);
+
+    stats.drawCalls = stats.gbufferDrawCalls + stats.shadowDrawCalls;
+    stats.triangles = stats.gbufferTriangles + stats.shadowTriangles;
+    stats.gpu_ms = d.timer.latest_ms();
+    stats.cpu_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return stats;
+}
+
+void Renderer::present(int windowWidth_px, int windowHeight_px, bool quadBuffer) noexcept {
+    m_impl->composer.present(windowWidth_px, windowHeight_px, quadBuffer);
+}
+
+Image Renderer::readComposed() const { return m_impl->composer.read(); }
+
+}  // namespace cw::render

@@ -1,0 +1,44 @@
+#pragma once
+// Small scenes built in code for renderer tests: axis-aligned boxes (closed prisms without a floor,
+// as the baker writes them) with their draw ranges.
+
+#include <array>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+#include <cw/render/SceneFile.h>
+
+namespace cw::test {
+
+/// Appends a box [min, max] (city metres) as one mesh of `kind` shown in the LOAs of `loaMask`,
+/// every vertex carrying `flags` (kVertexLandmark, kVertexDynamicLandmark) and `featureId`.
+inline void addBox(render::SceneData& data, std::uint32_t featureId, render::SceneKind kind, std::uint32_t loaMask,
+                   const std::array<float, 3>& min, const std::array<float, 3>& max, std::uint32_t flags = 0) {
+    const auto firstIndex = static_cast<std::uint32_t>(data.indices.size());
+    const auto quad = [&](std::array<std::array<float, 3>, 4> corners, std::array<float, 3> normal) {
+        const auto base = static_cast<std::uint32_t>(data.vertices.size());
+        for (const auto& corner : corners)
+            data.vertices.push_back({{corner[0], corner[1], corner[2]},
+                                     render::packNormalAndFlags(normal[0], normal[1], normal[2], flags), featureId});
+        for (const std::uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) data.indices.push_back(base + i);
+    };
+    const float x0 = min[0], y0 = min[1], z0 = min[2], x1 = max[0], y1 = max[1], z1 = max[2];
+    quad({{{x0, y0, z1}, {x1, y0, z1}, {x1, y1, z1}, {x0, y1, z1}}}, {0, 0, 1});   // roof
+    quad({{{x0, y0, z0}, {x1, y0, z0}, {x1, y0, z1}, {x0, y0, z1}}}, {0, -1, 0});  // south
+    quad({{{x1, y0, z0}, {x1, y1, z0}, {x1, y1, z1}, {x1, y0, z1}}}, {1, 0, 0});   // east
+    quad({{{x1, y1, z0}, {x0, y1, z0}, {x0, y1, z1}, {x1, y1, z1}}}, {0, 1, 0});   // north
+    quad({{{x0, y1, z0}, {x0, y0, z0}, {x0, y0, z1}, {x0, y1, z1}}}, {-1, 0, 0});  // west
+    data.meshes.push_back({featureId, kind, loaMask, firstIndex, static_cast<std::uint32_t>(data.indices.size()) - firstIndex,
+                           -1, {x0, y0, z0}, {x1, y1, z1}});
+}
+
+/// The SceneFile of `data`. \throws std::runtime_error when it does not validate.
+inline render::SceneFile sceneFileOf(const render::SceneData& data) {
+    std::string error;
+    auto file = render::SceneFile::fromBytes(render::encodeScene(data), "test scene", error);
+    if (!file) throw std::runtime_error(error);
+    return std::move(*file);
+}
+
+}  // namespace cw::test
