@@ -83,8 +83,10 @@ CommandRunner addBenchCommand(CLI::App& parent) {
     preprocess->add_option("--runs", *runs, "Runs; the fastest is reported")->check(CLI::Range(1, 100))->capture_default_str();
     preprocess->add_option("-o,--output", options->output, "Keep the baked file here (default: a temporary file)");
 
-    return [options, runs, preprocess]() {
-        if (!preprocess->parsed()) return 2;
+    CommandRunner runRender = addRenderBenchCommand(*bench);
+
+    return [options, runs, preprocess, runRender]() {
+        if (!preprocess->parsed()) return runRender();
         std::filesystem::path temporary;
         if (options->output.empty()) {
             temporary = std::filesystem::temp_directory_path() / ("citywall-bench-" + std::to_string(::getpid()) + ".cwscene");

@@ -15,5 +15,8 @@ using CommandRunner = std::function<int()>;
 
 CommandRunner addPreprocessCommand(CLI::App& parent);
 CommandRunner addBenchCommand(CLI::App& parent);
+CommandRunner addViewCommand(CLI::App& parent);
+/// `bench render`, a subcommand of `bench` (registered by addBenchCommand).
+CommandRunner addRenderBenchCommand(CLI::App& bench);
 
 }  // namespace cw::app

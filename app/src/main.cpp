@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
         commands.push_back({app.get_subcommand(name), std::move(run)});
     };
     add("preprocess", cw::app::addPreprocessCommand);
+    add("view", cw::app::addViewCommand);
     add("bench", cw::app::addBenchCommand);
 
     try {

@@ -2,6 +2,7 @@
 cw_add_test_executable(cw_app_tests
   SOURCES
     PreprocessCommandTest.cpp
+    ViewCommandTest.cpp
   DEPS cw::render nlohmann_json::nlohmann_json
 )
 add_dependencies(cw_app_tests citywall)

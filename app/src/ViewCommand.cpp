@@ -1,0 +1,125 @@
+#include "Commands.h"
+#include "DesktopControls.h"
+#include "Viewer.h"
+
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+
+#include <CLI/CLI.hpp>
+
+namespace cw::app {
+namespace {
+
+glm::ivec2 parseSize(const std::string& text) {
+    int width = 0;
+    int height = 0;
+    char x = 0;
+    char rest = 0;
+    if (std::sscanf(text.c_str(), "%d%c%d%c", &width, &x, &height, &rest) != 3 || (x != 'x' && x != 'X') || width <= 0 ||
+        height <= 0 || width > 16384 || height > 16384)
+        throw std::runtime_error("--size '" + text + "': expected WIDTHxHEIGHT in pixels, e.g. 1920x1080");
+    return {width, height};
+}
+
+std::optional<std::uint32_t> parseLoa(const std::string& text) {
+    if (text == "auto") return std::nullopt;
+    try {
+        std::size_t used = 0;
+        const int level = std::stoi(text, &used);
+        if (used == text.size() && level >= 1) return static_cast<std::uint32_t>(level);
+    } catch (const std::exception&) {
+    }
+    throw std::runtime_error("--loa '" + text + "': expected a level (1, 2, ...) or auto");
+}
+
+}  // namespace
+
+CommandRunner addViewCommand(CLI::App& parent) {
+    CLI::App* view = parent.add_subcommand("view", "Show a baked scene (.cwscene) in a window, or headless into PNG frames");
+    struct Raw {
+        ViewOptions options;
+        std::string loa = "auto";
+        std::string stereo = "mono";
+        std::string mode = "fly";
+        std::string camera;
+        std::string effects = "all";
+        std::string size = "1280x720";
+        std::string outDirectory;
+        std::string statsFile;
+        std::string cameraPath;
+        bool helpKeys = false;
+    };
+    auto raw = std::make_shared<Raw>();
+    view->add_option("scene", raw->options.scene, "Scene file written by `citywall preprocess` (required)");
+    view->add_option("--loa", raw->loa, "Level of abstraction to show: 1, 2, ... or auto (from the camera height)")
+        ->capture_default_str();
+    view->add_option("--stereo", raw->stereo, "mono, side-by-side, top-bottom, anaglyph or quad-buffer")->capture_default_str();
+    view->add_option("--mode", raw->mode, "Navigation: fly, walk or giant")->capture_default_str();
+    view->add_option("--camera", raw->camera, "Start view x,y,z,yaw,pitch (city metres, degrees; yaw 0 = north, 90 = east)");
+    view->add_option("--effects", raw->effects,
+                     "all, none, or a list of shadows,ssao,sky,fog,tonemap,fxaa,legend (a leading - removes one from all)")
+        ->capture_default_str();
+    view->add_option("--ipd", raw->options.view.ipd_m, "Eye separation, metres")->capture_default_str();
+    view->add_option("--size", raw->size, "Window or frame size WIDTHxHEIGHT")->capture_default_str();
+    view->add_flag("--headless", raw->options.headless, "Render offscreen (a hidden window; works under Xvfb) instead of a window");
+    view->add_option("--frames", raw->options.frames, "Headless: frames to render (default: 1, or the camera path's length)");
+    view->add_option("--fps", raw->options.fps, "Headless: simulated frame rate for the camera path and the blends")
+        ->capture_default_str()
+        ->check(CLI::Range(1.0, 1000.0));
+    view->add_option("--out", raw->outDirectory, "Headless: write the composed frames as DIR/000000.png, ...");
+    view->add_option("--stats", raw->statsFile, "Headless: write frame times, draw calls and triangles as JSON");
+    view->add_option("--camera-path", raw->cameraPath, "Headless: a camera path JSON file ({\"keys\": [{\"t\", \"position\", \"yaw_deg\", \"pitch_deg\"}]})");
+    view->add_flag("--help-keys", raw->helpKeys, "Print the keyboard and mouse bindings and exit");
+    view->add_flag("-q,--quiet", raw->options.quiet, "No messages but errors");
+
+    return [raw]() -> int {
+        if (raw->helpKeys) {
+            std::fputs(desktopKeyHelp().c_str(), stdout);
+            return 0;
+        }
+        ViewOptions options = raw->options;
+        if (options.scene.empty()) throw std::runtime_error("view: no scene file given (citywall view SCENE.cwscene)");
+        std::string error;
+        options.view.fixedLoa = parseLoa(raw->loa);
+        const auto stereo = render::parseStereoMode(raw->stereo, error);
+        if (!stereo) throw std::runtime_error("--stereo: " + error);
+        options.view.stereo = *stereo;
+        const auto mode = render::parseNavigationMode(raw->mode, error);
+        if (!mode) throw std::runtime_error("--mode: " + error);
+        options.view.mode = *mode;
+        if (!raw->camera.empty()) {
+            options.camera = render::parseCameraPose(raw->camera, error);
+            if (!options.camera) throw std::runtime_error("--camera: " + error);
+        }
+        const auto effects = render::parseEffects(raw->effects, error);
+        if (!effects) throw std::runtime_error("--effects: " + error);
+        options.effects = *effects;
+        options.size_px = parseSize(raw->size);
+        if (!raw->outDirectory.empty()) options.outDirectory = raw->outDirectory;
+        if (!raw->statsFile.empty()) options.statsFile = raw->statsFile;
+        if (!raw->cameraPath.empty()) options.cameraPath = raw->cameraPath;
+        if (!options.headless && (options.outDirectory || options.statsFile || options.cameraPath || options.frames > 0))
+            throw std::runtime_error("--out, --stats, --frames and --camera-path need --headless");
+        if (options.headless && options.view.stereo == render::StereoMode::QuadBuffer)
+            throw std::runtime_error("--stereo quad-buffer needs a stereo display; headless frames take side-by-side or top-bottom");
+        if (!(options.view.ipd_m >= 0.0 && options.view.ipd_m < 0.5))
+            throw std::runtime_error("--ipd " + std::to_string(options.view.ipd_m) + ": expected metres in [0, 0.5)");
+
+        if (!options.headless) return runInteractive(options);
+        const HeadlessResult result = runHeadless(options);
+        if (!options.quiet) {
+            const FrameStatistics& s = result.statistics;
+            std::fprintf(stderr,
+                         "citywall view: %zu frames of %dx%d %s on %s: median %.1f ms (min %.1f, max %.1f), %u draw calls, "
+                         "%.2f M triangles; load %.0f ms read + %.0f ms upload\n",
+                         s.frames(), options.size_px.x, options.size_px.y, std::string(render::toString(options.view.stereo)).c_str(),
+                         result.glRenderer.c_str(), s.median_ms(), s.min_ms(), s.max_ms(), s.medianDrawCalls(),
+                         s.medianTriangles() / 1e6, result.read_ms, result.upload_ms);
+            if (options.outDirectory) std::fprintf(stderr, "citywall view: frames are in %s\n", options.outDirectory->c_str());
+        }
+        return 0;
+    };
+}
+
+}  // namespace cw::app

@@ -1,0 +1,90 @@
+#include "ViewSession.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+namespace cw::app {
+
+render::CameraPose overviewPose(const glm::dvec3& centre_m, double radius_m) {
+    const double radius = std::max(radius_m, 50.0);
+    render::CameraPose pose;
+    pose.position_city_m = centre_m + glm::dvec3(0.0, -1.1 * radius, 0.55 * radius);
+    pose.yaw_rad = 0.0;                       // looking north
+    pose.pitch_rad = -std::atan2(0.55, 1.1);  // at the centre's ground
+    return pose;
+}
+
+ViewSession::ViewSession(const render::SceneFile& scene, const ViewSettings& settings, render::GroundHeight ground)
+    : m_settings(settings), m_ground(std::move(ground)), m_landmarks(scene.dynamicLandmarks()) {
+    for (const render::SceneLoa& loa : scene.loas()) m_levels.push_back(loa.level);
+    std::sort(m_levels.begin(), m_levels.end());
+    if (m_levels.empty()) m_levels.push_back(1);
+    if (m_settings.fixedLoa) m_settings.fixedLoa = std::clamp(*m_settings.fixedLoa, m_levels.front(), m_levels.back());
+    m_loaBlend = render::LoaBlend(m_settings.fixedLoa.value_or(m_levels.front()));
+    m_navigator.setMode(m_settings.mode, m_ground);
+}
+
+void ViewSession::setScreen(const render::Screen& screen, const render::HeadPose& head) {
+    m_screen = screen;
+    m_head = head;
+}
+
+glm::dvec3 ViewSession::eye_city_m() const {
+    const glm::dmat4 T_city_wall = glm::inverse(m_navigator.T_wall_city(render::desktopHead()));
+    return glm::dvec3(T_city_wall * glm::dvec4(m_head.position_wall_m, 1.0));
+}
+
+std::uint32_t ViewSession::wantedLoa() const {
+    if (m_settings.fixedLoa) return *m_settings.fixedLoa;
+    return render::autoLoa(m_navigator.heightAboveGround_m(m_ground), m_levels, m_loaBlend.to());
+}
+
+void ViewSession::jumpTo(const render::CameraPose& pose) {
+    m_navigator.setPose(pose);
+    m_navigator.update({}, 0.0, m_ground);  // applies the mode's height rule
+    m_loaBlend.jumpTo(wantedLoa());
+    m_landmarks.settle(eye_city_m());
+}
+
+render::FrameView ViewSession::advance(const render::NavigationInput& input, double dt_s) {
+    m_navigator.update(input, dt_s, m_ground);
+    m_loaBlend.request(wantedLoa());
+    m_loaBlend.update(dt_s);
+    m_landmarks.update(eye_city_m(), dt_s);
+    return frameView();
+}
+
+render::FrameView ViewSession::advanceTo(const render::CameraPose& pose, double dt_s) {
+    m_navigator.setPose(pose);
+    return advance({}, dt_s);
+}
+
+void ViewSession::setFixedLoa(std::optional<std::uint32_t> level) {
+    if (level) level = std::clamp(*level, m_levels.front(), m_levels.back());
+    m_settings.fixedLoa = level;
+}
+
+void ViewSession::setMode(render::NavigationMode mode) {
+    m_settings.mode = mode;
+    m_navigator.setMode(mode, m_ground);
+}
+
+render::FrameView ViewSession::frameView() const {
+    render::FrameView view;
+    // The head-tracking origin is the desktop head; a tracked head moves physically from there.
+    view.T_wall_city = m_navigator.T_wall_city(render::desktopHead());
+    view.eyes = render::stereoViews(m_screen, m_head, m_settings.ipd_m, m_settings.stereo, m_settings.near_wall_m,
+                                    m_settings.near_wall_m * 1e6);
+    view.loaFrom = m_loaBlend.from();
+    view.loaTo = m_loaBlend.to();
+    view.loaBlend = m_loaBlend.blending() ? static_cast<float>(m_loaBlend.t()) : 0.0f;
+    if (!m_loaBlend.blending()) view.loaFrom = view.loaTo;
+    view.landmarks = m_landmarks.instances();
+    double maxScale = 1.0;
+    for (const render::LandmarkInstance& landmark : m_landmarks.instances()) maxScale = std::max(maxScale, double(landmark.scale));
+    view.legendMaxScale = maxScale;
+    return view;
+}
+
+}  // namespace cw::app

@@ -1,0 +1,76 @@
+#pragma once
+// What the viewer shows, frame by frame, independent of where the frames go (a window, PNG files,
+// a benchmark): navigation, the LOA shown (fixed or from the camera height, blended), and the
+// dynamic landmark layout, turned into the renderer's FrameView for one physical screen and head.
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <cw/render/DynamicLandmarks.h>
+#include <cw/render/LoaSelection.h>
+#include <cw/render/Navigation.h>
+#include <cw/render/Renderer.h>
+#include <cw/render/SceneFile.h>
+#include <cw/render/StereoViews.h>
+
+namespace cw::app {
+
+struct ViewSettings {
+    render::StereoMode stereo = render::StereoMode::Mono;
+    render::NavigationMode mode = render::NavigationMode::Fly;
+    std::optional<std::uint32_t> fixedLoa;     ///< std::nullopt: chosen from the camera height
+    double ipd_m = render::kDefaultIpd_m;      ///< physical eye separation
+    /// Physical near plane: 5 cm in front of the eye, so a head close to the wall still sees it;
+    /// the far plane is at infinity (reversed Z).
+    double near_wall_m = 0.05;
+};
+
+/// Where the viewer looks first when no --camera is given: from the south, above the scene's
+/// edge, down toward its centre, so the whole city and its tallest landmarks are in view.
+render::CameraPose overviewPose(const glm::dvec3& centre_m, double radius_m);
+
+class ViewSession {
+public:
+    /// scene must outlive the session (the landmark table is copied, the LOA list read once).
+    ViewSession(const render::SceneFile& scene, const ViewSettings& settings, render::GroundHeight ground);
+
+    /// The physical screen and the (fixed or tracked) head that sees it, wall frame.
+    void setScreen(const render::Screen& screen, const render::HeadPose& head);
+
+    /// Jumps to `pose`: no easing of navigation, LOA or landmark displacement (first frame, teleports).
+    void jumpTo(const render::CameraPose& pose);
+
+    /// Advances one frame of dt_s from device-neutral input and returns what to draw.
+    render::FrameView advance(const render::NavigationInput& input, double dt_s);
+
+    /// Advances one frame of dt_s with the camera placed at `pose` (camera paths).
+    render::FrameView advanceTo(const render::CameraPose& pose, double dt_s);
+
+    void setFixedLoa(std::optional<std::uint32_t> level);
+    std::optional<std::uint32_t> fixedLoa() const noexcept { return m_settings.fixedLoa; }
+    void setMode(render::NavigationMode mode);
+
+    render::Navigator& navigator() noexcept { return m_navigator; }
+    const render::Navigator& navigator() const noexcept { return m_navigator; }
+    const render::LoaBlend& loaBlend() const noexcept { return m_loaBlend; }
+    std::span<const std::uint32_t> loaLevels() const noexcept { return m_levels; }
+    const ViewSettings& settings() const noexcept { return m_settings; }
+    /// The eye (between the eyes) in the city frame, metres.
+    glm::dvec3 eye_city_m() const;
+
+private:
+    std::uint32_t wantedLoa() const;
+    render::FrameView frameView() const;
+
+    ViewSettings m_settings;
+    render::GroundHeight m_ground;
+    render::Navigator m_navigator;
+    render::LandmarkLayout m_landmarks;
+    render::LoaBlend m_loaBlend;
+    std::vector<std::uint32_t> m_levels;
+    render::Screen m_screen = render::desktopScreen(16, 9);
+    render::HeadPose m_head = render::desktopHead();
+};
+
+}  // namespace cw::app

@@ -1,0 +1,184 @@
+#include "Viewer.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include <epoxy/gl.h>
+#include <nlohmann/json.hpp>
+
+#include <cw/generalization/AtomicFile.h>
+#include <cw/render/GlWindow.h>
+#include <cw/render/ImageFile.h>
+
+#include "DesktopControls.h"
+
+namespace cw::app {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+std::unique_ptr<render::GlWindow> openWindow(const ViewOptions& options, bool visible) {
+    render::WindowOptions window;
+    window.width_px = options.size_px.x;
+    window.height_px = options.size_px.y;
+    window.visible = visible;
+    window.vsync = visible;
+    window.quadBufferStereo = options.view.stereo == render::StereoMode::QuadBuffer;
+    window.title = "citywall - " + options.scene.filename().string();
+    std::string error;
+    auto opened = render::GlWindow::create(window, error);
+    if (!opened) throw std::runtime_error(error);
+    return opened;
+}
+
+std::unique_ptr<render::Renderer> createRenderer(const render::SceneFile& scene, const ViewOptions& options) {
+    render::RendererSettings settings;
+    settings.stereo = options.view.stereo;
+    settings.width_px = options.size_px.x;
+    settings.height_px = options.size_px.y;
+    settings.effects = options.effects;
+    std::string error;
+    auto renderer = render::Renderer::create(scene, settings, error);
+    if (!renderer) throw std::runtime_error(options.scene.string() + ": " + error);
+    return renderer;
+}
+
+render::CameraPose startPose(const ViewOptions& options, const render::Renderer& renderer) {
+    return options.camera.value_or(overviewPose(renderer.sceneCentre_m(), renderer.sceneRadius_m()));
+}
+
+render::GroundHeight groundOf(const render::Renderer& renderer) {
+    return [&renderer](double x, double y) { return renderer.groundHeight(x, y); };
+}
+
+std::string frameName(int index) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%06d.png", index);
+    return name;
+}
+
+}  // namespace
+
+LoadedScene loadScene(const std::filesystem::path& path) {
+    const Clock::time_point start = Clock::now();
+    std::string error;
+    auto scene = render::SceneFile::open(path, error);
+    if (!scene) throw std::runtime_error(error);
+    return {std::move(*scene), msSince(start)};
+}
+
+HeadlessResult runHeadless(const ViewOptions& options) {
+    std::optional<render::CameraPath> path;
+    if (options.cameraPath) {
+        std::string error;
+        path = render::loadCameraPath(*options.cameraPath, error);
+        if (!path) throw std::runtime_error(error);
+    }
+    int frames = options.frames;
+    if (frames <= 0) frames = path ? static_cast<int>(std::ceil(path->duration_s() * options.fps)) + 1 : 1;
+    if (options.outDirectory) std::filesystem::create_directories(*options.outDirectory);
+
+    HeadlessResult result;
+    auto window = openWindow(options, false);
+    result.glRenderer = window->glRenderer();
+    LoadedScene loaded = loadScene(options.scene);
+    result.read_ms = loaded.read_ms;
+    const Clock::time_point uploadStart = Clock::now();
+    auto renderer = createRenderer(loaded.scene, options);
+    glFinish();
+    result.upload_ms = msSince(uploadStart);
+
+    ViewSession session(loaded.scene, options.view, groundOf(*renderer));
+    session.setScreen(render::desktopScreen(options.size_px.x, options.size_px.y), render::desktopHead());
+    session.jumpTo(path ? path->at(path->startTime_s()) : startPose(options, *renderer));
+
+    const double dt_s = 1.0 / options.fps;
+    for (int frame = 0; frame < frames; ++frame) {
+        const double t_s = frame * dt_s;
+        const render::FrameView view =
+            path ? session.advanceTo(path->at(path->startTime_s() + t_s), frame == 0 ? 0.0 : dt_s)
+                 : session.advance({}, frame == 0 ? 0.0 : dt_s);
+        const Clock::time_point start = Clock::now();
+        const render::FrameStats stats = renderer->render(view);
+        glFinish();
+        result.statistics.add(msSince(start), stats);
+        if (options.outDirectory) {
+            std::string error;
+            if (!render::writeImage(*options.outDirectory / frameName(frame), renderer->readComposed(), error))
+                throw std::runtime_error(error);
+        }
+    }
+    if (options.statsFile) {
+        nlohmann::json stats = result.statistics.toJson();
+        stats["size"] = {options.size_px.x, options.size_px.y};
+        stats["stereo"] = std::string(render::toString(options.view.stereo));
+        stats["effects"] = render::toString(options.effects);
+        stats["gl_renderer"] = result.glRenderer;
+        stats["load_ms"] = {{"read", result.read_ms}, {"upload", result.upload_ms}};
+        stats["scene"] = options.scene.string();
+        generalization::writeFileAtomically(*options.statsFile, stats.dump(2) + "\n");
+    }
+    return result;
+}
+
+int runInteractive(const ViewOptions& options) {
+    auto window = openWindow(options, true);
+    if (options.view.stereo == render::StereoMode::QuadBuffer && !window->hasQuadBufferStereo())
+        throw std::runtime_error("--stereo quad-buffer: this display offers no GL_STEREO visual (" + window->glRenderer() +
+                                 "); use side-by-side, top-bottom or anaglyph");
+    LoadedScene loaded = loadScene(options.scene);
+    auto renderer = createRenderer(loaded.scene, options);
+    ViewSession session(loaded.scene, options.view, groundOf(*renderer));
+    const render::CameraPose start = startPose(options, *renderer);
+    glm::ivec2 size = window->framebufferSize();
+    session.setScreen(render::desktopScreen(size.x, size.y), render::desktopHead());
+    session.jumpTo(start);
+    if (!options.quiet) std::fprintf(stderr, "citywall: %s\n%s", window->glRenderer().c_str(), desktopKeyHelp().c_str());
+
+    Clock::time_point last = Clock::now();
+    double titleTimer_s = 0.0;
+    while (!window->shouldClose()) {
+        window->pollEvents();
+        const DesktopInput input = mapDesktopInput(window->takeInput());
+        if (input.actions.quit) window->requestClose();
+        if (input.actions.showLoa) session.setFixedLoa(input.actions.showLoa);
+        if (input.actions.autoLoa) session.setFixedLoa(std::nullopt);
+        if (input.actions.mode) session.setMode(*input.actions.mode);
+        if (input.actions.resetCamera) session.jumpTo(start);
+
+        const glm::ivec2 now = window->framebufferSize();
+        if (now != size && now.x > 0 && now.y > 0) {
+            size = now;
+            renderer->resize(size.x, size.y);
+            session.setScreen(render::desktopScreen(size.x, size.y), render::desktopHead());
+        }
+        const Clock::time_point frameStart = Clock::now();
+        // A stall (window drag, breakpoint) must not fling the camera: at most 0.1 s per frame.
+        const double dt_s = std::min(std::chrono::duration<double>(frameStart - last).count(), 0.1);
+        last = frameStart;
+        if (size.x <= 0 || size.y <= 0) continue;  // minimised
+        const render::FrameStats stats = renderer->render(session.advance(input.navigation, dt_s));
+        renderer->present(size.x, size.y, window->hasQuadBufferStereo());
+        window->swapBuffers();
+
+        titleTimer_s += dt_s;
+        if (titleTimer_s > 0.5) {
+            titleTimer_s = 0.0;
+            char title[256];
+            std::snprintf(title, sizeof title, "citywall - %s - %s, LOA %u%s - %.1f ms, %u draws, %.2f M triangles",
+                          options.scene.filename().c_str(), std::string(render::toString(session.navigator().mode())).c_str(),
+                          session.loaBlend().to(), session.fixedLoa() ? "" : " (auto)", dt_s * 1000.0, stats.drawCalls,
+                          stats.triangles / 1e6);
+            window->setTitle(title);
+        }
+    }
+    return 0;
+}
+
+}  // namespace cw::app

@@ -1,0 +1,61 @@
+#pragma once
+// `citywall view`: the scene in a window, or rendered headless into PNG frames and a stats file.
+// Shared with `citywall bench render`, which renders headless too.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include <glm/vec2.hpp>
+
+#include <cw/render/CameraPath.h>
+#include <cw/render/Navigation.h>
+#include <cw/render/Renderer.h>
+#include <cw/render/SceneFile.h>
+
+#include "FrameStatistics.h"
+#include "ViewSession.h"
+
+namespace cw::app {
+
+struct ViewOptions {
+    std::filesystem::path scene;
+    ViewSettings view;
+    render::Effects effects;
+    std::optional<render::CameraPose> camera;
+    glm::ivec2 size_px{1280, 720};
+    bool headless = false;
+    int frames = 0;                   ///< headless: 0 = one, or the camera path's length at fps
+    double fps = 30.0;                ///< headless: simulated frame rate (frame i is at i / fps seconds)
+    std::optional<std::filesystem::path> outDirectory;
+    std::optional<std::filesystem::path> statsFile;
+    std::optional<std::filesystem::path> cameraPath;
+    bool quiet = false;
+};
+
+/// The scene file opened and uploaded, and what the load cost.
+struct LoadedScene {
+    render::SceneFile scene;
+    double read_ms = 0.0;
+};
+
+/// Opens a scene file. \throws std::runtime_error with a one-line message naming the file.
+LoadedScene loadScene(const std::filesystem::path& path);
+
+/// Everything a headless run measured.
+struct HeadlessResult {
+    FrameStatistics statistics;
+    double read_ms = 0.0;
+    double upload_ms = 0.0;
+    std::string glRenderer;
+};
+
+/// Renders options.frames frames headless (a hidden window under the current DISPLAY) and writes
+/// PNG frames and the stats file when asked. \throws std::runtime_error on any failure, leaving no
+/// partial file (frames already written stay: each is complete).
+HeadlessResult runHeadless(const ViewOptions& options);
+
+/// The interactive viewer; returns the exit code.
+int runInteractive(const ViewOptions& options);
+
+}  // namespace cw::app

@@ -1,0 +1,190 @@
+// End to end: `citywall view --headless` as a user runs it (under Xvfb + Mesa llvmpipe in
+// ./run test): frames, stats, stereo modes, errors, and golden images of the embedded tiny city.
+
+#include <cw/render/ImageFile.h>
+
+#include <cstdlib>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "CitywallRunner.h"
+#include "TestData.h"
+
+namespace {
+
+using namespace cw::test;
+
+/// GL needs an X display (./run test starts Xvfb); without one the test is skipped, under CI it fails.
+#define CW_REQUIRE_DISPLAY()                                                                  \
+    do {                                                                                      \
+        const char* display_ = std::getenv("DISPLAY");                                        \
+        if (!display_ || !*display_) {                                                        \
+            if (runningUnderCi()) FAIL() << "no DISPLAY under CI (./run test starts Xvfb)";   \
+            GTEST_SKIP() << "no DISPLAY: run under ./run test or xvfb-run";                   \
+        }                                                                                     \
+    } while (false)
+
+/// synthetic:tiny, baked once per test binary.
+const fs::path& tinyScene() {
+    static const fs::path scene = [] {
+        const fs::path scratch = scratchDirectory("ViewCommand.Scene");
+        const fs::path file = scratch / "tiny.cwscene";
+        const RunResult result = runCitywall("preprocess synthetic:tiny -q -o " + quoted(file), scratch);
+        if (result.exitCode != 0) throw std::runtime_error("preprocess synthetic:tiny failed: " + result.output);
+        return file;
+    }();
+    return scene;
+}
+
+std::size_t pngCount(const fs::path& directory) {
+    std::size_t count = 0;
+    if (!fs::exists(directory)) return 0;
+    for (const auto& entry : fs::directory_iterator(directory)) count += entry.path().extension() == ".png";
+    return count;
+}
+
+int lineCount(const std::string& text) {
+    int lines = 0;
+    for (const char c : text) lines += c == '\n';
+    return lines;
+}
+
+cw::render::Image readPng(const fs::path& path) {
+    std::string error;
+    auto image = cw::render::readImage(path, error);
+    if (!image) throw std::runtime_error(error);
+    return std::move(*image);
+}
+
+TEST(ViewCommand, HelpAndKeyMap) {
+    const fs::path scratch = scratchDirectory("ViewCommand.Help");
+    for (const char* arguments : {"view --help", "bench render --help"}) {
+        const RunResult result = runCitywall(arguments, scratch);
+        EXPECT_EQ(result.exitCode, 0) << arguments << "\n" << result.output;
+        EXPECT_NE(result.output.find("Usage"), std::string::npos) << arguments;
+    }
+    const RunResult keys = runCitywall("view --help-keys", scratch);
+    EXPECT_EQ(keys.exitCode, 0) << keys.output;
+    EXPECT_NE(keys.output.find("giant"), std::string::npos) << keys.output;
+}
+
+TEST(ViewCommand, HeadlessWritesFramesAndStats) {
+    CW_REQUIRE_DISPLAY();
+    const fs::path scratch = scratchDirectory("ViewCommand.Headless");
+    const RunResult result = runCitywall("view " + quoted(tinyScene()) + " --headless --frames 3 --size 160x90 --out " +
+                                             quoted(scratch / "frames") + " --stats " + quoted(scratch / "stats.json"),
+                                         scratch);
+    ASSERT_EQ(result.exitCode, 0) << result.output;
+    EXPECT_EQ(pngCount(scratch / "frames"), 3u);
+    const cw::render::Image first = readPng(scratch / "frames" / "000000.png");
+    EXPECT_EQ(first.width, 160);
+    EXPECT_EQ(first.height, 90);
+    const auto stats = readJson(scratch / "stats.json");
+    EXPECT_EQ(stats["frames"], 3);
+    EXPECT_GT(stats["fps_median"].get<double>(), 0.0);
+    const auto& ms = stats["frame_ms"];
+    EXPECT_LE(ms["min"].get<double>(), ms["median"].get<double>());
+    EXPECT_LE(ms["median"].get<double>(), ms["max"].get<double>());
+    EXPECT_GT(stats["draw_calls"].get<int>(), 0);
+    EXPECT_GT(stats["triangles"].get<int>(), 0);
+    EXPECT_TRUE(leftoverTemporaries(scratch).empty());
+}
+
+TEST(ViewCommand, CameraPathSetsTheFrameCountAndEveryStereoModeRenders) {
+    CW_REQUIRE_DISPLAY();
+    const fs::path scratch = scratchDirectory("ViewCommand.Path");
+    std::ofstream(scratch / "path.json") << R"({"keys": [
+        {"t": 0, "position": [0, -600, 200], "yaw_deg": 0, "pitch_deg": -15},
+        {"t": 1, "position": [0, -300, 120], "yaw_deg": 20, "pitch_deg": -10}]})";
+    const RunResult path = runCitywall("view " + quoted(tinyScene()) + " --headless --fps 5 --size 96x64 --camera-path " +
+                                           quoted(scratch / "path.json") + " --out " + quoted(scratch / "path"),
+                                       scratch);
+    ASSERT_EQ(path.exitCode, 0) << path.output;
+    EXPECT_EQ(pngCount(scratch / "path"), 6u) << "1 s at 5 fps, both ends";
+
+    for (const char* mode : {"mono", "side-by-side", "top-bottom", "anaglyph"}) {
+        const fs::path out = scratch / mode;
+        const RunResult result = runCitywall(
+            "view " + quoted(tinyScene()) + " --headless --size 128x64 --stereo " + mode + " --out " + quoted(out), scratch);
+        ASSERT_EQ(result.exitCode, 0) << mode << "\n" << result.output;
+        EXPECT_EQ(readPng(out / "000000.png").width, 128) << mode;
+    }
+}
+
+TEST(ViewCommand, BadInputIsOneLineNamingItAndLeavesNothing) {
+    const fs::path scratch = scratchDirectory("ViewCommand.BadInput");
+    std::ofstream(scratch / "garbage.cwscene") << "not a scene";
+    std::ofstream(scratch / "bad-path.json") << R"({"keys": [{"t": 0, "position": [0, 0]}]})";
+    const std::string out = " --out " + quoted(scratch / "frames") + " --stats " + quoted(scratch / "stats.json");
+    const std::string scene = quoted(tinyScene());
+    const struct {
+        std::string arguments;
+        std::string named;
+    } cases[] = {
+        {"view " + quoted(scratch / "missing.cwscene") + " --headless" + out, "missing.cwscene"},
+        {"view " + quoted(scratch / "garbage.cwscene") + " --headless" + out, "garbage.cwscene"},
+        {"view " + scene + " --headless --size 12by4" + out, "--size"},
+        {"view " + scene + " --headless --stereo wobble" + out, "wobble"},
+        {"view " + scene + " --headless --effects shadows,glitter" + out, "glitter"},
+        {"view " + scene + " --headless --camera 1,2,3" + out, "--camera"},
+        {"view " + scene + " --headless --loa zero" + out, "--loa"},
+        {"view " + scene + " --headless --camera-path " + quoted(scratch / "bad-path.json") + out, "bad-path.json"},
+        {"view " + scene + " --headless --stereo quad-buffer" + out, "quad-buffer"},
+        {"view " + scene + out, "--headless"},
+    };
+    for (const auto& c : cases) {
+        const RunResult result = runCitywall(c.arguments, scratch);
+        EXPECT_NE(result.exitCode, 0) << c.arguments;
+        EXPECT_EQ(lineCount(result.output), 1) << c.arguments << "\n" << result.output;
+        EXPECT_NE(result.output.find(c.named), std::string::npos) << c.arguments << "\n" << result.output;
+        EXPECT_FALSE(fs::exists(scratch / "stats.json")) << c.arguments;
+        EXPECT_EQ(pngCount(scratch / "frames"), 0u) << c.arguments;
+    }
+}
+
+/// Renders the tiny city from a fixed camera and compares with tests/app/golden/<name>.png.
+/// CW_UPDATE_GOLDEN=1 writes the golden image instead (review it before committing).
+void expectGolden(const std::string& name, const std::string& arguments) {
+    const fs::path scratch = scratchDirectory("ViewCommand.Golden." + name);
+    const RunResult result = runCitywall("view " + quoted(tinyScene()) + " --headless --camera 0,-700,260,0,-20 " + arguments +
+                                             " --out " + quoted(scratch),
+                                         scratch);
+    ASSERT_EQ(result.exitCode, 0) << result.output;
+    const fs::path actualPath = scratch / "000000.png";
+    const fs::path goldenPath = fs::path(CW_SOURCE_DIR) / "tests" / "app" / "golden" / (name + ".png");
+    if (const char* update = std::getenv("CW_UPDATE_GOLDEN"); update && std::string(update) == "1") {
+        fs::copy_file(actualPath, goldenPath, fs::copy_options::overwrite_existing);
+        GTEST_SKIP() << "golden image written: " << goldenPath;
+    }
+    ASSERT_TRUE(fs::exists(goldenPath)) << "no golden image " << goldenPath << " (CW_UPDATE_GOLDEN=1 writes it)";
+    const cw::render::Image actual = readPng(actualPath);
+    const cw::render::Image golden = readPng(goldenPath);
+    const auto difference = cw::render::compareImages(actual, golden, 32);
+    ASSERT_TRUE(difference) << "size differs: " << actual.width << "x" << actual.height << " vs " << golden.width << "x"
+                            << golden.height;
+    std::string error;
+    const fs::path diffPath = scratch / (name + ".diff.png");
+    const bool close = difference->fractionAbove < 0.01 && difference->meanAbsolute < 2.0;
+    if (!close) cw::render::writeImage(diffPath, difference->diff, error);
+    EXPECT_TRUE(close) << name << ": " << difference->fractionAbove * 100 << " % of pixels differ by more than 32, mean "
+                       << difference->meanAbsolute << "; actual " << actualPath << ", diff " << diffPath;
+}
+
+TEST(ViewCommand, GoldenImageMono) {
+    CW_REQUIRE_DISPLAY();
+    expectGolden("tiny_mono", "--size 320x180 --loa 1");
+}
+
+TEST(ViewCommand, GoldenImageSideBySideWithoutEffects) {
+    CW_REQUIRE_DISPLAY();
+    expectGolden("tiny_side_by_side_plain", "--size 320x120 --loa 2 --stereo side-by-side --effects none");
+}
+
+TEST(ViewCommand, GoldenImageAnaglyph) {
+    CW_REQUIRE_DISPLAY();
+    expectGolden("tiny_anaglyph", "--size 240x160 --loa 1 --stereo anaglyph");
+}
+
+}  // namespace
