@@ -8,6 +8,8 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "NamedEnum.h"
+
 namespace cw::render {
 
 namespace {
@@ -15,12 +17,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegToRad = kPi / 180.0;
 
-struct ModeName {
-    NavigationMode mode;
-    std::string_view name;
-};
-
-constexpr std::array<ModeName, 3> kModeNames{{
+constexpr std::array<detail::EnumName<NavigationMode>, 3> kModeNames{{
     {NavigationMode::Fly, "fly"},
     {NavigationMode::Walk, "walk"},
     {NavigationMode::Giant, "giant"},
@@ -133,25 +130,10 @@ std::optional<CameraPose> parseCameraPose(std::string_view text, std::string& er
 }
 
 std::optional<NavigationMode> parseNavigationMode(std::string_view text, std::string& error) {
-    for (const ModeName& entry : kModeNames)
-        if (entry.name == text) return entry.mode;
-    // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string.
-    error.assign("unknown navigation mode '");
-    error.append(text);
-    error.append("' (expected one of");
-    for (const ModeName& entry : kModeNames) {
-        error.push_back(' ');
-        error.append(entry.name);
-    }
-    error.push_back(')');
-    return std::nullopt;
+    return detail::parseEnumName<NavigationMode>(kModeNames, text, "navigation mode", error);
 }
 
-std::string_view toString(NavigationMode mode) noexcept {
-    for (const ModeName& entry : kModeNames)
-        if (entry.mode == mode) return entry.name;
-    return "unknown";
-}
+std::string_view toString(NavigationMode mode) noexcept { return detail::enumName<NavigationMode>(kModeNames, mode); }
 
 Navigator::Navigator(const NavigationSettings& settings) : m_settings(settings) {
     const NavigationSettings defaults;

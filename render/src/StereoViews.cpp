@@ -7,6 +7,8 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "NamedEnum.h"
+
 namespace cw::render {
 
 namespace {
@@ -20,12 +22,7 @@ std::string screenLabel(const Screen& screen) {
     return label;
 }
 
-struct ModeName {
-    StereoMode mode;
-    std::string_view name;
-};
-
-constexpr std::array<ModeName, 5> kModeNames{{
+constexpr std::array<detail::EnumName<StereoMode>, 5> kModeNames{{
     {StereoMode::Mono, "mono"},
     {StereoMode::SideBySide, "side-by-side"},
     {StereoMode::TopBottom, "top-bottom"},
@@ -160,25 +157,10 @@ glm::dvec3 eyePosition(const HeadPose& head, Eye eye, double ipd_m) noexcept {
 }
 
 std::optional<StereoMode> parseStereoMode(std::string_view text, std::string& error) {
-    for (const ModeName& entry : kModeNames)
-        if (entry.name == text) return entry.mode;
-    // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string.
-    error.assign("unknown stereo mode '");
-    error.append(text);
-    error.append("' (expected one of");
-    for (const ModeName& entry : kModeNames) {
-        error.push_back(' ');
-        error.append(entry.name);
-    }
-    error.push_back(')');
-    return std::nullopt;
+    return detail::parseEnumName<StereoMode>(kModeNames, text, "stereo mode", error);
 }
 
-std::string_view toString(StereoMode mode) noexcept {
-    for (const ModeName& entry : kModeNames)
-        if (entry.mode == mode) return entry.name;
-    return "unknown";
-}
+std::string_view toString(StereoMode mode) noexcept { return detail::enumName<StereoMode>(kModeNames, mode); }
 
 Viewport eyeViewport(StereoMode mode, Eye eye, int width_px, int height_px) noexcept {
     const bool isRight = eye == Eye::Right;
