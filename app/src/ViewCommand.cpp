@@ -63,7 +63,8 @@ CommandRunner addViewCommand(CLI::App& parent) {
     view->add_option("--ipd", raw->options.view.ipd_m, "Eye separation, metres")->capture_default_str();
     view->add_option("--size", raw->size, "Window or frame size WIDTHxHEIGHT")->capture_default_str();
     view->add_flag("--headless", raw->options.headless, "Render offscreen (a hidden window; works under Xvfb) instead of a window");
-    view->add_option("--frames", raw->options.frames, "Headless: frames to render (default: 1, or the camera path's length)");
+    view->add_option("--frames", raw->options.frames,
+                     "Frames to render: headless, default 1 or the camera path's length; in a window, quit after that many");
     view->add_option("--fps", raw->options.fps, "Headless: simulated frame rate for the camera path and the blends")
         ->capture_default_str()
         ->check(CLI::Range(1.0, 1000.0));
@@ -99,8 +100,8 @@ CommandRunner addViewCommand(CLI::App& parent) {
         if (!raw->outDirectory.empty()) options.outDirectory = raw->outDirectory;
         if (!raw->statsFile.empty()) options.statsFile = raw->statsFile;
         if (!raw->cameraPath.empty()) options.cameraPath = raw->cameraPath;
-        if (!options.headless && (options.outDirectory || options.statsFile || options.cameraPath || options.frames > 0))
-            throw std::runtime_error("--out, --stats, --frames and --camera-path need --headless");
+        if (!options.headless && (options.outDirectory || options.statsFile || options.cameraPath))
+            throw std::runtime_error("--out, --stats and --camera-path need --headless");
         if (options.headless && options.view.stereo == render::StereoMode::QuadBuffer)
             throw std::runtime_error("--stereo quad-buffer needs a stereo display; headless frames take side-by-side or top-bottom");
         if (!(options.view.ipd_m >= 0.0 && options.view.ipd_m < 0.5))

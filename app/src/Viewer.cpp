@@ -143,7 +143,7 @@ int runInteractive(const ViewOptions& options) {
 
     Clock::time_point last = Clock::now();
     double titleTimer_s = 0.0;
-    while (!window->shouldClose()) {
+    for (int frame = 0; !window->shouldClose() && (options.frames <= 0 || frame < options.frames); ++frame) {
         window->pollEvents();
         const DesktopInput input = mapDesktopInput(window->takeInput());
         if (input.actions.quit) window->requestClose();

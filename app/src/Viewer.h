@@ -25,7 +25,7 @@ struct ViewOptions {
     std::optional<render::CameraPose> camera;
     glm::ivec2 size_px{1280, 720};
     bool headless = false;
-    int frames = 0;                   ///< headless: 0 = one, or the camera path's length at fps
+    int frames = 0;                   ///< headless: 0 = one, or the camera path's length at fps; window: 0 = until closed
     double fps = 30.0;                ///< headless: simulated frame rate (frame i is at i / fps seconds)
     std::optional<std::filesystem::path> outDirectory;
     std::optional<std::filesystem::path> statsFile;

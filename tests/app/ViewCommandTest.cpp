@@ -113,6 +113,19 @@ TEST(ViewCommand, CameraPathSetsTheFrameCountAndEveryStereoModeRenders) {
     }
 }
 
+TEST(ViewCommand, TheWindowedViewerRunsAndQuits) {
+    CW_REQUIRE_DISPLAY();
+    const fs::path scratch = scratchDirectory("ViewCommand.Window");
+    const RunResult window = runCitywall("view " + quoted(tinyScene()) + " --frames 3 --size 160x90 --stereo anaglyph -q", scratch);
+    EXPECT_EQ(window.exitCode, 0) << window.output;
+    // Quad buffer needs a stereo visual: where the display has none (Xvfb), a clear one-line refusal.
+    const RunResult quad = runCitywall("view " + quoted(tinyScene()) + " --frames 2 --size 160x90 --stereo quad-buffer -q", scratch);
+    if (quad.exitCode != 0) {
+        EXPECT_EQ(lineCount(quad.output), 1) << quad.output;
+        EXPECT_NE(quad.output.find("quad-buffer"), std::string::npos) << quad.output;
+    }
+}
+
 TEST(ViewCommand, BadInputIsOneLineNamingItAndLeavesNothing) {
     const fs::path scratch = scratchDirectory("ViewCommand.BadInput");
     std::ofstream(scratch / "garbage.cwscene") << "not a scene";
