@@ -73,7 +73,7 @@ std::string inputKeyFor(const PreprocessOptions& options) {
     const auto& i = options.import;
     key << "|k=" << g.k << "|loas=" << g.loas << "|dstart=" << g.dStart_m << "|dyn=" << g.maxDynamicLandmarks
         << "|cov=" << g.minCoverage << "|builtup=" << g.builtUpRadius_m << "|sliver=" << g.sliverWidth_m
-        << "|minarea=" << g.minBlockArea_m2 << "|widths=";
+        << "|minarea=" << g.minBlockArea_m2 << "|simplify=" << g.simplifyTolerance_m << "|widths=";
     for (double width : g.roadHalfWidth_m) key << width << ",";
     key << "|height=" << i.heightField << "|weight=" << i.weightField << "|level=" << i.metresPerLevel
         << "|minor=" << i.includeMinorWays;

@@ -136,6 +136,30 @@ TEST(Blocks, SliverIsRemovedAndCounted) {
     EXPECT_NEAR(kept.pieces[0].area_m2, 4060.0, 1.0);
 }
 
+TEST(Blocks, SimplifiedOutlinesLoseTheirFineVerticesAndStayInside) {
+    // A 100 x 60 m block whose north edge is a zigzag of 0.3 m teeth every 2 m.
+    ClipperLib::Path ring{toClipper({0.0, 0.0}), toClipper({100.0, 0.0})};
+    for (int i = 50; i >= 0; --i) ring.push_back(toClipper({2.0 * i, 60.0 + (i % 2 == 0 ? 0.3 : 0.0)}));
+    const ClipperLib::Paths block{ring};
+    const ClipperLib::Paths simplified = simplifyOutline(block, 1.0);
+    ASSERT_EQ(simplified.size(), 1u);
+    EXPECT_LE(simplified[0].size(), 6u) << "the teeth are gone";
+    const ClipperLib::Paths outside = [&] {
+        ClipperLib::Clipper clipper;
+        clipper.AddPaths(simplified, ClipperLib::ptSubject, true);
+        clipper.AddPaths(block, ClipperLib::ptClip, true);
+        ClipperLib::Paths result;
+        clipper.Execute(ClipperLib::ctDifference, result, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+        return result;
+    }();
+    EXPECT_TRUE(outside.empty()) << "nothing of the simplified block lies outside the block";
+    // Within the tolerance: at most half a metre lost all round.
+    const double area = std::abs(ClipperLib::Area(simplified[0])) / (kClipperUnitsPerMetre * kClipperUnitsPerMetre);
+    EXPECT_GT(area, 99.0 * 59.0);
+    EXPECT_LT(area, 100.0 * 60.3);
+    EXPECT_TRUE(simplifyOutline(toOrientedClipperPaths(rectangle(0, 0, 0.4, 50)), 1.0).empty()) << "thinner than the tolerance";
+}
+
 TEST(Blocks, FragmentsUnderTheMinimumAreaAreDroppedAndCounted) {
     // The obstacle cuts off a 5 x 5 m corner as a separate piece.
     const ClipperLib::Paths cell = toOrientedClipperPaths(rectangle(0, 0, 100, 100));

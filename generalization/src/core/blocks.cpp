@@ -6,6 +6,10 @@
 #include <chrono>
 #include <cmath>
 
+#include <boost/geometry.hpp>
+#include <boost/geometry/geometries/point_xy.hpp>
+#include <boost/geometry/geometries/ring.hpp>
+
 namespace cw::generalization::core {
 
 namespace {
@@ -39,6 +43,38 @@ ClipperLib::Paths offsetClosed(const ClipperLib::Paths& paths, double delta_m) {
     offset.Execute(result, delta_m * kClipperUnitsPerMetre);
     return result;
 }
+
+}  // namespace
+
+ClipperLib::Paths simplifyOutline(const ClipperLib::Paths& paths, double tolerance_m) {
+    // Boost.Geometry's simplify keeps a ring's shape within the tolerance and knows rings (it does
+    // not pin the arbitrary first vertex); Clipper then repairs what the independent rings cross.
+    using Point = boost::geometry::model::d2::point_xy<double>;
+    using Ring = boost::geometry::model::ring<Point, false, false>;  // counter-clockwise, open
+    // Simplifying the outline eroded by half the tolerance, to half the tolerance, keeps the result
+    // inside the input: a block never grows into the road or the landmark beside it.
+    const double halfTolerance_m = 0.5 * tolerance_m;
+    const ClipperLib::Paths eroded = offsetClosed(paths, -halfTolerance_m);
+    ClipperLib::Paths simplified;
+    simplified.reserve(eroded.size());
+    Ring ring;
+    Ring out;
+    for (const ClipperLib::Path& path : eroded) {
+        ring.clear();
+        out.clear();
+        for (const ClipperLib::IntPoint& point : path) ring.emplace_back(double(point.X), double(point.Y));
+        boost::geometry::simplify(ring, out, halfTolerance_m * kClipperUnitsPerMetre);
+        if (out.size() < 3) continue;
+        ClipperLib::Path& kept = simplified.emplace_back();
+        kept.reserve(out.size());
+        for (const Point& point : out)
+            kept.push_back({static_cast<ClipperLib::cInt>(std::llround(point.x())), static_cast<ClipperLib::cInt>(std::llround(point.y()))});
+    }
+    ClipperLib::SimplifyPolygons(simplified, ClipperLib::pftNonZero);
+    return simplified;
+}
+
+namespace {
 
 ClipperLib::Paths boolean(ClipperLib::ClipType type, const ClipperLib::Paths& subject, const ClipperLib::Paths& clip) {
     ClipperLib::Clipper clipper;
@@ -278,6 +314,7 @@ CellBlocks buildCellBlocks(const ClipperLib::Paths& cell, const std::vector<cons
     }
 
     start = Clock::now();
+    if (parameters.simplifyTolerance_m > 0.0) opened = simplifyOutline(opened, parameters.simplifyTolerance_m);
     for (Polygon& polygon : polygonsFromPaths(opened)) {
         const double area = area_m2(polygon);
         if (area < parameters.minBlockArea_m2) {

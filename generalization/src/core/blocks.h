@@ -57,7 +57,13 @@ struct BlockParameters {
     double builtUpRadius_m = 40.0;  // see GeneralizationOptions
     double sliverWidth_m = 2.0;
     double minBlockArea_m2 = 30.0;
+    double simplifyTolerance_m = 0.0;  // see GeneralizationOptions; 0 here keeps the tests' areas exact
 };
+
+/// The outline eroded by tolerance_m / 2 (mitred), every ring simplified by Douglas-Peucker to
+/// tolerance_m / 2 (Boost.Geometry) and the self-intersections that may make resolved (Clipper,
+/// non-zero): within tolerance_m of the input and inside it. Rings that collapse are dropped.
+ClipperLib::Paths simplifyOutline(const ClipperLib::Paths& paths, double tolerance_m);
 
 /// A non-landmark building of the cell as the block builder sees it.
 struct CellBuilding {

@@ -392,7 +392,7 @@ GeneralizedCity generalize(const CityModel& city, const GeneralizationOptions& o
     }
 
     const BlockParameters blockParameters{options.minCoverage, options.builtUpRadius_m, options.sliverWidth_m,
-                                          options.minBlockArea_m2};
+                                          options.minBlockArea_m2, options.simplifyTolerance_m};
     std::vector<std::pair<std::uint32_t, std::uint32_t>> cellTasks;  // (LOA, cell)
     for (std::size_t loa = 0; loa < loaCount; ++loa) {
         report("LOA " + std::to_string(loa + 1) + ": blocks");
@@ -434,7 +434,9 @@ GeneralizedCity generalize(const CityModel& city, const GeneralizationOptions& o
         landmarkGrids[loa].query(box, s.items);
         for (std::uint32_t b : s.items)
             if (buildings[b].box.overlaps(box)) s.obstacles.push_back(&buildings[b].paths);
-        work[loa].cellBlocks[cell] = buildCellBlocks(toOrientedClipperPaths(polygon), s.obstacles, s.cellBuildings, blockParameters);
+        BlockParameters parameters = blockParameters;
+        parameters.simplifyTolerance_m *= static_cast<double>(loa + 1);  // LOA n is seen from n times higher
+        work[loa].cellBlocks[cell] = buildCellBlocks(toOrientedClipperPaths(polygon), s.obstacles, s.cellBuildings, parameters);
         // pieceOfBuilding refers to s.cellBuildings, which is rebuilt in phase D in the same order.
     });
 

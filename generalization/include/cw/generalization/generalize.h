@@ -141,6 +141,12 @@ struct GeneralizationOptions {
     double builtUpRadius_m = 40.0;
     double sliverWidth_m = 2.0;      ///< parts thinner than this are removed after the Boolean operations
     double minBlockArea_m2 = 30.0;
+    /// Block outlines are simplified to within this many metres, inside the unsimplified block (see
+    /// core/blocks.h). The closing and opening leave hundreds of vertices on a block's edge (arcs,
+    /// the hulls' facets) that no LOA shows; every vertex costs two wall triangles in the baked
+    /// scene and on screen. LOA n uses n times this (its blocks are seen from n times higher).
+    /// 0 keeps every vertex.
+    double simplifyTolerance_m = 1.0;
     /// Half the buffered road width per weight class (index = weight, clamped to the table).
     std::vector<double> roadHalfWidth_m{2.0, 2.5, 4.0, 5.0, 6.0, 7.5, 9.0, 12.0};
     int threads = 0;                 ///< 0: all hardware threads
