@@ -43,7 +43,7 @@ CommandRunner addPreprocessCommand(CLI::App& parent) {
     command->add_option("--sliver-width", g.sliverWidth_m, "Remove block parts thinner than this, metres")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
-    command->add_option("--simplify", g.simplifyTolerance_m, "Simplify block outlines to this many metres (0: keep every vertex)")
+    command->add_option("--simplify", g.simplifyTolerance_m, "Simplify block outlines to this many metres (0: keep every vertex; pays on a GPU, not on llvmpipe)")
         ->capture_default_str()
         ->check(CLI::Range(0.0, 50.0));
     command->add_option("--threads", g.threads, "Worker threads (0: all cores)")

@@ -32,7 +32,9 @@ struct RenderBenchOptions {
     std::string size = "1920x1080";
     std::vector<std::uint32_t> loas{1, 4};
     int frames = 30;
-    std::vector<int> osgFrames{3, 13};
+    // osgviewer's OBJ load takes minutes and varies by seconds between runs; the runs must differ by
+    // enough frames that their time, not that variance, is what the subtraction measures.
+    std::vector<int> osgFrames{2, 42};
     bool skipOsg = false;
     std::string effects = "all";
 };
@@ -69,7 +71,7 @@ OsgFigures measureOsgviewer(const std::filesystem::path& obj, const std::vector<
 
 int runRenderBench(const RenderBenchOptions& bench) {
     if (bench.osgFrames.size() != 2 || bench.osgFrames[0] < 1 || bench.osgFrames[1] <= bench.osgFrames[0])
-        throw std::runtime_error("--osg-frames wants two frame counts, the second larger, e.g. 3,13");
+        throw std::runtime_error("--osg-frames wants two frame counts, the second larger, e.g. 2,42");
     std::filesystem::create_directories(bench.workDirectory);
 
     // The scene: preprocessed once and reused while inputs and options are unchanged.

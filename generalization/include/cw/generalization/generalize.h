@@ -142,11 +142,13 @@ struct GeneralizationOptions {
     double sliverWidth_m = 2.0;      ///< parts thinner than this are removed after the Boolean operations
     double minBlockArea_m2 = 30.0;
     /// Block outlines are simplified to within this many metres, inside the unsimplified block (see
-    /// core/blocks.h). The closing and opening leave hundreds of vertices on a block's edge (arcs,
-    /// the hulls' facets) that no LOA shows; every vertex costs two wall triangles in the baked
-    /// scene and on screen. LOA n uses n times this (its blocks are seen from n times higher).
-    /// 0 keeps every vertex.
-    double simplifyTolerance_m = 1.0;
+    /// core/blocks.h); LOA n uses n times this (its blocks are seen from n times higher). The
+    /// closing and opening leave hundreds of vertices on a block's edge (arcs, the hulls' facets),
+    /// each two wall triangles: at 1 m the synthetic Berlin's LOA1 has 43 % fewer block triangles
+    /// and a third smaller scene file. Off by default: the few long, thin triangles that remain
+    /// draw twice as slowly on Mesa's llvmpipe (its tile binning) as the many short ones they
+    /// replace, so it pays only on a GPU. 0 keeps every vertex.
+    double simplifyTolerance_m = 0.0;
     /// Half the buffered road width per weight class (index = weight, clamped to the table).
     std::vector<double> roadHalfWidth_m{2.0, 2.5, 4.0, 5.0, 6.0, 7.5, 9.0, 12.0};
     int threads = 0;                 ///< 0: all hardware threads
