@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <fstream>
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -26,10 +28,11 @@ using namespace cw::test;
         }                                                                                     \
     } while (false)
 
-/// synthetic:tiny, baked once per test binary.
+/// synthetic:tiny, baked once per test process (ctest runs the tests of this binary in parallel
+/// processes, so each bakes its own).
 const fs::path& tinyScene() {
     static const fs::path scene = [] {
-        const fs::path scratch = scratchDirectory("ViewCommand.Scene");
+        const fs::path scratch = scratchDirectory("ViewCommand.Scene." + std::to_string(::getpid()));
         const fs::path file = scratch / "tiny.cwscene";
         const RunResult result = runCitywall("preprocess synthetic:tiny -q -o " + quoted(file), scratch);
         if (result.exitCode != 0) throw std::runtime_error("preprocess synthetic:tiny failed: " + result.output);
