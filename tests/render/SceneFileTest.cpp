@@ -33,6 +33,11 @@ SceneData smallScene() {
     return data;
 }
 
+void writeSceneFile(const std::filesystem::path& path, const SceneData& data) {
+    const std::vector<std::byte> bytes = encodeScene(data);
+    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+}
+
 TEST(SceneFile, RoundTripKeepsEverySection) {
     const SceneData data = smallScene();
     std::string error;
@@ -116,8 +121,7 @@ TEST(SceneFile, RejectsOtherMajorVersion) {
 TEST(SceneFile, OpenReadsFromDiskAndNamesMissingFiles) {
     const auto directory = cw::test::scratchDirectory("SceneFile.Open");
     const auto path = directory / "scene.cwscene";
-    const std::vector<std::byte> bytes = encodeScene(smallScene());
-    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+    writeSceneFile(path, smallScene());
     std::string error;
     auto file = SceneFile::open(path, error);
     ASSERT_TRUE(file) << error;
@@ -135,8 +139,7 @@ TEST(SceneFile, AnOpenSceneSurvivesItsFileBeingReplaced) {
     // preprocess renames a new file into place while a viewer may hold the old one mapped.
     const auto directory = cw::test::scratchDirectory("SceneFile.Replace");
     const auto path = directory / "scene.cwscene";
-    const std::vector<std::byte> bytes = encodeScene(smallScene());
-    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+    writeSceneFile(path, smallScene());
     std::string error;
     auto file = SceneFile::open(path, error);
     ASSERT_TRUE(file) << error;
