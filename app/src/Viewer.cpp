@@ -82,8 +82,6 @@ HeadlessResult runHeadless(const ViewOptions& options) {
     }
     int frames = options.frames;
     if (frames <= 0) frames = path ? static_cast<int>(std::ceil(path->duration_s() * options.fps)) + 1 : 1;
-    if (options.outDirectory) std::filesystem::create_directories(*options.outDirectory);
-
     HeadlessResult result;
     auto window = openWindow(options, false);
     result.glRenderer = window->glRenderer();
@@ -93,6 +91,9 @@ HeadlessResult runHeadless(const ViewOptions& options) {
     auto renderer = createRenderer(loaded.scene, options);
     glFinish();
     result.upload_ms = msSince(uploadStart);
+
+    // Only now that the scene and the renderer stand: a run that fails before leaves nothing behind.
+    if (options.outDirectory) std::filesystem::create_directories(*options.outDirectory);
 
     ViewSession session(loaded.scene, options.view, groundOf(*renderer));
     session.setScreen(render::desktopScreen(options.size_px.x, options.size_px.y), render::desktopHead());
@@ -144,6 +145,8 @@ int runInteractive(const ViewOptions& options) {
     Clock::time_point last = Clock::now();
     double titleTimer_s = 0.0;
     for (int frame = 0; !window->shouldClose() && (options.frames <= 0 || frame < options.frames); ++frame) {
+        // Minimised (an empty drawable): sleep until something happens instead of spinning.
+        if (const glm::ivec2 drawable = window->framebufferSize(); drawable.x <= 0 || drawable.y <= 0) window->waitEvents();
         window->pollEvents();
         const DesktopInput input = mapDesktopInput(window->takeInput());
         if (input.actions.quit) window->requestClose();

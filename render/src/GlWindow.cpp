@@ -124,6 +124,7 @@ GlWindow::~GlWindow() {
 bool GlWindow::shouldClose() const noexcept { return glfwWindowShouldClose(m_window) == GLFW_TRUE; }
 void GlWindow::requestClose() noexcept { glfwSetWindowShouldClose(m_window, GLFW_TRUE); }
 void GlWindow::pollEvents() noexcept { glfwPollEvents(); }
+void GlWindow::waitEvents() noexcept { glfwWaitEventsTimeout(0.1); }
 void GlWindow::swapBuffers() noexcept { glfwSwapBuffers(m_window); }
 void GlWindow::setTitle(const std::string& title) noexcept { glfwSetWindowTitle(m_window, title.c_str()); }
 

@@ -156,7 +156,7 @@ TEST(ViewCommand, BadInputIsOneLineNamingItAndLeavesNothing) {
         EXPECT_EQ(lineCount(result.output), 1) << c.arguments << "\n" << result.output;
         EXPECT_NE(result.output.find(c.named), std::string::npos) << c.arguments << "\n" << result.output;
         EXPECT_FALSE(fs::exists(scratch / "stats.json")) << c.arguments;
-        EXPECT_EQ(pngCount(scratch / "frames"), 0u) << c.arguments;
+        EXPECT_FALSE(fs::exists(scratch / "frames")) << c.arguments << ": not even an empty frame directory";
     }
 }
 

@@ -180,6 +180,24 @@ TEST(Renderer, RendersWithEveryEffectAndWithNoneWithoutGlErrors) {
         << "effects all and none look the same";
 }
 
+TEST(Renderer, AnEmptySceneRendersTheSkyWithoutGlErrors) {
+    CW_REQUIRE_GL();
+    expectNoGlError();
+    SceneData none;
+    none.crs = "local";
+    for (const SceneData& data : {none, oneLoa()}) {
+        const SceneFile scene = cw::test::sceneFileOf(data);
+        for (const char* fx : {"all", "none"}) {
+            auto renderer = makeRenderer(scene, StereoMode::SideBySide, effects(fx));
+            ASSERT_TRUE(renderer);
+            const FrameStats stats = renderer->render(frameOf(StereoMode::SideBySide, lookingNorth({0.0, -20.0, 12.0})));
+            expectNoGlError();
+            EXPECT_LE(stats.gbufferTriangles, 4u) << fx << ": the ground plane for each eye, nothing else";
+            EXPECT_EQ(renderer->readComposed().width, kWidth_px);
+        }
+    }
+}
+
 TEST(Renderer, ABlockInFrontOfTheCameraAppearsAgainstTheSky) {
     CW_REQUIRE_GL();
     const SceneFile scene = cw::test::sceneFileOf(streetScene());

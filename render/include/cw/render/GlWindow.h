@@ -64,6 +64,8 @@ public:
     bool shouldClose() const noexcept;
     void requestClose() noexcept;
     void pollEvents() noexcept;
+    /// Sleeps until an event arrives (or 0.1 s passes): for a minimised window, which has nothing to draw.
+    void waitEvents() noexcept;
     InputState takeInput() noexcept;
     void swapBuffers() noexcept;
     void setTitle(const std::string& title) noexcept;
