@@ -24,12 +24,16 @@ include(CitywallModule)
 include(CitywallDependencies)
 
 # The module dependency graph, written down once (leaves first):
-#   generalization -> (CGAL, Clipper, osmium, GDAL/PROJ, citygml, assimp)
+#   core           -> (std only: atomic files, cw::Error, CW_ASSERT, angles, the injectable clock)
+#   generalization -> core (CGAL, Clipper, osmium, GDAL/PROJ, citygml, assimp)
+#   scene          -> core (zlib): the baked scene file, the contract between the two halves
 #   shaders        -> (nothing: the GLSL sources, embedded)
-#   render         -> shaders (reads the baked scene file it defines)
+#   render         -> scene, shaders
 #   tracking, calibration: their own issues
 #   app            -> generalization, render
+add_subdirectory(core)
 add_subdirectory(generalization)
+add_subdirectory(scene)
 add_subdirectory(shaders)
 add_subdirectory(render)
 add_subdirectory(tracking)

@@ -10,7 +10,7 @@ cw_add_module(calibration
     src/CameraCalibration.cpp
     src/WallPattern.cpp
     src/WallRegistration.cpp
-  PUBLIC_DEPS cw::tracking glm::glm
+  PUBLIC_DEPS cw::core cw::tracking glm::glm
   PRIVATE_DEPS Ceres::ceres nlohmann_json::nlohmann_json PkgConfig::APRILTAG
     opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d
 )

@@ -3,7 +3,6 @@
 cw_add_module(generalization
   SOURCES
     # --- common (lead) ---
-    src/AtomicFile.cpp
     src/CrsTransform.cpp
     src/ClipperConvert.cpp
     src/polygon.cpp
@@ -55,7 +54,7 @@ cw_add_module(generalization
     src/terrain/buildWatertightMesh.cpp
     src/terrain/checkClosedMesh.cpp
     src/terrain/writeClosedMesh.cpp
-  PUBLIC_DEPS glm::glm
+  PUBLIC_DEPS cw::core glm::glm
   PRIVATE_DEPS
     CGAL::CGAL PkgConfig::CLIPPER GDAL::GDAL PROJ::proj cw_osmium citygml assimp::assimp
     TinyGLTF::TinyGLTF PkgConfig::CAIRO nlohmann_json::nlohmann_json Threads::Threads

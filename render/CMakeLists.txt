@@ -1,9 +1,8 @@
-# cw::render: the baked scene file, the view and landmark mathematics (CPU only, tested without a
+# cw::render: the view and landmark mathematics (CPU only, tested without a
 # GL context) and the GL 4.5 deferred stereo renderer. Never includes CGAL, map formats or device
 # protocols.
 cw_add_module(render
   SOURCES
-    src/SceneFile.cpp
     src/DynamicLandmarks.cpp
     src/StereoViews.cpp
     src/SceneLayout.cpp
@@ -11,6 +10,7 @@ cw_add_module(render
     src/Navigation.cpp
     src/CameraPath.cpp
     src/WallConfig.cpp
+    src/WallConfigWriter.cpp
     src/LoaSelection.cpp
     src/GlWindow.cpp
     src/ImageFile.cpp
@@ -29,6 +29,6 @@ cw_add_module(render
     src/GpuTimer.cpp
     src/Renderer.cpp
     src/ImageWall.cpp
-  PUBLIC_DEPS glm::glm
-  PRIVATE_DEPS ZLIB::ZLIB cw::shaders glfw PkgConfig::EPOXY OpenGL::GL PkgConfig::OPENIMAGEIO nlohmann_json::nlohmann_json PkgConfig::CAIRO
+  PUBLIC_DEPS cw::core cw::scene glm::glm
+  PRIVATE_DEPS cw::shaders glfw PkgConfig::EPOXY OpenGL::GL PkgConfig::OPENIMAGEIO nlohmann_json::nlohmann_json PkgConfig::CAIRO
 )

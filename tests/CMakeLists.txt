@@ -17,6 +17,8 @@ function(cw_add_test_executable name)
 endfunction()
 
 add_subdirectory(headers)
+add_subdirectory(core)
+add_subdirectory(scene)
 add_subdirectory(generalization)
 add_subdirectory(shaders)
 add_subdirectory(render)

@@ -3,7 +3,6 @@
 # Knows devices and time; never includes GL or CGAL.
 cw_add_module(tracking
   SOURCES
-    src/Sample.cpp
     src/SampleBoard.cpp
     src/TrackerSpec.cpp
     src/Tracker.cpp
@@ -26,7 +25,7 @@ cw_add_module(tracking
     src/AprilTagDetector.cpp
     src/AprilTagBody.cpp
     src/AprilTagTracker.cpp
-  PUBLIC_DEPS glm::glm Threads::Threads
+  PUBLIC_DEPS cw::core glm::glm Threads::Threads
   PRIVATE_DEPS nlohmann_json::nlohmann_json PkgConfig::APRILTAG PkgConfig::HIDAPI
     opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d
 )

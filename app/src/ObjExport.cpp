@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include <cw/generalization/AtomicFile.h>
+#include <cw/core/AtomicFile.h>
 
 namespace cw::app {
 namespace {
@@ -24,7 +24,7 @@ void appendNumber(std::string& out, std::size_t value) {
 
 }  // namespace
 
-ObjExportStats writeLoaObj(const render::SceneFile& scene, std::uint32_t level, const std::filesystem::path& path) {
+ObjExportStats writeLoaObj(const scene::SceneFile& scene, std::uint32_t level, const std::filesystem::path& path) {
     const std::uint32_t bit = level >= 1 && level <= 32 ? 1u << (level - 1) : 0u;
     const auto vertices = scene.vertices();
     const auto indices = scene.indices();
@@ -32,7 +32,7 @@ ObjExportStats writeLoaObj(const render::SceneFile& scene, std::uint32_t level, 
     std::vector<std::uint32_t> objIndex(vertices.size(), kUnused);
     std::vector<std::uint32_t> used;
     std::vector<std::uint32_t> faces;
-    for (const render::SceneMesh& mesh : scene.meshes()) {
+    for (const scene::SceneMesh& mesh : scene.meshes()) {
         if ((mesh.loaMask & bit) == 0) continue;
         for (std::uint32_t i = mesh.firstIndex; i < mesh.firstIndex + mesh.indexCount; ++i) {
             const std::uint32_t vertex = indices[i];
@@ -47,14 +47,14 @@ ObjExportStats writeLoaObj(const render::SceneFile& scene, std::uint32_t level, 
     text.reserve(used.size() * 64 + faces.size() * 12);
     text.append("# citywall LOA ").append(std::to_string(level)).append(", city frame (x east, y north, z up), metres\n");
     for (const std::uint32_t vertex : used) {
-        const render::SceneVertex& v = vertices[vertex];
+        const scene::SceneVertex& v = vertices[vertex];
         text.append("v ");
         appendNumber(text, v.position_m[0]);
         text.push_back(' ');
         appendNumber(text, v.position_m[1]);
         text.push_back(' ');
         appendNumber(text, v.position_m[2]);
-        const auto normal = render::unpackNormal(v.normalAndFlags);
+        const auto normal = scene::unpackNormal(v.normalAndFlags);
         text.append("\nvn ");
         appendNumber(text, normal[0]);
         text.push_back(' ');
@@ -74,7 +74,7 @@ ObjExportStats writeLoaObj(const render::SceneFile& scene, std::uint32_t level, 
         }
         text.push_back('\n');
     }
-    generalization::writeFileAtomically(path, text);
+    writeFileAtomically(path, text);
     return {used.size(), faces.size() / 3};
 }
 

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 
-#include <cw/render/SceneFile.h>
+#include <cw/scene/SceneFile.h>
 
 namespace cw::app {
 
@@ -16,6 +16,6 @@ struct ObjExportStats {
 
 /// Writes every mesh that LOA `level` shows, with per-vertex normals, in the city frame (z up),
 /// atomically. \throws std::runtime_error naming the file on failure.
-ObjExportStats writeLoaObj(const render::SceneFile& scene, std::uint32_t level, const std::filesystem::path& path);
+ObjExportStats writeLoaObj(const scene::SceneFile& scene, std::uint32_t level, const std::filesystem::path& path);
 
 }  // namespace cw::app

@@ -2,10 +2,10 @@
 
 #include "SceneBaking.h"
 
-#include <cw/generalization/AtomicFile.h>
+#include <cw/core/AtomicFile.h>
 #include <cw/generalization/bake.h>
 #include <cw/generalization/export.h>
-#include <cw/render/SceneFile.h>
+#include <cw/scene/SceneFile.h>
 
 #include <chrono>
 #include <cstdio>
@@ -113,7 +113,7 @@ PreprocessResult runPreprocess(const PreprocessOptions& options) {
 
     if (!options.force && std::filesystem::exists(options.output)) {
         std::string error;
-        if (auto existing = render::SceneFile::open(options.output, error);
+        if (auto existing = scene::SceneFile::open(options.output, error);
             existing && existing->inputKey() == inputKey &&
             requestedExportsExist(options, static_cast<int>(existing->loas().size()))) {
             if (!options.quiet) {
@@ -160,22 +160,17 @@ PreprocessResult runPreprocess(const PreprocessOptions& options) {
     stage = Clock::now();
     const std::vector<generalization::FeatureMesh> meshes = generalization::bakeMeshes(result.city, result.generalized, options.roofs);
     progress("bake: scene buffers");
-    render::SceneData scene = toSceneData(result.city, result.generalized, meshes);
+    scene::SceneData scene = toSceneData(result.city, result.generalized, meshes);
     scene.inputKey = inputKey;
     result.seconds.bake = secondsSince(stage);
 
     progress("write: " + options.output.string());
     stage = Clock::now();
     if (options.output.has_parent_path()) std::filesystem::create_directories(options.output.parent_path());
-    generalization::writeFileAtomically(options.output, [&](const std::filesystem::path& temporary) {
-        std::ofstream stream(temporary, std::ios::binary | std::ios::trunc);
-        render::encodeScene(scene, [&](std::span<const std::byte> piece) {
-            stream.write(reinterpret_cast<const char*>(piece.data()), static_cast<std::streamsize>(piece.size()));
-            result.sceneBytes += piece.size();
-        });
-        stream.close();
-        if (!stream) throw std::runtime_error("cannot write " + options.output.string() + ": write failed (disk full?)");
-    });
+    AtomicFileWriter sceneFile(options.output);
+    scene::encodeScene(scene, [&](std::span<const std::byte> piece) { sceneFile.write(piece); });
+    result.sceneBytes = sceneFile.bytesWritten();
+    sceneFile.commit();
     result.seconds.write = secondsSince(stage);
 
     stage = Clock::now();

@@ -2,7 +2,7 @@
 #include "Pipeline.h"
 #include "Report.h"
 
-#include <cw/generalization/AtomicFile.h>
+#include <cw/core/AtomicFile.h>
 
 #include <cstdio>
 #include <memory>
@@ -122,7 +122,7 @@ CommandRunner addPreprocessCommand(CLI::App& parent) {
         }
         const PreprocessResult result = runPreprocess(*options);
         if (options->reportFile && !result.reused) {  // a reused run keeps the report of the run that made it
-            generalization::writeFileAtomically(*options->reportFile, makeReport(*options, result).dump(2) + "\n");
+            writeFileAtomically(*options->reportFile, makeReport(*options, result).dump(2) + "\n");
         }
         if (!options->quiet && !result.reused && ::isatty(STDOUT_FILENO)) std::fputs(summaryTable(result).c_str(), stdout);
         return 0;

@@ -3,6 +3,7 @@
 
 #include "Commands.h"
 
+#include <numbers>
 #include <cw/generalization/polygon.h>
 #include <cw/generalization/repair.h>
 #include <cw/generalization/synthetic.h>
@@ -63,7 +64,7 @@ std::vector<LineSegment> breakIntoLooseEdges(const generalization::CityModel& ci
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     const auto jitter = [&](Point2 p) {
         const double r = breakage.jitter_m * std::sqrt(unit(random));
-        const double a = 2.0 * M_PI * unit(random);
+        const double a = 2.0 * std::numbers::pi * unit(random);
         return p + r * Point2(std::cos(a), std::sin(a));
     };
     std::vector<LineSegment> edges;
@@ -256,7 +257,7 @@ int runRepairBench(const RepairBenchOptions& options) {
     std::printf("%-28s %12zu\n", "dead ends near a street", streets.report.count(AmbiguityKind::DeadEndNearStreet));
     const bool met = best_s < kTarget_s && share > kTargetRecovered;
     std::printf("targets %s\n", met ? "met" : "NOT met");
-    return 0;
+    return met ? 0 : 1;  // a missed target fails the run, so CI or a script notices
 }
 
 }  // namespace

@@ -5,7 +5,7 @@
 #include "Commands.h"
 #include "Pipeline.h"
 
-#include <cw/generalization/AtomicFile.h>
+#include <cw/core/AtomicFile.h>
 #include <cw/generalization/repair.h>
 
 #include <cstdint>
@@ -102,7 +102,7 @@ int runRepair(const RepairCommandOptions& options) {
             {"streetRepair", reportJson(streets.report)},
             {"warnings", std::move(warnings)},
         };
-        generalization::writeFileAtomically(*options.reportFile, report.dump(1) + "\n");
+        writeFileAtomically(*options.reportFile, report.dump(1) + "\n");
     }
     if (!options.quiet) {
         using generalization::AmbiguityKind;

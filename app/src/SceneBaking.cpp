@@ -15,16 +15,16 @@ namespace {
 using generalization::FeatureKind;
 using generalization::kNoFeature;
 
-render::SceneKind sceneKind(FeatureKind kind) {
+scene::SceneKind sceneKind(FeatureKind kind) {
     switch (kind) {
-        case FeatureKind::Building: return render::SceneKind::Building;
-        case FeatureKind::Cell: return render::SceneKind::Cell;
-        case FeatureKind::Block: return render::SceneKind::Block;
-        case FeatureKind::Landmark: return render::SceneKind::Landmark;
-        case FeatureKind::Road: return render::SceneKind::Road;
-        case FeatureKind::Water: return render::SceneKind::Water;
+        case FeatureKind::Building: return scene::SceneKind::Building;
+        case FeatureKind::Cell: return scene::SceneKind::Cell;
+        case FeatureKind::Block: return scene::SceneKind::Block;
+        case FeatureKind::Landmark: return scene::SceneKind::Landmark;
+        case FeatureKind::Road: return scene::SceneKind::Road;
+        case FeatureKind::Water: return scene::SceneKind::Water;
     }
-    return render::SceneKind::Block;
+    return scene::SceneKind::Block;
 }
 
 // Where one mesh goes in the scene's shared buffers.
@@ -36,40 +36,40 @@ struct MeshSlot {
 // One mesh to write: a feature's or a terrain tile's.
 struct MeshSource {
     const generalization::TriangleMesh* mesh = nullptr;
-    std::uint32_t featureId = render::kSceneNoFeature;
-    render::SceneKind kind = render::SceneKind::Block;
+    std::uint32_t featureId = scene::kSceneNoFeature;
+    scene::SceneKind kind = scene::SceneKind::Block;
     std::uint32_t loaMask = 0;
     std::uint32_t flags = 0;   // vertex flags
     std::int32_t cadModel = -1;
-    render::SceneGroundClass groundClass = render::SceneGroundClass::Open;
+    scene::SceneGroundClass groundClass = scene::SceneGroundClass::Open;
 };
 
 MeshSource sourceOf(const generalization::FeatureMesh& feature) {
     std::uint32_t flags = 0;
-    if (feature.isLandmark) flags |= render::kVertexLandmark;
-    if (feature.isDynamicLandmark) flags |= render::kVertexDynamicLandmark;
+    if (feature.isLandmark) flags |= scene::kVertexLandmark;
+    if (feature.isDynamicLandmark) flags |= scene::kVertexDynamicLandmark;
     return {&feature.mesh, feature.id, sceneKind(feature.kind), feature.loaMask, flags, feature.cadModel,
-            render::SceneGroundClass::Open};
+            scene::SceneGroundClass::Open};
 }
 
 // Writes one mesh's vertices and indices into its slot and returns its draw range.
-render::SceneMesh writeMesh(const MeshSource& source, MeshSlot slot, render::SceneData& scene) {
+scene::SceneMesh writeMesh(const MeshSource& source, MeshSlot slot, scene::SceneData& scene) {
     const auto& mesh = *source.mesh;
     glm::vec3 lower(std::numeric_limits<float>::max());
     glm::vec3 upper(std::numeric_limits<float>::lowest());
-    render::SceneVertex* vertex = scene.vertices.data() + slot.firstVertex;
+    scene::SceneVertex* vertex = scene.vertices.data() + slot.firstVertex;
     for (std::size_t i = 0; i < mesh.positions_m.size(); ++i) {
         const glm::vec3& position = mesh.positions_m[i];
         const glm::vec3& normal = mesh.normals[i];
         *vertex++ = {{position.x, position.y, position.z},
-                     render::packNormalAndFlags(normal.x, normal.y, normal.z, source.flags),
+                     scene::packNormalAndFlags(normal.x, normal.y, normal.z, source.flags),
                      source.featureId};
         lower = glm::min(lower, position);
         upper = glm::max(upper, position);
     }
     std::uint32_t* index = scene.indices.data() + slot.firstIndex;
     for (std::uint32_t local : mesh.indices) *index++ = slot.firstVertex + local;
-    render::SceneMesh range{};
+    scene::SceneMesh range{};
     range.featureId = source.featureId;
     range.kind = source.kind;
     range.loaMask = source.loaMask;
@@ -84,7 +84,7 @@ render::SceneMesh writeMesh(const MeshSource& source, MeshSlot slot, render::Sce
 
 // All meshes into one vertex and one index buffer. The buffers of a large city are hundreds of MB
 // and filling them is bound by first-touch page faults, so two threads fill one half each.
-void writeMeshes(const std::vector<MeshSource>& sources, render::SceneData& scene) {
+void writeMeshes(const std::vector<MeshSource>& sources, scene::SceneData& scene) {
     std::vector<const MeshSource*> drawn;
     std::vector<MeshSlot> slots;
     MeshSlot end;
@@ -106,17 +106,17 @@ void writeMeshes(const std::vector<MeshSource>& sources, render::SceneData& scen
     fill(half, drawn.size());
 }
 
-render::SceneGroundClass sceneGroundClass(generalization::GroundClass groundClass) {
+scene::SceneGroundClass sceneGroundClass(generalization::GroundClass groundClass) {
     switch (groundClass) {
-        case generalization::GroundClass::Open: return render::SceneGroundClass::Open;
-        case generalization::GroundClass::Street: return render::SceneGroundClass::Street;
-        case generalization::GroundClass::Building: return render::SceneGroundClass::Building;
-        case generalization::GroundClass::Water: return render::SceneGroundClass::Water;
+        case generalization::GroundClass::Open: return scene::SceneGroundClass::Open;
+        case generalization::GroundClass::Street: return scene::SceneGroundClass::Street;
+        case generalization::GroundClass::Building: return scene::SceneGroundClass::Building;
+        case generalization::GroundClass::Water: return scene::SceneGroundClass::Water;
     }
-    return render::SceneGroundClass::Open;
+    return scene::SceneGroundClass::Open;
 }
 
-render::SceneFeature sceneFeature(generalization::FeatureId id, generalization::FeatureId generalizesTo,
+scene::SceneFeature sceneFeature(generalization::FeatureId id, generalization::FeatureId generalizesTo,
                                   FeatureKind kind, int loa, double height_m, glm::dvec2 centroid,
                                   std::uint32_t hierarchyLevel = 0) {
     return {id,
@@ -130,10 +130,10 @@ render::SceneFeature sceneFeature(generalization::FeatureId id, generalization::
 
 }  // namespace
 
-render::SceneData toSceneData(const generalization::CityModel& city,
+scene::SceneData toSceneData(const generalization::CityModel& city,
                               const generalization::GeneralizedCity& generalized,
                               const std::vector<generalization::FeatureMesh>& meshes) {
-    render::SceneData scene;
+    scene::SceneData scene;
     scene.crs = city.frame.crs;
     scene.origin[0] = city.frame.origin.x;
     scene.origin[1] = city.frame.origin.y;
@@ -149,7 +149,7 @@ render::SceneData toSceneData(const generalization::CityModel& city,
     sources.reserve(meshes.size() + terrain.size());
     for (const auto& feature : meshes) sources.push_back(sourceOf(feature));
     for (const auto& tile : terrain) {
-        sources.push_back({&tile.mesh, render::kSceneNoFeature, render::SceneKind::Terrain, everyLoa, 0u, -1,
+        sources.push_back({&tile.mesh, scene::kSceneNoFeature, scene::SceneKind::Terrain, everyLoa, 0u, -1,
                            sceneGroundClass(tile.groundClass)});
     }
     writeMeshes(sources, scene);
@@ -195,7 +195,7 @@ render::SceneData toSceneData(const generalization::CityModel& city,
     }
 
     for (const auto& landmark : generalized.dynamicLandmarks) {
-        render::SceneDynamicLandmark entry{};
+        scene::SceneDynamicLandmark entry{};
         entry.featureId = landmark.id;
         entry.centre_m[0] = static_cast<float>(landmark.centre.x);
         entry.centre_m[1] = static_cast<float>(landmark.centre.y);
@@ -209,7 +209,7 @@ render::SceneData toSceneData(const generalization::CityModel& city,
     }
 
     for (const auto& model : city.cadModels) {
-        render::SceneCadModel entry{};
+        scene::SceneCadModel entry{};
         entry.featureId = model.building >= 0 ? static_cast<std::uint32_t>(model.building) : kNoFeature;
         const glm::mat4 single(generalization::cadModelTransform(model));
         std::copy_n(glm::value_ptr(single), 16, entry.T_city_model);

@@ -3,11 +3,11 @@
 // that knows both, so neither module depends on the other.
 
 #include <cw/generalization/bake.h>
-#include <cw/render/SceneFile.h>
+#include <cw/scene/SceneFile.h>
 
 namespace cw::app {
 
-render::SceneData toSceneData(const generalization::CityModel& city,
+scene::SceneData toSceneData(const generalization::CityModel& city,
                               const generalization::GeneralizedCity& generalized,
                               const std::vector<generalization::FeatureMesh>& meshes);
 

@@ -16,6 +16,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <cw/core/Clock.h>
 #include <cw/render/WallConfig.h>
 #include <cw/tracking/Tracker.h>
 
@@ -108,7 +109,7 @@ CommandRunner addTrackCommand(CLI::App& parent) {
         std::string error;
         auto tracker = tracking::Tracker::open(raw->spec, options, error);
         if (!tracker) throw std::runtime_error(error);
-        const double start_s = tracking::monotonicSeconds();
+        const double start_s = steadyClock().now_s();
         long long printed = 0;
         std::string lastError;
         for (;;) {
@@ -130,7 +131,7 @@ CommandRunner addTrackCommand(CLI::App& parent) {
                 std::fprintf(stderr, "citywall: track %s: %s\n", raw->spec.c_str(), lastError.c_str());
             }
             const bool enough = raw->count > 0 && printed >= raw->count;
-            const bool late = raw->seconds > 0.0 && tracking::monotonicSeconds() - start_s >= raw->seconds;
+            const bool late = raw->seconds > 0.0 && steadyClock().now_s() - start_s >= raw->seconds;
             const std::lock_guard check(mutex);
             if (enough || late || (stats.finished && queue.empty())) break;
         }

@@ -15,9 +15,9 @@ render::CameraPose overviewPose(const glm::dvec3& centre_m, double radius_m) {
     return pose;
 }
 
-ViewSession::ViewSession(const render::SceneFile& scene, const ViewSettings& settings, render::GroundHeight ground)
+ViewSession::ViewSession(const scene::SceneFile& scene, const ViewSettings& settings, render::GroundHeight ground)
     : m_settings(settings), m_ground(std::move(ground)), m_landmarks(scene.dynamicLandmarks()) {
-    for (const render::SceneLoa& loa : scene.loas()) m_levels.push_back(loa.level);
+    for (const scene::SceneLoa& loa : scene.loas()) m_levels.push_back(loa.level);
     std::sort(m_levels.begin(), m_levels.end());
     if (m_levels.empty()) m_levels.push_back(1);
     if (m_settings.fixedLoa) m_settings.fixedLoa = std::clamp(*m_settings.fixedLoa, m_levels.front(), m_levels.back());

@@ -12,7 +12,7 @@
 #include <cw/render/LoaSelection.h>
 #include <cw/render/Navigation.h>
 #include <cw/render/Renderer.h>
-#include <cw/render/SceneFile.h>
+#include <cw/scene/SceneFile.h>
 #include <cw/render/StereoViews.h>
 
 namespace cw::app {
@@ -34,7 +34,7 @@ render::CameraPose overviewPose(const glm::dvec3& centre_m, double radius_m);
 class ViewSession {
 public:
     /// scene must outlive the session (the landmark table is copied, the LOA list read once).
-    ViewSession(const render::SceneFile& scene, const ViewSettings& settings, render::GroundHeight ground);
+    ViewSession(const scene::SceneFile& scene, const ViewSettings& settings, render::GroundHeight ground);
 
     /// The physical screens (wall frame) and the tracking origin: the head pose that navigation
     /// maps the camera onto (the wall's default head). A tracked head moves physically from there,

@@ -9,7 +9,7 @@
 #include <epoxy/gl.h>
 #include <nlohmann/json.hpp>
 
-#include <cw/generalization/AtomicFile.h>
+#include <cw/core/AtomicFile.h>
 #include <cw/render/GlWindow.h>
 #include <cw/render/ImageFile.h>
 
@@ -40,7 +40,7 @@ std::unique_ptr<render::GlWindow> openWindow(const ViewOptions& options, bool vi
     return opened;
 }
 
-std::unique_ptr<render::Renderer> createRenderer(const render::SceneFile& scene, const ViewOptions& options) {
+std::unique_ptr<render::Renderer> createRenderer(const scene::SceneFile& scene, const ViewOptions& options) {
     render::RendererSettings settings;
     settings.stereo = options.view.stereo;
     settings.width_px = options.size_px.x;
@@ -102,7 +102,7 @@ render::WallConfig wallOf(const ViewOptions& options, glm::ivec2 windowSize_px) 
 LoadedScene loadScene(const std::filesystem::path& path) {
     const Clock::time_point start = Clock::now();
     std::string error;
-    auto scene = render::SceneFile::open(path, error);
+    auto scene = scene::SceneFile::open(path, error);
     if (!scene) throw std::runtime_error(error);
     return {std::move(*scene), msSince(start)};
 }
@@ -144,7 +144,7 @@ HeadlessResult runHeadless(const ViewOptions& options) {
         std::string status;
         render::NavigationInput input;
         if (tracking) {
-            const TrackedFrame tracked = tracking->update(tracking::monotonicSeconds());
+            const TrackedFrame tracked = tracking->update();
             session.setHead(tracked.head);
             input = tracked.navigation;
             status = tracked.status;
@@ -173,7 +173,7 @@ HeadlessResult runHeadless(const ViewOptions& options) {
         stats["gl_renderer"] = result.glRenderer;
         stats["load_ms"] = {{"read", result.read_ms}, {"upload", result.upload_ms}};
         stats["scene"] = options.scene.string();
-        generalization::writeFileAtomically(*options.statsFile, stats.dump(2) + "\n");
+        writeFileAtomically(*options.statsFile, stats.dump(2) + "\n");
     }
     return result;
 }
@@ -226,7 +226,7 @@ int runInteractive(const ViewOptions& options) {
         render::NavigationInput navigation = input.navigation;
         std::string status;
         if (tracking) {
-            const TrackedFrame tracked = tracking->update(tracking::monotonicSeconds());
+            const TrackedFrame tracked = tracking->update();
             session.setHead(tracked.head);
             status = tracked.status;
             navigation = combined(navigation, tracked.navigation);

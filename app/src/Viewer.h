@@ -11,7 +11,7 @@
 #include <cw/render/CameraPath.h>
 #include <cw/render/Navigation.h>
 #include <cw/render/Renderer.h>
-#include <cw/render/SceneFile.h>
+#include <cw/scene/SceneFile.h>
 #include <cw/render/WallConfig.h>
 
 #include "FrameStatistics.h"
@@ -48,7 +48,7 @@ render::WallConfig wallOf(const ViewOptions& options, glm::ivec2 windowSize_px);
 
 /// The scene file opened and uploaded, and what the load cost.
 struct LoadedScene {
-    render::SceneFile scene;
+    scene::SceneFile scene;
     double read_ms = 0.0;
 };
 

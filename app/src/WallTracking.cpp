@@ -32,8 +32,8 @@ tracking::TargetFilterSettings filterSettingsOf(const render::WallFiltering& fil
 }
 
 WallTracking::WallTracking(const render::WallConfig& wall, std::span<const std::string> extraSpecs,
-                           const std::optional<std::filesystem::path>& recordPath)
-    : m_headTarget(wall.headTarget), m_handTarget(wall.handTarget),
+                           const std::optional<std::filesystem::path>& recordPath, const Clock& clock)
+    : m_clock(clock), m_headTarget(wall.headTarget), m_handTarget(wall.handTarget),
       m_headFilter(filterSettingsOf(wall.filtering), poseOf(wall.defaultHead)) {
     if (const auto device = handDeviceOf(m_handTarget)) m_hand.emplace(*device);
     else if (!m_handTarget.empty())
@@ -52,6 +52,7 @@ WallTracking::WallTracking(const render::WallConfig& wall, std::span<const std::
     for (const render::WallTracker& wallTracker : all) {
         tracking::TrackerOptions options;
         options.T_wall_device = {wallTracker.rotation, wallTracker.translation_m};
+        options.clock = &m_clock;
         if (m_recorder)
             options.onSample = [this](std::string_view target, const tracking::TrackerSample& sample) {
                 const std::lock_guard lock(m_recordMutex);
@@ -76,7 +77,8 @@ std::optional<tracking::TrackerSample> WallTracking::latest(std::string_view tar
     return newest;
 }
 
-TrackedFrame WallTracking::update(double now_s) {
+TrackedFrame WallTracking::update() {
+    const double now_s = m_clock.now_s();
     TrackedFrame frame;
     if (m_headTarget.empty()) {
         frame.head = headOf(m_headFilter.update(std::nullopt, now_s).pose);

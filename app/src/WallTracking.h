@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include <cw/core/Clock.h>
 #include <cw/render/Navigation.h>
 #include <cw/render/StereoViews.h>
 #include <cw/render/WallConfig.h>
@@ -43,12 +44,14 @@ public:
     /// unless the wall lists the same spec). With `recordPath`, every sample of every tracker is
     /// recorded there (replay CSV, wall frame), committed by finishRecording().
     /// \throws std::runtime_error with a one-line message for a bad spec or an unwritable record file.
+    /// `clock` stamps every sample and times the head's hold and ease (tests drive a ManualClock);
+    /// it must outlive this object.
     WallTracking(const render::WallConfig& wall, std::span<const std::string> extraSpecs,
-                 const std::optional<std::filesystem::path>& recordPath);
+                 const std::optional<std::filesystem::path>& recordPath, const Clock& clock = steadyClock());
     ~WallTracking();
 
-    /// The head and hand at `now_s` (tracking::monotonicSeconds()).
-    TrackedFrame update(double now_s);
+    /// The head and hand now (on the clock given to the constructor).
+    TrackedFrame update();
 
     /// The newest sample of `target` from whichever tracker reports it.
     std::optional<tracking::TrackerSample> latest(std::string_view target) const;
@@ -60,6 +63,7 @@ public:
     void finishRecording();
 
 private:
+    const Clock& m_clock;
     std::string m_headTarget;
     std::string m_handTarget;
     tracking::TargetFilter m_headFilter;

@@ -14,6 +14,9 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 
+#include <cw/core/AtomicFile.h>
+#include <cw/core/Error.h>
+
 #include "BoardReprojectionCost.h"
 
 namespace cw::calibration {
@@ -362,7 +365,7 @@ std::optional<CameraCalibrationResult> calibrateCameraFromImages(std::span<const
 bool writeCameraCalibration(const CameraCalibrationResult& result, const std::filesystem::path& cameraJsonPath,
                             const std::filesystem::path& reportPath, std::string& error) {
     const tracking::CameraIntrinsics& c = result.intrinsics;
-    std::filesystem::path temporary;
+    std::string reportText;
     if (!reportPath.empty()) {
         nlohmann::json images = nlohmann::json::array();
         for (const CalibrationImage& image : result.images) {
@@ -380,30 +383,16 @@ bool writeCameraCalibration(const CameraCalibrationResult& result, const std::fi
             {"camera",
              {{"width", c.width}, {"height", c.height}, {"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy}, {"distortion", c.distortion}}},
             {"images", std::move(images)}};
-        temporary = reportPath;
-        temporary += ".tmp";
-        std::ofstream out(temporary, std::ios::trunc);
-        out << report.dump(2) << '\n';
-        out.close();
-        if (!out) {
-            std::error_code ignored;
-            std::filesystem::remove(temporary, ignored);
-            error = reportPath.string() + ": cannot write calibration report";
-            return false;
-        }
+        reportText = report.dump(2) + "\n";
     }
     const std::map<std::string, double, std::less<>> extras{{"rms_px", result.rms_px}};
-    if (!tracking::writeCameraJson(cameraJsonPath, c, error, extras)) {
-        std::error_code ignored;
-        if (!temporary.empty()) std::filesystem::remove(temporary, ignored);
-        return false;
-    }
-    if (!temporary.empty()) {
-        std::error_code failure;
-        std::filesystem::rename(temporary, reportPath, failure);
-        if (failure) {
-            std::filesystem::remove(temporary, failure);
-            error = reportPath.string() + ": cannot write calibration report (camera file " + cameraJsonPath.string() + " was written)";
+    // The camera file first: it is what the next command needs; the report only describes it.
+    if (!tracking::writeCameraJson(cameraJsonPath, c, error, extras)) return false;
+    if (!reportPath.empty()) {
+        try {
+            writeFileAtomically(reportPath, reportText);
+        } catch (const Error& failure) {
+            error = std::string(failure.what()) + " (camera file " + cameraJsonPath.string() + " was written)";
             return false;
         }
     }

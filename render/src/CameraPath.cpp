@@ -8,19 +8,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cw/core/Angles.h>
+
 namespace cw::render {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDegToRad = kPi / 180.0;
-
-// Into (-pi, pi].
-double wrapAngle(double angle_rad) noexcept {
-    double wrapped = std::remainder(angle_rad, 2.0 * kPi);
-    if (wrapped <= -kPi) wrapped += 2.0 * kPi;
-    return wrapped;
-}
 
 bool isFinite(const glm::dvec3& v) noexcept { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
@@ -105,7 +97,7 @@ std::optional<CameraPath> CameraPath::create(std::vector<CameraKey> keys, std::s
     for (std::size_t i = 0; i < n; ++i) {
         CameraKey& key = keys[i];
         key.pose.pitch_rad = std::clamp(key.pose.pitch_rad, -kMaxPitch_rad, kMaxPitch_rad);
-        key.pose.yaw_rad = wrapAngle(key.pose.yaw_rad);
+        key.pose.yaw_rad = wrapAngle_rad(key.pose.yaw_rad);
         t_s[i] = key.t_s;
         position_m[i] = key.pose.position_city_m;
         pitch_rad[i] = key.pose.pitch_rad;
@@ -113,7 +105,7 @@ std::optional<CameraPath> CameraPath::create(std::vector<CameraKey> keys, std::s
         // turns the long way (350 -> 10 degrees through 0).
         path.m_unwrappedYaw_rad[i] = i == 0 ? key.pose.yaw_rad
                                             : path.m_unwrappedYaw_rad[i - 1] +
-                                                  wrapAngle(key.pose.yaw_rad - path.m_unwrappedYaw_rad[i - 1]);
+                                                  wrapAngle_rad(key.pose.yaw_rad - path.m_unwrappedYaw_rad[i - 1]);
     }
     path.m_positionTangent_mps = hermiteTangents(t_s, position_m);
     path.m_yawTangent_radps = hermiteTangents(t_s, path.m_unwrappedYaw_rad);
@@ -136,7 +128,7 @@ CameraPose CameraPath::at(double t_s) const noexcept {
     CameraPose pose;
     pose.position_city_m = hermite(k0.pose.position_city_m, m_positionTangent_mps[i], k1.pose.position_city_m,
                                    m_positionTangent_mps[i + 1], h_s, s);
-    pose.yaw_rad = wrapAngle(hermite(m_unwrappedYaw_rad[i], m_yawTangent_radps[i], m_unwrappedYaw_rad[i + 1],
+    pose.yaw_rad = wrapAngle_rad(hermite(m_unwrappedYaw_rad[i], m_yawTangent_radps[i], m_unwrappedYaw_rad[i + 1],
                                      m_yawTangent_radps[i + 1], h_s, s));
     pose.pitch_rad = std::clamp(hermite(k0.pose.pitch_rad, m_pitchTangent_radps[i], k1.pose.pitch_rad,
                                         m_pitchTangent_radps[i + 1], h_s, s),

@@ -42,11 +42,11 @@ double landmarkScale(double d_m, double dStart_m, double dEnd_m) noexcept {
     return 1.0 + (d_m - dStart_m) * (dEnd_m - d_m) / (dStart_m * (dEnd_m - dStart_m));
 }
 
-LandmarkLayout::LandmarkLayout(std::span<const SceneDynamicLandmark> landmarks,
+LandmarkLayout::LandmarkLayout(std::span<const scene::SceneDynamicLandmark> landmarks,
                                const LandmarkLayoutSettings& settings)
     : m_settings(settings) {
     m_sources.reserve(landmarks.size());
-    for (const SceneDynamicLandmark& landmark : landmarks) {
+    for (const scene::SceneDynamicLandmark& landmark : landmarks) {
         const double radius_m = static_cast<double>(landmark.radius_m);
         m_sources.push_back({landmark.featureId,
                              glm::dvec3(landmark.centre_m[0], landmark.centre_m[1], landmark.centre_m[2]),

@@ -29,19 +29,19 @@ constexpr float kMinGroundMargin_m = 2000.0f;
 // With a terrain, the ground plane lies this far below its lowest point.
 constexpr float kGroundBelowTerrain_m = 1.0f;
 
-/// The vertex array of SceneVertex data with the material attribute read at baseInstance.
+/// The vertex array of scene::SceneVertex data with the material attribute read at baseInstance.
 gl::VertexArray sceneVertexArray(GLuint vertexBuffer, GLuint indexBuffer, GLuint materialBuffer) {
     GLuint vao = 0;
     glCreateVertexArrays(1, &vao);
-    glVertexArrayVertexBuffer(vao, kVertexBinding, vertexBuffer, 0, sizeof(SceneVertex));
+    glVertexArrayVertexBuffer(vao, kVertexBinding, vertexBuffer, 0, sizeof(scene::SceneVertex));
     glVertexArrayVertexBuffer(vao, kMaterialBinding, materialBuffer, 0, sizeof(std::uint32_t));
     glVertexArrayBindingDivisor(vao, kMaterialBinding, 1);
     glVertexArrayElementBuffer(vao, indexBuffer);
-    glVertexArrayAttribFormat(vao, 0, 3, GL_FLOAT, GL_FALSE, offsetof(SceneVertex, position_m));
+    glVertexArrayAttribFormat(vao, 0, 3, GL_FLOAT, GL_FALSE, offsetof(scene::SceneVertex, position_m));
     // The packed normal twice: as normalized 2_10_10_10 for the normal, as an integer for its flags.
-    glVertexArrayAttribFormat(vao, 1, 4, GL_INT_2_10_10_10_REV, GL_TRUE, offsetof(SceneVertex, normalAndFlags));
-    glVertexArrayAttribIFormat(vao, 2, 1, GL_UNSIGNED_INT, offsetof(SceneVertex, normalAndFlags));
-    glVertexArrayAttribIFormat(vao, 3, 1, GL_UNSIGNED_INT, offsetof(SceneVertex, featureId));
+    glVertexArrayAttribFormat(vao, 1, 4, GL_INT_2_10_10_10_REV, GL_TRUE, offsetof(scene::SceneVertex, normalAndFlags));
+    glVertexArrayAttribIFormat(vao, 2, 1, GL_UNSIGNED_INT, offsetof(scene::SceneVertex, normalAndFlags));
+    glVertexArrayAttribIFormat(vao, 3, 1, GL_UNSIGNED_INT, offsetof(scene::SceneVertex, featureId));
     glVertexArrayAttribIFormat(vao, 4, 1, GL_UNSIGNED_INT, 0);
     for (GLuint attribute = 0; attribute < 4; ++attribute) {
         glVertexArrayAttribBinding(vao, attribute, kVertexBinding);
@@ -54,8 +54,8 @@ gl::VertexArray sceneVertexArray(GLuint vertexBuffer, GLuint indexBuffer, GLuint
 
 }  // namespace
 
-std::optional<GpuScene> GpuScene::create(const SceneFile& scene, std::string& error) {
-    const std::span<const SceneVertex> vertices = scene.vertices();
+std::optional<GpuScene> GpuScene::create(const scene::SceneFile& scene, std::string& error) {
+    const std::span<const scene::SceneVertex> vertices = scene.vertices();
     if (vertices.size() > std::numeric_limits<std::uint32_t>::max()) {
         error = "scene has " + std::to_string(vertices.size()) + " vertices, more than 32-bit indices reach";
         return std::nullopt;
@@ -68,8 +68,8 @@ std::optional<GpuScene> GpuScene::create(const SceneFile& scene, std::string& er
     // shows only beyond the terrain's edge and never pierces a valley.
     float groundZ_m = 0.0f;
     bool terrain = false;
-    for (const SceneMesh& mesh : scene.meshes()) {
-        if (mesh.kind != SceneKind::Terrain || mesh.indexCount == 0 || !std::isfinite(mesh.boundsMin_m[2])) continue;
+    for (const scene::SceneMesh& mesh : scene.meshes()) {
+        if (mesh.kind != scene::SceneKind::Terrain || mesh.indexCount == 0 || !std::isfinite(mesh.boundsMin_m[2])) continue;
         groundZ_m = terrain ? std::min(groundZ_m, mesh.boundsMin_m[2]) : mesh.boundsMin_m[2];
         terrain = true;
     }
@@ -81,8 +81,8 @@ std::optional<GpuScene> GpuScene::create(const SceneFile& scene, std::string& er
     }
     const float reach =
         std::max(halfSize.x, halfSize.y) + std::max(kMinGroundMargin_m, 2.0f * std::max(halfSize.x, halfSize.y));
-    const std::uint32_t up = packNormalAndFlags(0.0f, 0.0f, 1.0f, 0u);
-    const SceneVertex ground[4] = {
+    const std::uint32_t up = scene::packNormalAndFlags(0.0f, 0.0f, 1.0f, 0u);
+    const scene::SceneVertex ground[4] = {
         {{centre.x - reach, centre.y - reach, groundZ_m}, up, 0u},
         {{centre.x + reach, centre.y - reach, groundZ_m}, up, 0u},
         {{centre.x + reach, centre.y + reach, groundZ_m}, up, 0u},
@@ -92,7 +92,7 @@ std::optional<GpuScene> GpuScene::create(const SceneFile& scene, std::string& er
 
     // Straight from the file's buffer and the layout's: one copy each, no per-vertex work. The
     // ground has buffers of its own, so these stay immutable and exactly the scene's.
-    const SceneVertex none{};
+    const scene::SceneVertex none{};
     const std::uint32_t noIndex = 0;
     const std::span<const std::uint32_t> indices = gpu.m_layout.indices();
     gpu.m_vertices = vertices.empty()
@@ -114,7 +114,7 @@ std::optional<GpuScene> GpuScene::create(const SceneFile& scene, std::string& er
 
     // Landmark base centres never change: uploaded once.
     std::vector<glm::vec4> centres(kMaxDynamicLandmarks, glm::vec4(0.0f));
-    for (const SceneDynamicLandmark& landmark : scene.dynamicLandmarks()) {
+    for (const scene::SceneDynamicLandmark& landmark : scene.dynamicLandmarks()) {
         if (gpu.m_landmarkCount == kMaxDynamicLandmarks) break;
         centres[gpu.m_landmarkCount++] = {landmark.centre_m[0], landmark.centre_m[1], landmark.centre_m[2], 0.0f};
     }

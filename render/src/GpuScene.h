@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The scene on the GPU: one vertex buffer (SceneVertex unchanged), one index buffer (SceneLayout's
+/// The scene on the GPU: one vertex buffer (scene::SceneVertex unchanged), one index buffer (SceneLayout's
 /// reordered indices), one vertex array, the material buffer read at baseInstance, the ground plane
 /// (four vertices of its own), the dynamic landmark uniform blocks, and the per-frame indirect
 /// command buffer every geometry pass draws from.
@@ -15,7 +15,7 @@
 #include <glm/vec4.hpp>
 
 #include <cw/render/DynamicLandmarks.h>
-#include <cw/render/SceneFile.h>
+#include <cw/scene/SceneFile.h>
 #include <cw/render/SceneLayout.h>
 
 #include "gl/GlObjects.h"
@@ -55,7 +55,7 @@ class GpuScene {
 public:
     /// Builds the layout and uploads everything; std::nullopt and a one-line error when the
     /// scene does not fit (more vertices than 32-bit indices reach).
-    static std::optional<GpuScene> create(const SceneFile& scene, std::string& error);
+    static std::optional<GpuScene> create(const scene::SceneFile& scene, std::string& error);
 
     const SceneLayout& layout() const noexcept { return m_layout; }
     /// The scene's baked bounds (city frame); empty for a scene with nothing to draw.

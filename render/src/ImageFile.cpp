@@ -3,24 +3,13 @@
 #include <algorithm>
 #include <cstdlib>
 #include <memory>
-#include <system_error>
-#include <unistd.h>
 
 #include <OpenImageIO/imageio.h>
 
+#include <cw/core/AtomicFile.h>
+#include <cw/core/Error.h>
+
 namespace cw::render {
-namespace {
-
-std::filesystem::path temporarySibling(const std::filesystem::path& path) {
-    // Same directory (rename stays atomic), same extension (OpenImageIO picks the format by it).
-    std::string name = ".";
-    name.append(path.stem().string()).append(".tmp").append(std::to_string(::getpid())).append(path.extension().string());
-    std::filesystem::path temporary = path;
-    temporary.replace_filename(name);
-    return temporary;
-}
-
-}  // namespace
 
 bool writeImage(const std::filesystem::path& path, const Image& image, std::string& error) {
     if (image.width <= 0 || image.height <= 0 || image.channels < 1 || image.channels > 4 ||
@@ -28,27 +17,20 @@ bool writeImage(const std::filesystem::path& path, const Image& image, std::stri
         error = path.string() + ": image to write is empty or inconsistent";
         return false;
     }
-    const std::filesystem::path temporary = temporarySibling(path);
     auto output = OIIO::ImageOutput::create(path.string());
     if (!output) {
         error = path.string() + ": no image writer for this extension (" + OIIO::geterror() + ")";
         return false;
     }
     const OIIO::ImageSpec spec(image.width, image.height, image.channels, OIIO::TypeDesc::UINT8);
-    const bool written = output->open(temporary.string(), spec) &&
-                         output->write_image(OIIO::TypeDesc::UINT8, image.pixels.data()) && output->close();
-    if (!written) {
-        error = path.string() + ": cannot write image: " + output->geterror();
-        std::error_code ignored;
-        std::filesystem::remove(temporary, ignored);
-        return false;
-    }
-    std::error_code renameError;
-    std::filesystem::rename(temporary, path, renameError);
-    if (renameError) {
-        error = path.string() + ": cannot move the written image into place: " + renameError.message();
-        std::error_code ignored;
-        std::filesystem::remove(temporary, ignored);
+    try {
+        writeFileAtomically(path, [&](const std::filesystem::path& temporary) {
+            if (!output->open(temporary.string(), spec) ||
+                !output->write_image(OIIO::TypeDesc::UINT8, image.pixels.data()) || !output->close())
+                throw Error(path.string(), "cannot write image: " + output->geterror());
+        });
+    } catch (const Error& failure) {
+        error = failure.what();
         return false;
     }
     return true;

@@ -8,28 +8,19 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <cw/core/Angles.h>
+
 #include "NamedEnum.h"
 
 namespace cw::render {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDegToRad = kPi / 180.0;
-
 constexpr std::array<detail::EnumName<NavigationMode>, 3> kModeNames{{
     {NavigationMode::Fly, "fly"},
     {NavigationMode::Walk, "walk"},
     {NavigationMode::Giant, "giant"},
 }};
-
-// Into (-pi, pi].
-double wrapAngle(double angle_rad) noexcept {
-    if (!std::isfinite(angle_rad)) return 0.0;
-    double wrapped = std::remainder(angle_rad, 2.0 * kPi);  // [-pi, pi]
-    if (wrapped <= -kPi) wrapped += 2.0 * kPi;
-    return wrapped;
-}
 
 double finiteOr0(double value) noexcept { return std::isfinite(value) ? value : 0.0; }
 
@@ -124,7 +115,7 @@ std::optional<CameraPose> parseCameraPose(std::string_view text, std::string& er
     }
     CameraPose pose;
     pose.position_city_m = {values[0], values[1], values[2]};
-    pose.yaw_rad = wrapAngle(values[3] * kDegToRad);
+    pose.yaw_rad = wrapAngle_rad(values[3] * kDegToRad);
     pose.pitch_rad = clampPitch(values[4] * kDegToRad);
     return pose;
 }
@@ -161,7 +152,7 @@ void Navigator::update(const NavigationInput& input, double dt_s, const GroundHe
     const double step_s = advance ? dt_s : 0.0;
 
     m_pose.yaw_rad =
-        wrapAngle(m_pose.yaw_rad + finiteOr0(input.yawDelta_rad) + finiteOr0(input.yawRate_radps) * step_s);
+        wrapAngle_rad(m_pose.yaw_rad + finiteOr0(input.yawDelta_rad) + finiteOr0(input.yawRate_radps) * step_s);
     m_pose.pitch_rad =
         clampPitch(m_pose.pitch_rad + finiteOr0(input.pitchDelta_rad) + finiteOr0(input.pitchRate_radps) * step_s);
     if (!advance) return;
@@ -281,7 +272,7 @@ double Navigator::heightAboveGround_m(const GroundHeight& ground) const {
 void Navigator::setPose(const CameraPose& pose) noexcept {
     const glm::dvec3& p = pose.position_city_m;
     if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) m_pose.position_city_m = p;
-    m_pose.yaw_rad = wrapAngle(pose.yaw_rad);
+    m_pose.yaw_rad = wrapAngle_rad(pose.yaw_rad);
     m_pose.pitch_rad = clampPitch(pose.pitch_rad);
     m_velocity_city_mps = glm::dvec3(0.0);
 }

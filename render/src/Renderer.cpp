@@ -175,7 +175,7 @@ EyeTargets& Renderer::Impl::targetsFor(const Viewport& viewport) {
     return *targets.front();  // unreachable: allocateTargets() made one per eye size
 }
 
-std::unique_ptr<Renderer> Renderer::create(const SceneFile& scene, const RendererSettings& settingsIn,
+std::unique_ptr<Renderer> Renderer::create(const scene::SceneFile& scene, const RendererSettings& settingsIn,
                                            std::string& error) {
     RendererSettings settings = settingsIn;
     if (settings.width_px <= 0 || settings.height_px <= 0) {

@@ -79,7 +79,7 @@ struct MeshEntry {
     std::uint32_t mesh;
 };
 
-Aabb bakedBounds(const SceneMesh& mesh) {
+Aabb bakedBounds(const scene::SceneMesh& mesh) {
     return {{mesh.boundsMin_m[0], mesh.boundsMin_m[1], mesh.boundsMin_m[2]},
             {mesh.boundsMax_m[0], mesh.boundsMax_m[1], mesh.boundsMax_m[2]}};
 }
@@ -88,13 +88,13 @@ Aabb bakedBounds(const SceneMesh& mesh) {
 // vertices, kept aside (a box per mesh would be MBs of scratch memory touched for the first time).
 class MeshBounds {
 public:
-    explicit MeshBounds(std::span<const SceneMesh> meshes) : m_meshes(meshes) {}
+    explicit MeshBounds(std::span<const scene::SceneMesh> meshes) : m_meshes(meshes) {}
 
     // Meshes must be added in increasing index order.
     void addRecomputed(std::uint32_t mesh, const Aabb& box_m) { m_recomputed.emplace_back(mesh, box_m); }
 
     Aabb operator()(std::uint32_t mesh) const {
-        const SceneMesh& baked = m_meshes[mesh];
+        const scene::SceneMesh& baked = m_meshes[mesh];
         if (finiteBounds(baked.boundsMin_m, baked.boundsMax_m)) return bakedBounds(baked);
         const auto found = std::lower_bound(m_recomputed.begin(), m_recomputed.end(), mesh,
                                             [](const auto& entry, std::uint32_t m) { return entry.first < m; });
@@ -102,7 +102,7 @@ public:
     }
 
 private:
-    std::span<const SceneMesh> m_meshes;
+    std::span<const scene::SceneMesh> m_meshes;
     std::vector<std::pair<std::uint32_t, Aabb>> m_recomputed;
 };
 
@@ -117,9 +117,9 @@ struct LandmarkGrowth {
     float maxScale = 1.0f;
     float margin_m = 0.0f;
 
-    LandmarkGrowth(std::span<const SceneDynamicLandmark> landmarks, double marginRadii) {
+    LandmarkGrowth(std::span<const scene::SceneDynamicLandmark> landmarks, double marginRadii) {
         double largestEnlargedRadius_m = 0.0;
-        for (const SceneDynamicLandmark& landmark : landmarks) {
+        for (const scene::SceneDynamicLandmark& landmark : landmarks) {
             const double dStart_m = landmark.dStart_m;
             const double dEnd_m = landmark.dEnd_m;
             // The quadratic's maximum is at the middle of [dStart, dEnd]; landmarkScale() gives 1
@@ -296,12 +296,12 @@ private:
 
 // Copies mesh index ranges into the new buffer. The copy of a large city (~100 MB) is bound by
 // first-touch page faults of the new buffer, which a second thread halves.
-void copyIndices(std::span<const std::uint32_t> source, std::span<const SceneMesh> meshes,
+void copyIndices(std::span<const std::uint32_t> source, std::span<const scene::SceneMesh> meshes,
                  std::span<const std::uint32_t> order, std::span<const std::uint32_t> targetOffsets,
                  std::uint32_t* target) {
     const auto copyRange = [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
-            const SceneMesh& mesh = meshes[order[i]];
+            const scene::SceneMesh& mesh = meshes[order[i]];
             std::memcpy(target + targetOffsets[i], source.data() + mesh.firstIndex, mesh.indexCount * sizeof(std::uint32_t));
         }
     };
@@ -375,9 +375,9 @@ std::span<const std::uint32_t> SceneLayout::bvhClusters(std::uint32_t level) con
 SceneLayout detail::SceneLayoutBuilder::build(const SceneTables& scene, const SceneLayoutOptions& options,
                                               bool checkIndexValues) {
     SceneLayout layout;
-    const std::span<const SceneMesh> meshes = scene.meshes;
+    const std::span<const scene::SceneMesh> meshes = scene.meshes;
     const std::span<const std::uint32_t> indices = scene.indices;
-    const std::span<const SceneVertex> vertices = scene.vertices;
+    const std::span<const scene::SceneVertex> vertices = scene.vertices;
     const LandmarkGrowth growth(scene.dynamicLandmarks, options.dynamicLandmarkMarginRadii);
 
     // 1. Valid meshes, their materials and boxes.
@@ -387,11 +387,11 @@ SceneLayout detail::SceneLayoutBuilder::build(const SceneTables& scene, const Sc
     float minX = std::numeric_limits<float>::infinity(), minY = minX;
     float maxX = -minX, maxY = -minX;
     for (std::uint32_t i = 0; i < meshes.size(); ++i) {
-        const SceneMesh& mesh = meshes[i];
+        const scene::SceneMesh& mesh = meshes[i];
         if (mesh.indexCount == 0) continue;
         const bool inRange = std::uint64_t{mesh.firstIndex} + mesh.indexCount <= indices.size();
-        const bool knownKind = static_cast<std::uint32_t>(mesh.kind) <= static_cast<std::uint32_t>(kLastSceneKind) &&
-                               static_cast<std::uint32_t>(mesh.groundClass) <= static_cast<std::uint32_t>(kLastSceneGroundClass);
+        const bool knownKind = static_cast<std::uint32_t>(mesh.kind) <= static_cast<std::uint32_t>(scene::kLastSceneKind) &&
+                               static_cast<std::uint32_t>(mesh.groundClass) <= static_cast<std::uint32_t>(scene::kLastSceneGroundClass);
         if (!inRange || mesh.indexCount % 3 != 0 || !knownKind) {
             ++layout.m_skippedMeshes;
             continue;
@@ -401,7 +401,7 @@ SceneLayout detail::SceneLayoutBuilder::build(const SceneTables& scene, const Sc
             ++layout.m_skippedMeshes;
             continue;
         }
-        const Material material = materialOf(mesh.kind, vertexFlags(vertices[range[0]].normalAndFlags), mesh.groundClass);
+        const Material material = materialOf(mesh.kind, scene::vertexFlags(vertices[range[0]].normalAndFlags), mesh.groundClass);
         Aabb box;
         bool unbounded = false;
         if (finiteBounds(mesh.boundsMin_m, mesh.boundsMax_m)) {
@@ -507,7 +507,7 @@ SceneLayout detail::SceneLayoutBuilder::build(const SceneTables& scene, const Sc
 
     // 5. One BVH per level.
     std::array<bool, 32> present{};
-    for (const SceneLoa& loa : scene.loas) {
+    for (const scene::SceneLoa& loa : scene.loas) {
         if (loa.level >= 1 && loa.level <= 32) present[loa.level - 1] = true;
     }
     for (std::uint32_t level = 1; level <= 32; ++level) {
@@ -532,7 +532,7 @@ SceneLayout buildSceneLayout(const SceneTables& scene, const SceneLayoutOptions&
     return detail::SceneLayoutBuilder::build(scene, options, true);
 }
 
-SceneLayout buildSceneLayout(const SceneFile& scene, const SceneLayoutOptions& options) {
+SceneLayout buildSceneLayout(const scene::SceneFile& scene, const SceneLayoutOptions& options) {
     const SceneTables tables{scene.vertices(), scene.indices(), scene.meshes(), scene.loas(), scene.dynamicLandmarks()};
     return detail::SceneLayoutBuilder::build(tables, options, false);
 }

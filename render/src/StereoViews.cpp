@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -52,9 +53,9 @@ std::optional<std::string> validateScreen(const Screen& screen, double rightAngl
     }
     const double cosAngle = std::clamp(glm::dot(edgeRight_m, edgeUp_m) / (width_m * height_m), -1.0, 1.0);
     const double angle_rad = std::acos(cosAngle);
-    constexpr double kRightAngle_rad = 0.5 * 3.14159265358979323846;
+    constexpr double kRightAngle_rad = 0.5 * std::numbers::pi;
     if (std::abs(angle_rad - kRightAngle_rad) > rightAngleTolerance_rad) {
-        constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
+        constexpr double kDegPerRad = 180.0 / std::numbers::pi;
         std::snprintf(buffer, sizeof buffer,
                       ": pb - pa and pc - pa are %.3f degrees apart, not 90 (tolerance %.3f degrees)",
                       angle_rad * kDegPerRad, rightAngleTolerance_rad * kDegPerRad);

@@ -21,20 +21,20 @@ constexpr double kEdgeSlack = 1e-6;
 
 }  // namespace
 
-TerrainHeights TerrainHeights::build(const SceneFile& scene) {
+TerrainHeights TerrainHeights::build(const scene::SceneFile& scene) {
     TerrainHeights heights;
     const auto vertices = scene.vertices();
     const auto indices = scene.indices();
     glm::dvec2 lower(std::numeric_limits<double>::infinity()), upper(-std::numeric_limits<double>::infinity());
-    for (const SceneMesh& mesh : scene.meshes()) {
-        if (mesh.kind != SceneKind::Terrain) continue;
+    for (const scene::SceneMesh& mesh : scene.meshes()) {
+        if (mesh.kind != scene::SceneKind::Terrain) continue;
         // The file is validated: ranges and indices are in bounds.
         for (std::uint32_t i = 0; i + 2 < mesh.indexCount; i += 3) {
             Triangle triangle;
             glm::vec3* corners[3] = {&triangle.a, &triangle.b, &triangle.c};
             bool finite = true;
             for (int k = 0; k < 3; ++k) {
-                const SceneVertex& vertex = vertices[indices[mesh.firstIndex + i + k]];
+                const scene::SceneVertex& vertex = vertices[indices[mesh.firstIndex + i + k]];
                 *corners[k] = {vertex.position_m[0], vertex.position_m[1], vertex.position_m[2]};
                 finite = finite && std::isfinite(vertex.position_m[0] + vertex.position_m[1] + vertex.position_m[2]);
             }

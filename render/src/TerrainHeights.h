@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// The terrain's height under a point, on the CPU: what walk and giant mode stand on and what the
-/// LOA and shadow distances measure from. Built once from a scene's SceneKind::Terrain triangles
+/// LOA and shadow distances measure from. Built once from a scene's scene::SceneKind::Terrain triangles
 /// into a uniform grid of triangle lists, so a query tests the few triangles of one cell and gives
 /// the mesh's own (barycentric) height, exactly what is drawn.
 ///
@@ -14,7 +14,7 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
-#include <cw/render/SceneFile.h>
+#include <cw/scene/SceneFile.h>
 
 namespace cw::render::detail {
 
@@ -24,7 +24,7 @@ public:
     TerrainHeights() = default;
     /// From every terrain mesh of `scene`. About 0.3 s per million triangles (measured, 2 shared
     /// cores); memory about 48 bytes per triangle (corners copied, each triangle in about two cells).
-    static TerrainHeights build(const SceneFile& scene);
+    static TerrainHeights build(const scene::SceneFile& scene);
 
     bool empty() const noexcept { return m_triangles.empty(); }
     /// The highest terrain surface at city (x, y), metres; 0 where no terrain triangle covers it.

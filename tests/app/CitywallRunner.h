@@ -1,7 +1,7 @@
 #pragma once
 // Runs the citywall executable as a user does, and reads back what it wrote.
 
-#include <cw/render/SceneFile.h>
+#include <cw/scene/SceneFile.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -42,9 +42,9 @@ inline nlohmann::json readJson(const fs::path& path) {
     return nlohmann::json::parse(stream);
 }
 
-inline cw::render::SceneFile openScene(const fs::path& path) {
+inline cw::scene::SceneFile openScene(const fs::path& path) {
     std::string error;
-    auto scene = cw::render::SceneFile::open(path, error);
+    auto scene = cw::scene::SceneFile::open(path, error);
     if (!scene) throw std::runtime_error(error);
     return std::move(*scene);
 }

@@ -1,6 +1,6 @@
 // End to end: the citywall executable as a user runs it, on the embedded city and on real data.
 
-#include <cw/render/SceneFile.h>
+#include <cw/scene/SceneFile.h>
 
 #include <cstdlib>
 #include <fstream>

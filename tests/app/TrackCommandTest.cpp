@@ -69,7 +69,8 @@ TEST(TrackCommand, PrintsDTrackArrivingOverUdp) {
     std::atomic<bool> done{false};
     std::thread sender([&] {
         tracking::UdpSender udp(port);
-        for (std::uint32_t frame = 1; !done && frame < 2000; ++frame) {
+        // Streams at about 200 Hz until the command has what it needs, however long it takes to start.
+        for (std::uint32_t frame = 1; !done; ++frame) {
             tracking::DTrackPacketRecord packet;
             packet.frame = frame;
             packet.bodies.push_back({.id = 3, .quality = 1.0, .position_m = {0.5, -0.25, 1.75}, .R_room_body = glm::dmat3(1.0)});
@@ -77,7 +78,7 @@ TEST(TrackCommand, PrintsDTrackArrivingOverUdp) {
             std::this_thread::sleep_for(std::chrono::milliseconds(5));
         }
     });
-    const RunResult result = runCitywall("track dtrack:udp://127.0.0.1:" + std::to_string(port) + " --json --count 3 --seconds 8", scratch);
+    const RunResult result = runCitywall("track dtrack:udp://127.0.0.1:" + std::to_string(port) + " --json --count 3 --seconds 120", scratch);
     done = true;
     sender.join();
     ASSERT_EQ(result.exitCode, 0) << result.output;

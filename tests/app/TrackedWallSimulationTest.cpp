@@ -15,6 +15,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
+#include <cw/core/Clock.h>
 #include <cw/render/Renderer.h>
 #include <cw/render/WallConfig.h>
 #include <cw/tracking/DTrackWriter.h>
@@ -78,7 +79,7 @@ struct Marker {
 };
 
 /// The axis-aligned city box of a wall-frame box (navigation here is a pure axis permutation).
-void addWallBox(render::SceneData& data, std::uint32_t id, const glm::dmat4& T_city_wall, const glm::dvec3& centre,
+void addWallBox(scene::SceneData& data, std::uint32_t id, const glm::dmat4& T_city_wall, const glm::dvec3& centre,
                 const glm::dvec3& halfExtents) {
     glm::dvec3 lo(1e300), hi(-1e300);
     for (int corner = 0; corner < 8; ++corner) {
@@ -87,18 +88,18 @@ void addWallBox(render::SceneData& data, std::uint32_t id, const glm::dmat4& T_c
         lo = glm::min(lo, c);
         hi = glm::max(hi, c);
     }
-    test::addBox(data, id, render::SceneKind::Block, 1u, {float(lo.x), float(lo.y), float(lo.z)},
+    test::addBox(data, id, scene::SceneKind::Block, 1u, {float(lo.x), float(lo.y), float(lo.z)},
                  {float(hi.x), float(hi.y), float(hi.z)});
 }
 
 /// One LOA and four posts 3 km out: the scene's bounds (which size the ground plane) then stay
 /// the same when a marker is added, so a render with a marker differs from one without only there.
-render::SceneData baseScene() {
-    render::SceneData data;
+scene::SceneData baseScene() {
+    scene::SceneData data;
     data.loas.push_back({1, 1, 0, 0, 0, 0, 0, 0.0f});
     std::uint32_t id = 100;
     for (const float x : {-3000.0f, 3000.0f})
-        for (const float y : {-3000.0f, 3000.0f}) test::addBox(data, id++, render::SceneKind::Block, 1u, {x, y, 0.0f}, {x + 1, y + 1, 60.0f});
+        for (const float y : {-3000.0f, 3000.0f}) test::addBox(data, id++, scene::SceneKind::Block, 1u, {x, y, 0.0f}, {x + 1, y + 1, 60.0f});
     return data;
 }
 
@@ -164,14 +165,14 @@ protected:
         rendererSettings.effects = *render::parseEffects("none", error);
         plain = render::Renderer::create(*baseFile, rendererSettings, error);
         ASSERT_TRUE(plain) << error;
-        tracking.emplace(wall, std::span<const std::string>{}, std::nullopt);
+        tracking.emplace(wall, std::span<const std::string>{}, std::nullopt, clock);
         sender.emplace(port);
         this->rendererSettings = rendererSettings;
     }
 
     /// The renderer of the base scene plus `markers` (ids from 1).
     std::unique_ptr<render::Renderer> rendererWith(const std::vector<std::pair<glm::dvec3, glm::dvec3>>& boxes) {
-        render::SceneData data = base;
+        scene::SceneData data = base;
         std::uint32_t id = 1;
         for (const auto& [centre, half] : boxes) addWallBox(data, id++, T_city_wall, centre, half);
         markedScene.emplace(test::sceneFileOf(data));
@@ -181,8 +182,11 @@ protected:
         return renderer;
     }
 
-    /// Streams `head` as DTrack frame `frame` and waits until the tracker has it.
+    /// Streams `head` as DTrack frame `frame`, one 60 Hz frame period after the last one on the
+    /// simulated clock, and waits until the tracker has it. The real-time deadline only bounds a
+    /// failing test: the outcome never depends on how long the datagram took.
     void stream(std::uint32_t frame, const render::HeadPose& head) {
+        clock.advance(1.0 / 60.0);
         ASSERT_TRUE(sender->send(headPacket(frame, head, T_wall_device)));
         const auto start = std::chrono::steady_clock::now();
         auto resend = start + std::chrono::milliseconds(50);
@@ -190,7 +194,7 @@ protected:
             const auto sample = tracking->latest("body0");
             if (sample && sample->frame == frame) return;
             const auto now = std::chrono::steady_clock::now();
-            ASSERT_LT(now - start, std::chrono::seconds(3)) << "frame " << frame << " never reached the tracker";
+            ASSERT_LT(now - start, std::chrono::seconds(60)) << "frame " << frame << " never reached the tracker";
             if (!sample && now > resend) {
                 // The first datagrams may beat the tracker thread's bind(): send again.
                 ASSERT_TRUE(sender->send(headPacket(frame, head, T_wall_device)));
@@ -202,7 +206,7 @@ protected:
 
     /// The head the viewer would use now, applied to the session.
     app::TrackedFrame applyTracking() {
-        const app::TrackedFrame frame = tracking->update(tracking::monotonicSeconds());
+        const app::TrackedFrame frame = tracking->update();
         session->setHead(frame.head);
         session->advance({}, 0.0);
         return frame;
@@ -218,12 +222,13 @@ protected:
     int port = 0;
     render::WallConfig wall;
     tracking::RigidTransform T_wall_device;
-    render::SceneData base;
-    std::optional<render::SceneFile> baseFile, markedScene;
+    scene::SceneData base;
+    std::optional<scene::SceneFile> baseFile, markedScene;
     std::optional<app::ViewSession> session;
     glm::dmat4 T_city_wall{1.0};
     render::RendererSettings rendererSettings;
     std::unique_ptr<render::Renderer> plain;
+    ManualClock clock;  // samples and the head's hold/ease run on it; before `tracking`, which uses it
     std::optional<app::WallTracking> tracking;
     std::optional<tracking::UdpSender> sender;
 };
@@ -332,8 +337,9 @@ TEST_F(TrackedWallDropout, HoldsEasesToTheDefaultHeadAndRecovers) {
     const render::HeadPose leaning{{0.6, 1.5, -0.7}, {1.0, 0.0, 0.0, 0.0}};
     stream(1, leaning);
     EXPECT_EQ(applyTracking().headState, tracking::TargetState::Live);
-    std::this_thread::sleep_for(std::chrono::milliseconds(120));  // past the first-sight easing
+    clock.advance(0.105);  // past the first-sight easing (0.1 s), the next frame within the 0.15 s timeout
     stream(2, leaning);
+    applyTracking();
 
     // Garbage, a truncated datagram and an old frame between good ones are counted and change nothing.
     ASSERT_TRUE(sender->send(std::string("\x01\xff garbage \x7f", 13)));
@@ -349,11 +355,10 @@ TEST_F(TrackedWallDropout, HoldsEasesToTheDefaultHeadAndRecovers) {
     // The stream stops: hold (0.15 s timeout, 0.2 s hold), ease (0.3 s), then the default head.
     std::vector<tracking::TargetState> seen;
     app::TrackedFrame last;
-    const auto start = std::chrono::steady_clock::now();
-    while (std::chrono::steady_clock::now() - start < std::chrono::milliseconds(1000)) {
+    for (int step = 0; step < 200; ++step) {  // 1 s of frames, 5 ms apart
         last = applyTracking();
         if (seen.empty() || seen.back() != last.headState) seen.push_back(last.headState);
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        clock.advance(0.005);
     }
     EXPECT_EQ(seen, (std::vector<tracking::TargetState>{tracking::TargetState::Live, tracking::TargetState::Holding,
                                                         tracking::TargetState::Easing, tracking::TargetState::Default}));
@@ -383,7 +388,7 @@ TEST_F(TrackedWallDropout, HoldsEasesToTheDefaultHeadAndRecovers) {
     EXPECT_GT(fromLive, 1e-3) << "eased back, not jumped";
     EXPECT_LE(fromLive, glm::distance(wall.defaultHead.position_wall_m, leaning.position_wall_m) + 1e-9)
         << "it starts from the default head";
-    std::this_thread::sleep_for(std::chrono::milliseconds(120));
+    clock.advance(0.12);
     stream(11, leaning);
     EXPECT_NEAR(glm::distance(applyTracking().head.position_wall_m, leaning.position_wall_m), 0.0, 1e-5);
 }

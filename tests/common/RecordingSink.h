@@ -33,6 +33,7 @@ public:
         messages.emplace_back(what);
     }
     void countReordered() noexcept override { ++reordered; }
+    const Clock& clock() const noexcept override { return *timeSource; }
 
     /// Inputs handled: parsed packets plus the ones skipped as malformed or truncated.
     int events() const { return packets + malformed + truncated; }
@@ -47,12 +48,14 @@ public:
     std::vector<Published> published;
     std::vector<std::string> messages;  ///< the malformed and truncated reasons, in order
     int packets = 0, malformed = 0, truncated = 0, reordered = 0;
+    const Clock* timeSource = &steadyClock();  ///< a test may point it at a ManualClock
 };
 
-/// Polls `device` until `sink` has seen `events` inputs (or a second passes: the test then fails).
+/// Polls `device` until `sink` has seen `events` inputs. The deadline only bounds a failing test
+/// (loopback datagrams arrive in microseconds; a loaded machine may still take a while).
 inline void pollFor(tracking::TrackerDevice& device, RecordingSink& sink, int events) {
     using namespace std::chrono_literals;
-    const auto deadline = std::chrono::steady_clock::now() + 1s;
+    const auto deadline = std::chrono::steady_clock::now() + 30s;
     while (sink.events() < events && std::chrono::steady_clock::now() < deadline)
         ASSERT_EQ(device.poll(20ms, sink), tracking::PollStatus::Ok);
     ASSERT_EQ(sink.events(), events);

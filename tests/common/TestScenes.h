@@ -7,20 +7,20 @@
 #include <stdexcept>
 #include <string>
 
-#include <cw/render/SceneFile.h>
+#include <cw/scene/SceneFile.h>
 
 namespace cw::test {
 
 /// Appends a box [min, max] (city metres) as one mesh of `kind` shown in the LOAs of `loaMask`,
 /// every vertex carrying `flags` (kVertexLandmark, kVertexDynamicLandmark) and `featureId`.
-inline void addBox(render::SceneData& data, std::uint32_t featureId, render::SceneKind kind, std::uint32_t loaMask,
+inline void addBox(scene::SceneData& data, std::uint32_t featureId, scene::SceneKind kind, std::uint32_t loaMask,
                    const std::array<float, 3>& min, const std::array<float, 3>& max, std::uint32_t flags = 0) {
     const auto firstIndex = static_cast<std::uint32_t>(data.indices.size());
     const auto quad = [&](std::array<std::array<float, 3>, 4> corners, std::array<float, 3> normal) {
         const auto base = static_cast<std::uint32_t>(data.vertices.size());
         for (const auto& corner : corners)
             data.vertices.push_back({{corner[0], corner[1], corner[2]},
-                                     render::packNormalAndFlags(normal[0], normal[1], normal[2], flags), featureId});
+                                     scene::packNormalAndFlags(normal[0], normal[1], normal[2], flags), featureId});
         for (const std::uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) data.indices.push_back(base + i);
     };
     const float x0 = min[0], y0 = min[1], z0 = min[2], x1 = max[0], y1 = max[1], z1 = max[2];
@@ -30,13 +30,13 @@ inline void addBox(render::SceneData& data, std::uint32_t featureId, render::Sce
     quad({{{x1, y1, z0}, {x0, y1, z0}, {x0, y1, z1}, {x1, y1, z1}}}, {0, 1, 0});   // north
     quad({{{x0, y1, z0}, {x0, y0, z0}, {x0, y0, z1}, {x0, y1, z1}}}, {-1, 0, 0});  // west
     data.meshes.push_back({featureId, kind, loaMask, firstIndex, static_cast<std::uint32_t>(data.indices.size()) - firstIndex,
-                           -1, {x0, y0, z0}, {x1, y1, z1}, render::SceneGroundClass::Open});
+                           -1, {x0, y0, z0}, {x1, y1, z1}, scene::SceneGroundClass::Open});
 }
 
 /// The SceneFile of `data`. \throws std::runtime_error when it does not validate.
-inline render::SceneFile sceneFileOf(const render::SceneData& data) {
+inline scene::SceneFile sceneFileOf(const scene::SceneData& data) {
     std::string error;
-    auto file = render::SceneFile::fromBytes(render::encodeScene(data), "test scene", error);
+    auto file = scene::SceneFile::fromBytes(scene::encodeScene(data), "test scene", error);
     if (!file) throw std::runtime_error(error);
     return std::move(*file);
 }

@@ -20,7 +20,7 @@ endif()
 # GLM's include directory, unless it is one the compiler searches anyway (passing /usr/include
 # explicitly breaks libstdc++'s #include_next).
 get_target_property(cw_glm_includes glm::glm INTERFACE_INCLUDE_DIRECTORIES)
-set(cw_fuzz_includes -I${PROJECT_SOURCE_DIR}/tracking/include)
+set(cw_fuzz_includes -I${PROJECT_SOURCE_DIR}/tracking/include -I${PROJECT_SOURCE_DIR}/core/include)
 foreach(directory IN LISTS cw_glm_includes)
   if(directory AND NOT directory IN_LIST CMAKE_CXX_IMPLICIT_INCLUDE_DIRECTORIES)
     list(APPEND cw_fuzz_includes -isystem ${directory})

@@ -1,8 +1,6 @@
 # Tests link the library's private dependencies only where a test builds its own fixtures with them.
 cw_add_test_executable(cw_generalization_tests
   SOURCES
-    # --- common (lead) ---
-    AtomicFileTest.cpp
     # --- import (helper: import) ---
     ImportTest.cpp
     OsmReaderTest.cpp

@@ -338,7 +338,7 @@ TEST(RepairStreets, JoinFarFromAnyStreetIsReported) {
 }
 
 TEST(RepairStreets, ManualJoinsFileIsReadAndCheckedWithOneLineErrors) {
-    const std::filesystem::path directory = std::filesystem::temp_directory_path() / "citywall-repair-test";
+    const std::filesystem::path directory = std::filesystem::temp_directory_path() / ("citywall-repair-test-" + std::to_string(::getpid()));
     std::filesystem::create_directories(directory);
     const std::filesystem::path good = directory / "joins.json";
     std::ofstream(good) << R"({"joins": [{"from": [1, 2], "to": [3.5, 4]}]})";

@@ -1,6 +1,10 @@
 # Every public header compiles on its own (includes what it uses): one generated translation unit each.
 set(cw_public_headers
-  generalization/include/cw/generalization/AtomicFile.h
+  core/include/cw/core/AtomicFile.h
+  core/include/cw/core/Angles.h
+  core/include/cw/core/Clock.h
+  core/include/cw/core/Contract.h
+  core/include/cw/core/Error.h
   generalization/include/cw/generalization/CityModel.h
   generalization/include/cw/generalization/bake.h
   generalization/include/cw/generalization/export.h
@@ -16,7 +20,7 @@ set(cw_public_headers
   render/include/cw/render/DynamicLandmarks.h
   render/include/cw/render/GlWindow.h
   render/include/cw/render/ImageFile.h
-  render/include/cw/render/SceneFile.h
+  scene/include/cw/scene/SceneFile.h
   render/include/cw/render/StereoViews.h
   render/include/cw/render/Renderer.h
   render/include/cw/render/SceneLayout.h

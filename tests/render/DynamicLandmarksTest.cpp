@@ -19,8 +19,8 @@ constexpr double kEnd_m = 900.0;
 constexpr double kMid_m = 0.5 * (kStart_m + kEnd_m);  // where the scale peaks: 1 + 800 / 400 = 3
 constexpr double kFrame_s = 1.0 / 60.0;
 
-SceneDynamicLandmark landmark(std::uint32_t id, double x_m, double y_m, double radius_m) {
-    SceneDynamicLandmark result{};
+scene::SceneDynamicLandmark landmark(std::uint32_t id, double x_m, double y_m, double radius_m) {
+    scene::SceneDynamicLandmark result{};
     result.featureId = id;
     result.centre_m[0] = static_cast<float>(x_m);
     result.centre_m[1] = static_cast<float>(y_m);
@@ -32,14 +32,14 @@ SceneDynamicLandmark landmark(std::uint32_t id, double x_m, double y_m, double r
     return result;
 }
 
-glm::dvec2 drawnCentre(const SceneDynamicLandmark& source, const LandmarkInstance& instance) {
+glm::dvec2 drawnCentre(const scene::SceneDynamicLandmark& source, const LandmarkInstance& instance) {
     return {double(source.centre_m[0]) + instance.offset_m[0], double(source.centre_m[1]) + instance.offset_m[1]};
 }
 
 glm::dvec2 offset(const LandmarkInstance& instance) { return {instance.offset_m[0], instance.offset_m[1]}; }
 
 // The largest overlap of two enlarged circles (negative: the smallest gap).
-double worstOverlap_m(std::span<const SceneDynamicLandmark> sources, const LandmarkLayout& layout) {
+double worstOverlap_m(std::span<const scene::SceneDynamicLandmark> sources, const LandmarkLayout& layout) {
     double worst_m = -std::numeric_limits<double>::infinity();
     const auto instances = layout.instances();
     for (std::size_t i = 0; i < sources.size(); ++i) {
@@ -54,8 +54,8 @@ double worstOverlap_m(std::span<const SceneDynamicLandmark> sources, const Landm
 
 // Ten landmarks 44-56 m apart with radius 20 (one 22): apart (with margin) at their own size, heavily overlapping at
 // scale 3 (enlarged radius 60, so each needs about 122 m to its neighbours).
-std::vector<SceneDynamicLandmark> tenLandmarks() {
-    std::vector<SceneDynamicLandmark> result;
+std::vector<scene::SceneDynamicLandmark> tenLandmarks() {
+    std::vector<scene::SceneDynamicLandmark> result;
     const double jitter_m[10][2] = {{0, 0},  {3, -2}, {-3, 3}, {2, 2},  {-2, -3},
                                     {3, 3},  {-3, 0}, {0, -3}, {2, -2}, {-2, 2}};
     for (std::uint32_t k = 0; k < 10; ++k) {
@@ -65,8 +65,8 @@ std::vector<SceneDynamicLandmark> tenLandmarks() {
     return result;
 }
 
-std::vector<SceneDynamicLandmark> ring(std::size_t count, double ringRadius_m, double radius_m) {
-    std::vector<SceneDynamicLandmark> result;
+std::vector<scene::SceneDynamicLandmark> ring(std::size_t count, double ringRadius_m, double radius_m) {
+    std::vector<scene::SceneDynamicLandmark> result;
     for (std::size_t k = 0; k < count; ++k) {
         const double angle_rad = 2.0 * std::numbers::pi * double(k) / double(count);
         result.push_back(landmark(std::uint32_t(k), ringRadius_m * std::cos(angle_rad),
@@ -143,7 +143,7 @@ TEST(LandmarkScale, DegenerateIntervalsGiveOne) {
 }
 
 TEST(LandmarkLayout, ScalesFollowTheDistanceToTheBaseCentre) {
-    const std::vector<SceneDynamicLandmark> sources{landmark(7, 1000.0, 2000.0, 10.0)};
+    const std::vector<scene::SceneDynamicLandmark> sources{landmark(7, 1000.0, 2000.0, 10.0)};
     LandmarkLayout layout(sources);
     const glm::dvec3 eye_m(1000.0 + 300.0, 2000.0 + 400.0, 0.0);  // 500 m away
     layout.settle(eye_m);
@@ -159,7 +159,7 @@ TEST(LandmarkLayout, ScalesFollowTheDistanceToTheBaseCentre) {
 }
 
 TEST(LandmarkLayout, SettledTenLandmarksDoNotOverlap) {
-    const std::vector<SceneDynamicLandmark> sources = tenLandmarks();
+    const std::vector<scene::SceneDynamicLandmark> sources = tenLandmarks();
     LandmarkLayout layout(sources);
     layout.settle(eyeAbove(100.0, 25.0, kEnd_m + 100.0));
     EXPECT_LT(worstOverlap_m(sources, layout), -LandmarkLayoutSettings{}.margin_m) << "apart at their own size";
@@ -186,7 +186,7 @@ TEST(LandmarkLayout, SettledTenLandmarksDoNotOverlap) {
 }
 
 TEST(LandmarkLayout, RingKeepsItsAngles) {
-    const std::vector<SceneDynamicLandmark> sources = ring(6, 60.0, 20.0);
+    const std::vector<scene::SceneDynamicLandmark> sources = ring(6, 60.0, 20.0);
     LandmarkLayout layout(sources);
     // Straight above the ring's centre (all scales 3) and off to one side (scales differ).
     for (const glm::dvec3& eye_m : {eyeAbove(0.0, 0.0, kMid_m, 60.0), glm::dvec3(350.0, 120.0, 150.0)}) {
@@ -214,7 +214,7 @@ TEST(LandmarkLayout, RingKeepsItsAngles) {
 }
 
 TEST(LandmarkLayout, MovementPerFrameIsBoundedWhenTheEyeJumps) {
-    const std::vector<SceneDynamicLandmark> sources = tenLandmarks();
+    const std::vector<scene::SceneDynamicLandmark> sources = tenLandmarks();
     const glm::dvec3 far_m = eyeAbove(100.0, 25.0, 2000.0);
     const glm::dvec3 near_m = eyeAbove(100.0, 25.0, kMid_m);
 
@@ -248,7 +248,7 @@ TEST(LandmarkLayout, MovementPerFrameIsBoundedWhenTheEyeJumps) {
 }
 
 TEST(LandmarkLayout, MotionDoesNotDependOnTheFrameRate) {
-    const std::vector<SceneDynamicLandmark> sources = ring(6, 60.0, 20.0);
+    const std::vector<scene::SceneDynamicLandmark> sources = ring(6, 60.0, 20.0);
     const glm::dvec3 near_m = eyeAbove(0.0, 0.0, kMid_m, 60.0);
     LandmarkLayout slow(sources);
     LandmarkLayout fast(sources);
@@ -268,13 +268,13 @@ TEST(LandmarkLayout, MotionDoesNotDependOnTheFrameRate) {
 
 // Two pairs in a column: separate groups, each expanded along the column into the other, so the
 // pairwise step (and its warm-started correction) has to separate them.
-std::vector<SceneDynamicLandmark> twoGroups() {
+std::vector<scene::SceneDynamicLandmark> twoGroups() {
     return {landmark(1, 0.0, 0.0, 20.0), landmark(2, 0.0, 45.0, 20.0), landmark(3, 0.0, 170.0, 20.0),
             landmark(4, 0.0, 215.0, 20.0)};
 }
 
 TEST(LandmarkLayout, OffsetsRelaxWhenNoLongerNeeded) {
-    for (const std::vector<SceneDynamicLandmark>& sources : {tenLandmarks(), twoGroups()}) {
+    for (const std::vector<scene::SceneDynamicLandmark>& sources : {tenLandmarks(), twoGroups()}) {
         const glm::dvec2 centre_m(sources[0].centre_m[0], sources[0].centre_m[1]);
         LandmarkLayout layout(sources);
         const glm::dvec3 near_m = eyeAbove(centre_m.x, centre_m.y, kMid_m);
@@ -294,7 +294,7 @@ TEST(LandmarkLayout, OffsetsRelaxWhenNoLongerNeeded) {
 }
 
 TEST(LandmarkLayout, CoincidentCentresArePushedApartDeterministically) {
-    std::vector<SceneDynamicLandmark> sources{landmark(1, 10.0, 20.0, 15.0), landmark(2, 10.0, 20.0, 15.0),
+    std::vector<scene::SceneDynamicLandmark> sources{landmark(1, 10.0, 20.0, 15.0), landmark(2, 10.0, 20.0, 15.0),
                                               landmark(3, 10.0, 20.0, 5.0)};
     LandmarkLayout first(sources);
     LandmarkLayout second(sources);
@@ -318,7 +318,7 @@ TEST(LandmarkLayout, CoincidentCentresArePushedApartDeterministically) {
 }
 
 TEST(LandmarkLayout, InvalidInputLeavesTheLayoutUnchanged) {
-    const std::vector<SceneDynamicLandmark> sources = tenLandmarks();
+    const std::vector<scene::SceneDynamicLandmark> sources = tenLandmarks();
     LandmarkLayout layout(sources);
     layout.settle(eyeAbove(100.0, 25.0, kMid_m));
     const std::vector<LandmarkInstance> before(layout.instances().begin(), layout.instances().end());
@@ -329,7 +329,7 @@ TEST(LandmarkLayout, InvalidInputLeavesTheLayoutUnchanged) {
     for (std::size_t i = 0; i < sources.size(); ++i) {
         EXPECT_EQ(std::memcmp(&before[i], &layout.instances()[i], sizeof(LandmarkInstance)), 0) << i;
     }
-    LandmarkLayout empty(std::span<const SceneDynamicLandmark>{});
+    LandmarkLayout empty(std::span<const scene::SceneDynamicLandmark>{});
     empty.update(glm::dvec3(0.0), kFrame_s);
     EXPECT_EQ(empty.size(), 0u);
 }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <string>
 
 #include <glm/gtc/quaternion.hpp>
@@ -13,7 +14,7 @@ namespace {
 
 using namespace cw::render;
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180.0;
 
 const GroundHeight kFlat = [](double, double) { return 0.0; };

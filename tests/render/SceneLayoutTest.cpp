@@ -23,44 +23,44 @@ constexpr std::uint32_t kStaticLandmark = 5001;
 constexpr std::uint32_t kDynamicLandmark = 6000;
 
 // A closed box of 12 triangles whose vertices carry featureId, with its baked bounds.
-void addBox(SceneData& data, std::uint32_t featureId, SceneKind kind, std::uint32_t loaMask, glm::vec3 lo,
+void addBox(scene::SceneData& data, std::uint32_t featureId, scene::SceneKind kind, std::uint32_t loaMask, glm::vec3 lo,
             glm::vec3 hi, std::uint32_t flags = 0) {
     const auto first = static_cast<std::uint32_t>(data.vertices.size());
     for (int corner = 0; corner < 8; ++corner) {
         const glm::vec3 p((corner & 1) ? hi.x : lo.x, (corner & 2) ? hi.y : lo.y, (corner & 4) ? hi.z : lo.z);
-        data.vertices.push_back({{p.x, p.y, p.z}, packNormalAndFlags(0.0f, 0.0f, 1.0f, flags), featureId});
+        data.vertices.push_back({{p.x, p.y, p.z}, scene::packNormalAndFlags(0.0f, 0.0f, 1.0f, flags), featureId});
     }
     static constexpr std::uint32_t kFaces[36] = {0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4,
                                                  2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5};
     const auto firstIndex = static_cast<std::uint32_t>(data.indices.size());
     for (const std::uint32_t corner : kFaces) data.indices.push_back(first + corner);
-    data.meshes.push_back({featureId, kind, loaMask, firstIndex, 36u, -1, {lo.x, lo.y, lo.z}, {hi.x, hi.y, hi.z}, SceneGroundClass::Open});
+    data.meshes.push_back({featureId, kind, loaMask, firstIndex, 36u, -1, {lo.x, lo.y, lo.z}, {hi.x, hi.y, hi.z}, scene::SceneGroundClass::Open});
 }
 
 // LOA 1: an 8 x 8 grid of blocks 100 m apart (ids 1000 + 8 j + i, x and y in [100 i + 10, 100 i + 90],
 // 20 m high) and 8 roads along y = 100 j (ids 3000 + j). LOA 2: a 4 x 4 grid of blocks 200 m apart
 // (ids 2000 + 4 j + i) and a lake (4000). Both: a landmark at (420, 420) (5000), and east of the grid
 // a static landmark (5001) and a dynamic one (6000, scale up to 2, radius 10 m).
-SceneData gridScene() {
-    SceneData data;
+scene::SceneData gridScene() {
+    scene::SceneData data;
     for (int j = 0; j < 8; ++j) {
         for (int i = 0; i < 8; ++i) {
-            addBox(data, 1000u + 8u * j + i, SceneKind::Block, kLoa1, {100.0f * i + 10, 100.0f * j + 10, 0},
+            addBox(data, 1000u + 8u * j + i, scene::SceneKind::Block, kLoa1, {100.0f * i + 10, 100.0f * j + 10, 0},
                    {100.0f * i + 90, 100.0f * j + 90, 20});
         }
-        addBox(data, 3000u + j, SceneKind::Road, kLoa1, {0, 100.0f * j - 2, 0}, {800, 100.0f * j + 2, 0.1f});
+        addBox(data, 3000u + j, scene::SceneKind::Road, kLoa1, {0, 100.0f * j - 2, 0}, {800, 100.0f * j + 2, 0.1f});
     }
     for (int j = 0; j < 4; ++j) {
         for (int i = 0; i < 4; ++i) {
-            addBox(data, 2000u + 4u * j + i, SceneKind::Block, kLoa2, {200.0f * i + 10, 200.0f * j + 10, 0},
+            addBox(data, 2000u + 4u * j + i, scene::SceneKind::Block, kLoa2, {200.0f * i + 10, 200.0f * j + 10, 0},
                    {200.0f * i + 190, 200.0f * j + 190, 15});
         }
     }
-    addBox(data, 4000u, SceneKind::Water, kLoa2, {600, 600, 0}, {800, 800, 0.1f});
-    addBox(data, kSharedLandmark, SceneKind::Landmark, kBoth, {400, 400, 0}, {440, 440, 80}, kVertexLandmark);
-    addBox(data, kStaticLandmark, SceneKind::Landmark, kBoth, {1490, 590, 0}, {1510, 610, 50}, kVertexLandmark);
-    addBox(data, kDynamicLandmark, SceneKind::Landmark, kBoth, {1490, 290, 0}, {1510, 310, 50},
-           kVertexLandmark | kVertexDynamicLandmark);
+    addBox(data, 4000u, scene::SceneKind::Water, kLoa2, {600, 600, 0}, {800, 800, 0.1f});
+    addBox(data, kSharedLandmark, scene::SceneKind::Landmark, kBoth, {400, 400, 0}, {440, 440, 80}, scene::kVertexLandmark);
+    addBox(data, kStaticLandmark, scene::SceneKind::Landmark, kBoth, {1490, 590, 0}, {1510, 610, 50}, scene::kVertexLandmark);
+    addBox(data, kDynamicLandmark, scene::SceneKind::Landmark, kBoth, {1490, 290, 0}, {1510, 310, 50},
+           scene::kVertexLandmark | scene::kVertexDynamicLandmark);
     data.loas.push_back({1u, 1u, 8u, 0u, 64u, 3u, 0u, 0.5f});
     data.loas.push_back({2u, 2u, 4u, 0u, 16u, 3u, 0u, 0.4f});
     // dStart 100, dEnd 500: largest scale 1 + 400 / 400 = 2.
@@ -68,14 +68,14 @@ SceneData gridScene() {
     return data;
 }
 
-SceneFile sceneFile(const SceneData& data) {
+scene::SceneFile sceneFile(const scene::SceneData& data) {
     std::string error;
-    auto file = SceneFile::fromBytes(encodeScene(data), "memory", error);
+    auto file = scene::SceneFile::fromBytes(scene::encodeScene(data), "memory", error);
     EXPECT_TRUE(file) << error;
     return std::move(*file);
 }
 
-SceneTables tablesOf(const SceneData& data) {
+SceneTables tablesOf(const scene::SceneData& data) {
     return {data.vertices, data.indices, data.meshes, data.loas, data.dynamicLandmarks};
 }
 
@@ -113,11 +113,11 @@ glm::dmat4 reversedInfinitePerspective(double fovy_rad, double aspect, double ne
 
 // The feature ids whose triangles the commands draw (every triangle of a feature or none: clusters
 // hold whole meshes), checking that each command's material is its features' material.
-std::set<std::uint32_t> drawnFeatures(const SceneLayout& layout, const SceneData& data,
+std::set<std::uint32_t> drawnFeatures(const SceneLayout& layout, const scene::SceneData& data,
                                       const std::vector<DrawCommand>& commands) {
     std::map<std::uint32_t, Material> materials;
-    for (const SceneMesh& mesh : data.meshes) {
-        materials[mesh.featureId] = materialOf(mesh.kind, vertexFlags(data.vertices[data.indices[mesh.firstIndex]].normalAndFlags));
+    for (const scene::SceneMesh& mesh : data.meshes) {
+        materials[mesh.featureId] = materialOf(mesh.kind, scene::vertexFlags(data.vertices[data.indices[mesh.firstIndex]].normalAndFlags));
     }
     std::set<std::uint32_t> features;
     for (const DrawCommand& command : commands) {
@@ -162,18 +162,18 @@ std::set<std::uint32_t> clustersOf(const SceneLayout& layout, const std::vector<
 }
 
 TEST(SceneLayout, MaterialFollowsKindAndDynamicFlag) {
-    EXPECT_EQ(materialOf(SceneKind::Landmark, kVertexLandmark), Material::Landmark);
-    EXPECT_EQ(materialOf(SceneKind::Landmark, kVertexLandmark | kVertexDynamicLandmark), Material::DynamicLandmark);
-    EXPECT_EQ(materialOf(SceneKind::Block, kVertexDynamicLandmark), Material::Block);
-    EXPECT_EQ(materialOf(SceneKind::Road, 0), Material::Road);
-    EXPECT_EQ(materialOf(SceneKind::Water, 0), Material::Water);
-    EXPECT_EQ(materialOf(SceneKind::Cell, 0), Material::Cell);
-    EXPECT_EQ(materialOf(SceneKind::Building, 0), Material::Building);
+    EXPECT_EQ(materialOf(scene::SceneKind::Landmark, scene::kVertexLandmark), Material::Landmark);
+    EXPECT_EQ(materialOf(scene::SceneKind::Landmark, scene::kVertexLandmark | scene::kVertexDynamicLandmark), Material::DynamicLandmark);
+    EXPECT_EQ(materialOf(scene::SceneKind::Block, scene::kVertexDynamicLandmark), Material::Block);
+    EXPECT_EQ(materialOf(scene::SceneKind::Road, 0), Material::Road);
+    EXPECT_EQ(materialOf(scene::SceneKind::Water, 0), Material::Water);
+    EXPECT_EQ(materialOf(scene::SceneKind::Cell, 0), Material::Cell);
+    EXPECT_EQ(materialOf(scene::SceneKind::Building, 0), Material::Building);
     EXPECT_EQ(static_cast<std::uint32_t>(Material::Building), 6u);
-    EXPECT_EQ(materialOf(SceneKind::Terrain, 0, SceneGroundClass::Open), Material::TerrainOpen);
-    EXPECT_EQ(materialOf(SceneKind::Terrain, 0, SceneGroundClass::Street), Material::TerrainStreet);
-    EXPECT_EQ(materialOf(SceneKind::Terrain, 0, SceneGroundClass::Building), Material::TerrainBuilding);
-    EXPECT_EQ(materialOf(SceneKind::Terrain, 0, SceneGroundClass::Water), Material::TerrainWater);
+    EXPECT_EQ(materialOf(scene::SceneKind::Terrain, 0, scene::SceneGroundClass::Open), Material::TerrainOpen);
+    EXPECT_EQ(materialOf(scene::SceneKind::Terrain, 0, scene::SceneGroundClass::Street), Material::TerrainStreet);
+    EXPECT_EQ(materialOf(scene::SceneKind::Terrain, 0, scene::SceneGroundClass::Building), Material::TerrainBuilding);
+    EXPECT_EQ(materialOf(scene::SceneKind::Terrain, 0, scene::SceneGroundClass::Water), Material::TerrainWater);
     EXPECT_EQ(static_cast<std::uint32_t>(Material::TerrainWater), 11u);  // gbuffer.frag.glsl kMaterialColour
 }
 
@@ -197,8 +197,8 @@ TEST(SceneLayout, EmptyLayoutsHaveNothing) {
 }
 
 TEST(SceneLayout, KeepsEveryTriangleOnceInClustersOfOnePartition) {
-    const SceneData data = gridScene();
-    const SceneFile file = sceneFile(data);
+    const scene::SceneData data = gridScene();
+    const scene::SceneFile file = sceneFile(data);
     for (const std::uint32_t target : {12u, 30u, 100u, 8192u}) {
         SCOPED_TRACE("target " + std::to_string(target));
         const SceneLayout layout = buildSceneLayout(file, {.targetClusterTriangles = target});
@@ -220,10 +220,10 @@ TEST(SceneLayout, KeepsEveryTriangleOnceInClustersOfOnePartition) {
             std::uint32_t at = cluster.firstIndex;
             for (std::uint32_t k = cluster.firstMesh; k < cluster.firstMesh + cluster.meshCount; ++k) {
                 const std::uint32_t m = layout.meshOrder()[k];
-                const SceneMesh& mesh = data.meshes[m];
+                const scene::SceneMesh& mesh = data.meshes[m];
                 ++seen[m];
                 EXPECT_EQ(mesh.loaMask, cluster.loaMask);
-                EXPECT_EQ(materialOf(mesh.kind, vertexFlags(data.vertices[data.indices[mesh.firstIndex]].normalAndFlags)),
+                EXPECT_EQ(materialOf(mesh.kind, scene::vertexFlags(data.vertices[data.indices[mesh.firstIndex]].normalAndFlags)),
                           cluster.material);
                 for (std::uint32_t i = 0; i < mesh.indexCount; ++i) {
                     ASSERT_EQ(layout.indices()[at + i], data.indices[mesh.firstIndex + i]);
@@ -260,7 +260,7 @@ TEST(SceneLayout, ClustersAreSpatiallyCompact) {
 }
 
 TEST(SceneLayout, CountsTrianglesAndBoundsPerLoa) {
-    const SceneData data = gridScene();
+    const scene::SceneData data = gridScene();
     const SceneLayout layout = buildSceneLayout(sceneFile(data));
     ASSERT_EQ(std::vector<std::uint32_t>(layout.loaLevels().begin(), layout.loaLevels().end()),
               (std::vector<std::uint32_t>{1u, 2u}));
@@ -301,15 +301,15 @@ TEST(SceneLayout, CountsTrianglesAndBoundsPerLoa) {
 }
 
 TEST(SceneLayout, SkipsAndCountsInvalidMeshes) {
-    SceneData data = gridScene();
+    scene::SceneData data = gridScene();
     const std::size_t validIndices = data.indices.size();
     const auto vertexCount = static_cast<std::uint32_t>(data.vertices.size());
     const auto badFirst = static_cast<std::uint32_t>(data.indices.size());
     for (const std::uint32_t index : {0u, 1u, vertexCount}) data.indices.push_back(index);
     const auto total = static_cast<std::uint32_t>(data.indices.size());
-    const SceneMesh good = data.meshes[0];
+    const scene::SceneMesh good = data.meshes[0];
     auto withRange = [&](std::uint32_t first, std::uint32_t count) {
-        SceneMesh mesh = good;
+        scene::SceneMesh mesh = good;
         mesh.featureId = 9000u + static_cast<std::uint32_t>(data.meshes.size());
         mesh.firstIndex = first;
         mesh.indexCount = count;
@@ -319,12 +319,12 @@ TEST(SceneLayout, SkipsAndCountsInvalidMeshes) {
     data.meshes.push_back(withRange(0xfffffff0u, 36));       // first + count overflows 32 bits
     data.meshes.push_back(withRange(0, 4));                  // not whole triangles
     data.meshes.push_back(withRange(badFirst, 3));           // an index past the vertex buffer
-    SceneMesh unknownKind = withRange(0, 36);
-    unknownKind.kind = static_cast<SceneKind>(9);
+    scene::SceneMesh unknownKind = withRange(0, 36);
+    unknownKind.kind = static_cast<scene::SceneKind>(9);
     data.meshes.push_back(unknownKind);
     data.meshes.push_back(withRange(0, 0));                  // empty: dropped without counting
     // A mesh with broken baked bounds gets its vertices' bounds.
-    SceneMesh nanBounds = withRange(data.meshes[5].firstIndex, 36);
+    scene::SceneMesh nanBounds = withRange(data.meshes[5].firstIndex, 36);
     nanBounds.loaMask = 0b100u;
     nanBounds.boundsMin_m[0] = std::nanf("");
     data.meshes.push_back(nanBounds);
@@ -347,7 +347,7 @@ TEST(SceneLayout, SkipsAndCountsInvalidMeshes) {
 }
 
 TEST(SceneLayout, FileAndTablesGiveTheSameDeterministicLayout) {
-    const SceneData data = gridScene();
+    const scene::SceneData data = gridScene();
     const SceneLayout fromFile = buildSceneLayout(sceneFile(data), {.targetClusterTriangles = 30});
     const SceneLayout fromTables = buildSceneLayout(tablesOf(data), {.targetClusterTriangles = 30});
     EXPECT_TRUE(std::equal(fromFile.indices().begin(), fromFile.indices().end(), fromTables.indices().begin(),
@@ -387,7 +387,7 @@ TEST(FrustumCulling, PlanesOfReversedInfinitePerspectiveDropTheFarPlane) {
 }
 
 TEST(FrustumCulling, OrthographicCornerDrawsExactlyTheCornerMeshes) {
-    const SceneData data = gridScene();
+    const scene::SceneData data = gridScene();
     const SceneLayout layout = buildSceneLayout(sceneFile(data), {.targetClusterTriangles = 12});
     std::vector<DrawCommand> commands;
     const glm::dmat4 corner = topDownOrtho(0, 200, 0, 200);
@@ -410,7 +410,7 @@ TEST(FrustumCulling, OrthographicCornerDrawsExactlyTheCornerMeshes) {
 }
 
 TEST(FrustumCulling, EveryPerspectiveConventionSeesTheSameMeshes) {
-    const SceneData data = gridScene();
+    const scene::SceneData data = gridScene();
     const SceneLayout layout = buildSceneLayout(sceneFile(data), {.targetClusterTriangles = 12});
     struct Case {
         const char* name;
@@ -445,7 +445,7 @@ TEST(FrustumCulling, EveryPerspectiveConventionSeesTheSameMeshes) {
 }
 
 TEST(FrustumCulling, BvhAgreesWithTestingEveryClusterAndStereoDrawsTheUnion) {
-    const SceneData data = gridScene();
+    const scene::SceneData data = gridScene();
     std::mt19937 random(7);
     std::uniform_real_distribution<double> along(-200.0, 1700.0);
     std::uniform_real_distribution<double> height(5.0, 400.0);
@@ -486,7 +486,7 @@ TEST(FrustumCulling, BvhAgreesWithTestingEveryClusterAndStereoDrawsTheUnion) {
 }
 
 TEST(FrustumCulling, EverythingVisibleMergesIntoOneCommandPerMaterial) {
-    const SceneData data = gridScene();
+    const scene::SceneData data = gridScene();
     const glm::dmat4 all = topDownOrtho(-100, 1700, -100, 1700);
     for (const std::uint32_t target : {12u, 8192u}) {
         SCOPED_TRACE("target " + std::to_string(target));
@@ -532,7 +532,7 @@ TEST(FrustumCulling, ReusesTheCommandBuffer) {
 }
 
 TEST(FrustumCulling, DynamicLandmarksAreCulledByTheirEnlargedBounds) {
-    const SceneData data = gridScene();
+    const scene::SceneData data = gridScene();
     const SceneLayout layout = buildSceneLayout(sceneFile(data));
     // Scale 2 about (1500, 300, 0) and then 4 enlarged radii (4 * 2 * 10 m) in x and y.
     const auto dynamic = std::find_if(layout.clusters().begin(), layout.clusters().end(),

@@ -1,5 +1,6 @@
 #include "ShadowCascades.h"
 
+#include <numbers>
 #include <cmath>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -8,7 +9,7 @@
 namespace cw::render::detail {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 /// A desktop eye looking north from (x, y, height) over the city, yaw degrees clockwise from north.
 CascadeEye eyeAt(const glm::dvec3& position_city, double yaw_deg = 0.0, double scale = 1.0) {

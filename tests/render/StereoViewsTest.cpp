@@ -1,6 +1,7 @@
 #include <cw/render/StereoViews.h>
 
 #include <cmath>
+#include <numbers>
 #include <string>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -10,7 +11,7 @@ namespace {
 
 using namespace cw::render;
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 constexpr double kIpd_m = 0.064;
 constexpr double kNear_m = 0.1;
 constexpr double kFar_m = 100.0;

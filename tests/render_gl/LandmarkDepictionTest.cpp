@@ -18,6 +18,7 @@
 namespace {
 
 using namespace cw::render;
+namespace scene = cw::scene;
 
 constexpr float kHeight_m = 40.0f;
 constexpr float kHalfWidth_m = 1.0f;
@@ -27,12 +28,12 @@ constexpr double kEyeHeight_m = 1.0;
 constexpr int kWidth_px = 600;
 constexpr int kHeight_px = 1600;
 
-SceneData oneTowerScene() {
-    SceneData data;
+scene::SceneData oneTowerScene() {
+    scene::SceneData data;
     data.crs = "local";
-    cw::test::addBox(data, 1, SceneKind::Landmark, 1u, {-kHalfWidth_m, -kHalfWidth_m, 0.0f}, {kHalfWidth_m, kHalfWidth_m, kHeight_m},
-                     kVertexLandmark | kVertexDynamicLandmark);
-    data.features.push_back({1, 0xffffffffu, SceneKind::Landmark, 1, kHeight_m, {0.0f, 0.0f}, 1});
+    cw::test::addBox(data, 1, scene::SceneKind::Landmark, 1u, {-kHalfWidth_m, -kHalfWidth_m, 0.0f}, {kHalfWidth_m, kHalfWidth_m, kHeight_m},
+                     scene::kVertexLandmark | scene::kVertexDynamicLandmark);
+    data.features.push_back({1, 0xffffffffu, scene::SceneKind::Landmark, 1, kHeight_m, {0.0f, 0.0f}, 1});
     data.loas.push_back({1, 1, 0, 0, 0, 1, 0, 0.0f});
     data.dynamicLandmarks.push_back({1, {0.0f, 0.0f, 0.0f}, kHeight_m, kHalfWidth_m * std::sqrt(2.0f), kDStart_m, kDEnd_m, 1, {}});
     return data;
@@ -53,7 +54,7 @@ int landmarkTopRow(const Image& image) {
 
 TEST(LandmarkDepiction, DepictedHeightFollowsScaleOverDistanceAlongACameraPath) {
     CW_REQUIRE_GL();
-    const SceneFile scene = cw::test::sceneFileOf(oneTowerScene());
+    const scene::SceneFile scene = cw::test::sceneFileOf(oneTowerScene());
     RendererSettings settings;
     settings.width_px = kWidth_px;
     settings.height_px = kHeight_px;

@@ -24,10 +24,10 @@ FrameView viewFor(int width_px, int height_px) {
 
 TEST(RendererSurfaces, ScreensOfDifferentSizesEachKeepTheirOwnOutput) {
     CW_REQUIRE_GL();
-    SceneData data;
+    scene::SceneData data;
     data.loas.push_back({1, 1, 0, 0, 0, 0, 0, 0.0f});
-    test::addBox(data, 1, SceneKind::Block, 1u, {-10.0f, 0.0f, 0.0f}, {10.0f, 20.0f, 15.0f});
-    const SceneFile scene = test::sceneFileOf(data);
+    test::addBox(data, 1, scene::SceneKind::Block, 1u, {-10.0f, 0.0f, 0.0f}, {10.0f, 20.0f, 15.0f});
+    const scene::SceneFile scene = test::sceneFileOf(data);
     RendererSettings settings;
     settings.stereo = StereoMode::SideBySide;
     settings.width_px = 160;

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
+#include <numbers>
 #include <span>
 #include <string>
 #include <utility>
@@ -25,6 +26,7 @@
 namespace {
 
 using namespace cw::render;
+namespace scene = cw::scene;
 
 constexpr int kWidth_px = 160;
 constexpr int kHeight_px = 120;
@@ -92,7 +94,7 @@ glm::dvec2 pixelOf(const EyeView& eye, const glm::dmat4& T_wall_city, const glm:
     return {x, imageHeight_px - yUp};
 }
 
-std::unique_ptr<Renderer> makeRenderer(const SceneFile& scene, StereoMode mode, const Effects& fx,
+std::unique_ptr<Renderer> makeRenderer(const scene::SceneFile& scene, StereoMode mode, const Effects& fx,
                                        int width_px = kWidth_px, int height_px = kHeight_px) {
     RendererSettings settings;
     settings.stereo = mode;
@@ -120,20 +122,20 @@ void expectNoGlError() {
     while (error != GL_NO_ERROR) error = glGetError();
 }
 
-SceneData oneLoa() {
-    SceneData data;
+scene::SceneData oneLoa() {
+    scene::SceneData data;
     data.crs = "local";
     data.loas.push_back({1, 1, 0, 0, 0, 0, 0, 0.0f});
     return data;
 }
 
 /// A block 20 m wide 40 to 60 m north of the origin, a landmark and a dynamic landmark beside it.
-SceneData streetScene() {
-    SceneData data = oneLoa();
-    cw::test::addBox(data, 1, SceneKind::Block, 1u, {-10.0f, 40.0f, 0.0f}, {10.0f, 60.0f, 20.0f});
-    cw::test::addBox(data, 2, SceneKind::Landmark, 1u, {-40.0f, 60.0f, 0.0f}, {-30.0f, 70.0f, 35.0f}, kVertexLandmark);
-    cw::test::addBox(data, 3, SceneKind::Landmark, 1u, {30.0f, 60.0f, 0.0f}, {36.0f, 66.0f, 50.0f},
-                     kVertexLandmark | kVertexDynamicLandmark);
+scene::SceneData streetScene() {
+    scene::SceneData data = oneLoa();
+    cw::test::addBox(data, 1, scene::SceneKind::Block, 1u, {-10.0f, 40.0f, 0.0f}, {10.0f, 60.0f, 20.0f});
+    cw::test::addBox(data, 2, scene::SceneKind::Landmark, 1u, {-40.0f, 60.0f, 0.0f}, {-30.0f, 70.0f, 35.0f}, scene::kVertexLandmark);
+    cw::test::addBox(data, 3, scene::SceneKind::Landmark, 1u, {30.0f, 60.0f, 0.0f}, {36.0f, 66.0f, 50.0f},
+                     scene::kVertexLandmark | scene::kVertexDynamicLandmark);
     data.dynamicLandmarks.push_back({3, {33.0f, 63.0f, 0.0f}, 50.0f, 4.2f, 100.0f, 400.0f, 1, {}});
     return data;
 }
@@ -141,7 +143,7 @@ SceneData streetScene() {
 TEST(Renderer, RendersWithEveryEffectAndWithNoneWithoutGlErrors) {
     CW_REQUIRE_GL();
     expectNoGlError();
-    const SceneFile scene = cw::test::sceneFileOf(streetScene());
+    const scene::SceneFile scene = cw::test::sceneFileOf(streetScene());
     const LandmarkInstance enlarged{{0.0f, 0.0f}, 1.5f, 6.3f, {33.0f, 63.0f}, 3u, 200.0f};
     std::vector<Image> images;
     for (const char* fx : {"all", "none"}) {
@@ -184,10 +186,10 @@ TEST(Renderer, RendersWithEveryEffectAndWithNoneWithoutGlErrors) {
 TEST(Renderer, AnEmptySceneRendersTheSkyWithoutGlErrors) {
     CW_REQUIRE_GL();
     expectNoGlError();
-    SceneData none;
+    scene::SceneData none;
     none.crs = "local";
-    for (const SceneData& data : {none, oneLoa()}) {
-        const SceneFile scene = cw::test::sceneFileOf(data);
+    for (const scene::SceneData& data : {none, oneLoa()}) {
+        const scene::SceneFile scene = cw::test::sceneFileOf(data);
         for (const char* fx : {"all", "none"}) {
             auto renderer = makeRenderer(scene, StereoMode::SideBySide, effects(fx));
             ASSERT_TRUE(renderer);
@@ -201,7 +203,7 @@ TEST(Renderer, AnEmptySceneRendersTheSkyWithoutGlErrors) {
 
 TEST(Renderer, ABlockInFrontOfTheCameraAppearsAgainstTheSky) {
     CW_REQUIRE_GL();
-    const SceneFile scene = cw::test::sceneFileOf(streetScene());
+    const scene::SceneFile scene = cw::test::sceneFileOf(streetScene());
     auto renderer = makeRenderer(scene, StereoMode::Mono, effects("none"));
     ASSERT_TRUE(renderer);
     renderer->render(frameOf(StereoMode::Mono, lookingNorth({0.0, 0.0, 10.0})));
@@ -221,7 +223,7 @@ TEST(Renderer, ABlockInFrontOfTheCameraAppearsAgainstTheSky) {
 
 TEST(Renderer, ReadComposedIsTheOutputSizeTopRowFirst) {
     CW_REQUIRE_GL();
-    const SceneFile scene = cw::test::sceneFileOf(streetScene());
+    const scene::SceneFile scene = cw::test::sceneFileOf(streetScene());
     auto renderer = makeRenderer(scene, StereoMode::Mono, effects("none"), 96, 64);
     ASSERT_TRUE(renderer);
     // Looking level from 30 m: sky above the horizon, ground below, nothing else in view.
@@ -257,11 +259,11 @@ TEST(Renderer, ADynamicLandmarkScaledTwiceIsTwiceAsTall) {
     CW_REQUIRE_GL();
     // Its base centre lies on the front face, which therefore stays in its plane when scaled:
     // the depicted height doubles exactly, whatever the perspective.
-    SceneData data = oneLoa();
-    cw::test::addBox(data, 5, SceneKind::Landmark, 1u, {-5.0f, 0.0f, 0.0f}, {5.0f, 10.0f, 48.0f},
-                     kVertexLandmark | kVertexDynamicLandmark);
+    scene::SceneData data = oneLoa();
+    cw::test::addBox(data, 5, scene::SceneKind::Landmark, 1u, {-5.0f, 0.0f, 0.0f}, {5.0f, 10.0f, 48.0f},
+                     scene::kVertexLandmark | scene::kVertexDynamicLandmark);
     data.dynamicLandmarks.push_back({5, {0.0f, 0.0f, 0.0f}, 48.0f, 7.0f, 50.0f, 500.0f, 1, {}});
-    const SceneFile scene = cw::test::sceneFileOf(data);
+    const scene::SceneFile scene = cw::test::sceneFileOf(data);
     constexpr int width_px = 160, height_px = 240;
     auto renderer = makeRenderer(scene, StereoMode::Mono, effects("none"), width_px, height_px);
     ASSERT_TRUE(renderer);
@@ -284,13 +286,13 @@ TEST(Renderer, ADynamicLandmarkScaledTwiceIsTwiceAsTall) {
 
 TEST(Renderer, BlocksInsideAnEnlargedLandmarksClipZoneAreDiscarded) {
     CW_REQUIRE_GL();
-    SceneData data = oneLoa();
-    cw::test::addBox(data, 1, SceneKind::Block, 1u, {15.0f, -6.0f, 0.0f}, {35.0f, 6.0f, 12.0f});
-    cw::test::addBox(data, 2, SceneKind::Block, 1u, {-35.0f, -6.0f, 0.0f}, {-15.0f, 6.0f, 12.0f});
-    cw::test::addBox(data, 3, SceneKind::Landmark, 1u, {-2.0f, -2.0f, 0.0f}, {2.0f, 2.0f, 30.0f},
-                     kVertexLandmark | kVertexDynamicLandmark);
+    scene::SceneData data = oneLoa();
+    cw::test::addBox(data, 1, scene::SceneKind::Block, 1u, {15.0f, -6.0f, 0.0f}, {35.0f, 6.0f, 12.0f});
+    cw::test::addBox(data, 2, scene::SceneKind::Block, 1u, {-35.0f, -6.0f, 0.0f}, {-15.0f, 6.0f, 12.0f});
+    cw::test::addBox(data, 3, scene::SceneKind::Landmark, 1u, {-2.0f, -2.0f, 0.0f}, {2.0f, 2.0f, 30.0f},
+                     scene::kVertexLandmark | scene::kVertexDynamicLandmark);
     data.dynamicLandmarks.push_back({3, {0.0f, 0.0f, 0.0f}, 30.0f, 2.8f, 100.0f, 400.0f, 1, {}});
-    const SceneFile scene = cw::test::sceneFileOf(data);
+    const scene::SceneFile scene = cw::test::sceneFileOf(data);
     auto renderer = makeRenderer(scene, StereoMode::Mono, effects("none"));
     ASSERT_TRUE(renderer);
     FrameView view = frameOf(StereoMode::Mono, lookingDown({0.0, 0.0, 200.0}));
@@ -339,12 +341,12 @@ TEST(Renderer, SideBySideHasZeroDisparityOnTheScreenAndTheGeometricDisparityBehi
     // gold one 100 m behind the screen.
     const float screenY = static_cast<float>(kDesktopViewDistance_m);
     constexpr float kFar_m = 100.0f;
-    SceneData data = oneLoa();
-    cw::test::addBox(data, 1, SceneKind::Landmark, 1u, {-0.02f, screenY, 9.98f}, {0.02f, screenY + 0.01f, 10.02f},
-                     kVertexLandmark);
-    cw::test::addBox(data, 2, SceneKind::Landmark, 1u, {-4.0f, screenY + kFar_m, 14.0f},
-                     {4.0f, screenY + kFar_m + 1.0f, 20.0f}, kVertexLandmark | kVertexDynamicLandmark);
-    const SceneFile scene = cw::test::sceneFileOf(data);
+    scene::SceneData data = oneLoa();
+    cw::test::addBox(data, 1, scene::SceneKind::Landmark, 1u, {-0.02f, screenY, 9.98f}, {0.02f, screenY + 0.01f, 10.02f},
+                     scene::kVertexLandmark);
+    cw::test::addBox(data, 2, scene::SceneKind::Landmark, 1u, {-4.0f, screenY + kFar_m, 14.0f},
+                     {4.0f, screenY + kFar_m + 1.0f, 20.0f}, scene::kVertexLandmark | scene::kVertexDynamicLandmark);
+    const scene::SceneFile scene = cw::test::sceneFileOf(data);
     auto renderer = makeRenderer(scene, StereoMode::SideBySide, effects("none"), width_px, height_px);
     ASSERT_TRUE(renderer);
     renderer->render(frameOf(StereoMode::SideBySide, lookingNorth(eye_city), width_px, height_px));
@@ -370,9 +372,9 @@ TEST(Renderer, SideBySideHasZeroDisparityOnTheScreenAndTheGeometricDisparityBehi
 
 TEST(Renderer, SideBySideWithAnOddWidthGivesTheRightEyeTheExtraColumn) {
     CW_REQUIRE_GL();
-    SceneData data = oneLoa();
-    cw::test::addBox(data, 1, SceneKind::Block, 1u, {-10.0f, 40.0f, 0.0f}, {10.0f, 60.0f, 20.0f});
-    const SceneFile scene = cw::test::sceneFileOf(data);
+    scene::SceneData data = oneLoa();
+    cw::test::addBox(data, 1, scene::SceneKind::Block, 1u, {-10.0f, 40.0f, 0.0f}, {10.0f, 60.0f, 20.0f});
+    const scene::SceneFile scene = cw::test::sceneFileOf(data);
     auto renderer = makeRenderer(scene, StereoMode::SideBySide, effects("all"), 161, 60);
     ASSERT_TRUE(renderer);
     renderer->render(frameOf(StereoMode::SideBySide, lookingNorth({0.0, -20.0, 10.0}), 161, 60));
@@ -392,12 +394,12 @@ TEST(Renderer, SideBySideWithAnOddWidthGivesTheRightEyeTheExtraColumn) {
 
 TEST(Renderer, AnaglyphPutsLeftEyeContentIntoRedOnlyAndFollowsDubois) {
     CW_REQUIRE_GL();
-    const SceneFile scene = cw::test::sceneFileOf(streetScene());
+    const scene::SceneFile scene = cw::test::sceneFileOf(streetScene());
     const glm::dmat4 T_wall_city = lookingNorth({0.0, 0.0, 10.0});
     FrameView view = frameOf(StereoMode::Anaglyph, T_wall_city);
     // The right eye looks straight up into the (flat) sky: whatever the left eye sees alone is
     // the left eye's contribution.
-    view.eyes[1].T_eye_wall = glm::rotate(glm::dmat4(1.0), -0.5 * 3.14159265358979323846, glm::dvec3(1.0, 0.0, 0.0)) *
+    view.eyes[1].T_eye_wall = glm::rotate(glm::dmat4(1.0), -0.5 * std::numbers::pi, glm::dvec3(1.0, 0.0, 0.0)) *
                               view.eyes[1].T_eye_wall;
     auto anaglyph = makeRenderer(scene, StereoMode::Anaglyph, effects("none"));
     ASSERT_TRUE(anaglyph);
@@ -443,13 +445,13 @@ TEST(Renderer, AnaglyphPutsLeftEyeContentIntoRedOnlyAndFollowsDubois) {
 
 TEST(Renderer, LoaBlendShowsOnlyLoaFromAtZeroAndOnlyLoaToAtOne) {
     CW_REQUIRE_GL();
-    SceneData data;
+    scene::SceneData data;
     data.crs = "local";
     data.loas.push_back({1, 1, 0, 0, 0, 0, 0, 0.0f});
     data.loas.push_back({2, 2, 0, 0, 0, 0, 0, 0.0f});
-    cw::test::addBox(data, 1, SceneKind::Block, 0b01u, {-14.0f, 40.0f, 0.0f}, {-4.0f, 60.0f, 14.0f});
-    cw::test::addBox(data, 2, SceneKind::Block, 0b10u, {4.0f, 40.0f, 0.0f}, {14.0f, 60.0f, 14.0f});
-    const SceneFile scene = cw::test::sceneFileOf(data);
+    cw::test::addBox(data, 1, scene::SceneKind::Block, 0b01u, {-14.0f, 40.0f, 0.0f}, {-4.0f, 60.0f, 14.0f});
+    cw::test::addBox(data, 2, scene::SceneKind::Block, 0b10u, {4.0f, 40.0f, 0.0f}, {14.0f, 60.0f, 14.0f});
+    const scene::SceneFile scene = cw::test::sceneFileOf(data);
     auto renderer = makeRenderer(scene, StereoMode::Mono, effects("none"));
     ASSERT_TRUE(renderer);
     FrameView view = frameOf(StereoMode::Mono, lookingNorth({0.0, 0.0, 10.0}));
@@ -487,9 +489,9 @@ TEST(Renderer, LoaBlendShowsOnlyLoaFromAtZeroAndOnlyLoaToAtOne) {
 
 TEST(Renderer, ATallBlockCastsItsShadowAwayFromTheSun) {
     CW_REQUIRE_GL();
-    SceneData data = oneLoa();
-    cw::test::addBox(data, 1, SceneKind::Block, 1u, {-5.0f, -5.0f, 0.0f}, {5.0f, 5.0f, 60.0f});
-    const SceneFile scene = cw::test::sceneFileOf(data);
+    scene::SceneData data = oneLoa();
+    cw::test::addBox(data, 1, scene::SceneKind::Block, 1u, {-5.0f, -5.0f, 0.0f}, {5.0f, 5.0f, 60.0f});
+    const scene::SceneFile scene = cw::test::sceneFileOf(data);
     auto renderer = makeRenderer(scene, StereoMode::Mono, effects("shadows"));
     ASSERT_TRUE(renderer);
     const FrameView view = frameOf(StereoMode::Mono, lookingDown({0.0, 0.0, 150.0}));
@@ -520,7 +522,7 @@ TEST(Renderer, ATallBlockCastsItsShadowAwayFromTheSun) {
 
 TEST(Renderer, RejectsBadSettingsWithOneLine) {
     CW_REQUIRE_GL();
-    const SceneFile scene = cw::test::sceneFileOf(streetScene());
+    const scene::SceneFile scene = cw::test::sceneFileOf(streetScene());
     RendererSettings settings;
     settings.width_px = 0;
     std::string error;
@@ -534,7 +536,7 @@ TEST(Renderer, RejectsBadSettingsWithOneLine) {
 
 TEST(Renderer, ReportsTheSceneForADefaultCamera) {
     CW_REQUIRE_GL();
-    const SceneFile scene = cw::test::sceneFileOf(streetScene());
+    const scene::SceneFile scene = cw::test::sceneFileOf(streetScene());
     auto renderer = makeRenderer(scene, StereoMode::Mono, effects("none"));
     ASSERT_TRUE(renderer);
     EXPECT_NEAR(renderer->sceneCentre_m().x, -2.0, 1e-6);
@@ -549,18 +551,18 @@ TEST(Renderer, ReportsTheSceneForADefaultCamera) {
 /// with |x| < 10 m are a street, the rest open.
 double hillZ_m(double x, double y) { return 20.0 * std::exp(-(x * x + y * y) / 3600.0); }
 
-SceneData hillScene() {
-    SceneData data = oneLoa();
+scene::SceneData hillScene() {
+    scene::SceneData data = oneLoa();
     constexpr int kSquares = 20;
     constexpr double kStep_m = 10.0;
-    for (const SceneGroundClass ground : {SceneGroundClass::Open, SceneGroundClass::Street}) {
+    for (const scene::SceneGroundClass ground : {scene::SceneGroundClass::Open, scene::SceneGroundClass::Street}) {
         const auto firstIndex = static_cast<std::uint32_t>(data.indices.size());
         float lowZ = 1e9f, highZ = -1e9f;
         for (int j = 0; j < kSquares; ++j) {
             for (int i = 0; i < kSquares; ++i) {
                 const double x0 = -100.0 + i * kStep_m, y0 = -100.0 + j * kStep_m;
                 const bool street = std::abs(x0 + 0.5 * kStep_m) < 10.0;
-                if (street != (ground == SceneGroundClass::Street)) continue;
+                if (street != (ground == scene::SceneGroundClass::Street)) continue;
                 const auto base = static_cast<std::uint32_t>(data.vertices.size());
                 const std::pair<double, double> corners[] = {{0.0, 0.0}, {kStep_m, 0.0}, {kStep_m, kStep_m}, {0.0, kStep_m}};
                 for (const auto& [dx, dy] : corners) {
@@ -569,14 +571,14 @@ SceneData hillScene() {
                     const double k = -2.0 * z / 3600.0;
                     const glm::dvec3 n = glm::normalize(glm::dvec3(-k * x, -k * y, 1.0));
                     data.vertices.push_back({{float(x), float(y), float(z)},
-                                             packNormalAndFlags(float(n.x), float(n.y), float(n.z), 0u), kSceneNoFeature});
+                                             scene::packNormalAndFlags(float(n.x), float(n.y), float(n.z), 0u), scene::kSceneNoFeature});
                     lowZ = std::min(lowZ, float(z));
                     highZ = std::max(highZ, float(z));
                 }
                 for (const std::uint32_t corner : {0u, 1u, 2u, 0u, 2u, 3u}) data.indices.push_back(base + corner);
             }
         }
-        data.meshes.push_back({kSceneNoFeature, SceneKind::Terrain, 1u, firstIndex,
+        data.meshes.push_back({scene::kSceneNoFeature, scene::SceneKind::Terrain, 1u, firstIndex,
                                static_cast<std::uint32_t>(data.indices.size()) - firstIndex, -1,
                                {-100.0f, -100.0f, lowZ}, {100.0f, 100.0f, highZ}, ground});
     }
@@ -594,7 +596,7 @@ double hillMeshZ_m(double x, double y) {
 
 TEST(Renderer, GroundHeightFollowsTheTerrainMesh) {
     CW_REQUIRE_GL();
-    const SceneFile scene = cw::test::sceneFileOf(hillScene());
+    const scene::SceneFile scene = cw::test::sceneFileOf(hillScene());
     auto renderer = makeRenderer(scene, StereoMode::Mono, effects("none"));
     ASSERT_TRUE(renderer);
     const std::pair<double, double> samples[] = {{0.0, 0.0},   {3.3, -7.1}, {-45.2, 12.9}, {10.0, 10.0}, {55.5, 55.5},
@@ -609,7 +611,7 @@ TEST(Renderer, GroundHeightFollowsTheTerrainMesh) {
 
 TEST(Renderer, TerrainShowsItsStreetsInTheStreetColour) {
     CW_REQUIRE_GL();
-    const SceneFile scene = cw::test::sceneFileOf(hillScene());
+    const scene::SceneFile scene = cw::test::sceneFileOf(hillScene());
     auto renderer = makeRenderer(scene, StereoMode::Mono, effects("none"));
     ASSERT_TRUE(renderer);
     // Looking down from 200 m over the hill: the street runs north across the middle.

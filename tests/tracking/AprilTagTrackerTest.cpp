@@ -294,7 +294,8 @@ TEST(AprilTagTracker, RunsInsideATracker) {
     auto tracker = Tracker::open("apriltag:" + (directory / "%02d.png").string() + "?tag_size=0.06&tags=4&camera=" +
                                      cameraPath.string(), {}, error);
     ASSERT_TRUE(tracker) << error;
-    for (int i = 0; i < 500 && !tracker->stats().finished; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    // Awaited by condition; the deadline only bounds a failing test.
+    for (int i = 0; i < 6000 && !tracker->stats().finished; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
     EXPECT_TRUE(tracker->stats().finished);
     EXPECT_EQ(tracker->stats().samples, 3u);
     const auto head = tracker->latest("head");

@@ -1,6 +1,7 @@
 #include <cw/tracking/OneEuroFilter.h>
 
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -10,7 +11,7 @@ namespace {
 
 TEST(OneEuroFilter, AlphaIsTheFirstOrderLowPassFactor) {
     // tau = 1 / (2 pi fc); alpha = 1 / (1 + tau / dt).
-    EXPECT_NEAR(lowPassAlpha(1.0, 0.01), 1.0 / (1.0 + 1.0 / (2.0 * M_PI * 0.01)), 1e-15);
+    EXPECT_NEAR(lowPassAlpha(1.0, 0.01), 1.0 / (1.0 + 1.0 / (2.0 * std::numbers::pi * 0.01)), 1e-15);
     EXPECT_GT(lowPassAlpha(100.0, 0.01), lowPassAlpha(1.0, 0.01));
 }
 
@@ -64,7 +65,7 @@ TEST(OneEuroFilter, RotationFilterEstimatesAngularVelocity) {
     const double trueAngle = 0.5 * 299 / 60.0;
     const double lagAngle = trueAngle - glm::dot(rotationVector(out), axis);
     // A first-order low-pass trails a ramp by its time constant: 1 / (2 pi (1 Hz + 1 * 0.5 rad/s)).
-    const double expectedLag_s = 1.0 / (2.0 * M_PI * 1.5);
+    const double expectedLag_s = 1.0 / (2.0 * std::numbers::pi * 1.5);
     EXPECT_NEAR(lagAngle / 0.5, expectedLag_s, 0.1 * expectedLag_s);
 }
 

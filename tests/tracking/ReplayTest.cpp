@@ -17,6 +17,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cw/core/Clock.h>
+
 #include "RecordingSink.h"
 #include "TestData.h"
 
@@ -26,6 +28,7 @@ using namespace cw::tracking;
 using namespace std::chrono_literals;
 
 using CollectingSink = cw::test::RecordingSink;
+using cw::ManualClock;
 
 void writeText(const std::filesystem::path& path, const std::string& text) {
     std::ofstream(path, std::ios::binary) << text;
@@ -175,10 +178,14 @@ TEST(ReplayWriter, ACommitReplacesTheDestinationWhole) {
 TEST(ReplayWriter, FlushesWhileRecording) {
     const std::filesystem::path directory = cw::test::scratchDirectory("ReplayWriter.Flush");
     std::string error;
-    std::optional<ReplayWriter> writer = ReplayWriter::create(directory / "session.csv", error);
+    ManualClock clock;
+    std::optional<ReplayWriter> writer = ReplayWriter::create(directory / "session.csv", error, clock);
     ASSERT_TRUE(writer) << error;
     ASSERT_TRUE(writer->write("head", posed({1, 2, 3}, glm::dquat(1, 0, 0, 0)), 1.0));
-    std::this_thread::sleep_for(1100ms);
+    const std::vector<std::string> before = entries(directory);
+    ASSERT_EQ(before.size(), 1u);
+    EXPECT_EQ(readText(directory / before[0]), "") << "a fresh row stays buffered";
+    clock.advance(1.1);
     ASSERT_TRUE(writer->write("head", posed({1, 2, 3}, glm::dquat(1, 0, 0, 0)), 2.0));
     const std::vector<std::string> names = entries(directory);
     ASSERT_EQ(names.size(), 1u);
@@ -203,7 +210,7 @@ TEST(ReplayWriter, BadRowsFailTheRecordingAndLeaveNothing) {
         EXPECT_TRUE(entries(directory).empty());
     }
     EXPECT_FALSE(ReplayWriter::create("/no/such/dir/session.csv", error));
-    EXPECT_EQ(error, "cannot write /no/such/dir/session.csv: No such file or directory");
+    EXPECT_EQ(error, "cannot write /no/such/dir/session.csv: open: No such file or directory");
 }
 
 TEST(ReplayReader, MalformedFilesAreRefusedNamingFileLineAndColumn) {
@@ -323,10 +330,10 @@ TEST(ReplayDevice, PlaysEveryRowInOrderAsFastAsPossible) {
     auto device = makeDevice("replay:" + path.string() + "?speed=max", error);
     ASSERT_TRUE(device) << error;
     ASSERT_TRUE(device->open(error)) << error;
+    ManualClock clock;  // stands still: every row must come out without time passing
     CollectingSink sink;
-    const auto start = std::chrono::steady_clock::now();
-    EXPECT_EQ(pollToEnd(*device, sink), PollStatus::Finished);
-    EXPECT_LT(std::chrono::steady_clock::now() - start, 2s) << "500 s of rows, not paced";
+    sink.timeSource = &clock;
+    EXPECT_EQ(pollToEnd(*device, sink), PollStatus::Finished) << "500 s of rows, not paced";
     ASSERT_EQ(sink.published.size(), 1000u);
     EXPECT_EQ(sink.packets, 1000u);
     EXPECT_EQ(sink.faults(), 0);
@@ -358,26 +365,38 @@ TEST(ReplayDevice, PlaysTheRealMotionCaptureFile) {
     EXPECT_EQ(sink.published.back().sample.frame, 6127u);
 }
 
+/// Plays `device` on `clock` in steps of `step_s`: polls (without waiting) until a poll brings
+/// nothing new, then moves time on. Returns the last status.
+PollStatus playOnClock(TrackerDevice& device, CollectingSink& sink, ManualClock& clock, double step_s) {
+    for (int polls = 0; polls < 1'000'000; ++polls) {
+        const std::size_t before = sink.published.size();
+        const PollStatus status = device.poll(0ms, sink);
+        if (status != PollStatus::Ok) return status;
+        if (sink.published.size() == before) clock.advance(step_s);
+    }
+    return PollStatus::Ok;
+}
+
 TEST(ReplayDevice, KeepsTheFilesPaceAtTheGivenSpeed) {
     const std::filesystem::path path = cw::test::scratchDirectory("ReplayDevice.Pace") / "session.csv";
     writeText(path, headRows(21, 50.0, 0.01));  // 0.2 s of rows
-    for (const auto& [speed, minimum_s] : {std::pair{"1", 0.18}, std::pair{"2.5", 0.072}}) {
+    constexpr double kStep_s = 0.001;
+    for (const auto& [speed, factor] : {std::pair{"1", 1.0}, std::pair{"2.5", 2.5}}) {
         std::string error;
         auto device = makeDevice("replay:" + path.string() + "?speed=" + speed, error);
         ASSERT_TRUE(device) << error;
         ASSERT_TRUE(device->open(error)) << error;
+        ManualClock clock;
         CollectingSink sink;
-        const auto start = std::chrono::steady_clock::now();
-        EXPECT_EQ(pollToEnd(*device, sink, 20ms), PollStatus::Finished);
-        const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        sink.timeSource = &clock;
+        const double start_s = clock.now_s();
+        EXPECT_EQ(playOnClock(*device, sink, clock, kStep_s), PollStatus::Finished);
         ASSERT_EQ(sink.published.size(), 21u);
-        const double span_s = sink.published.back().sample.time_s - sink.published.front().sample.time_s;
-        EXPECT_GE(span_s, minimum_s) << "speed " << speed;
-        EXPECT_LT(elapsed_s, minimum_s + 1.0) << "speed " << speed;
-        for (std::size_t i = 1; i < sink.published.size(); ++i) {
-            // Each row no earlier than its time (a little slack for the clock's rounding).
-            const double due_s = sink.published.front().sample.time_s + (sink.published[i].sample.deviceTime_s - 50.0) / std::stod(speed);
-            EXPECT_GE(sink.published[i].sample.time_s, due_s - 2e-3) << "row " << i;
+        for (std::size_t i = 0; i < sink.published.size(); ++i) {
+            // Each row at the first clock step at or after its time: never early, at most a step late.
+            const double due_s = start_s + (sink.published[i].sample.deviceTime_s - 50.0) / factor;
+            EXPECT_GE(sink.published[i].sample.time_s, due_s - 1e-9) << "speed " << speed << ", row " << i;
+            EXPECT_LE(sink.published[i].sample.time_s, due_s + kStep_s + 1e-9) << "speed " << speed << ", row " << i;
         }
     }
 }
@@ -389,14 +408,21 @@ TEST(ReplayDevice, PollReturnsWithinItsTimeoutWhenTheNextRowIsFarAhead) {
     auto device = makeDevice("replay:" + path.string(), error);
     ASSERT_TRUE(device) << error;
     ASSERT_TRUE(device->open(error)) << error;
+    ManualClock clock;
     CollectingSink sink;
-    const auto start = std::chrono::steady_clock::now();
-    EXPECT_EQ(device->poll(50ms, sink), PollStatus::Ok);
-    EXPECT_EQ(device->poll(50ms, sink), PollStatus::Ok);
-    const auto waited = std::chrono::steady_clock::now() - start;
+    sink.timeSource = &clock;
+    // The second row is an hour ahead and time stands still: each poll gives up after its (real)
+    // timeout, so a stop request is never kept waiting. A poll that waited for the row would hang.
+    EXPECT_EQ(device->poll(5ms, sink), PollStatus::Ok);
+    EXPECT_EQ(device->poll(5ms, sink), PollStatus::Ok);
     EXPECT_EQ(sink.published.size(), 1u);
-    EXPECT_GE(waited, 95ms);
-    EXPECT_LT(waited, 1s);
+    clock.advance(3599.0);
+    EXPECT_EQ(device->poll(5ms, sink), PollStatus::Ok);
+    EXPECT_EQ(sink.published.size(), 1u) << "still a second early";
+    clock.advance(1.0);
+    EXPECT_EQ(device->poll(5ms, sink), PollStatus::Finished) << "the last row, then the end of the file";
+    ASSERT_EQ(sink.published.size(), 2u);
+    EXPECT_EQ(sink.published[1].sample.time_s, clock.now_s());
 }
 
 TEST(ReplayDevice, LoopsWithFramesCountingOn) {
@@ -440,7 +466,7 @@ TEST(ReplayDevice, TrackerMapsTheReplayedPosesIntoTheWallFrame) {
     std::string error;
     auto tracker = Tracker::open("replay:" + path.string() + "?speed=max", std::move(options), error);
     ASSERT_TRUE(tracker) << error;
-    const auto giveUp = std::chrono::steady_clock::now() + 10s;
+    const auto giveUp = std::chrono::steady_clock::now() + 60s;  // bounds a failing test only
     while (!tracker->stats().finished && std::chrono::steady_clock::now() < giveUp) std::this_thread::sleep_for(5ms);
     EXPECT_TRUE(tracker->stats().finished);
     EXPECT_EQ(tracker->stats().samples, 5u);

@@ -19,6 +19,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cw/core/Clock.h>
+
 #include "RecordingSink.h"
 #include "TestData.h"
 
@@ -246,7 +248,7 @@ TEST(SpaceMouseDevice, PlaysTheRecordedSessionInOrderThroughTheDecoder) {
     ASSERT_TRUE(device) << error;
     ASSERT_TRUE(device->open(error)) << error;
     CollectingSink sink;
-    const double before_s = monotonicSeconds();
+    const double before_s = sink.clock().now_s();
     EXPECT_EQ(pollToEnd(*device, sink), PollStatus::Finished);
 
     ASSERT_EQ(sink.published.size(), kSessionSamples.size());
@@ -292,16 +294,31 @@ TEST(SpaceMouseDevice, ReopeningPlaysTheRecordingAgainWithRunningFrames) {
 
 TEST(SpaceMouseDevice, PlaybackKeepsTheRecordedPace) {
     std::string error;
-    for (const auto& [speed, minimum_s] : {std::pair{"1", 0.12}, std::pair{"2", 0.06}}) {
+    constexpr double kStep_s = 0.001;
+    for (const auto& [speed, factor] : {std::pair{"1", 1.0}, std::pair{"2", 2.0}}) {
         auto device = makeDevice("spacemouse:" + kSession.string() + "?speed=" + speed, error);
         ASSERT_TRUE(device) << error;
         ASSERT_TRUE(device->open(error)) << error;
+        cw::ManualClock clock;
         CollectingSink sink;
-        EXPECT_EQ(pollToEnd(*device, sink, 20ms), PollStatus::Finished);
+        sink.timeSource = &clock;
+        const double start_s = clock.now_s();
+        // Polls without waiting until a poll brings nothing, then moves simulated time on.
+        PollStatus status = PollStatus::Ok;
+        for (int polls = 0; polls < 100'000 && status == PollStatus::Ok; ++polls) {
+            const int before = sink.events();
+            status = device->poll(0ms, sink);
+            if (sink.events() == before) clock.advance(kStep_s);
+        }
+        EXPECT_EQ(status, PollStatus::Finished);
         ASSERT_EQ(sink.published.size(), kSessionSamples.size());
-        const double span_s = sink.published.back().sample.time_s - sink.published.front().sample.time_s;
-        EXPECT_GE(span_s, minimum_s) << "speed " << speed;  // the recording spans 0.13 s
-        EXPECT_LT(span_s, minimum_s + 1.0) << "speed " << speed;
+        const double firstReport_s = sink.published.front().sample.deviceTime_s;
+        for (std::size_t i = 0; i < sink.published.size(); ++i) {
+            // Each report at the first clock step at or after its recorded time: never early.
+            const double due_s = start_s + (sink.published[i].sample.deviceTime_s - firstReport_s) / factor;
+            EXPECT_GE(sink.published[i].sample.time_s, due_s - 1e-9) << "speed " << speed << ", sample " << i;
+            EXPECT_LE(sink.published[i].sample.time_s, due_s + kStep_s + 1e-9) << "speed " << speed << ", sample " << i;
+        }
     }
 }
 
@@ -312,15 +329,16 @@ TEST(SpaceMouseDevice, PollReturnsWithinItsTimeoutWhenTheNextReportIsFarAhead) {
     auto device = makeDevice("spacemouse:" + path.string(), error);
     ASSERT_TRUE(device) << error;
     ASSERT_TRUE(device->open(error)) << error;
+    cw::ManualClock clock;  // stands still: a poll that waited for the next report would hang
     CollectingSink sink;
-    EXPECT_EQ(device->poll(50ms, sink), PollStatus::Ok);  // the first report, at once
+    sink.timeSource = &clock;
+    EXPECT_EQ(device->poll(5ms, sink), PollStatus::Ok);  // the first report, at once
     EXPECT_EQ(sink.published.size(), 1u);
-    const auto start = std::chrono::steady_clock::now();
-    EXPECT_EQ(device->poll(50ms, sink), PollStatus::Ok);  // nothing due: waits out its timeout
-    const auto waited = std::chrono::steady_clock::now() - start;
+    EXPECT_EQ(device->poll(5ms, sink), PollStatus::Ok);  // nothing due: gives up after its timeout
     EXPECT_EQ(sink.published.size(), 1u);
-    EXPECT_GE(waited, 45ms);
-    EXPECT_LT(waited, 1s);
+    clock.advance(60.0);
+    EXPECT_EQ(device->poll(5ms, sink), PollStatus::Finished) << "the last report, then the end of the recording";
+    EXPECT_EQ(sink.published.size(), 2u) << "due once the clock reached it";
 }
 
 TEST(SpaceMouseDevice, RecordingAPlaybackReproducesItsBytes) {
@@ -339,7 +357,7 @@ TEST(SpaceMouseDevice, TrackerRunsTheRecordedSessionToTheEnd) {
     std::string error;
     auto tracker = Tracker::open("spacemouse:" + kSession.string() + "?speed=max", {}, error);
     ASSERT_TRUE(tracker) << error;
-    const auto giveUp = std::chrono::steady_clock::now() + 10s;
+    const auto giveUp = std::chrono::steady_clock::now() + 60s;  // bounds a failing test only
     while (!tracker->stats().finished && std::chrono::steady_clock::now() < giveUp) std::this_thread::sleep_for(5ms);
     const TrackerStats stats = tracker->stats();
     EXPECT_TRUE(stats.finished);
@@ -393,7 +411,7 @@ TEST(SpaceMouseDevice, BadSpecsAreRefusedWithOneLine) {
         {"spacemouse:" + kSession.string() + "?speed=0", "speed '0' is not a positive number or 'max'"},
         {"spacemouse:" + kSession.string() + "?speed=fast", "speed 'fast' is not a positive number or 'max'"},
         {"spacemouse:/no/such/file.cwhid", "/no/such/file.cwhid: cannot read: No such file or directory"},
-        {"spacemouse?record=/no/such/dir/out.cwhid", "/no/such/dir/out.cwhid: cannot create: No such file or directory"},
+        {"spacemouse?record=/no/such/dir/out.cwhid", "cannot write /no/such/dir/out.cwhid: open: No such file or directory"},
     };
     for (const auto& [spec, message] : cases) {
         std::string error;

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cw/core/Clock.h>
+
 namespace cw::tracking {
 namespace {
 
@@ -29,7 +31,7 @@ public:
         return true;
     }
     PollStatus poll(std::chrono::milliseconds timeout, SampleSink& sink) override {
-        if (m_script.empty()) {
+        if (m_script.empty()) {  // a device with nothing to say blocks for (part of) its timeout
             std::this_thread::sleep_for(std::min<std::chrono::milliseconds>(timeout, 10ms));
             return PollStatus::Ok;
         }
@@ -38,7 +40,7 @@ public:
         switch (step) {
         case Step::Sample: {
             TrackerSample sample;
-            sample.time_s = monotonicSeconds();
+            sample.time_s = sink.clock().now_s();
             sample.frame = ++m_frame;
             sample.hasPose = true;
             sample.pose.position_m = glm::dvec3(1.0, 0.0, 0.0);
@@ -61,11 +63,14 @@ private:
     std::uint64_t m_frame = 0;
 };
 
-bool waitFor(const std::function<bool()>& done, std::chrono::milliseconds limit = 3s) {
-    const auto end = std::chrono::steady_clock::now() + limit;
+/// Waits for `done`, moving `clock` on by 0.1 s per real millisecond or so: the tracker thread
+/// lives through simulated time while the test waits. The real deadline only bounds a failing test.
+bool waitFor(const std::function<bool()>& done, ManualClock* clock = nullptr) {
+    const auto end = std::chrono::steady_clock::now() + 60s;
     while (!done()) {
         if (std::chrono::steady_clock::now() > end) return false;
-        std::this_thread::sleep_for(2ms);
+        if (clock) clock->advance(0.1);
+        std::this_thread::sleep_for(1ms);
     }
     return true;
 }
@@ -96,13 +101,21 @@ TEST(Tracker, MapsSamplesIntoTheWallFrameAndTellsTheListener) {
 }
 
 TEST(Tracker, RetriesAnAbsentDeviceAndReopensALostOne) {
+    ManualClock clock;
+    TrackerOptions options;
+    options.clock = &clock;
     auto tracker = Tracker::run(
         std::make_unique<ScriptedDevice>(2, std::deque{Step::Sample, Step::Lost, Step::Throw, Step::Garbage,
                                                        Step::Sample, Step::Finish}),
-        "scripted", {});
+        "scripted", options);
     EXPECT_TRUE(waitFor([&] { return !tracker->stats().lastError.empty(); }));
     EXPECT_NE(tracker->stats().lastError.find("not plugged in"), std::string::npos);
-    ASSERT_TRUE(waitFor([&] { return tracker->stats().finished; }, 5s)) << "two failed opens take about 1 s";
+    // Time stands still: the thread waits out its reopen interval and never opens again.
+    for (int i = 0; i < 20; ++i) std::this_thread::yield();
+    EXPECT_EQ(tracker->stats().samples, 0u);
+    ASSERT_TRUE(waitFor([&] { return tracker->stats().finished; }, &clock));
+    EXPECT_GE(clock.now_s() - 1000.0, 4 * std::chrono::duration<double>(kReopenInterval).count())
+        << "two failed opens, a loss and a fault: four reopen intervals of simulated time";
     const TrackerStats stats = tracker->stats();
     EXPECT_EQ(stats.samples, 2u);
     EXPECT_EQ(stats.malformed, 1u);
@@ -111,12 +124,15 @@ TEST(Tracker, RetriesAnAbsentDeviceAndReopensALostOne) {
     EXPECT_EQ(tracker->latest("head")->frame, 2u);
 }
 
-TEST(Tracker, StopsPromptlyWhileTheDeviceIsAbsent) {
-    auto tracker = Tracker::run(std::make_unique<ScriptedDevice>(1000, std::deque<Step>{}), "absent", {});
-    std::this_thread::sleep_for(50ms);
-    const auto start = std::chrono::steady_clock::now();
-    tracker.reset();
-    EXPECT_LT(std::chrono::steady_clock::now() - start, 200ms);
+TEST(Tracker, StopsWhileTheDeviceIsAbsentEvenIfTimeStandsStill) {
+    // The reopen interval never passes on a clock that does not move: stopping must not wait for it.
+    ManualClock clock;
+    TrackerOptions options;
+    options.clock = &clock;
+    auto tracker = Tracker::run(std::make_unique<ScriptedDevice>(1000, std::deque<Step>{}), "absent", options);
+    ASSERT_TRUE(waitFor([&] { return !tracker->stats().lastError.empty(); })) << "the first open failed";
+    tracker.reset();  // returns (a hang here is the failure; ctest's timeout reports it)
+    SUCCEED();
 }
 
 TEST(Tracker, OpenNamesABadSpec) {

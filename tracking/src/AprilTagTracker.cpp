@@ -186,7 +186,7 @@ PollStatus AprilTagDevice::poll(std::chrono::milliseconds /*timeout*/, SampleSin
         haveFrame = false;
     }
     if (!haveFrame || m_frame.empty()) return isCamera() ? PollStatus::Lost : PollStatus::Finished;
-    const double frameTime_s = monotonicSeconds();
+    const double frameTime_s = sink.clock().now_s();
     const std::uint64_t frameIndex = m_frameIndex++;
     sink.countPacket();
 

@@ -2,10 +2,11 @@
 
 #include <cmath>
 #include <fstream>
-#include <system_error>
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
+
+#include <cw/core/AtomicFile.h>
+#include <cw/core/Error.h>
 
 namespace cw::tracking {
 namespace {
@@ -145,27 +146,10 @@ bool writeCameraJson(const std::filesystem::path& path, const CameraIntrinsics& 
         root[key] = value;
     }
 
-    // The temporary sits beside the target so that the rename stays on one file system (atomic);
-    // the pid keeps two writers from sharing one temporary.
-    std::filesystem::path temporary = path;
-    temporary += ".tmp-" + std::to_string(::getpid());
-    {
-        std::ofstream out(temporary, std::ios::trunc);
-        out << root.dump(2) << '\n';
-        out.flush();
-        if (!out) {
-            std::error_code ignored;
-            std::filesystem::remove(temporary, ignored);
-            error = where(path) + "cannot write camera file";
-            return false;
-        }
-    }
-    std::error_code renameError;
-    std::filesystem::rename(temporary, path, renameError);
-    if (renameError) {
-        std::error_code ignored;
-        std::filesystem::remove(temporary, ignored);
-        error = where(path) + "cannot replace camera file (" + renameError.message() + ")";
+    try {
+        writeFileAtomically(path, root.dump(2) + "\n");
+    } catch (const Error& failure) {
+        error = failure.what();
         return false;
     }
     return true;

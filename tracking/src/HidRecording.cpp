@@ -1,5 +1,7 @@
 #include "HidRecording.h"
 
+#include <cw/core/Error.h>
+
 #include <array>
 #include <cerrno>
 #include <cstring>
@@ -83,16 +85,14 @@ std::optional<std::vector<HidRecord>> readHidRecording(const std::filesystem::pa
 }
 
 std::optional<HidRecordingWriter> HidRecordingWriter::create(const std::filesystem::path& path, std::string& error) {
-    std::unique_ptr<std::FILE, FileCloser> file(std::fopen(path.c_str(), "wb"));
-    if (!file) {
-        error = path.string() + ": cannot create: " + std::strerror(errno);
+    try {
+        HidRecordingWriter writer{AtomicFileWriter(path)};
+        writer.m_file.write(kHidRecordingMagic);
+        return writer;
+    } catch (const Error& failure) {
+        error = failure.what();
         return std::nullopt;
     }
-    if (std::fwrite(kHidRecordingMagic.data(), 1, kHidRecordingMagic.size(), file.get()) != kHidRecordingMagic.size()) {
-        error = path.string() + ": cannot write: " + std::strerror(errno);
-        return std::nullopt;
-    }
-    return HidRecordingWriter(path, std::move(file));
 }
 
 bool HidRecordingWriter::append(std::uint64_t time_us, std::span<const std::uint8_t> report, std::string& error) {
@@ -100,17 +100,31 @@ bool HidRecordingWriter::append(std::uint64_t time_us, std::span<const std::uint
     std::array<std::uint8_t, kHidRecordHeaderSize> header{};
     writeLittleEndian(header.data(), report.size(), 4);
     writeLittleEndian(header.data() + 4, time_us, 8);
-    if (std::fwrite(header.data(), 1, header.size(), m_file.get()) != header.size() ||
-        std::fwrite(report.data(), 1, report.size(), m_file.get()) != report.size()) {
-        error = m_path.string() + ": cannot write: " + std::strerror(errno);
+    try {
+        m_file.write(std::as_bytes(std::span(header)));
+        m_file.write(std::as_bytes(report));
+    } catch (const Error& failure) {
+        error = failure.what();
         return false;
     }
     return true;
 }
 
 bool HidRecordingWriter::flush(std::string& error) {
-    if (std::fflush(m_file.get()) != 0) {
-        error = m_path.string() + ": cannot write: " + std::strerror(errno);
+    try {
+        m_file.flush();
+    } catch (const Error& failure) {
+        error = failure.what();
+        return false;
+    }
+    return true;
+}
+
+bool HidRecordingWriter::commit(std::string& error) {
+    try {
+        m_file.commit();
+    } catch (const Error& failure) {
+        error = failure.what();
         return false;
     }
     return true;

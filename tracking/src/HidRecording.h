@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+
+#include <cw/core/AtomicFile.h>
 #include <memory>
 #include <optional>
 #include <span>
@@ -34,7 +36,8 @@ std::optional<std::vector<HidRecord>> readHidRecording(const std::filesystem::pa
 /// short (the program killed) keeps everything up to the last flush().
 class HidRecordingWriter {
 public:
-    /// Creates (truncates) `path` and writes the magic; std::nullopt and a one-line `error`.
+    /// Starts a recording of `path` (written atomically: the file appears, whole, at commit());
+    /// std::nullopt and a one-line `error`.
     static std::optional<HidRecordingWriter> create(const std::filesystem::path& path, std::string& error);
 
     /// Appends one record (a report longer than kMaxHidReportSize is cut to it). false and a
@@ -42,18 +45,16 @@ public:
     bool append(std::uint64_t time_us, std::span<const std::uint8_t> report, std::string& error);
     /// Hands what was appended to the operating system.
     bool flush(std::string& error);
+    /// Puts the recording into place. false and a one-line `error` when it cannot; a writer
+    /// destroyed without commit() leaves no file.
+    bool commit(std::string& error);
 
-    const std::filesystem::path& path() const noexcept { return m_path; }
+    const std::filesystem::path& path() const noexcept { return m_file.path(); }
 
 private:
-    struct FileCloser {
-        void operator()(std::FILE* file) const noexcept { std::fclose(file); }
-    };
-    HidRecordingWriter(std::filesystem::path path, std::unique_ptr<std::FILE, FileCloser> file)
-        : m_path(std::move(path)), m_file(std::move(file)) {}
+    explicit HidRecordingWriter(AtomicFileWriter file) : m_file(std::move(file)) {}
 
-    std::filesystem::path m_path;
-    std::unique_ptr<std::FILE, FileCloser> m_file;
+    AtomicFileWriter m_file;
 };
 
 }  // namespace cw::tracking::detail

@@ -77,7 +77,7 @@ std::unique_ptr<LiveHidSource> LiveHidSource::open(const HidSelector& selector, 
 
 LiveHidSource::~LiveHidSource() { hid_close(m_device); }
 
-HidRead LiveHidSource::read(std::span<std::uint8_t> buffer, std::chrono::milliseconds timeout) {
+HidRead LiveHidSource::read(std::span<std::uint8_t> buffer, std::chrono::milliseconds timeout, const Clock&) {
     const int timeout_ms = static_cast<int>(std::clamp<std::chrono::milliseconds::rep>(timeout.count(), 0, 60'000));
     const int length = hid_read_timeout(m_device, buffer.data(), buffer.size(), timeout_ms);
     if (length < 0) return {HidRead::Status::Lost, 0, std::nullopt};
@@ -86,20 +86,16 @@ HidRead LiveHidSource::read(std::span<std::uint8_t> buffer, std::chrono::millise
 }
 
 RecordedHidSource::RecordedHidSource(std::shared_ptr<const std::vector<HidRecord>> records, double speed)
-    : m_records(std::move(records)), m_clock(speed) {
-    m_clock.start(m_records->empty() ? 0.0 : static_cast<double>(m_records->front().time_us) * 1e-6);
-}
+    : m_records(std::move(records)), m_clock(speed) {}
 
-HidRead RecordedHidSource::read(std::span<std::uint8_t> buffer, std::chrono::milliseconds timeout) {
+HidRead RecordedHidSource::read(std::span<std::uint8_t> buffer, std::chrono::milliseconds timeout, const Clock& clock) {
     if (m_next == m_records->size()) return {HidRead::Status::Finished, 0, std::nullopt};
+    if (!m_clock.started())
+        m_clock.start(m_records->empty() ? 0.0 : static_cast<double>(m_records->front().time_us) * 1e-6, clock.now_s());
     const HidRecord& record = (*m_records)[m_next];
-    const auto due = m_clock.dueAt(static_cast<double>(record.time_us) * 1e-6);
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    if (due > deadline) {
-        std::this_thread::sleep_until(deadline);
+    const double due_s = m_clock.dueAt(static_cast<double>(record.time_us) * 1e-6);
+    if (!waitForDue(clock, due_s, std::chrono::steady_clock::now() + timeout))
         return {HidRead::Status::Timeout, 0, std::nullopt};
-    }
-    std::this_thread::sleep_until(due);
     ++m_next;
     const std::size_t length = std::min(buffer.size(), record.report.size());
     std::copy_n(record.report.begin(), length, buffer.begin());

@@ -36,7 +36,7 @@ class HidReportSource {
 public:
     virtual ~HidReportSource() = default;
     /// Waits at most `timeout` for one report and copies it into `buffer` (a longer one is cut).
-    virtual HidRead read(std::span<std::uint8_t> buffer, std::chrono::milliseconds timeout) = 0;
+    virtual HidRead read(std::span<std::uint8_t> buffer, std::chrono::milliseconds timeout, const Clock& clock) = 0;
 };
 
 /// USB vendor and product id.
@@ -62,7 +62,7 @@ public:
     LiveHidSource(const LiveHidSource&) = delete;
     LiveHidSource& operator=(const LiveHidSource&) = delete;
 
-    HidRead read(std::span<std::uint8_t> buffer, std::chrono::milliseconds timeout) override;
+    HidRead read(std::span<std::uint8_t> buffer, std::chrono::milliseconds timeout, const Clock& clock) override;
 
 private:
     LiveHidSource(HidApiSession session, hid_device_* device) : m_session(std::move(session)), m_device(device) {}
@@ -76,7 +76,7 @@ private:
 class RecordedHidSource final : public HidReportSource {
 public:
     RecordedHidSource(std::shared_ptr<const std::vector<HidRecord>> records, double speed);
-    HidRead read(std::span<std::uint8_t> buffer, std::chrono::milliseconds timeout) override;
+    HidRead read(std::span<std::uint8_t> buffer, std::chrono::milliseconds timeout, const Clock& clock) override;
 
 private:
     std::shared_ptr<const std::vector<HidRecord>> m_records;

@@ -45,14 +45,21 @@ bool checkKnownOptions(const TrackerSpec& spec, std::initializer_list<std::strin
     return true;
 }
 
-std::chrono::steady_clock::time_point PlaybackClock::dueAt(double file_s) const noexcept {
-    // Clamped so that a huge gap in a file (or a tiny speed) cannot overflow the clock's integer
-    // ticks; a day is as good as forever for a poll that waits at most its timeout.
+double PlaybackClock::dueAt(double file_s) const noexcept {
+    // Clamped: a day is as good as forever for a poll that waits at most its timeout.
     constexpr double kMaxWait_s = 86400.0;
     const double wait_s = std::clamp((file_s - m_origin_s) / m_speed, 0.0, kMaxWait_s);
-    if (!(wait_s > 0.0)) return m_start;  // also NaN (an infinite speed over an infinite gap)
-    return m_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                         std::chrono::duration<double>(wait_s));
+    if (!(wait_s > 0.0)) return m_start_s;  // also NaN (an infinite speed over an infinite gap)
+    return m_start_s + wait_s;
+}
+
+bool waitForDue(const Clock& clock, double due_s, std::chrono::steady_clock::time_point realDeadline) {
+    while (clock.now_s() < due_s) {
+        const auto left = realDeadline - std::chrono::steady_clock::now();
+        if (left <= std::chrono::steady_clock::duration::zero()) return false;
+        clock.waitUntil(due_s, left);
+    }
+    return true;
 }
 
 }  // namespace cw::tracking::detail

@@ -1,5 +1,5 @@
 #pragma once
-// Pacing recorded input (replay CSV files, recorded HID report streams) against the steady clock.
+// Pacing recorded input (replay CSV files, recorded HID report streams) against the tracker's clock.
 
 #include <chrono>
 #include <initializer_list>
@@ -7,6 +7,7 @@
 #include <string>
 #include <string_view>
 
+#include <cw/core/Clock.h>
 #include <cw/tracking/TrackerSpec.h>
 
 namespace cw::tracking::detail {
@@ -24,27 +25,37 @@ std::optional<bool> parseBoolOption(const TrackerSpec& spec, const std::string& 
 /// message lists the known ones).
 bool checkKnownOptions(const TrackerSpec& spec, std::initializer_list<std::string_view> known, std::string& error);
 
-/// Maps file time to steady-clock time: file time `origin_s` happens at start(), later file times
-/// `speed` times faster. With speed +infinity everything is due at once.
+/// Maps file time to the tracker's clock (cw::Clock seconds): file time `origin_s` happens at
+/// the clock time given to start(), later file times `speed` times faster. With speed +infinity
+/// everything is due at once.
 class PlaybackClock {
 public:
     explicit PlaybackClock(double speed) noexcept : m_speed(speed) {}
 
-    /// File time `origin_s` is now.
-    void start(double origin_s) noexcept {
+    /// File time `origin_s` is clock time `now_s`.
+    void start(double origin_s, double now_s) noexcept {
         m_origin_s = origin_s;
-        m_start = std::chrono::steady_clock::now();
+        m_start_s = now_s;
+        m_started = true;
     }
+    /// Forgets the start: the next poll starts the clock again (a device reopened).
+    void reset() noexcept { m_started = false; }
+    bool started() const noexcept { return m_started; }
 
-    /// When file time `file_s` is due. A time before the origin is due at start().
-    std::chrono::steady_clock::time_point dueAt(double file_s) const noexcept;
+    /// The clock time at which file time `file_s` is due. A time before the origin is due at start.
+    double dueAt(double file_s) const noexcept;
 
     double speed() const noexcept { return m_speed; }
 
 private:
     double m_speed;
     double m_origin_s = 0.0;
-    std::chrono::steady_clock::time_point m_start{};
+    double m_start_s = 0.0;
+    bool m_started = false;
 };
+
+/// Waits on `clock` until clock time `due_s`, at most until `realDeadline` passes (a simulated
+/// clock may not move at all). true when `due_s` was reached.
+bool waitForDue(const Clock& clock, double due_s, std::chrono::steady_clock::time_point realDeadline);
 
 }  // namespace cw::tracking::detail

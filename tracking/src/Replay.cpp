@@ -18,6 +18,9 @@
 
 #include <unistd.h>
 
+#include <cw/core/Clock.h>
+#include <cw/core/Error.h>
+
 #include "PlaybackClock.h"
 
 namespace cw::tracking {
@@ -183,16 +186,6 @@ void appendNumber(std::string& out, float value) {
     out.append(buffer, std::to_chars(buffer, buffer + sizeof buffer, value).ptr);
 }
 
-std::filesystem::path temporaryPathFor(const std::filesystem::path& destination) {
-    // Beside the destination so the rename stays on one file system; random so concurrent
-    // writers do not collide; the name is cut so a legal destination gives a legal temporary.
-    constexpr std::size_t kMaxStem = 200;
-    std::random_device random;
-    std::string name = ".";
-    name += destination.filename().string().substr(0, kMaxStem);
-    name += ".tmp" + std::to_string(::getpid()) + "-" + std::to_string(random());
-    return destination.parent_path() / name;
-}
 
 }  // namespace
 
@@ -261,52 +254,25 @@ std::optional<ReplayReader> ReplayReader::read(const std::filesystem::path& path
 
 // ---- writing ---------------------------------------------------------------------------------
 
-std::optional<ReplayWriter> ReplayWriter::create(const std::filesystem::path& destination, std::string& error) {
-    ReplayWriter writer;
-    writer.m_destination = destination;
-    writer.m_temporary = temporaryPathFor(destination);
-    writer.m_file.reset(std::fopen(writer.m_temporary.c_str(), "wb"));
-    if (!writer.m_file) {
-        error = "cannot write " + destination.string() + ": " + std::strerror(errno);
-        writer.m_temporary.clear();  // nothing to remove
+std::optional<ReplayWriter> ReplayWriter::create(const std::filesystem::path& destination, std::string& error,
+                                                 const Clock& clock) {
+    try {
+        ReplayWriter writer{AtomicFileWriter(destination), clock};
+        writer.m_file.write(std::string(kReplayCsvHeader) + "\n");
+        writer.m_lastFlush_s = clock.now_s();
+        return writer;
+    } catch (const Error& failure) {
+        error = failure.what();
         return std::nullopt;
     }
-    const std::string header = std::string(kReplayCsvHeader) + "\n";
-    if (std::fwrite(header.data(), 1, header.size(), writer.m_file.get()) != header.size()) {
-        error = "cannot write " + destination.string() + ": " + std::strerror(errno);
-        return std::nullopt;  // the writer's destructor removes the temporary
-    }
-    writer.m_lastFlush_s = monotonicSeconds();
-    return writer;
 }
-
-ReplayWriter::ReplayWriter(ReplayWriter&& other) noexcept
-    : m_destination(std::move(other.m_destination)), m_temporary(std::exchange(other.m_temporary, {})),
-      m_file(std::move(other.m_file)), m_error(std::move(other.m_error)), m_rows(other.m_rows),
-      m_lastFlush_s(other.m_lastFlush_s), m_line(std::move(other.m_line)) {}
-
-ReplayWriter& ReplayWriter::operator=(ReplayWriter&& other) noexcept {
-    if (this != &other) {
-        abort();
-        m_destination = std::move(other.m_destination);
-        m_temporary = std::exchange(other.m_temporary, {});
-        m_file = std::move(other.m_file);
-        m_error = std::move(other.m_error);
-        m_rows = other.m_rows;
-        m_lastFlush_s = other.m_lastFlush_s;
-        m_line = std::move(other.m_line);
-    }
-    return *this;
-}
-
-ReplayWriter::~ReplayWriter() { abort(); }
 
 void ReplayWriter::fail(std::string message) {
-    if (m_error.empty()) m_error = "cannot write " + m_destination.string() + ": " + std::move(message);
+    if (m_error.empty()) m_error = "cannot write " + destination().string() + ": " + std::move(message);
 }
 
 bool ReplayWriter::write(std::string_view target, const TrackerSample& sample, double time_s) {
-    if (!m_file || !m_error.empty()) return false;
+    if (!m_file.isOpen() || !m_error.empty()) return false;
     if (target.empty() || target.find_first_of(",\r\n") != std::string_view::npos) {
         fail("target '" + std::string(target) + "' is empty or holds a comma or line break");
         return false;
@@ -339,34 +305,30 @@ bool ReplayWriter::write(std::string_view target, const TrackerSample& sample, d
         appendNumber(line, sample.axes[i]);
     }
     line += '\n';
-    if (std::fwrite(line.data(), 1, line.size(), m_file.get()) != line.size()) {
-        fail(std::strerror(errno));
-        return false;
-    }
-    ++m_rows;
-    const double now_s = monotonicSeconds();
-    if (now_s - m_lastFlush_s >= kFlushInterval_s) {
-        m_lastFlush_s = now_s;
-        if (std::fflush(m_file.get()) != 0) {
-            fail(std::strerror(errno));
-            return false;
+    try {
+        m_file.write(line);
+        ++m_rows;
+        // Handed to the kernel about once a second, so that a crash loses little of a long session.
+        const double now_s = m_clock->now_s();
+        if (now_s - m_lastFlush_s >= kFlushInterval_s) {
+            m_lastFlush_s = now_s;
+            m_file.flush();
         }
+    } catch (const Error& failure) {
+        m_error = failure.what();
+        return false;
     }
     return true;
 }
 
 bool ReplayWriter::commit(std::string& error) {
-    if (!m_file && m_error.empty()) fail("the recording was already committed or aborted");
+    if (!m_file.isOpen() && m_error.empty()) fail("the recording was already committed or aborted");
     if (m_error.empty()) {
-        std::FILE* const file = m_file.release();
-        if (std::fflush(file) != 0 || ::fsync(::fileno(file)) != 0) fail(std::string("flush: ") + std::strerror(errno));
-        if (std::fclose(file) != 0) fail(std::string("close: ") + std::strerror(errno));
-    }
-    if (m_error.empty()) {
-        std::error_code ec;
-        std::filesystem::rename(m_temporary, m_destination, ec);
-        if (ec) fail("rename: " + ec.message());
-        else m_temporary.clear();
+        try {
+            m_file.commit();
+        } catch (const Error& failure) {
+            m_error = failure.what();
+        }
     }
     if (!m_error.empty()) {
         error = m_error;
@@ -376,13 +338,7 @@ bool ReplayWriter::commit(std::string& error) {
     return true;
 }
 
-void ReplayWriter::abort() noexcept {
-    m_file.reset();
-    if (m_temporary.empty()) return;
-    std::error_code ignored;
-    std::filesystem::remove(m_temporary, ignored);
-    m_temporary.clear();
-}
+void ReplayWriter::abort() noexcept { m_file.abort(); }
 
 // ---- playing back ----------------------------------------------------------------------------
 
@@ -396,34 +352,35 @@ public:
     bool open(std::string&) override {
         m_next = 0;
         m_pass = 0;
-        m_clock.start(m_records.front().sample.deviceTime_s);
+        m_clock.reset();  // started by the first poll, on the tracker's clock
         return true;
     }
 
     PollStatus poll(std::chrono::milliseconds timeout, SampleSink& sink) override {
-        const auto deadline = std::chrono::steady_clock::now() + timeout;
+        const Clock& clock = sink.clock();
+        const auto realDeadline = std::chrono::steady_clock::now() + timeout;
+        const double deadline_s = clock.now_s() + std::chrono::duration<double>(timeout).count();
+        if (!m_clock.started()) m_clock.start(m_records.front().sample.deviceTime_s, clock.now_s());
         bool published = false;
         for (;;) {
             if (m_next == m_records.size()) {
                 if (!m_loop) return PollStatus::Finished;
                 m_next = 0;
                 ++m_pass;
-                m_clock.start(m_records.front().sample.deviceTime_s);
+                m_clock.start(m_records.front().sample.deviceTime_s, clock.now_s());
             }
             const ReplayRecord& record = m_records[m_next];
-            const auto due = m_clock.dueAt(record.sample.deviceTime_s);
-            const auto now = std::chrono::steady_clock::now();
-            if (due > now) {
-                if (due >= deadline) {
-                    std::this_thread::sleep_until(deadline);
+            const double due_s = m_clock.dueAt(record.sample.deviceTime_s);
+            const double now_s = clock.now_s();
+            if (due_s > now_s) {
+                // Not due yet: wait for it within this poll, or come back in the next one.
+                if (!detail::waitForDue(clock, std::min(due_s, deadline_s), realDeadline) || clock.now_s() < due_s)
                     return PollStatus::Ok;
-                }
-                std::this_thread::sleep_until(due);
-            } else if (published && now >= deadline) {
+            } else if (published && (now_s >= deadline_s || std::chrono::steady_clock::now() >= realDeadline)) {
                 return PollStatus::Ok;  // behind (or at speed=max): the rest next poll, keeping the timeout
             }
             TrackerSample sample = record.sample;
-            sample.time_s = monotonicSeconds();
+            sample.time_s = clock.now_s();
             sample.frame = m_pass * m_rowsPerPass + record.sample.frame;
             sink.countPacket();
             sink.publish(record.target, sample);

@@ -121,6 +121,10 @@ public:
     SpaceMouseDevice(SourceFactory makeSource, std::optional<detail::HidRecordingWriter> recorder)
         : m_makeSource(std::move(makeSource)), m_recorder(std::move(recorder)),
           m_recordingStart(std::chrono::steady_clock::now()) {}
+    ~SpaceMouseDevice() override {
+        std::string error;
+        if (m_recorder && !m_recorder->commit(error)) std::fprintf(stderr, "spacemouse: recording lost: %s\n", error.c_str());
+    }
 
     bool open(std::string& error) override {
         m_source = m_makeSource(error);
@@ -132,7 +136,7 @@ public:
     PollStatus poll(std::chrono::milliseconds timeout, SampleSink& sink) override {
         if (!m_source) return PollStatus::Lost;
         PollStatus status = PollStatus::Ok;
-        detail::HidRead read = m_source->read(m_buffer, timeout);
+        detail::HidRead read = m_source->read(m_buffer, timeout, sink.clock());
         for (int taken = 1;; ++taken) {
             if (read.status == detail::HidRead::Status::Timeout) break;
             if (read.status == detail::HidRead::Status::Finished) {
@@ -148,7 +152,7 @@ public:
             }
             handle(std::span<const std::uint8_t>(m_buffer.data(), read.length), read.recordedTime_us, sink);
             if (taken == kMaxReportsPerPoll) break;
-            read = m_source->read(m_buffer, std::chrono::milliseconds(0));
+            read = m_source->read(m_buffer, std::chrono::milliseconds(0), sink.clock());
         }
         flushRecording();
         return status;
@@ -173,7 +177,7 @@ private:
     void publish(SampleSink& sink, std::optional<std::uint64_t> recordedTime_us) {
         const SpaceMouseState& state = m_decoder.state();
         TrackerSample sample;
-        sample.time_s = monotonicSeconds();
+        sample.time_s = sink.clock().now_s();
         sample.deviceTime_s = recordedTime_us ? static_cast<double>(*recordedTime_us) * 1e-6
                                               : std::numeric_limits<double>::quiet_NaN();
         sample.frame = m_frame++;

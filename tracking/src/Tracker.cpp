@@ -53,6 +53,7 @@ public:
     void countReordered() noexcept override {
         m_tracker.m_counters->reordered.fetch_add(1, std::memory_order_relaxed);
     }
+    const Clock& clock() const noexcept override { return *m_tracker.m_options.clock; }
 
 private:
     void remember(std::string_view kind, std::string_view what) noexcept {
@@ -109,10 +110,11 @@ void Tracker::runLoop() {
     // Between a failed open or a lost device and the next open: in short steps, so that the
     // destructor never waits a whole interval, and never not at all, so that a device that opens
     // and fails at once (a camera node that gives no frames) cannot spin the thread.
-    const auto pauseBeforeReopening = [this] {
-        for (auto waited = std::chrono::milliseconds(0); waited < kReopenInterval && !m_stop.load();
-             waited += std::chrono::milliseconds(20))
-            std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    const Clock& clock = *m_options.clock;
+    const auto pauseBeforeReopening = [&] {
+        const double reopenAt_s = clock.now_s() + std::chrono::duration<double>(kReopenInterval).count();
+        while (!m_stop.load(std::memory_order_relaxed) && clock.now_s() < reopenAt_s)
+            clock.waitUntil(reopenAt_s, std::chrono::milliseconds(20));
     };
     bool everOpened = false;
     while (!m_stop.load(std::memory_order_relaxed)) {

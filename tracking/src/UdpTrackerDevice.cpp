@@ -34,7 +34,7 @@ bool UdpTrackerDevice::open(std::string& error) {
 PollStatus UdpTrackerDevice::poll(std::chrono::milliseconds timeout, SampleSink& sink) {
     if (!m_socket) return PollStatus::Lost;
     return detail::pollDatagrams(m_socket->socket, m_socket->buffer, timeout, [&](const detail::UdpSocket::Receipt& receipt) {
-        handle(std::span<const std::byte>(m_socket->buffer).first(receipt.size), receipt.truncated, monotonicSeconds(), sink);
+        handle(std::span<const std::byte>(m_socket->buffer).first(receipt.size), receipt.truncated, sink.clock().now_s(), sink);
     });
 }
 

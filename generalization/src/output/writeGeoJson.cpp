@@ -8,7 +8,7 @@
 // The text is assembled in one reserved string with std::to_chars: nlohmann::json would build a DOM
 // of every coordinate first, several times slower and larger for a 62k-building city.
 
-#include <cw/generalization/AtomicFile.h>
+#include <cw/core/AtomicFile.h>
 #include <cw/generalization/export.h>
 
 #include "CrsTransform.h"

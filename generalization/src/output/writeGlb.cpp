@@ -7,7 +7,7 @@
 // tinygltf's implementation comes from Debian's libtinygltf.so (TinyGLTF::TinyGLTF), so this file
 // does not define TINYGLTF_IMPLEMENTATION: a second copy would clash with any other user of it.
 
-#include <cw/generalization/AtomicFile.h>
+#include <cw/core/AtomicFile.h>
 #include <cw/generalization/export.h>
 
 #include <algorithm>

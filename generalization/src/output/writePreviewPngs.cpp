@@ -2,7 +2,7 @@
 // every LOA's features), so flipping through loa1.png, loa2.png, ... shows only what generalization
 // changed.
 
-#include <cw/generalization/AtomicFile.h>
+#include <cw/core/AtomicFile.h>
 #include <cw/generalization/export.h>
 
 #include <algorithm>

@@ -1,7 +1,7 @@
 // Loose line data in and repaired layers out through GDAL/OGR: DXF, shapefile, GeoPackage or any
 // OGR vector source in; a GeoPackage for inspection in QGIS out.
 
-#include <cw/generalization/AtomicFile.h>
+#include <cw/core/AtomicFile.h>
 #include <cw/generalization/import.h>
 #include <cw/generalization/repair.h>
 

@@ -1,6 +1,6 @@
 // writeClosedMesh(): PLY, OBJ and STL, the formats simulation tools read.
 
-#include <cw/generalization/AtomicFile.h>
+#include <cw/core/AtomicFile.h>
 #include <cw/generalization/terrain.h>
 
 #include <algorithm>

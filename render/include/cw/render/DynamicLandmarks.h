@@ -19,7 +19,7 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
-#include <cw/render/SceneFile.h>
+#include <cw/scene/SceneFile.h>
 
 namespace cw::render {
 
@@ -34,14 +34,14 @@ double landmarkScale(double d_m, double dStart_m, double dEnd_m) noexcept;
 /// them is also a valid std140 array of
 ///     struct { vec2 offset_m; float scale; float radius_m; vec2 clipCentre_m; uint featureId; float distance_m; };
 /// A landmark vertex p (city frame) is drawn at centre + offset + scale * (p - centre), where centre
-/// is SceneDynamicLandmark::centre_m; block cells are clipped against the circle
+/// is scene::SceneDynamicLandmark::centre_m; block cells are clipped against the circle
 /// (clipCentre_m, radius_m) in the ground plane (seed 000 §5.2).
 struct LandmarkInstance {
     float offset_m[2];       ///< displacement in the city frame's xy plane (x east, y north)
     float scale;             ///< landmarkScale() of distance_m; 1 outside the landmark's interval
-    float radius_m;          ///< enlarged footprint radius: SceneDynamicLandmark::radius_m * scale
+    float radius_m;          ///< enlarged footprint radius: scene::SceneDynamicLandmark::radius_m * scale
     float clipCentre_m[2];   ///< centre xy + offset_m: the centre of the clip zone circle
-    std::uint32_t featureId; ///< SceneDynamicLandmark::featureId
+    std::uint32_t featureId; ///< scene::SceneDynamicLandmark::featureId
     float distance_m;        ///< eye to the landmark's (undisplaced) base centre, 3D
 };
 static_assert(sizeof(LandmarkInstance) == 32);
@@ -86,7 +86,7 @@ class LandmarkLayout {
 public:
     /// Copies the landmark table; instances() follow its order. Radii that are negative or not
     /// finite count as 0.
-    explicit LandmarkLayout(std::span<const SceneDynamicLandmark> landmarks,
+    explicit LandmarkLayout(std::span<const scene::SceneDynamicLandmark> landmarks,
                             const LandmarkLayoutSettings& settings = {});
 
     /// Advances one frame: eye in the city frame (metres), dt_s the time since the previous frame.

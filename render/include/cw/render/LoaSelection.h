@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Which level of abstraction (LOA, 1-based as in SceneFile.h: LOA 1 is the most detailed) to show
+/// Which level of abstraction (LOA, 1-based as in scene::SceneFile.h: LOA 1 is the most detailed) to show
 /// for the camera's height above the ground, and the timed cross-fade between two LOAs.
 ///
 /// The scene shows one LOA at a time; a change cross-fades over LoaBlend's duration. The renderer

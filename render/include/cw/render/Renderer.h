@@ -31,7 +31,7 @@
 
 #include <cw/render/DynamicLandmarks.h>
 #include <cw/render/ImageFile.h>
-#include <cw/render/SceneFile.h>
+#include <cw/scene/SceneFile.h>
 #include <cw/render/StereoViews.h>
 
 namespace cw::render {
@@ -114,12 +114,12 @@ struct FrameStats {
 /// The deferred stereo renderer of one scene; see the file comment.
 class Renderer {
 public:
-    /// Builds the scene's draw layout, uploads it (the SceneFile may be destroyed afterwards),
+    /// Builds the scene's draw layout, uploads it (the scene::SceneFile may be destroyed afterwards),
     /// compiles the programs of settings.effects and allocates the targets. Needs a current GL 4.5
     /// core context. nullptr and `error` on failure: one line for bad settings or a scene too large
     /// for 32-bit indices; for a shader that does not compile, a first line naming it followed by
     /// the compiler's log (file:line).
-    static std::unique_ptr<Renderer> create(const SceneFile& scene, const RendererSettings& settings,
+    static std::unique_ptr<Renderer> create(const scene::SceneFile& scene, const RendererSettings& settings,
                                             std::string& error);
     ~Renderer();
     Renderer(const Renderer&) = delete;

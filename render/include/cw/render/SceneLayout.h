@@ -27,7 +27,7 @@
 #include <glm/common.hpp>
 #include <glm/vec3.hpp>
 
-#include <cw/render/SceneFile.h>
+#include <cw/scene/SceneFile.h>
 
 namespace cw::render {
 
@@ -36,35 +36,35 @@ namespace cw::render {
 enum class Material : std::uint32_t {
     Block = 0,
     Landmark = 1,
-    DynamicLandmark = 2,  ///< a landmark whose vertices carry kVertexDynamicLandmark: scaled per frame
+    DynamicLandmark = 2,  ///< a landmark whose vertices carry scene::kVertexDynamicLandmark: scaled per frame
     Road = 3,
     Water = 4,
     Cell = 5,
     Building = 6,
-    TerrainOpen = 8,      ///< terrain by SceneGroundClass: green-grey open ground
+    TerrainOpen = 8,      ///< terrain by scene::SceneGroundClass: green-grey open ground
     TerrainStreet = 9,    ///< asphalt grey
     TerrainBuilding = 10, ///< under a building (seen where a block or LOA leaves it uncovered)
     TerrainWater = 11,    ///< water blue
 };
 
-/// The material of a mesh of `kind`; a landmark is DynamicLandmark when `vertexFlags` (vertexFlags()
-/// of its first vertex) has kVertexDynamicLandmark, a terrain mesh's follows its `groundClass`.
-constexpr Material materialOf(SceneKind kind, std::uint32_t vertexFlags,
-                              SceneGroundClass groundClass = SceneGroundClass::Open) noexcept {
+/// The material of a mesh of `kind`; a landmark is DynamicLandmark when `vertexFlags` (scene::vertexFlags()
+/// of its first vertex) has scene::kVertexDynamicLandmark, a terrain mesh's follows its `groundClass`.
+constexpr Material materialOf(scene::SceneKind kind, std::uint32_t vertexFlags,
+                              scene::SceneGroundClass groundClass = scene::SceneGroundClass::Open) noexcept {
     switch (kind) {
-        case SceneKind::Building: return Material::Building;
-        case SceneKind::Cell: return Material::Cell;
-        case SceneKind::Block: return Material::Block;
-        case SceneKind::Landmark:
-            return (vertexFlags & kVertexDynamicLandmark) != 0 ? Material::DynamicLandmark : Material::Landmark;
-        case SceneKind::Road: return Material::Road;
-        case SceneKind::Water: return Material::Water;
-        case SceneKind::Terrain:
+        case scene::SceneKind::Building: return Material::Building;
+        case scene::SceneKind::Cell: return Material::Cell;
+        case scene::SceneKind::Block: return Material::Block;
+        case scene::SceneKind::Landmark:
+            return (vertexFlags & scene::kVertexDynamicLandmark) != 0 ? Material::DynamicLandmark : Material::Landmark;
+        case scene::SceneKind::Road: return Material::Road;
+        case scene::SceneKind::Water: return Material::Water;
+        case scene::SceneKind::Terrain:
             switch (groundClass) {
-                case SceneGroundClass::Open: return Material::TerrainOpen;
-                case SceneGroundClass::Street: return Material::TerrainStreet;
-                case SceneGroundClass::Building: return Material::TerrainBuilding;
-                case SceneGroundClass::Water: return Material::TerrainWater;
+                case scene::SceneGroundClass::Open: return Material::TerrainOpen;
+                case scene::SceneGroundClass::Street: return Material::TerrainStreet;
+                case scene::SceneGroundClass::Building: return Material::TerrainBuilding;
+                case scene::SceneGroundClass::Water: return Material::TerrainWater;
             }
             return Material::TerrainOpen;
     }
@@ -100,12 +100,12 @@ struct Aabb {
 /// A contiguous range of SceneLayout::indices() holding whole meshes of one material and one LOA
 /// mask, spatially close to each other.
 struct Cluster {
-    Aabb bounds_m;                 ///< union of its meshes' baked bounds (SceneMesh::boundsMin_m/Max_m)
+    Aabb bounds_m;                 ///< union of its meshes' baked bounds (scene::SceneMesh::boundsMin_m/Max_m)
     Aabb cullBounds_m;             ///< what culling tests: bounds_m, grown for Material::DynamicLandmark
     std::uint32_t firstIndex = 0;  ///< into SceneLayout::indices()
     std::uint32_t indexCount = 0;  ///< 3 * triangleCount
     std::uint32_t triangleCount = 0;
-    std::uint32_t loaMask = 0;     ///< SceneMesh::loaMask of every mesh in it: bit (level - 1)
+    std::uint32_t loaMask = 0;     ///< scene::SceneMesh::loaMask of every mesh in it: bit (level - 1)
     Material material = Material::Block;
     std::uint32_t firstMesh = 0;   ///< into SceneLayout::meshOrder()
     std::uint32_t meshCount = 0;
@@ -137,11 +137,11 @@ struct SceneLayoutOptions {
 /// The tables of a scene that a layout reads, as spans that are not owned and need not be
 /// validated (buildSceneLayout() checks every range and index it uses).
 struct SceneTables {
-    std::span<const SceneVertex> vertices;
+    std::span<const scene::SceneVertex> vertices;
     std::span<const std::uint32_t> indices;
-    std::span<const SceneMesh> meshes;
-    std::span<const SceneLoa> loas;
-    std::span<const SceneDynamicLandmark> dynamicLandmarks;
+    std::span<const scene::SceneMesh> meshes;
+    std::span<const scene::SceneLoa> loas;
+    std::span<const scene::SceneDynamicLandmark> dynamicLandmarks;
 };
 
 namespace detail {
@@ -153,7 +153,7 @@ struct IndexBufferDeleter {
 }  // namespace detail
 
 /// The clusters, reordered index buffer and per-LOA BVHs of one scene; see buildSceneLayout().
-/// Levels are SceneLoa::level (1 to 32); asking for a level the layout does not have gives empty
+/// Levels are scene::SceneLoa::level (1 to 32); asking for a level the layout does not have gives empty
 /// spans, empty bounds and zero counts. Move-only: the index buffer is 100 MB for a large city.
 class SceneLayout {
 public:
@@ -231,7 +231,7 @@ private:
 ///  5. Builds a binary BVH (median split on the longest axis of the cluster centres, one cluster a
 ///     leaf) over the clusters of each level in loaLevels().
 /// Dynamic landmarks are culled by grown bounds, not by their baked ones: each dynamic landmark
-/// mesh's box is joined with itself scaled about its landmark's base centre (SceneDynamicLandmark,
+/// mesh's box is joined with itself scaled about its landmark's base centre (scene::SceneDynamicLandmark,
 /// matched by feature id; unmatched ones take the largest scale of the table about their own base
 /// centre) by the landmark's largest scale 1 + (dEnd - dStart) / (4 dStart) (landmarkScale()), and
 /// then grown in x and y by dynamicLandmarkMarginRadii times the largest enlarged radius
@@ -244,6 +244,6 @@ private:
 SceneLayout buildSceneLayout(const SceneTables& scene, const SceneLayoutOptions& options = {});
 /// The same for a validated scene file (its indices are known to be in range, so they are not
 /// checked again).
-SceneLayout buildSceneLayout(const SceneFile& scene, const SceneLayoutOptions& options = {});
+SceneLayout buildSceneLayout(const scene::SceneFile& scene, const SceneLayoutOptions& options = {});
 
 }  // namespace cw::render

@@ -20,6 +20,7 @@
 ///         draw(vp, eye.projection * viewOfCity(eye, T_wall_city));
 ///     }
 
+#include <numbers>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -43,7 +44,7 @@ struct Screen {
 /// How far pb - pa and pc - pa may be from a right angle: 0.5 degrees. Hand-measured corners of a
 /// real wall are good to a few millimetres over metres (about 0.1 degrees); a larger error means a
 /// swapped or mistyped corner, which would silently shear every frame.
-inline constexpr double kScreenRightAngleTolerance_rad = 0.5 * 3.14159265358979323846 / 180.0;
+inline constexpr double kScreenRightAngleTolerance_rad = 0.5 * std::numbers::pi / 180.0;
 
 /// Shorter screen edges than this (1 mm) are degenerate.
 inline constexpr double kMinScreenEdge_m = 1e-3;

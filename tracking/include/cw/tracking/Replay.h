@@ -36,6 +36,9 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+
+#include <cw/core/AtomicFile.h>
+#include <cw/core/Clock.h>
 #include <memory>
 #include <optional>
 #include <string>
@@ -92,14 +95,15 @@ private:
 class ReplayWriter {
 public:
     /// Starts a recording for `destination` (header written). std::nullopt and a one-line `error`
-    /// when the temporary file cannot be created.
-    static std::optional<ReplayWriter> create(const std::filesystem::path& destination, std::string& error);
+    /// when the temporary file cannot be created. `clock` times the flushes (it must outlive the writer).
+    static std::optional<ReplayWriter> create(const std::filesystem::path& destination, std::string& error,
+                                              const Clock& clock = steadyClock());
 
-    ReplayWriter(ReplayWriter&& other) noexcept;
-    ReplayWriter& operator=(ReplayWriter&& other) noexcept;
+    ReplayWriter(ReplayWriter&& other) noexcept = default;
+    ReplayWriter& operator=(ReplayWriter&& other) noexcept = default;
     ReplayWriter(const ReplayWriter&) = delete;
     ReplayWriter& operator=(const ReplayWriter&) = delete;
-    ~ReplayWriter();  ///< abort() unless committed
+    ~ReplayWriter() = default;  ///< the file's temporary is removed unless committed
 
     /// Appends a row for `target` at file time `time_s` (pass sample.time_s to record on the
     /// monotonic clock that all trackers share). false, and the writer failed (commit() says why),
@@ -112,19 +116,15 @@ public:
     /// Drops the recording: removes the temporary file. Safe to call twice.
     void abort() noexcept;
 
-    const std::filesystem::path& destination() const noexcept { return m_destination; }
+    const std::filesystem::path& destination() const noexcept { return m_file.path(); }
     std::size_t rowsWritten() const noexcept { return m_rows; }
 
 private:
-    struct FileCloser {
-        void operator()(std::FILE* file) const noexcept { std::fclose(file); }
-    };
-    ReplayWriter() = default;
+    ReplayWriter(AtomicFileWriter file, const Clock& clock) : m_file(std::move(file)), m_clock(&clock) {}
     void fail(std::string message);
 
-    std::filesystem::path m_destination;
-    std::filesystem::path m_temporary;
-    std::unique_ptr<std::FILE, FileCloser> m_file;
+    AtomicFileWriter m_file;
+    const Clock* m_clock;
     std::string m_error;  // the first failure; empty while all is well
     std::size_t m_rows = 0;
     double m_lastFlush_s = 0.0;
@@ -133,7 +133,7 @@ private:
 
 /// Makes the device for `replay:FILE.csv[?speed=1|2.5|max][&loop=1][&target=NAME]`: plays the
 /// file's rows in real time relative to its first row (`speed` times faster; `max`: as fast as
-/// possible), each sample with time_s = monotonicSeconds(), deviceTime_s = the file time and
+/// possible), each sample with time_s = the tracker's clock, deviceTime_s = the file time and
 /// frame = the row index (counting on across loops), its pose in the device frame. `loop=1` starts
 /// over at the end instead of finishing. `target` names a motion-capture file's target, and in our
 /// format keeps only that target's rows. poll() returns within its timeout however far ahead the

@@ -1,7 +1,8 @@
 #pragma once
 /// \file
 /// What a tracker delivers: one sample per target (head, wand, body 3, ...) with a 6-DoF pose,
-/// buttons and analogue axes, stamped with the monotonic clock.
+/// buttons and analogue axes, stamped with the tracker's clock (TrackerOptions::clock: the steady
+/// clock unless a test drives one).
 ///
 /// Frames (DESIGN.md): a device reports in its own frame; the tracker maps every pose into the
 /// physical *wall* frame with its `T_wall_device` before anyone sees it, so consumers only ever get
@@ -16,9 +17,6 @@
 #include <glm/gtc/quaternion.hpp>
 
 namespace cw::tracking {
-
-/// Seconds on std::chrono::steady_clock: the one time base of samples, filters and frames.
-double monotonicSeconds() noexcept;
 
 /// A rigid pose: position in metres and orientation as a unit quaternion (w, x, y, z).
 struct Pose {
@@ -44,7 +42,8 @@ inline constexpr std::size_t kMaxAxes = 8;
 /// One target's state at one instant. Plain, trivially copyable data: it crosses threads through
 /// SampleBoard's lock-free slots.
 struct TrackerSample {
-    /// monotonicSeconds() when the sample arrived (the packet was received, the frame decoded).
+    /// Clock::now_s() of the tracker's clock when the sample arrived (the packet was received, the
+    /// frame decoded): the one time base of samples, filters and frames.
     double time_s = 0.0;
     /// The device's own timestamp in seconds (DTrack `ts`, a replay file's time); NaN when it has none.
     double deviceTime_s = std::numeric_limits<double>::quiet_NaN();

@@ -8,7 +8,7 @@
 /// pose eases to them over `recover_s` instead of jumping. Plain, single-threaded, never blocks.
 ///
 ///     TargetFilter head(settings, wall.defaultHead);
-///     const TargetEstimate estimate = head.update(tracker.latest("body0"), monotonicSeconds());
+///     const TargetEstimate estimate = head.update(tracker.latest("body0"), clock.now_s());
 
 #include <optional>
 #include <string_view>
@@ -57,7 +57,7 @@ class TargetFilter {
 public:
     TargetFilter(TargetFilterSettings settings, Pose defaultPose);
 
-    /// Advances to `now_s` (monotonicSeconds()) with `newest`, the target's newest sample (the same
+    /// Advances to `now_s` (the samples' clock) with `newest`, the target's newest sample (the same
     /// sample again, or std::nullopt, when nothing new came). Samples without a pose count as
     /// arrivals for buttons and axes but leave the pose alone.
     TargetEstimate update(const std::optional<TrackerSample>& newest, double now_s);

@@ -30,7 +30,8 @@
 
 namespace cw::tracking {
 
-/// How long a device thread waits in one poll, and between attempts to reopen a lost device.
+/// How long a device thread waits in one poll (real time: it bounds how late a stop request is
+/// seen), and between attempts to reopen a lost device (on the tracker's clock).
 inline constexpr std::chrono::milliseconds kPollTimeout{100};
 inline constexpr std::chrono::milliseconds kReopenInterval{500};
 
@@ -54,6 +55,9 @@ struct TrackerOptions {
     /// Called on the device thread with every sample after it is published (wall frame): the
     /// recorder and `citywall track` listen here. Must not block for long.
     std::function<void(std::string_view target, const TrackerSample&)> onSample;
+    /// Stamps samples, paces replays and times reopen attempts. Must outlive the tracker; tests pass
+    /// a ManualClock and drive it.
+    const Clock* clock = &steadyClock();
 };
 
 class Tracker {

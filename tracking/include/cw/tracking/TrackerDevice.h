@@ -10,6 +10,7 @@
 #include <string>
 #include <string_view>
 
+#include <cw/core/Clock.h>
 #include <cw/tracking/Sample.h>
 
 namespace cw::tracking {
@@ -29,6 +30,9 @@ public:
     virtual void countTruncated(std::string_view what) noexcept = 0;
     /// A packet older than one already used (its frame counter went back), skipped.
     virtual void countReordered() noexcept = 0;
+    /// The clock that stamps samples (TrackerSample::time_s) and paces recorded input: a device
+    /// never reads the time any other way, so that tests can drive it.
+    virtual const Clock& clock() const noexcept = 0;
 };
 
 enum class PollStatus {

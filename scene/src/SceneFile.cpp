@@ -1,4 +1,4 @@
-#include <cw/render/SceneFile.h>
+#include <cw/scene/SceneFile.h>
 
 #include <algorithm>
 #include <cstddef>
@@ -15,7 +15,7 @@
 #include <unistd.h>
 #include <zlib.h>
 
-namespace cw::render {
+namespace cw::scene {
 namespace {
 
 // Section ids are stored in files: append, never renumber.
@@ -345,4 +345,4 @@ std::string_view SceneFile::cadModelPath(const SceneCadModel& model) const {
     return std::string_view(begin);
 }
 
-}  // namespace cw::render
+}  // namespace cw::scene

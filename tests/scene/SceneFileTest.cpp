@@ -1,4 +1,4 @@
-#include <cw/render/SceneFile.h>
+#include <cw/scene/SceneFile.h>
 
 #include <cstring>
 #include <fstream>
@@ -7,25 +7,25 @@
 
 #include "TestData.h"
 
-namespace cw::render {
+namespace cw::scene {
 namespace {
 
-SceneData smallScene() {
-    SceneData data;
+scene::SceneData smallScene() {
+    scene::SceneData data;
     data.crs = "EPSG:32633";
     data.origin[0] = 391000.0;
     data.origin[1] = 5820000.0;
     data.inputKey = "synthetic:tiny|k=2";
     for (std::uint32_t i = 0; i < 4; ++i) {
-        data.vertices.push_back({{float(i), float(i % 2), 0.0f}, packNormalAndFlags(0.0f, 0.0f, 1.0f, i == 0 ? kVertexLandmark : 0u), 7u});
+        data.vertices.push_back({{float(i), float(i % 2), 0.0f}, scene::packNormalAndFlags(0.0f, 0.0f, 1.0f, i == 0 ? scene::kVertexLandmark : 0u), 7u});
     }
     data.indices = {0, 1, 2, 0, 2, 3};
-    data.meshes.push_back({7u, SceneKind::Landmark, 0b11u, 0u, 6u, 0, {0, 0, 0}, {3, 1, 0}, SceneGroundClass::Open});
-    data.features.push_back({7u, 0xffffffffu, SceneKind::Landmark, 1u, 42.0f, {1.5f, 0.5f}, 2u});
+    data.meshes.push_back({7u, scene::SceneKind::Landmark, 0b11u, 0u, 6u, 0, {0, 0, 0}, {3, 1, 0}, scene::SceneGroundClass::Open});
+    data.features.push_back({7u, 0xffffffffu, scene::SceneKind::Landmark, 1u, 42.0f, {1.5f, 0.5f}, 2u});
     data.loas.push_back({1u, 1u, 10u, 4u, 3u, 1u, 0u, 0.5f});
     data.dynamicLandmarks.push_back({7u, {1.5f, 0.5f, 0.0f}, 42.0f, 2.0f, 2500.0f, 6000.0f, 2u, {}});
     data.hierarchy.push_back({0u, 7u});
-    SceneCadModel model{};
+    scene::SceneCadModel model{};
     model.featureId = 7u;
     model.T_city_model[0] = model.T_city_model[5] = model.T_city_model[10] = model.T_city_model[15] = 1.0f;
     data.cadModels.push_back(model);
@@ -33,22 +33,22 @@ SceneData smallScene() {
     return data;
 }
 
-void writeSceneFile(const std::filesystem::path& path, const SceneData& data) {
-    const std::vector<std::byte> bytes = encodeScene(data);
+void writeSceneFile(const std::filesystem::path& path, const scene::SceneData& data) {
+    const std::vector<std::byte> bytes = scene::encodeScene(data);
     std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
 }
 
 TEST(SceneFile, RoundTripKeepsEverySection) {
-    const SceneData data = smallScene();
+    const scene::SceneData data = smallScene();
     std::string error;
-    auto file = SceneFile::fromBytes(encodeScene(data), "memory", error);
+    auto file = scene::SceneFile::fromBytes(scene::encodeScene(data), "memory", error);
     ASSERT_TRUE(file) << error;
     EXPECT_EQ(file->crs(), "EPSG:32633");
     EXPECT_EQ(file->origin()[0], 391000.0);
     EXPECT_EQ(file->inputKey(), data.inputKey);
     ASSERT_EQ(file->vertices().size(), 4u);
-    EXPECT_EQ(vertexFlags(file->vertices()[0].normalAndFlags), kVertexLandmark);
-    EXPECT_EQ(vertexFlags(file->vertices()[1].normalAndFlags), 0u);
+    EXPECT_EQ(scene::vertexFlags(file->vertices()[0].normalAndFlags), scene::kVertexLandmark);
+    EXPECT_EQ(scene::vertexFlags(file->vertices()[1].normalAndFlags), 0u);
     EXPECT_EQ(file->vertices()[0].featureId, 7u);
     EXPECT_EQ(file->vertices()[3].position_m[0], 3.0f);
     ASSERT_EQ(file->indices().size(), 6u);
@@ -68,7 +68,7 @@ TEST(SceneFile, RoundTripKeepsEverySection) {
 
 TEST(SceneFile, SectionsAreAlignedForDirectUse) {
     std::string error;
-    auto file = SceneFile::fromBytes(encodeScene(smallScene()), "memory", error);
+    auto file = scene::SceneFile::fromBytes(scene::encodeScene(smallScene()), "memory", error);
     ASSERT_TRUE(file) << error;
     EXPECT_EQ(reinterpret_cast<std::uintptr_t>(file->vertices().data()) % 16, 0u);
     EXPECT_EQ(reinterpret_cast<std::uintptr_t>(file->meshes().data()) % 16, 0u);
@@ -76,72 +76,72 @@ TEST(SceneFile, SectionsAreAlignedForDirectUse) {
 
 TEST(SceneFile, MoveKeepsSpansValid) {
     std::string error;
-    auto file = SceneFile::fromBytes(encodeScene(smallScene()), "memory", error);
+    auto file = scene::SceneFile::fromBytes(scene::encodeScene(smallScene()), "memory", error);
     ASSERT_TRUE(file);
-    const SceneVertex* before = file->vertices().data();
-    SceneFile moved = std::move(*file);
+    const scene::SceneVertex* before = file->vertices().data();
+    scene::SceneFile moved = std::move(*file);
     EXPECT_EQ(moved.vertices().data(), before);
     EXPECT_EQ(moved.crs(), "EPSG:32633");
 }
 
 TEST(SceneFile, RejectsEveryFlippedByte) {
-    const std::vector<std::byte> good = encodeScene(smallScene());
+    const std::vector<std::byte> good = scene::encodeScene(smallScene());
     for (std::size_t i = 0; i < good.size(); ++i) {
         std::vector<std::byte> bad = good;
         bad[i] ^= std::byte{0x5a};
         std::string error;
-        EXPECT_FALSE(SceneFile::fromBytes(bad, "bad.cwscene", error)) << "byte " << i;
+        EXPECT_FALSE(scene::SceneFile::fromBytes(bad, "bad.cwscene", error)) << "byte " << i;
         EXPECT_NE(error.find("bad.cwscene"), std::string::npos);
     }
 }
 
 TEST(SceneFile, RejectsTruncatedAndForeignFiles) {
-    std::vector<std::byte> bytes = encodeScene(smallScene());
+    std::vector<std::byte> bytes = scene::encodeScene(smallScene());
     bytes.resize(bytes.size() - 16);
     std::string error;
-    EXPECT_FALSE(SceneFile::fromBytes(bytes, "short.cwscene", error));
+    EXPECT_FALSE(scene::SceneFile::fromBytes(bytes, "short.cwscene", error));
     EXPECT_NE(error.find("truncated"), std::string::npos) << error;
 
     std::vector<std::byte> text(100, std::byte{'x'});
-    EXPECT_FALSE(SceneFile::fromBytes(text, "text.cwscene", error));
+    EXPECT_FALSE(scene::SceneFile::fromBytes(text, "text.cwscene", error));
     EXPECT_NE(error.find("not a citywall scene file"), std::string::npos) << error;
 
-    EXPECT_FALSE(SceneFile::fromBytes({}, "empty.cwscene", error));
+    EXPECT_FALSE(scene::SceneFile::fromBytes({}, "empty.cwscene", error));
 }
 
 TEST(SceneFile, RejectsOtherMajorVersion) {
-    std::vector<std::byte> bytes = encodeScene(smallScene());
-    const std::uint32_t version = kSceneVersionMajor + 1;
+    std::vector<std::byte> bytes = scene::encodeScene(smallScene());
+    const std::uint32_t version = scene::kSceneVersionMajor + 1;
     std::memcpy(bytes.data() + 8, &version, sizeof(version));
     std::string error;
-    EXPECT_FALSE(SceneFile::fromBytes(bytes, "future.cwscene", error));
+    EXPECT_FALSE(scene::SceneFile::fromBytes(bytes, "future.cwscene", error));
     EXPECT_NE(error.find("version"), std::string::npos) << error;
 }
 
 TEST(SceneFile, OpenReadsFromDiskAndNamesMissingFiles) {
-    const auto directory = cw::test::scratchDirectory("SceneFile.Open");
+    const auto directory = cw::test::scratchDirectory("scene::SceneFile.Open");
     const auto path = directory / "scene.cwscene";
     writeSceneFile(path, smallScene());
     std::string error;
-    auto file = SceneFile::open(path, error);
+    auto file = scene::SceneFile::open(path, error);
     ASSERT_TRUE(file) << error;
     EXPECT_EQ(file->meshes().size(), 1u);
-    EXPECT_FALSE(SceneFile::open(directory / "missing.cwscene", error));
+    EXPECT_FALSE(scene::SceneFile::open(directory / "missing.cwscene", error));
     EXPECT_NE(error.find("missing.cwscene"), std::string::npos);
-    EXPECT_FALSE(SceneFile::open(directory, error)) << "a directory";
+    EXPECT_FALSE(scene::SceneFile::open(directory, error)) << "a directory";
     EXPECT_NE(error.find("regular file"), std::string::npos) << error;
     std::ofstream(directory / "empty.cwscene").flush();
-    EXPECT_FALSE(SceneFile::open(directory / "empty.cwscene", error));
+    EXPECT_FALSE(scene::SceneFile::open(directory / "empty.cwscene", error));
     EXPECT_NE(error.find("empty.cwscene"), std::string::npos) << error;
 }
 
 TEST(SceneFile, AnOpenSceneSurvivesItsFileBeingReplaced) {
     // preprocess renames a new file into place while a viewer may hold the old one mapped.
-    const auto directory = cw::test::scratchDirectory("SceneFile.Replace");
+    const auto directory = cw::test::scratchDirectory("scene::SceneFile.Replace");
     const auto path = directory / "scene.cwscene";
     writeSceneFile(path, smallScene());
     std::string error;
-    auto file = SceneFile::open(path, error);
+    auto file = scene::SceneFile::open(path, error);
     ASSERT_TRUE(file) << error;
     std::ofstream(directory / "new.cwscene", std::ios::binary) << "replacement";
     std::filesystem::rename(directory / "new.cwscene", path);
@@ -153,86 +153,86 @@ TEST(SceneFile, NormalsAndFlagsPackIntoOneWord) {
     const float normals[][3] = {{0, 0, 1}, {0, 0, -1}, {1, 0, 0}, {-0.6f, 0.8f, 0}, {0.267f, -0.535f, 0.802f}};
     for (const auto& n : normals) {
         for (std::uint32_t flags = 0; flags < 4; ++flags) {
-            const std::uint32_t packed = packNormalAndFlags(n[0], n[1], n[2], flags);
-            const auto unpacked = unpackNormal(packed);
+            const std::uint32_t packed = scene::packNormalAndFlags(n[0], n[1], n[2], flags);
+            const auto unpacked = scene::unpackNormal(packed);
             for (int i = 0; i < 3; ++i) EXPECT_NEAR(unpacked[i], n[i], 1.0f / 511.0f) << i;
-            EXPECT_EQ(vertexFlags(packed), flags);
+            EXPECT_EQ(scene::vertexFlags(packed), flags);
         }
     }
     // The packing is GL_INT_2_10_10_10_REV: +1 is 511, -1 is -511 (two's complement in 10 bits).
-    EXPECT_EQ(packNormalAndFlags(1, 0, 0, 0), 511u);
-    EXPECT_EQ(packNormalAndFlags(-1, 0, 0, 0), 0x3ffu - 510u);
+    EXPECT_EQ(scene::packNormalAndFlags(1, 0, 0, 0), 511u);
+    EXPECT_EQ(scene::packNormalAndFlags(-1, 0, 0, 0), 0x3ffu - 510u);
 }
 
 TEST(SceneFile, StreamedEncodingEqualsTheBuffer) {
-    const SceneData data = smallScene();
+    const scene::SceneData data = smallScene();
     std::vector<std::byte> streamed;
     std::size_t pieces = 0;
-    encodeScene(data, [&](std::span<const std::byte> piece) {
+    scene::encodeScene(data, [&](std::span<const std::byte> piece) {
         ++pieces;
         streamed.insert(streamed.end(), piece.begin(), piece.end());
     });
     EXPECT_GT(pieces, 1u);
-    EXPECT_EQ(streamed, encodeScene(data));
+    EXPECT_EQ(streamed, scene::encodeScene(data));
 }
 
 TEST(SceneFile, EmptySceneRoundTrips) {
-    SceneData empty;
+    scene::SceneData empty;
     std::string error;
-    auto file = SceneFile::fromBytes(encodeScene(empty), "empty", error);
+    auto file = scene::SceneFile::fromBytes(scene::encodeScene(empty), "empty", error);
     ASSERT_TRUE(file) << error;
     EXPECT_TRUE(file->vertices().empty());
     EXPECT_TRUE(file->loas().empty());
 }
 
 }  // namespace
-}  // namespace cw::render
+}  // namespace cw::scene
 
-namespace cw::render {
+namespace cw::scene {
 namespace {
 
 TEST(SceneFile, TerrainMeshesKeepKindAndGroundClass) {
-    SceneData data = smallScene();
+    scene::SceneData data = smallScene();
     const auto first = static_cast<std::uint32_t>(data.indices.size());
     for (std::uint32_t i : {0u, 1u, 2u}) data.indices.push_back(i);
-    data.meshes.push_back({kSceneNoFeature, SceneKind::Terrain, 0b11u, first, 3u, -1, {0, 0, 0}, {2, 1, 0},
-                           SceneGroundClass::Street});
+    data.meshes.push_back({scene::kSceneNoFeature, scene::SceneKind::Terrain, 0b11u, first, 3u, -1, {0, 0, 0}, {2, 1, 0},
+                           scene::SceneGroundClass::Street});
     std::string error;
-    auto file = SceneFile::fromBytes(encodeScene(data), "memory", error);
+    auto file = scene::SceneFile::fromBytes(scene::encodeScene(data), "memory", error);
     ASSERT_TRUE(file) << error;
     ASSERT_EQ(file->meshes().size(), 2u);
-    EXPECT_EQ(file->meshes()[1].kind, SceneKind::Terrain);
-    EXPECT_EQ(file->meshes()[1].groundClass, SceneGroundClass::Street);
-    EXPECT_EQ(file->meshes()[1].featureId, kSceneNoFeature);
-    EXPECT_EQ(file->meshes()[0].groundClass, SceneGroundClass::Open);
+    EXPECT_EQ(file->meshes()[1].kind, scene::SceneKind::Terrain);
+    EXPECT_EQ(file->meshes()[1].groundClass, scene::SceneGroundClass::Street);
+    EXPECT_EQ(file->meshes()[1].featureId, scene::kSceneNoFeature);
+    EXPECT_EQ(file->meshes()[0].groundClass, scene::SceneGroundClass::Open);
 }
 
 TEST(SceneFile, RejectsUnknownKindsAndGroundClasses) {
-    SceneData data = smallScene();
-    data.meshes[0].kind = static_cast<SceneKind>(static_cast<std::uint32_t>(kLastSceneKind) + 1);
+    scene::SceneData data = smallScene();
+    data.meshes[0].kind = static_cast<scene::SceneKind>(static_cast<std::uint32_t>(scene::kLastSceneKind) + 1);
     std::string error;
-    EXPECT_FALSE(SceneFile::fromBytes(encodeScene(data), "bad.cwscene", error));
+    EXPECT_FALSE(scene::SceneFile::fromBytes(scene::encodeScene(data), "bad.cwscene", error));
     EXPECT_NE(error.find("unknown kind"), std::string::npos) << error;
 
     data = smallScene();
-    data.meshes[0].kind = SceneKind::Terrain;
-    data.meshes[0].groundClass = static_cast<SceneGroundClass>(4u);
+    data.meshes[0].kind = scene::SceneKind::Terrain;
+    data.meshes[0].groundClass = static_cast<scene::SceneGroundClass>(4u);
     error.clear();
-    EXPECT_FALSE(SceneFile::fromBytes(encodeScene(data), "bad.cwscene", error));
+    EXPECT_FALSE(scene::SceneFile::fromBytes(scene::encodeScene(data), "bad.cwscene", error));
     EXPECT_NE(error.find("unknown ground class"), std::string::npos) << error;
 }
 
 TEST(SceneFile, RejectsVersionTwoFilesWithAVersionError) {
     // Version 2 meshes were 48 bytes, without a ground class: such a file must be baked again.
-    static_assert(kSceneVersionMajor == 3);
-    std::vector<std::byte> bytes = encodeScene(smallScene());
+    static_assert(scene::kSceneVersionMajor == 3);
+    std::vector<std::byte> bytes = scene::encodeScene(smallScene());
     const std::uint32_t version = 2;
     std::memcpy(bytes.data() + 8, &version, sizeof(version));
     std::string error;
-    EXPECT_FALSE(SceneFile::fromBytes(std::move(bytes), "old.cwscene", error));
+    EXPECT_FALSE(scene::SceneFile::fromBytes(std::move(bytes), "old.cwscene", error));
     EXPECT_NE(error.find("old.cwscene: scene file version 2 is not supported (expected 3)"), std::string::npos) << error;
     EXPECT_EQ(error.find('\n'), std::string::npos);
 }
 
 }  // namespace
-}  // namespace cw::render
+}  // namespace cw::scene

@@ -1,4 +1,4 @@
-#include <cw/generalization/AtomicFile.h>
+#include <cw/core/AtomicFile.h>
 
 #include <csignal>
 #include <fstream>
@@ -10,9 +10,12 @@
 
 #include <gtest/gtest.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
-namespace cw::generalization {
+#include <cw/core/Error.h>
+
+namespace cw {
 namespace {
 
 namespace fs = std::filesystem;
@@ -162,7 +165,7 @@ TEST_F(AtomicFile, TargetThatIsADirectoryStaysAndNoTemporaryRemains) {
 }
 
 TEST_F(AtomicFile, LongFileNamesStillWork) {
-    // 240 characters: a legal name, but "." + name + ".tmp<pid>-<random>" would pass NAME_MAX (255).
+    // 240 characters: a legal name, but "." + name + ".cwtmp-<pid>-<random>" would pass NAME_MAX (255).
     const fs::path path = m_directory / (std::string(236, 'n') + ".txt");
     writePlain(path, "old");
     ASSERT_EQ(readText(path), "old");
@@ -171,5 +174,116 @@ TEST_F(AtomicFile, LongFileNamesStillWork) {
     EXPECT_EQ(files().size(), 1u);
 }
 
+
+/// Runs `body` in a child process; `body` ends by killing itself with SIGKILL (while its writer is
+/// alive), as `kill -9` of a run would.
+template <typename Body>
+void inAKilledChild(Body body) {
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+        body();
+        ::_exit(0);  // a body that did not kill itself: the assertion below fails
+    }
+    int status = 0;
+    ASSERT_EQ(::waitpid(child, &status, 0), child);
+    ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
+}
+
+TEST_F(AtomicFile, AWriterKilledMidWayLeavesTheOldFileAndTheNextWriteRemovesItsTemporary) {
+    const fs::path path = m_directory / "scene.cwscene";
+    writePlain(path, "old scene");
+    inAKilledChild([&] {
+        AtomicFileWriter writer(path);
+        writer.write(std::string(200000, 's'));  // part of it reached the temporary
+        writer.flush();
+        ::raise(SIGKILL);
+    });
+    std::set<std::string> left = files();
+    ASSERT_EQ(left.size(), 2u) << "the killed writer's temporary is there";
+    EXPECT_EQ(readText(path), "old scene") << "readers never saw a part";
+    for (const std::string& name : left)
+        if (name != "scene.cwscene") EXPECT_TRUE(isAtomicTemporaryName(name)) << name;
+
+    writeFileAtomically(path, std::string_view("new scene"));
+    EXPECT_EQ(readText(path), "new scene");
+    EXPECT_EQ(files(), std::set<std::string>{"scene.cwscene"}) << "the dead writer's temporary was removed";
+}
+
+TEST_F(AtomicFile, StaleTemporariesOfOtherTargetsAndOfLiveWritersStay) {
+    const fs::path path = m_directory / "a.json";
+    inAKilledChild([&] {
+        AtomicFileWriter writer(m_directory / "b.json");
+        writer.write(std::string_view("b"));
+        writer.flush();
+        ::raise(SIGKILL);
+    });
+    AtomicFileWriter live(path);  // this process is alive: its temporary is in use
+    live.write(std::string_view("x"));
+    live.flush();
+    EXPECT_EQ(removeStaleTemporaries(path), 0u);
+    EXPECT_EQ(files().size(), 2u);
+    live.commit();
+    EXPECT_EQ(removeStaleTemporaries(m_directory / "b.json"), 1u);
+    EXPECT_EQ(files(), std::set<std::string>{"a.json"});
+}
+
+TEST_F(AtomicFile, StreamedWriterAppearsOnlyAtCommit) {
+    const fs::path path = m_directory / "session.csv";
+    {
+        AtomicFileWriter writer(path);
+        for (int i = 0; i < 10000; ++i) writer.write("row " + std::to_string(i) + "\n");
+        writer.flush();
+        EXPECT_FALSE(fs::exists(path));
+        EXPECT_EQ(files().size(), 1u);
+        writer.commit();
+        EXPECT_FALSE(writer.isOpen());
+        EXPECT_THROW(writer.write(std::string_view("late")), Error);
+        EXPECT_THROW(writer.commit(), Error);
+    }
+    const std::string text = readText(path);
+    EXPECT_EQ(text.substr(0, 6), "row 0\n");
+    EXPECT_EQ(text.size(), std::size_t(88890));
+    EXPECT_EQ(files(), std::set<std::string>{"session.csv"});
+}
+
+TEST_F(AtomicFile, AWriterDestroyedWithoutCommitLeavesNothing) {
+    const fs::path path = m_directory / "aborted.csv";
+    {
+        AtomicFileWriter writer(path);
+        writer.write(std::string(100000, 'a'));
+        AtomicFileWriter moved = std::move(writer);  // the temporary moves with it, once
+        EXPECT_FALSE(writer.isOpen());
+    }
+    EXPECT_TRUE(files().empty());
+}
+
+TEST_F(AtomicFile, TemporariesKeepTheExtensionForWritersThatPickTheFormatByIt) {
+    const fs::path path = m_directory / "frame.png";
+    writeFileAtomically(path, [&](const fs::path& temporary) {
+        EXPECT_EQ(temporary.extension(), ".png");
+        EXPECT_TRUE(isAtomicTemporaryName(temporary.filename().string())) << temporary;
+        writePlain(temporary, "png");
+        writePlain(temporary.string() + "-journal", "a sidecar");  // as SQLite (GeoPackage) leaves one
+    });
+    EXPECT_EQ(files(), std::set<std::string>{"frame.png"});
+}
+
+TEST_F(AtomicFile, SeveralFilesAreWrittenWholeInTheOrderGiven) {
+    const fs::path report = m_directory / "report.json", wall = m_directory / "wall.json";
+    writePlain(wall, "old wall");
+    const std::vector<FileContent> both{{report, "report"}, {wall, "new wall"}};
+    writeFilesAtomically(both);
+    EXPECT_EQ(readText(report), "report");
+    EXPECT_EQ(readText(wall), "new wall");
+
+    // One target that cannot be written (a folder is in its way): nothing is replaced.
+    fs::create_directories(m_directory / "blocked" / "inside");
+    const std::vector<FileContent> blocked{{m_directory / "missing" / "x.json", "x"}, {wall, "newer wall"}};
+    EXPECT_THROW(writeFilesAtomically(blocked), Error);
+    EXPECT_EQ(readText(wall), "new wall");
+    EXPECT_EQ(files(), (std::set<std::string>{"blocked", "report.json", "wall.json"}));
+}
+
 }  // namespace
-}  // namespace cw::generalization
+}  // namespace cw

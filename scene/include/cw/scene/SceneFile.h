@@ -29,7 +29,7 @@
 #include <utility>
 #include <vector>
 
-namespace cw::render {
+namespace cw::scene {
 
 inline constexpr std::array<char, 8> kSceneMagic{'C', 'W', 'S', 'C', 'E', 'N', 'E', '\0'};
 /// 3: SceneMesh::groundClass and SceneKind::Terrain (version 2 files must be baked again).
@@ -241,4 +241,4 @@ private:
     std::unique_ptr<const Sections> m_sections;
 };
 
-}  // namespace cw::render
+}  // namespace cw::scene

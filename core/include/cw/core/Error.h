@@ -1,0 +1,36 @@
+#pragma once
+/// \file
+/// The one way citywall reports an expected failure across a module edge: an exception of type
+/// cw::Error whose message names what failed and where (a file and feature, a device, a key), in
+/// one line, so that the command line prints it as it is:
+///
+///     throw cw::Error("scene.cwscene", "checksum mismatch in the mesh block");
+///     // what(): "scene.cwscene: checksum mismatch in the mesh block"
+///
+/// Why exceptions and not result values: the fallible operations (opening and parsing files,
+/// creating devices, calibrating) are never on a per-frame path, they nest deeply (a reader calls a
+/// parser calls a number parser), and the command line has one place that catches and prints.
+/// Per-frame functions stay `noexcept`; a device thread catches at its own edge (tracking::Tracker).
+/// Contract violations are not errors: they are CW_ASSERT (Contract.h).
+
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+namespace cw {
+
+class Error : public std::runtime_error {
+public:
+    /// "where: what", or just `what` when `where` is empty.
+    Error(std::string_view where, std::string_view what);
+    /// A message that already names its place.
+    explicit Error(const std::string& message);
+
+    /// The place the message names (a path, "tracker 'dtrack:udp://:5000'", a key); may be empty.
+    const std::string& where() const noexcept { return m_where; }
+
+private:
+    std::string m_where;
+};
+
+}  // namespace cw
