@@ -2,7 +2,7 @@
 // DIR/<screen>.png (each its viewport's size), to be shown full-screen on its screen.
 // `citywall calibrate wall --wall WALL.json --camera camera.json IMAGE... -o CALIBRATED.json
 // [--report R.json]`: the screens' corners registered from photos of those patterns, written into
-// a copy of the wall file (its other keys kept), plus a report of the residuals. On any failure
+// a copy of the wall file (every other value kept, written by render::formatWallConfig), plus a report of the residuals. On any failure
 // nothing is written.
 
 #include "Commands.h"
@@ -10,10 +10,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 
 #include <CLI/CLI.hpp>
@@ -21,7 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cw/calibration/WallPattern.h>
-#include <cw/generalization/AtomicFile.h>
+#include <cw/core/AtomicFile.h>
 #include <cw/calibration/WallRegistration.h>
 #include <cw/render/GlWindow.h>
 #include <cw/render/ImageFile.h>
@@ -54,14 +52,6 @@ double rounded(double value_m) { return std::round(value_m * 1e6) / 1e6; }
 
 json pointJson(const glm::dvec3& p) { return json::array({rounded(p.x), rounded(p.y), rounded(p.z)}); }
 
-std::string readText(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw std::runtime_error(path + ": cannot open the wall file");
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
-
 /// The wall file's tracker that a --tracking-camera photo calibrates: --tracker SPEC, or the
 /// wall's one `apriltag:` tracker.
 std::size_t trackerToTie(const render::WallConfig& wall, const std::string& wallPath, const std::string& spec) {
@@ -75,31 +65,25 @@ std::size_t trackerToTie(const render::WallConfig& wall, const std::string& wall
                              " apriltag trackers; name one with --tracker SPEC");
 }
 
-/// The wall file's JSON with the registered corners in place of the given ones.
-std::string calibratedWallText(const std::string& wallPath, const calibration::WallRegistrationResult& result,
-                               std::optional<std::pair<std::size_t, tracking::RigidTransform>> tiedTracker) {
-    nlohmann::ordered_json root;  // the user's key order kept
-    try {
-        root = nlohmann::ordered_json::parse(readText(wallPath));
-    } catch (const json::exception&) {
-        throw std::runtime_error(wallPath + ": not valid JSON");
-    }
-    nlohmann::ordered_json& screens = root.at("screens");
+/// The wall with the registered corners in place of the given ones (measured screens kept
+/// exactly as the user gave them) and, with a tracking-camera photo, that tracker's T_wall_device.
+render::WallConfig calibratedWall(render::WallConfig wall, const calibration::WallRegistrationResult& result,
+                                  std::optional<std::pair<std::size_t, tracking::RigidTransform>> tiedTracker) {
+    const auto rounded3 = [](const glm::dvec3& p) { return glm::dvec3(rounded(p.x), rounded(p.y), rounded(p.z)); };
     for (std::size_t i = 0; i < result.screens.size(); ++i) {
         const calibration::RegisteredScreen& screen = result.screens[i];
-        if (screen.measured) continue;  // kept exactly as the user wrote it
-        screens[i]["pa"] = pointJson(screen.pa_m);
-        screens[i]["pb"] = pointJson(screen.pb_m);
-        screens[i]["pc"] = pointJson(screen.pc_m);
+        if (screen.measured) continue;
+        render::Screen& given = wall.screens[i].screen;
+        given.pa_m = rounded3(screen.pa_m);
+        given.pb_m = rounded3(screen.pb_m);
+        given.pc_m = rounded3(screen.pc_m);
     }
     if (tiedTracker) {
         const auto& [index, T_wall_camera] = *tiedTracker;
-        nlohmann::ordered_json& tracker = root.at("trackers").at(index);
-        const glm::dquat& q = T_wall_camera.rotation;
-        tracker["rotation_wxyz"] = {q.w, q.x, q.y, q.z};
-        tracker["translation_m"] = pointJson(T_wall_camera.translation_m);
+        wall.trackers.at(index).rotation = T_wall_camera.rotation;
+        wall.trackers.at(index).translation_m = rounded3(T_wall_camera.translation_m);
     }
-    return root.dump(2) + "\n";
+    return wall;
 }
 
 json reportJson(const render::WallConfig& wall, const calibration::WallRegistrationResult& result) {
@@ -131,12 +115,6 @@ json reportJson(const render::WallConfig& wall, const calibration::WallRegistrat
         tags.push_back({{"id", t.id}, {"screen", t.screen}, {"observations", t.observations}, {"rms_px", t.rms_px}});
     return {{"rms_px", result.rms_px}, {"images_used", result.imagesUsed}, {"images_rejected", result.imagesRejected},
             {"screens", std::move(screens)}, {"images", std::move(images)}, {"tags", std::move(tags)}};
-}
-
-/// The report and the calibrated wall, each written atomically, the wall last: it is the file a
-/// user waits for, and the checks that could refuse it have all passed before either is written.
-void writeFilesInOrder(const std::vector<std::pair<std::filesystem::path, std::string>>& files) {
-    for (const auto& [path, text] : files) generalization::writeFileAtomically(path, text);
 }
 
 /// The patterns in the wall's window, each 1:1 in its screen's viewport, until the window is closed
@@ -238,15 +216,17 @@ int runWall(const WallOptions& options) {
                                      "), so it cannot tie the tracker to the screens");
         tied.emplace(*trackerIndex, *photo->T_wall_camera);
     }
-    const std::string calibrated = calibratedWallText(options.wall, *result, tied);
+    const std::string calibrated = render::formatWallConfig(calibratedWall(wall, *result, tied));
     // What is written must load again: a registration that broke the wall's own checks (a
     // default head now behind a screen, say) is reported instead of written.
     if (!render::parseWallConfig(calibrated, options.output, error))
         throw std::runtime_error("the calibrated wall does not pass the wall file's checks: " + error);
-    std::vector<std::pair<std::filesystem::path, std::string>> files;
-    if (!options.report.empty()) files.emplace_back(options.report, reportJson(wall, *result).dump(2) + "\n");
-    files.emplace_back(options.output, calibrated);
-    writeFilesInOrder(files);
+    // The report and the calibrated wall together, the wall last: it is the file a user waits for.
+    const std::string report = options.report.empty() ? std::string() : reportJson(wall, *result).dump(2) + "\n";
+    std::vector<FileContent> files;
+    if (!options.report.empty()) files.push_back({options.report, report});
+    files.push_back({options.output, calibrated});
+    writeFilesAtomically(files);
 
     std::printf("%s: %zu screen(s) registered from %d photo(s) (%d rejected), %.3f px RMS\n", options.output.c_str(),
                 result->screens.size(), result->imagesUsed, result->imagesRejected, result->rms_px);

@@ -1,5 +1,6 @@
 #include <cw/render/WallConfig.h>
 
+#include <glm/gtc/quaternion.hpp>
 #include <gtest/gtest.h>
 
 namespace cw::render {
@@ -118,6 +119,81 @@ INSTANTIATE_TEST_SUITE_P(
                 "filtering.predict: unknown key"},
         BadWall{R"({"head_target": 3, "screens": [{"name": "a", "pa": [0,0,0], "pb": [1,0,0], "pc": [0,1,0]}]})",
                 "head_target: is not a string"}));
+
+
+void expectSameWall(const WallConfig& a, const WallConfig& b) {
+    EXPECT_EQ(a.name, b.name);
+    EXPECT_EQ(a.windowWidth_px, b.windowWidth_px);
+    EXPECT_EQ(a.windowHeight_px, b.windowHeight_px);
+    EXPECT_EQ(a.fullscreen, b.fullscreen);
+    EXPECT_EQ(a.eyeSeparation_m, b.eyeSeparation_m);
+    EXPECT_EQ(a.stereo, b.stereo);
+    EXPECT_EQ(a.defaultHead.position_wall_m, b.defaultHead.position_wall_m);
+    EXPECT_EQ(a.defaultHead.R_wall_head, b.defaultHead.R_wall_head);
+    ASSERT_EQ(a.screens.size(), b.screens.size());
+    for (std::size_t i = 0; i < a.screens.size(); ++i) {
+        EXPECT_EQ(a.screens[i].screen.name, b.screens[i].screen.name);
+        EXPECT_EQ(a.screens[i].screen.pa_m, b.screens[i].screen.pa_m);
+        EXPECT_EQ(a.screens[i].screen.pb_m, b.screens[i].screen.pb_m);
+        EXPECT_EQ(a.screens[i].screen.pc_m, b.screens[i].screen.pc_m);
+        EXPECT_EQ(a.screens[i].viewport, b.screens[i].viewport);
+        EXPECT_EQ(a.screens[i].measured, b.screens[i].measured);
+    }
+    ASSERT_EQ(a.trackers.size(), b.trackers.size());
+    for (std::size_t i = 0; i < a.trackers.size(); ++i) {
+        EXPECT_EQ(a.trackers[i].spec, b.trackers[i].spec);
+        EXPECT_EQ(a.trackers[i].rotation, b.trackers[i].rotation);
+        EXPECT_EQ(a.trackers[i].translation_m, b.trackers[i].translation_m);
+    }
+    EXPECT_EQ(a.headTarget, b.headTarget);
+    EXPECT_EQ(a.handTarget, b.handTarget);
+    const WallFiltering &f = a.filtering, &g = b.filtering;
+    EXPECT_EQ(f.filter, g.filter);
+    EXPECT_EQ(f.positionMinCutoff_hz, g.positionMinCutoff_hz);
+    EXPECT_EQ(f.positionBeta, g.positionBeta);
+    EXPECT_EQ(f.orientationMinCutoff_hz, g.orientationMinCutoff_hz);
+    EXPECT_EQ(f.orientationBeta, g.orientationBeta);
+    EXPECT_EQ(f.predict_ms, g.predict_ms);
+    EXPECT_EQ(f.timeout_s, g.timeout_s);
+    EXPECT_EQ(f.hold_s, g.hold_s);
+    EXPECT_EQ(f.ease_s, g.ease_s);
+    EXPECT_EQ(f.recover_s, g.recover_s);
+}
+
+TEST(WallConfigWriter, EveryExampleWallRoundTripsExactly) {
+    for (const char* name : {"desktop.json", "powerwall.json", "cave.json"}) {
+        SCOPED_TRACE(name);
+        std::string error;
+        const auto wall = loadWallConfig(std::filesystem::path(CW_SOURCE_DIR) / "app" / "walls" / name, error);
+        ASSERT_TRUE(wall) << error;
+        const std::string text = formatWallConfig(*wall);
+        const auto again = parseWallConfig(text, "formatted", error);
+        ASSERT_TRUE(again) << error << "\n" << text;
+        expectSameWall(*wall, *again);
+        EXPECT_EQ(formatWallConfig(*again), text) << "formatting is stable";
+    }
+}
+
+TEST(WallConfigWriter, AWallBuiltInCodeRoundTripsWithItsAwkwardNumbers) {
+    WallConfig wall = desktopWall(1920, 1080);
+    wall.name = "lab \"north\" wall";
+    wall.eyeSeparation_m = 0.0637;
+    wall.stereo = StereoMode::Anaglyph;
+    wall.fullscreen = true;
+    wall.screens[0].measured = true;
+    wall.screens[0].screen.pa_m.x = -0.1 - 0.2;  // 0.30000000000000004: must survive
+    // A unit quaternion the reader's normalisation leaves bit for bit as it is.
+    wall.trackers.push_back({"dtrack:udp://:5000", glm::dquat(0.5, -0.5, 0.5, 0.5), {1e-7, 2.5, -3.0}});
+    wall.headTarget = "body0";
+    wall.handTarget = "flystick1";
+    wall.filtering.filter = false;
+    wall.filtering.predict_ms = 0.0;
+    wall.filtering.recover_s = 1.0 / 3.0;
+    std::string error;
+    const auto again = parseWallConfig(formatWallConfig(wall), "formatted", error);
+    ASSERT_TRUE(again) << error;
+    expectSameWall(wall, *again);
+}
 
 }  // namespace
 }  // namespace cw::render

@@ -95,6 +95,12 @@ std::optional<WallConfig> parseWallConfig(std::string_view text, std::string_vie
 /// Reads and parses a wall file.
 std::optional<WallConfig> loadWallConfig(const std::filesystem::path& path, std::string& error);
 
+/// The wall file of `wall`: every key, in the documented order, so that parseWallConfig() of it
+/// gives `wall` back (numbers round-trip exactly). The one writer of wall files.
+std::string formatWallConfig(const WallConfig& wall);
+/// formatWallConfig() written atomically. \throws cw::Error naming `path` when it cannot be written.
+void writeWallConfig(const std::filesystem::path& path, const WallConfig& wall);
+
 /// The wall of a plain desktop: desktopScreen() filling a window of the given size, desktopHead().
 WallConfig desktopWall(int windowWidth_px, int windowHeight_px);
 
