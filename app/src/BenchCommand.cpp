@@ -38,7 +38,8 @@ double ourSeconds(const generalization::LoaTimings& timings, std::size_t row) {
     }
 }
 
-void printTable(const PreprocessOptions& options, const PreprocessResult& best) {
+/// Prints the table; true when the targets are met.
+bool printTable(const PreprocessOptions& options, const PreprocessResult& best) {
     const auto& loas = best.generalized.loas;
     std::printf("citywall bench preprocess: %s, %zu buildings, %zu road features, %u hardware threads\n",
                 options.inputs.front().c_str(), best.city.buildings.size(), best.city.roads.size(),
@@ -63,6 +64,9 @@ void printTable(const PreprocessOptions& options, const PreprocessResult& best) 
     std::printf("input to baked file: %.3f s (target < %.1f s; paper %.2f s for LOA1-4)\n", best.seconds.total,
                 kPipelineTarget_s, 404.80 + 67.91 + 32.92 + 22.91);
     std::printf("peak RSS: %.0f MiB (target < %.0f MiB)\n", peakRss_mb(), kPeakRssTarget_mb);
+    const bool met = best.seconds.total < kPipelineTarget_s && peakRss_mb() < kPeakRssTarget_mb;
+    std::printf("targets %s\n", met ? "met" : "NOT met");
+    return met;
 }
 
 }  // namespace
@@ -107,8 +111,7 @@ CommandRunner addBenchCommand(CLI::App& parent) {
             if (run == 0 || result.seconds.total < best.seconds.total) best = std::move(result);
         }
         if (!temporary.empty()) std::filesystem::remove(temporary);
-        printTable(*options, best);
-        return 0;
+        return printTable(*options, best) ? 0 : 1;
     };
 }
 

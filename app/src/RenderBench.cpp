@@ -125,9 +125,12 @@ int runRenderBench(const RenderBenchOptions& bench) {
                 rows.empty() ? "?" : rows.front().ours.glRenderer.c_str());
     std::printf("%-4s %10s | %12s %10s %12s | %12s %9s | %10s %12s %9s\n", "LOA", "triangles", "ours ms/frm", "draws/eye",
                 "tris drawn", "osg ms/frm", "osg/ours", "ours load", "osg load", "osg/ours");
+    bool met = true;
     for (const Row& row : rows) {
         const FrameStatistics& s = row.ours.statistics;
         const double ourLoad_s = (row.ours.read_ms + row.ours.upload_ms) / 1000.0;
+        met = met && s.medianDrawCalls() / 2 < kTargetDrawCallsPerEye;
+        if (row.osg) met = met && s.median_ms() <= row.osg->frame_ms && row.osg->load_s / ourLoad_s > kTargetLoadRatio;
         std::printf("%-4u %10zu | %12.1f %10u %12u |", row.loa, row.triangles, s.median_ms(), s.medianDrawCalls() / 2,
                     s.medianTriangles());
         if (row.osg) {
@@ -143,7 +146,8 @@ int runRenderBench(const RenderBenchOptions& bench) {
     std::printf("reference (issue, this machine): osgviewer %.0f s load and about %.0f ms per frame for 620k triangles;\n"
                 "targets: ours at least as fast per frame with the full deferred pipeline, load > %.0fx faster, < %u draw calls per eye.\n",
                 kReferenceOsgLoad_s, kReferenceOsgFrame_ms, kTargetLoadRatio, kTargetDrawCallsPerEye);
-    return 0;
+    std::printf("targets %s%s\n", met ? "met" : "NOT met", osg ? "" : " (draw calls only: no osgviewer run)");
+    return met ? 0 : 1;
 }
 
 }  // namespace

@@ -20,6 +20,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cw/core/Clock.h>
 #include <cw/tracking/AprilTagBody.h>
 #include <cw/tracking/AprilTagTracker.h>
 #include <cw/tracking/CameraModel.h>
@@ -86,11 +87,11 @@ Latency measure(const std::string& scheme, const std::string& target, const Trac
     std::thread sender([&] {
         tracking::UdpSender udp(port);
         const double period_s = 1.0 / options.rate_hz;
-        const double start_s = tracking::monotonicSeconds();
+        const double start_s = steadyClock().now_s();
         for (std::size_t i = 1; i <= count; ++i) {
-            while (tracking::monotonicSeconds() < start_s + i * period_s) std::this_thread::yield();
+            while (steadyClock().now_s() < start_s + i * period_s) std::this_thread::yield();
             const std::string datagram = packet(i);
-            sentAt[i].store(tracking::monotonicSeconds(), std::memory_order_release);
+            sentAt[i].store(steadyClock().now_s(), std::memory_order_release);
             udp.send(datagram);
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -105,7 +106,7 @@ Latency measure(const std::string& scheme, const std::string& target, const Trac
             std::this_thread::yield();
             continue;
         }
-        const double now_s = tracking::monotonicSeconds();
+        const double now_s = steadyClock().now_s();
         lastFrame = sample->frame;
         if (lastFrame >= 1 && lastFrame <= count) {
             const double sent_s = sentAt[lastFrame].load(std::memory_order_acquire);
@@ -116,9 +117,11 @@ Latency measure(const std::string& scheme, const std::string& target, const Trac
     return summarise(std::move(latencies_ms), count);
 }
 
-void printLatency(const char* name, const Latency& latency) {
+/// Prints one row; true when the row meets the target (median and 99th percentile, every packet seen).
+bool printLatency(const char* name, const Latency& latency) {
     std::printf("| %-28s | %6.3f ms | %6.3f ms | %6.3f ms | %zu of %zu | < %.0f ms |\n", name, latency.median_ms,
                 latency.p99_ms, latency.max_ms, latency.seen, latency.sent, kTargetLatency_ms);
+    return latency.seen == latency.sent && latency.median_ms < kTargetLatency_ms && latency.p99_ms < kTargetLatency_ms;
 }
 
 }  // namespace
@@ -150,12 +153,12 @@ CommandRunner addTrackingBenchCommand(CLI::App& bench) {
             packet.flysticks.push_back({.id = 0, .quality = 1.0, .position_m = {0.3, 1.2, 0.4}, .controllers = {0.0, 0.5}});
             return tracking::formatDTrackPacket(packet);
         });
-        printLatency("DTrack 6d + 6df2", dtrack);
+        bool met = printLatency("DTrack 6d + 6df2", dtrack);
         const Latency opentrack = measure("opentrack", "head", *options, [](std::size_t i) {
             const double values[6] = {1.0 + 1e-3 * static_cast<double>(i % 100), 2.0, 60.0, 5.0, -3.0, 1.0};
             return std::string(reinterpret_cast<const char*>(values), sizeof values);  // little-endian x86
         });
-        printLatency("OpenTrack 6 doubles", opentrack);
+        met = printLatency("OpenTrack 6 doubles", opentrack) && met;
 
         std::string images = options->images;
         if (images.empty()) {
@@ -198,7 +201,9 @@ CommandRunner addTrackingBenchCommand(CLI::App& bench) {
         std::printf("| %zu from %s | %.1f | %.2f ms | %.3f ms | %.0f Hz | >= %.0f Hz |\n", rate->frames, images.c_str(),
                     static_cast<double>(rate->detections) / static_cast<double>(std::max<std::size_t>(rate->frames, 1)),
                     rate->detect_ms, rate->pose_ms, rate->rate_hz, kTargetAprilTag_hz);
-        return 0;
+        met = met && rate->rate_hz >= kTargetAprilTag_hz;
+        std::printf("\ntargets %s\n", met ? "met" : "NOT met");
+        return met ? 0 : 1;
     };
 }
 
