@@ -2,12 +2,15 @@
 // Where the shared real test data lives, and how a test reacts when it is missing:
 // skipped with the reason, except under CI (CI=true), where a missing file fails.
 
+#include <cerrno>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <string_view>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 namespace cw::test {
 
@@ -27,7 +30,17 @@ inline std::filesystem::path scratchDirectory(std::string_view name) {
     const char* binary = std::getenv("CW_TEST_BINARY_DIR");
     std::filesystem::path root = binary ? std::filesystem::path(binary) / "test-scratch"
                                         : std::filesystem::temp_directory_path() / "citywall-test-scratch";
-    std::filesystem::path directory = root / std::string(name);
+    // One folder per process: two runs of the suite at once (or ctest's parallel processes) never
+    // share one. Folders of the same name left by processes that are gone are removed.
+    const std::string prefix = std::string(name) + ".";
+    std::error_code ignored;
+    for (const auto& entry : std::filesystem::directory_iterator(root, ignored)) {
+        const std::string entryName = entry.path().filename().string();
+        if (!entryName.starts_with(prefix)) continue;
+        const int pid = std::atoi(entryName.c_str() + prefix.size());
+        if (pid > 0 && pid != ::getpid() && ::kill(pid, 0) != 0 && errno == ESRCH) std::filesystem::remove_all(entry.path(), ignored);
+    }
+    std::filesystem::path directory = root / (prefix + std::to_string(::getpid()));
     std::filesystem::remove_all(directory);
     std::filesystem::create_directories(directory);
     return directory;
