@@ -8,6 +8,8 @@ cw_add_module(generalization
     src/ClipperConvert.cpp
     src/polygon.cpp
     src/FootprintNeighbours.cpp
+    # --- geometry kernel: boxes, predicates, the uniform grid (header-only but the exact fallback) ---
+    src/geometry/predicates.cpp
     # --- import (helper: import) ---
     src/import/importInputs.cpp
     src/import/OsmReader.cpp

@@ -3,6 +3,7 @@ cw_add_test_executable(cw_generalization_tests
   SOURCES
     # --- common (lead) ---
     AtomicFileTest.cpp
+    GeometryKernelTest.cpp
     # --- import (helper: import) ---
     ImportTest.cpp
     OsmReaderTest.cpp
