@@ -189,20 +189,6 @@ TEST(Blocks, CellWithoutBuildingsHasNoBlock) {
     EXPECT_TRUE(buildCellBlocks(cell, {}, {}, BlockParameters{}).pieces.empty());
 }
 
-TEST(Blocks, GridQueryFindsOverlappingItemsOnce) {
-    BoxGrid grid({{0.0, 0.0}, {1000.0, 1000.0}}, 100.0);
-    grid.insert(0, {{10.0, 10.0}, {20.0, 20.0}});
-    grid.insert(1, {{50.0, 50.0}, {450.0, 60.0}});  // spans five buckets
-    grid.insert(2, {{900.0, 900.0}, {950.0, 950.0}});
-    std::vector<std::uint32_t> items;
-    grid.query({{0.0, 0.0}, {500.0, 90.0}}, items);
-    EXPECT_EQ(items, (std::vector<std::uint32_t>{0, 1}));
-    grid.query({{800.0, 800.0}, {1200.0, 1200.0}}, items);
-    EXPECT_EQ(items, (std::vector<std::uint32_t>{2}));
-    grid.query({{500.0, 500.0}, {600.0, 600.0}}, items);
-    EXPECT_TRUE(items.empty());
-}
-
 }  // namespace
 }  // namespace cw::generalization::core
 

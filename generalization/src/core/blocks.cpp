@@ -1,6 +1,8 @@
 #include "core/blocks.h"
 
 #include "ClipperConvert.h"
+#include "geometry/UniformGrid.h"
+#include "geometry/convexHull.h"
 
 #include <algorithm>
 #include <chrono>
@@ -88,32 +90,21 @@ ClipperLib::Paths boolean(ClipperLib::ClipType type, const ClipperLib::Paths& su
 // Footprints per tile above which the closing runs tile by tile (see builtUpArea()).
 constexpr std::size_t kBuildingsPerClosingTile = 300;
 
-// The convex hull of a footprint's outer rings (Andrew's monotone chain), counter-clockwise.
+// The convex hull of a footprint's outer rings, counter-clockwise.
 ClipperLib::Path convexHull(const ClipperLib::Paths& footprint) {
     ClipperLib::Path points;
     for (const ClipperLib::Path& ring : footprint)
         if (ClipperLib::Orientation(ring)) points.insert(points.end(), ring.begin(), ring.end());
-    std::sort(points.begin(), points.end(), [](const ClipperLib::IntPoint& a, const ClipperLib::IntPoint& b) {
+    const auto less = [](const ClipperLib::IntPoint& a, const ClipperLib::IntPoint& b) {
         return a.X < b.X || (a.X == b.X && a.Y < b.Y);
-    });
-    points.erase(std::unique(points.begin(), points.end()), points.end());
-    if (points.size() < 3) return points;
-    const auto cross = [](const ClipperLib::IntPoint& o, const ClipperLib::IntPoint& a, const ClipperLib::IntPoint& b) {
+    };
+    // Differences of Clipper's integers are exact; their products in doubles are what
+    // geometry::orientation() computes for points in metres.
+    const auto orientation = [](const ClipperLib::IntPoint& o, const ClipperLib::IntPoint& a, const ClipperLib::IntPoint& b) {
         return static_cast<double>(a.X - o.X) * static_cast<double>(b.Y - o.Y) -
                static_cast<double>(a.Y - o.Y) * static_cast<double>(b.X - o.X);
     };
-    ClipperLib::Path hull(2 * points.size());
-    std::size_t k = 0;
-    for (std::size_t i = 0; i < points.size(); ++i) {
-        while (k >= 2 && cross(hull[k - 2], hull[k - 1], points[i]) <= 0.0) --k;
-        hull[k++] = points[i];
-    }
-    for (std::size_t i = points.size() - 1, lower = k + 1; i > 0; --i) {
-        while (k >= lower && cross(hull[k - 2], hull[k - 1], points[i - 1]) <= 0.0) --k;
-        hull[k++] = points[i - 1];
-    }
-    hull.resize(k - 1);
-    return hull;
+    return geometry::convexHull(std::move(points), less, orientation);
 }
 
 }  // namespace
@@ -154,8 +145,7 @@ ClipperLib::Paths builtUpArea(const std::vector<CellBuilding>& buildings, double
     const double tile_m = std::max(8.0 * radius_m,
                                    std::sqrt(area_m2 * kBuildingsPerClosingTile / static_cast<double>(buildings.size())));
     const double margin_m = 3.0 * radius_m;
-    BoxGrid grid(extent, tile_m);
-    for (std::uint32_t i = 0; i < boxes.size(); ++i) grid.insert(i, boxes[i]);
+    const geometry::UniformGrid grid(geometry::GridCells::covering(extent, tile_m), boxes);
     std::vector<std::uint32_t> near;
     const int columns = std::max(1, static_cast<int>(std::ceil((extent.max.x - extent.min.x) / tile_m)));
     const int rows = std::max(1, static_cast<int>(std::ceil((extent.max.y - extent.min.y) / tile_m)));
@@ -205,53 +195,6 @@ RoadBuffer bufferRoad(const std::vector<Point2>& line, double halfWidth_m) {
         buffer.area = std::move(*largest);
     }
     return buffer;
-}
-
-BoxGrid::BoxGrid(const Box2& extent, double cellSize_m) : m_extent(extent), m_cellSize_m(cellSize_m) {
-    if (m_extent.empty()) m_extent = Box2{Point2{0.0}, Point2{0.0}};
-    if (!(m_cellSize_m > 0.0)) m_cellSize_m = 100.0;
-    const Point2 size = m_extent.max - m_extent.min;
-    // Cap the grid at 4M buckets: beyond that the index costs more memory than it saves time.
-    constexpr double kMaxCellsPerAxis = 2048.0;
-    m_cellSize_m = std::max({m_cellSize_m, size.x / kMaxCellsPerAxis, size.y / kMaxCellsPerAxis});
-    m_columns = std::max(1, static_cast<int>(std::ceil(size.x / m_cellSize_m)));
-    m_rows = std::max(1, static_cast<int>(std::ceil(size.y / m_cellSize_m)));
-    m_buckets.resize(static_cast<std::size_t>(m_columns) * static_cast<std::size_t>(m_rows));
-}
-
-void BoxGrid::cellRange(const Box2& box, int& x0, int& y0, int& x1, int& y1) const {
-    auto column = [&](double x) {
-        return std::clamp(static_cast<int>(std::floor((x - m_extent.min.x) / m_cellSize_m)), 0, m_columns - 1);
-    };
-    auto row = [&](double y) {
-        return std::clamp(static_cast<int>(std::floor((y - m_extent.min.y) / m_cellSize_m)), 0, m_rows - 1);
-    };
-    x0 = column(box.min.x);
-    x1 = column(box.max.x);
-    y0 = row(box.min.y);
-    y1 = row(box.max.y);
-}
-
-void BoxGrid::insert(std::uint32_t item, const Box2& box) {
-    if (box.empty() || !isFinite(box.min) || !isFinite(box.max)) return;
-    int x0, y0, x1, y1;
-    cellRange(box, x0, y0, x1, y1);
-    for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x) m_buckets[static_cast<std::size_t>(y) * m_columns + x].push_back(item);
-}
-
-void BoxGrid::query(const Box2& box, std::vector<std::uint32_t>& items) const {
-    items.clear();
-    if (box.empty()) return;
-    int x0, y0, x1, y1;
-    cellRange(box, x0, y0, x1, y1);
-    for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x) {
-            const auto& bucket = m_buckets[static_cast<std::size_t>(y) * m_columns + x];
-            items.insert(items.end(), bucket.begin(), bucket.end());
-        }
-    std::sort(items.begin(), items.end());
-    items.erase(std::unique(items.begin(), items.end()), items.end());
 }
 
 CellBlocks buildCellBlocks(const ClipperLib::Paths& cell, const std::vector<const ClipperLib::Paths*>& obstacles,
@@ -334,23 +277,18 @@ CellBlocks buildCellBlocks(const ClipperLib::Paths& cell, const std::vector<cons
     std::vector<double> heightSums(result.pieces.size(), 0.0);
     std::vector<Box2> pieceBoxes;
     for (const BlockPiece& piece : result.pieces) pieceBoxes.push_back(boundsOf(piece.polygon.outer));
-    auto boxDistance2 = [](const Box2& box, Point2 point) {
-        const double dx = std::max({box.min.x - point.x, 0.0, point.x - box.max.x});
-        const double dy = std::max({box.min.y - point.y, 0.0, point.y - box.max.y});
-        return dx * dx + dy * dy;
-    };
     for (std::size_t b = 0; b < buildings.size(); ++b) {
         const Point2 where = buildings[b].point;
         const ClipperLib::IntPoint point = toClipper(where);
         int found = -1;
         for (std::size_t p = 0; p < result.pieces.size() && found < 0; ++p)
-            if (boxDistance2(pieceBoxes[p], where) == 0.0 && pointInPaths(point, result.pieces[p].paths) != 0)
+            if (pieceBoxes[p].squaredDistanceTo(where) == 0.0 && pointInPaths(point, result.pieces[p].paths) != 0)
                 found = static_cast<int>(p);
         if (found < 0) {
             // Outside every piece (its ground was cut away): the nearest piece aggregates it.
             double best = std::numeric_limits<double>::infinity();
             for (std::size_t p = 0; p < result.pieces.size(); ++p) {
-                if (boxDistance2(pieceBoxes[p], where) >= best) continue;  // cannot be nearer
+                if (pieceBoxes[p].squaredDistanceTo(where) >= best) continue;  // cannot be nearer
                 const double distance2 = squaredDistanceToBoundary(result.pieces[p].polygon, where);
                 if (distance2 < best) {
                     best = distance2;

@@ -34,24 +34,6 @@ struct RoadBuffer {
 /// area (round ends at the cuts reproduce the round join there). Empty for fewer than two distinct points.
 RoadBuffer bufferRoad(const std::vector<Point2>& line, double halfWidth_m);
 
-/// A uniform grid over item bounding boxes: which items may touch a box.
-class BoxGrid {
-public:
-    BoxGrid(const Box2& extent, double cellSize_m);
-    void insert(std::uint32_t item, const Box2& box);
-    /// Items whose box overlaps the grid cells under `box`, sorted, each once (appended to `items`
-    /// after clearing it).
-    void query(const Box2& box, std::vector<std::uint32_t>& items) const;
-
-private:
-    void cellRange(const Box2& box, int& x0, int& y0, int& x1, int& y1) const;
-    Box2 m_extent;
-    double m_cellSize_m;
-    int m_columns;
-    int m_rows;
-    std::vector<std::vector<std::uint32_t>> m_buckets;
-};
-
 struct BlockParameters {
     double minCoverage = 0.3;
     double builtUpRadius_m = 40.0;  // see GeneralizationOptions

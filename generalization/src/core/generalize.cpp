@@ -14,6 +14,7 @@
 #include "core/blocks.h"
 #include "core/geometry.h"
 #include "core/hierarchy.h"
+#include "geometry/UniformGrid.h"
 #include "parallel.h"
 
 #include <algorithm>
@@ -379,16 +380,20 @@ GeneralizedCity generalize(const CityModel& city, const GeneralizationOptions& o
     }
 
     // --- C: blocks ---------------------------------------------------------------------------
-    BoxGrid roadGrid(frame, kGridCell_m);
+    const geometry::GridCells gridCells = geometry::GridCells::covering(frame, kGridCell_m);
     std::vector<ObstacleChunk> chunks;
     for (const PreparedRoad& road : roads)
         for (const ClipperLib::Paths& chunk : road.buffer.chunks) chunks.push_back({&chunk, road.weight, boundsOf(chunk)});
     for (const ClipperLib::Paths& tile : waterTiles) chunks.push_back({&tile, std::numeric_limits<int>::max(), boundsOf(tile)});
-    for (std::uint32_t i = 0; i < chunks.size(); ++i) roadGrid.insert(i, chunks[i].box);
-    std::vector<BoxGrid> landmarkGrids;
+    std::vector<Box2> chunkBoxes;
+    chunkBoxes.reserve(chunks.size());
+    for (const ObstacleChunk& chunk : chunks) chunkBoxes.push_back(chunk.box);
+    const geometry::UniformGrid roadGrid(gridCells, chunkBoxes);
+    std::vector<geometry::UniformGrid> landmarkGrids;
     for (std::size_t loa = 0; loa < loaCount; ++loa) {
-        landmarkGrids.emplace_back(frame, kGridCell_m);
-        for (std::uint32_t b : work[loa].landmarks) landmarkGrids.back().insert(b, buildings[b].box);
+        std::vector<Box2> landmarkBoxes(buildingCount);  // empty (not filed) but for this LOA's landmarks
+        for (std::uint32_t b : work[loa].landmarks) landmarkBoxes[b] = buildings[b].box;
+        landmarkGrids.emplace_back(gridCells, landmarkBoxes);
     }
 
     const BlockParameters blockParameters{options.minCoverage, options.builtUpRadius_m, options.sliverWidth_m,

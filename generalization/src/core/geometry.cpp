@@ -1,38 +1,14 @@
 #include "core/geometry.h"
 
 #include "ClipperConvert.h"
+#include "geometry/distance.h"
+#include "geometry/predicates.h"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace cw::generalization::core {
-
-void Box2::add(Point2 point) {
-    min = {std::min(min.x, point.x), std::min(min.y, point.y)};
-    max = {std::max(max.x, point.x), std::max(max.y, point.y)};
-}
-
-void Box2::add(const Box2& box) {
-    if (box.empty()) return;
-    add(box.min);
-    add(box.max);
-}
-
-Box2 Box2::expanded(double margin_m) const {
-    if (empty()) return *this;
-    return {min - Point2{margin_m}, max + Point2{margin_m}};
-}
-
-bool Box2::overlaps(const Box2& other) const {
-    return !empty() && !other.empty() && min.x <= other.max.x && other.min.x <= max.x && min.y <= other.max.y &&
-           other.min.y <= max.y;
-}
-
-Box2 boundsOf(const Ring& ring) {
-    Box2 box;
-    for (const Point2& point : ring) box.add(point);
-    return box;
-}
 
 Box2 boundsOf(const ClipperLib::Paths& paths) {
     Box2 box;
@@ -52,40 +28,19 @@ bool isFinite(const Polygon& polygon) {
 
 namespace {
 
-bool insideRing(const Ring& ring, Point2 point) {
-    bool inside = false;
-    const std::size_t n = ring.size();
-    for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
-        const Point2& a = ring[i];
-        const Point2& b = ring[j];
-        if ((a.y > point.y) != (b.y > point.y) && point.x < (b.x - a.x) * (point.y - a.y) / (b.y - a.y) + a.x)
-            inside = !inside;
-    }
-    return inside;
-}
-
-double squaredDistanceToSegment(Point2 point, Point2 a, Point2 b) {
-    const Point2 ab = b - a;
-    const double length2 = ab.x * ab.x + ab.y * ab.y;
-    double t = length2 > 0.0 ? ((point.x - a.x) * ab.x + (point.y - a.y) * ab.y) / length2 : 0.0;
-    t = std::clamp(t, 0.0, 1.0);
-    const Point2 d = point - (a + ab * t);
-    return d.x * d.x + d.y * d.y;
-}
-
 double squaredDistanceToRing(const Ring& ring, Point2 point) {
     double best = std::numeric_limits<double>::infinity();
     const std::size_t n = ring.size();
-    for (std::size_t i = 0; i < n; ++i) best = std::min(best, squaredDistanceToSegment(point, ring[i], ring[(i + 1) % n]));
+    for (std::size_t i = 0; i < n; ++i) best = std::min(best, geometry::squaredDistanceToSegment(point, ring[i], ring[(i + 1) % n]));
     return best;
 }
 
 }  // namespace
 
 bool containsStrictly(const Polygon& polygon, Point2 point) {
-    if (!insideRing(polygon.outer, point)) return false;
+    if (!geometry::ringContains(polygon.outer, point)) return false;
     for (const Ring& hole : polygon.holes)
-        if (insideRing(hole, point)) return false;
+        if (geometry::ringContains(hole, point)) return false;
     // The crossing test is ambiguous exactly on an edge: demand a small clearance.
     constexpr double kClearance_m = 1e-6;
     return squaredDistanceToBoundary(polygon, point) > kClearance_m * kClearance_m;

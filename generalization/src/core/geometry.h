@@ -1,30 +1,22 @@
 #pragma once
-// Small polygon helpers shared by the generalization core: interior points, centroids, bounding
-// boxes and orientation-normalized conversion to Clipper paths.
+// Small polygon helpers shared by the generalization core: interior points, bounds of Clipper paths
+// and orientation-normalized conversion to Clipper paths (boxes and predicates: src/geometry).
 
 #include <cw/generalization/CityModel.h>
 #include <cw/generalization/polygon.h>
 
-#include <limits>
+#include "geometry/Box2.h"
+
 #include <optional>
 
 #include <polyclipping/clipper.hpp>
 
 namespace cw::generalization::core {
 
-/// Axis-aligned box in the city frame; empty until something is added.
-struct Box2 {
-    Point2 min{std::numeric_limits<double>::infinity()};
-    Point2 max{-std::numeric_limits<double>::infinity()};
+using geometry::Box2;
+using geometry::boundsOf;
 
-    bool empty() const { return !(min.x <= max.x && min.y <= max.y); }
-    void add(Point2 point);
-    void add(const Box2& box);
-    Box2 expanded(double margin_m) const;
-    bool overlaps(const Box2& other) const;
-};
-
-Box2 boundsOf(const Ring& ring);
+/// The box of Clipper paths, in metres.
 Box2 boundsOf(const ClipperLib::Paths& paths);
 
 bool isFinite(Point2 point);

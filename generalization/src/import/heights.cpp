@@ -5,13 +5,13 @@
 #include <cw/generalization/polygon.h>
 
 #include "FootprintNeighbours.h"
+#include "geometry/UniformGrid.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <string_view>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -62,8 +62,6 @@ int floorsFromArea(double area_m2, const HeightRules& rules) {
     return rules.largeFloors;
 }
 
-std::int64_t cellKey(std::int64_t cx, std::int64_t cy) { return (cx << 32) ^ (cy & 0xffffffff); }
-
 // Step 1: the median of the known heights around each building that needs one, or -1.
 std::vector<double> knownNeighbourMedians(const CityModel& city, const std::vector<bool>& missing,
                                           const HeightRules& rules) {
@@ -72,38 +70,32 @@ std::vector<double> knownNeighbourMedians(const CityModel& city, const std::vect
     const double radius_m = rules.knownNeighbourRadius_m;
     if (rules.minKnownNeighbours <= 0 || !(radius_m > 0.0)) return medians;
     std::vector<Point2> centroids(count);
-    // A grid of radius-sized cells over the known buildings: a query looks at the 3 x 3 cells
-    // around its own, so one pass is O(n) for any realistic density.
-    std::unordered_map<std::int64_t, std::vector<std::uint32_t>> grid;
+    // A grid of radius-sized cells over the known buildings' centroids: a query looks at the few
+    // cells under its radius, so one pass is O(n) for any realistic density.
+    std::vector<geometry::Box2> known(count);  // empty (not filed) but for known buildings
+    geometry::Box2 extent;
     for (std::size_t i = 0; i < count; ++i) {
         const Building& building = city.buildings[i];
         if (!missing[i] && !isKnown(building)) continue;
         centroids[i] = centroidOf(building.footprint);
         if (!isKnown(building)) continue;
-        const auto cx = static_cast<std::int64_t>(std::floor(centroids[i].x / radius_m));
-        const auto cy = static_cast<std::int64_t>(std::floor(centroids[i].y / radius_m));
-        grid[cellKey(cx, cy)].push_back(static_cast<std::uint32_t>(i));
+        known[i] = geometry::Box2{centroids[i], centroids[i]};
+        extent.add(known[i]);
     }
-    if (grid.empty()) return medians;
+    if (extent.empty()) return medians;
+    const geometry::UniformGrid grid(geometry::GridCells::covering(extent, radius_m), known);
     std::vector<double> heights;
     for (std::size_t i = 0; i < count; ++i) {
         if (!missing[i]) continue;
         heights.clear();
         const Point2 centre = centroids[i];
-        const auto cx = static_cast<std::int64_t>(std::floor(centre.x / radius_m));
-        const auto cy = static_cast<std::int64_t>(std::floor(centre.y / radius_m));
-        for (std::int64_t dy = -1; dy <= 1; ++dy) {
-            for (std::int64_t dx = -1; dx <= 1; ++dx) {
-                const auto found = grid.find(cellKey(cx + dx, cy + dy));
-                if (found == grid.end()) continue;
-                for (const std::uint32_t other : found->second) {
-                    const Point2 offset = centroids[other] - centre;
-                    if (offset.x * offset.x + offset.y * offset.y <= radius_m * radius_m) {
-                        heights.push_back(city.buildings[other].height_m);
-                    }
-                }
-            }
-        }
+        // The order in which the grid hands out the neighbours does not matter: only the median of
+        // their heights is kept.
+        grid.visit(geometry::Box2{centre, centre}.expanded(radius_m), [&](std::uint32_t other) {
+            const Point2 offset = centroids[other] - centre;
+            if (offset.x * offset.x + offset.y * offset.y <= radius_m * radius_m) heights.push_back(city.buildings[other].height_m);
+            return true;
+        });
         if (heights.size() < static_cast<std::size_t>(rules.minKnownNeighbours)) continue;
         // The upper one of the middle pair for even counts, which keeps it a real height.
         const auto middle = heights.begin() + static_cast<std::ptrdiff_t>(heights.size() / 2);

@@ -4,6 +4,7 @@
 #include "ClipperConvert.h"
 #include "CrsTransform.h"
 #include "SourceData.h"
+#include "geometry/predicates.h"
 
 #include <cw/generalization/import.h>
 #include <cw/generalization/synthetic.h>
@@ -171,23 +172,10 @@ void dropRepeatedVertices(std::vector<Point2>& points, bool closed) {
 
 bool isUsableRing(const Ring& ring) { return ring.size() >= 3 && std::abs(signedArea_m2(ring)) >= kMinRingArea_m2; }
 
-double orientation(Point2 a, Point2 b, Point2 c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); }
-
-bool onSegment(Point2 a, Point2 b, Point2 p) {
-    return std::min(a.x, b.x) <= p.x && p.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= p.y && p.y <= std::max(a.y, b.y);
-}
-
-bool segmentsIntersect(Point2 p1, Point2 p2, Point2 q1, Point2 q2) {
-    const double d1 = orientation(q1, q2, p1), d2 = orientation(q1, q2, p2);
-    const double d3 = orientation(p1, p2, q1), d4 = orientation(p1, p2, q2);
-    if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) return true;
-    return (d1 == 0 && onSegment(q1, q2, p1)) || (d2 == 0 && onSegment(q1, q2, p2)) ||
-           (d3 == 0 && onSegment(p1, p2, q1)) || (d4 == 0 && onSegment(p1, p2, q2));
-}
-
 // True when any two edges of the polygon's rings meet other than at the vertex that joins
-// neighbours in one ring; a spike (an edge folding back onto its neighbour) counts too. A sweep
-// over x keeps it near linear for the usual building of a few dozen vertices and for big rings.
+// neighbours in one ring; a spike (an edge folding back onto its neighbour) counts too. A sweep over
+// x keeps it near linear for the usual building of a few dozen vertices and for big rings. The
+// predicates are the kernel's exact ones: a ring that touches itself within rounding is invalid too.
 bool selfIntersects(const Polygon& polygon) {
     struct Edge {
         Point2 a, b;
@@ -221,11 +209,11 @@ bool selfIntersects(const Polygon& polygon) {
                     const Edge& first = fFollowsE ? e : f;
                     const Edge& second = fFollowsE ? f : e;
                     const Point2 u = first.b - first.a, v = second.b - second.a;
-                    if (orientation(first.a, first.b, second.b) == 0.0 && (u.x * v.x + u.y * v.y) < 0.0) return true;
+                    if (geometry::orientationSign(first.a, first.b, second.b) == 0 && (u.x * v.x + u.y * v.y) < 0.0) return true;
                     continue;
                 }
             }
-            if (segmentsIntersect(e.a, e.b, f.a, f.b)) return true;
+            if (geometry::segmentsIntersect(e.a, e.b, f.a, f.b)) return true;
         }
     }
     return false;

@@ -1,6 +1,7 @@
 #include "output/PolygonTriangulation.h"
 
 #include "ClipperConvert.h"
+#include "geometry/predicates.h"
 
 #include <algorithm>
 #include <cmath>
@@ -74,8 +75,7 @@ bool finite(const Point2& point) { return std::isfinite(point.x) && std::isfinit
 double triangleArea_m2(const Triangulation& triangulation) {
     double twiceArea = 0.0;
     for (const auto& [a, b, c] : triangulation.triangles) {
-        const Point2 p = triangulation.points[a], q = triangulation.points[b], r = triangulation.points[c];
-        twiceArea += (q.x - p.x) * (r.y - p.y) - (r.x - p.x) * (q.y - p.y);
+        twiceArea += geometry::orientation(triangulation.points[a], triangulation.points[b], triangulation.points[c]);
     }
     return 0.5 * twiceArea;
 }

@@ -5,6 +5,10 @@
 #include <cw/generalization/roofs.h>
 
 #include "FootprintNeighbours.h"
+#include "geometry/UniformGrid.h"
+#include "geometry/convexHull.h"
+#include "geometry/distance.h"
+#include "geometry/predicates.h"
 
 #include <algorithm>
 #include <array>
@@ -24,25 +28,11 @@ constexpr double kDegree = std::numbers::pi / 180.0;
 // Road segments are binned into cells of this size for the nearest-street query.
 constexpr double kRoadCell_m = 50.0;
 
-double cross(Point2 o, Point2 a, Point2 b) { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); }
-
-// Andrew's monotone chain, counter-clockwise, without collinear points.
-std::vector<Point2> convexHull(std::vector<Point2> points) {
-    std::sort(points.begin(), points.end(), [](Point2 a, Point2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
-    points.erase(std::unique(points.begin(), points.end()), points.end());
-    if (points.size() < 3) return {};
-    std::vector<Point2> hull(2 * points.size());
-    std::size_t k = 0;
-    for (const Point2& p : points) {
-        while (k >= 2 && cross(hull[k - 2], hull[k - 1], p) <= 0.0) --k;
-        hull[k++] = p;
-    }
-    for (std::size_t i = points.size() - 1, lower = k + 1; i-- > 0;) {
-        while (k >= lower && cross(hull[k - 2], hull[k - 1], points[i]) <= 0.0) --k;
-        hull[k++] = points[i];
-    }
-    hull.resize(k - 1);
-    return hull;
+// Andrew's monotone chain over the ring's vertices, counter-clockwise, without collinear points.
+std::vector<Point2> convexHull(const Ring& ring) {
+    return geometry::convexHull(
+        ring, [](Point2 a, Point2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); },
+        [](Point2 o, Point2 a, Point2 b) { return geometry::orientation(o, a, b); });
 }
 
 struct Rectangle {
@@ -100,6 +90,8 @@ class StreetIndex {
 public:
     explicit StreetIndex(const std::vector<Road>& roads) {
         std::unordered_map<std::string, std::uint32_t> streetOfName;
+        std::vector<geometry::Box2> boxes;
+        geometry::Box2 extent;
         for (std::size_t r = 0; r < roads.size(); ++r) {
             const Road& road = roads[r];
             auto street = static_cast<std::uint32_t>(roads.size() + streetOfName.size());
@@ -108,14 +100,12 @@ public:
             for (std::size_t i = 0; i + 1 < road.line.size(); ++i) {
                 const Segment segment{road.line[i], road.line[i + 1], street};
                 if (!(glm::length(segment.b - segment.a) > 0.0)) continue;
-                const auto index = static_cast<std::uint32_t>(m_segments.size());
                 m_segments.push_back(segment);
-                const Point2 lower = glm::min(segment.a, segment.b), upper = glm::max(segment.a, segment.b);
-                for (std::int64_t cy = cell(lower.y); cy <= cell(upper.y); ++cy) {
-                    for (std::int64_t cx = cell(lower.x); cx <= cell(upper.x); ++cx) m_grid[key(cx, cy)].push_back(index);
-                }
+                boxes.push_back(geometry::Box2::around(segment.a, segment.b));
+                extent.add(boxes.back());
             }
         }
+        m_grid = geometry::UniformGrid(geometry::GridCells::covering(extent, kRoadCell_m), boxes);
     }
 
     struct Near {
@@ -127,19 +117,10 @@ public:
     std::vector<Near> near(Point2 p, double distance_m) const {
         std::vector<Near> found;
         std::vector<std::uint32_t> indices;
-        for (std::int64_t cy = cell(p.y - distance_m); cy <= cell(p.y + distance_m); ++cy) {
-            for (std::int64_t cx = cell(p.x - distance_m); cx <= cell(p.x + distance_m); ++cx) {
-                const auto hit = m_grid.find(key(cx, cy));
-                if (hit != m_grid.end()) indices.insert(indices.end(), hit->second.begin(), hit->second.end());
-            }
-        }
-        std::sort(indices.begin(), indices.end());
-        indices.erase(std::unique(indices.begin(), indices.end()), indices.end());
+        m_grid.query(geometry::Box2{p, p}.expanded(distance_m), indices);
         for (const std::uint32_t index : indices) {
             const Segment& s = m_segments[index];
-            const Point2 ab = s.b - s.a;
-            const double t = std::clamp(glm::dot(p - s.a, ab) / glm::dot(ab, ab), 0.0, 1.0);
-            const double d = glm::length(p - (s.a + t * ab));
+            const double d = geometry::distanceToSegment(p, s.a, s.b);
             if (d <= distance_m) found.push_back({&s, d});
         }
         std::stable_sort(found.begin(), found.end(), [](const Near& x, const Near& y) { return x.distance_m < y.distance_m; });
@@ -147,10 +128,8 @@ public:
     }
 
 private:
-    static std::int64_t cell(double v) { return static_cast<std::int64_t>(std::floor(v / kRoadCell_m)); }
-    static std::int64_t key(std::int64_t cx, std::int64_t cy) { return (cx << 32) ^ (cy & 0xffffffff); }
     std::vector<Segment> m_segments;
-    std::unordered_map<std::int64_t, std::vector<std::uint32_t>> m_grid;
+    geometry::UniformGrid m_grid;
 };
 
 constexpr std::uint32_t kNoStreet = std::numeric_limits<std::uint32_t>::max();

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -253,7 +254,7 @@ void drawLoa(cairo_t* context, Painter& painter, const CityModel& city, const Ge
         const Point2 centre = painter.toPixels(landmark.centre);
         const double radius_px = std::max(7.0, landmark.radius_m * scale_px_per_m + 4.0);
         cairo_new_sub_path(context);
-        cairo_arc(context, centre.x, centre.y, radius_px, 0.0, 2.0 * M_PI);
+        cairo_arc(context, centre.x, centre.y, radius_px, 0.0, 2.0 * std::numbers::pi);
         cairo_stroke(context);
     }
 

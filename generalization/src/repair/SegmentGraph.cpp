@@ -1,5 +1,7 @@
 #include "repair/SegmentGraph.h"
 
+#include "geometry/predicates.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -171,7 +173,7 @@ SegmentGraph snapEndpoints(std::span<const LineSegment> segments, double toleran
         const Point2 q = points[secondPoint[v]];
         const Point2 r = points[firstPoint[v] ^ 1u] - p;  // along the first segment, away from p
         const Point2 s = points[secondPoint[v] ^ 1u] - q;
-        const double cross = r.x * s.y - r.y * s.x;
+        const double cross = geometry::cross(r, s);
         if (std::abs(cross) < 0.2 * glm::length(r) * glm::length(s)) continue;  // nearly collinear: keep the mean
         const Point2 corner = p + r * (((q.x - p.x) * s.y - (q.y - p.y) * s.x) / cross);
         if (glm::length(corner - graph.vertices[v]) <= tolerance_m) graph.vertices[v] = corner;
@@ -242,7 +244,7 @@ void applyCuts(SegmentGraph& graph, std::vector<EdgeCut> cuts) {
 }
 
 void splitAtTouches(SegmentGraph& graph, double tolerance_m, RepairReport& report, const DescribeSource& describe) {
-    const SegmentGrid grid(graph, tolerance_m);
+    const geometry::UniformGrid grid = segmentGrid(graph, tolerance_m);
     // Vertices that are endpoints, so that a crossing vertex from an earlier step counts too.
     std::vector<bool> used(graph.vertices.size(), false);
     for (const GraphEdge& edge : graph.edges) used[edge.a] = used[edge.b] = true;
@@ -253,7 +255,7 @@ void splitAtTouches(SegmentGraph& graph, double tolerance_m, RepairReport& repor
         const Point2 p = graph.vertices[v];
         double nearest2 = std::numeric_limits<double>::max();
         Point2 onEdge = p;
-        for (const std::uint32_t e : grid.edgesNear(p)) {
+        for (const std::uint32_t e : grid.itemsAt(p)) {
             const GraphEdge& edge = graph.edges[e];
             if (edge.a == v || edge.b == v) continue;
             const Point2 a = graph.vertices[edge.a];
@@ -283,10 +285,11 @@ void splitAtTouches(SegmentGraph& graph, double tolerance_m, RepairReport& repor
 }
 
 void splitAtCrossings(SegmentGraph& graph, double tolerance_m, RepairReport& report, const DescribeSource& describe) {
-    const SegmentGrid grid(graph, 0.0);
+    const geometry::UniformGrid grid = segmentGrid(graph, 0.0);
     const double tolerance2 = tolerance_m * tolerance_m;
     std::vector<EdgeCut> cuts;
-    grid.forEachCell([&](std::span<const std::uint32_t> edges, std::size_t cell) {
+    for (std::size_t cell = 0; cell < grid.cells().cellCount(); ++cell) {
+        const std::span<const std::uint32_t> edges = grid.itemsIn(cell);
         for (std::size_t i = 0; i < edges.size(); ++i) {
             const GraphEdge& e = graph.edges[edges[i]];
             const Point2 a = graph.vertices[e.a];
@@ -300,16 +303,14 @@ void splitAtCrossings(SegmentGraph& graph, double tolerance_m, RepairReport& rep
                     std::max(c.y, d.y) < std::min(a.y, b.y) || std::min(c.y, d.y) > std::max(a.y, b.y)) {
                     continue;
                 }
-                const double oc = orientation(a, b, c);
-                const double od = orientation(a, b, d);
-                const double oa = orientation(c, d, a);
-                const double ob = orientation(c, d, b);
-                if (!((oc < 0.0 && od > 0.0) || (oc > 0.0 && od < 0.0))) continue;
-                if (!((oa < 0.0 && ob > 0.0) || (oa > 0.0 && ob < 0.0))) continue;
-                const double t = oa / (oa - ob);  // along a -> b
-                const double u = oc / (oc - od);  // along c -> d
+                // Whether they cross decides the topology: exactly. Where they cut each other is a
+                // construction, in doubles.
+                if (!geometry::segmentsCrossProperly(a, b, c, d)) continue;
+                using geometry::orientation;
+                const double t = geometry::crossingParameter(orientation(c, d, a), orientation(c, d, b));  // along a -> b
+                const double u = geometry::crossingParameter(orientation(a, b, c), orientation(a, b, d));  // along c -> d
                 const Point2 p = a + t * (b - a);
-                if (grid.cellOf(p) != cell) continue;  // the pair shares several cells: cut it in one
+                if (grid.cells().cellOf(p) != cell) continue;  // the pair shares several cells: cut it in one
                 std::uint32_t vertex = std::numeric_limits<std::uint32_t>::max();
                 for (const std::uint32_t end : {e.a, e.b, f.a, f.b}) {
                     const Point2 offset = graph.vertices[end] - p;
@@ -332,11 +333,12 @@ void splitAtCrossings(SegmentGraph& graph, double tolerance_m, RepairReport& rep
                 report.repairs.push_back({RepairKind::SplitAtCrossing, p, std::move(what)});
             }
         }
-    });
+    }
     applyCuts(graph, std::move(cuts));
 }
 
-SegmentGrid::SegmentGrid(const SegmentGraph& graph, double pad_m) {
+geometry::UniformGrid segmentGrid(const SegmentGraph& graph, double pad_m) {
+    if (graph.edges.empty()) return {};
     Point2 lo(std::numeric_limits<double>::max());
     Point2 hi(std::numeric_limits<double>::lowest());
     double totalLength_m = 0.0;
@@ -347,90 +349,40 @@ SegmentGrid::SegmentGrid(const SegmentGraph& graph, double pad_m) {
         hi = glm::max(hi, glm::max(a, b));
         totalLength_m += glm::length(b - a);
     }
-    if (graph.edges.empty()) {
-        m_start.assign(2, 0);
-        return;
-    }
     lo -= Point2(pad_m);
     hi += Point2(pad_m);
-    // About one edge length per cell keeps each cell to a handful of edges; the cap keeps the
-    // grid within a few cells per edge when edges are tiny against the extent.
+    // About one edge length per cell keeps each cell to a handful of edges; the floor on the cell
+    // keeps the grid within a few cells per edge when edges are tiny against the extent (so no cap).
     const double meanLength_m = totalLength_m / static_cast<double>(graph.edges.size());
     const Point2 extent = glm::max(hi - lo, Point2(1e-6));
     const double minCell_m = std::sqrt(extent.x * extent.y / (4.0 * static_cast<double>(graph.edges.size()) + 16.0));
-    m_cell_m = std::max({meanLength_m + 2.0 * pad_m, minCell_m, 1e-6});
-    m_origin = lo;
-    m_columns = std::max<std::int64_t>(1, static_cast<std::int64_t>(extent.x / m_cell_m) + 1);
-    m_rows = std::max<std::int64_t>(1, static_cast<std::int64_t>(extent.y / m_cell_m) + 1);
-    const std::size_t cells = static_cast<std::size_t>(m_columns * m_rows);
+    const double cell_m = std::max({meanLength_m + 2.0 * pad_m, minCell_m, 1e-6});
+    const geometry::GridCells cells(lo, extent, cell_m, geometry::GridCells::kUncapped);
 
-    const auto forEachCellOf = [&](const GraphEdge& edge, const auto& visit) {
-        const Point2 a = graph.vertices[edge.a];
-        const Point2 b = graph.vertices[edge.b];
+    return geometry::UniformGrid::build(cells, graph.edges.size(), [&](std::size_t e, auto&& file) {
+        const Point2 a = graph.vertices[graph.edges[e].a];
+        const Point2 b = graph.vertices[graph.edges[e].b];
         const Point2 boxLo = glm::min(a, b) - Point2(pad_m);
         const Point2 boxHi = glm::max(a, b) + Point2(pad_m);
-        const std::int64_t x0 = std::clamp<std::int64_t>(static_cast<std::int64_t>((boxLo.x - m_origin.x) / m_cell_m), 0, m_columns - 1);
-        const std::int64_t x1 = std::clamp<std::int64_t>(static_cast<std::int64_t>((boxHi.x - m_origin.x) / m_cell_m), 0, m_columns - 1);
-        const std::int64_t y0 = std::clamp<std::int64_t>(static_cast<std::int64_t>((boxLo.y - m_origin.y) / m_cell_m), 0, m_rows - 1);
-        const std::int64_t y1 = std::clamp<std::int64_t>(static_cast<std::int64_t>((boxHi.y - m_origin.y) / m_cell_m), 0, m_rows - 1);
+        const std::int64_t x0 = cells.column(boxLo.x), x1 = cells.column(boxHi.x);
+        const std::int64_t y0 = cells.row(boxLo.y), y1 = cells.row(boxHi.y);
         for (std::int64_t y = y0; y <= y1; ++y) {
-            // Only the columns the segment's padded band crosses in this row, so a long diagonal
-            // street does not fill its whole bounding box.
+            // Only the columns the segment's padded band crosses in this row.
             std::int64_t cx0 = x0;
             std::int64_t cx1 = x1;
             if (a.y != b.y) {
-                const double bandLo = m_origin.y + static_cast<double>(y) * m_cell_m - pad_m;
-                const double bandHi = bandLo + m_cell_m + 2.0 * pad_m;
+                const double bandLo = cells.origin().y + static_cast<double>(y) * cell_m - pad_m;
+                const double bandHi = bandLo + cell_m + 2.0 * pad_m;
                 const double t0 = std::clamp((bandLo - a.y) / (b.y - a.y), 0.0, 1.0);
                 const double t1 = std::clamp((bandHi - a.y) / (b.y - a.y), 0.0, 1.0);
                 const double xa = a.x + t0 * (b.x - a.x);
                 const double xb = a.x + t1 * (b.x - a.x);
-                cx0 = std::clamp<std::int64_t>(static_cast<std::int64_t>((std::min(xa, xb) - pad_m - m_origin.x) / m_cell_m), x0, x1);
-                cx1 = std::clamp<std::int64_t>(static_cast<std::int64_t>((std::max(xa, xb) + pad_m - m_origin.x) / m_cell_m), x0, x1);
+                cx0 = std::clamp(cells.column(std::min(xa, xb) - pad_m), x0, x1);
+                cx1 = std::clamp(cells.column(std::max(xa, xb) + pad_m), x0, x1);
             }
-            for (std::int64_t x = cx0; x <= cx1; ++x) visit(static_cast<std::size_t>(y * m_columns + x));
+            for (std::int64_t x = cx0; x <= cx1; ++x) file(cells.index(x, y));
         }
-    };
-    std::vector<std::uint32_t> counts(cells + 1, 0);
-    for (const GraphEdge& edge : graph.edges) forEachCellOf(edge, [&](std::size_t cell) { ++counts[cell + 1]; });
-    for (std::size_t i = 1; i <= cells; ++i) counts[i] += counts[i - 1];
-    m_start = counts;
-    m_items.resize(counts[cells]);
-    for (std::uint32_t e = 0; e < graph.edges.size(); ++e) {
-        forEachCellOf(graph.edges[e], [&](std::size_t cell) { m_items[counts[cell]++] = e; });
-    }
-}
-
-std::size_t SegmentGrid::cellOf(Point2 point) const {
-    const std::int64_t x = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((point.x - m_origin.x) / m_cell_m)), 0, m_columns - 1);
-    const std::int64_t y = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((point.y - m_origin.y) / m_cell_m)), 0, m_rows - 1);
-    return static_cast<std::size_t>(y * m_columns + x);
-}
-
-std::span<const std::uint32_t> SegmentGrid::edgesNear(Point2 point) const {
-    const std::size_t cell = cellOf(point);
-    return {m_items.data() + m_start[cell], m_items.data() + m_start[cell + 1]};
-}
-
-void SegmentGrid::forEachInBox(Point2 min, Point2 max, const std::function<void(std::uint32_t)>& visit) const {
-    const std::size_t lo = cellOf(min);
-    const std::size_t hi = cellOf(max);
-    const std::int64_t x0 = static_cast<std::int64_t>(lo) % m_columns;
-    const std::int64_t y0 = static_cast<std::int64_t>(lo) / m_columns;
-    const std::int64_t x1 = static_cast<std::int64_t>(hi) % m_columns;
-    const std::int64_t y1 = static_cast<std::int64_t>(hi) / m_columns;
-    for (std::int64_t y = y0; y <= y1; ++y) {
-        for (std::int64_t x = x0; x <= x1; ++x) {
-            const std::size_t cell = static_cast<std::size_t>(y * m_columns + x);
-            for (std::uint32_t i = m_start[cell]; i < m_start[cell + 1]; ++i) visit(m_items[i]);
-        }
-    }
-}
-
-void SegmentGrid::forEachCell(const std::function<void(std::span<const std::uint32_t>, std::size_t)>& visit) const {
-    for (std::size_t cell = 0; cell + 1 < m_start.size(); ++cell) {
-        if (m_start[cell + 1] > m_start[cell]) visit({m_items.data() + m_start[cell], m_items.data() + m_start[cell + 1]}, cell);
-    }
+    });
 }
 
 }  // namespace cw::generalization::repair

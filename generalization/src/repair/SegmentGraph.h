@@ -6,6 +6,8 @@
 
 #include <cw/generalization/repair.h>
 
+#include "geometry/UniformGrid.h"
+
 #include <cstdint>
 #include <functional>
 #include <span>
@@ -54,31 +56,9 @@ struct EdgeCut {
 /// Replaces every cut edge by its pieces between the cut vertices, keeping its source.
 void applyCuts(SegmentGraph& graph, std::vector<EdgeCut> cuts);
 
-/// A uniform grid over segments (by their bounding boxes grown by a pad) for neighbourhood queries.
-class SegmentGrid {
-public:
-    SegmentGrid(const SegmentGraph& graph, double pad_m);
-
-    /// The edges whose padded box may contain `point`.
-    std::span<const std::uint32_t> edgesNear(Point2 point) const;
-    /// Calls visit(edge) for each edge in the cells overlapping the box; an edge may come twice.
-    void forEachInBox(Point2 min, Point2 max, const std::function<void(std::uint32_t)>& visit) const;
-    /// Calls visit(cell edges, cell index) for every non-empty cell.
-    void forEachCell(const std::function<void(std::span<const std::uint32_t>, std::size_t)>& visit) const;
-    std::size_t cellOf(Point2 point) const;
-
-private:
-    Point2 m_origin{0.0};
-    double m_cell_m = 1.0;
-    std::int64_t m_columns = 1;
-    std::int64_t m_rows = 1;
-    std::vector<std::uint32_t> m_start;  // CSR offsets per cell
-    std::vector<std::uint32_t> m_items;
-};
-
-/// Twice the signed area of triangle (a, b, c): positive when c is left of a -> b.
-inline double orientation(Point2 a, Point2 b, Point2 c) {
-    return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
-}
+/// The kernel's uniform grid over the edges, with cells of about an edge's length: each edge is filed
+/// under the cells its segment, grown by pad_m, passes through (not its whole box, so a long diagonal
+/// street fills a band of cells). Item ids are edge indices.
+geometry::UniformGrid segmentGrid(const SegmentGraph& graph, double pad_m);
 
 }  // namespace cw::generalization::repair

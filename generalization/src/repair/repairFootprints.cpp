@@ -19,6 +19,9 @@
 
 #include <cw/generalization/repair.h>
 
+#include "geometry/Box2.h"
+#include "geometry/UniformGrid.h"
+#include "geometry/predicates.h"
 #include "repair/PlanarFaces.h"
 #include "repair/SegmentGraph.h"
 
@@ -31,78 +34,28 @@ namespace {
 
 using repair::Face;
 
-struct Box {
-    Point2 lo{std::numeric_limits<double>::max()};
-    Point2 hi{std::numeric_limits<double>::lowest()};
-    bool contains(Point2 p) const { return p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y; }
-};
+using geometry::Box2;
 
-// A uniform grid of boxes for point queries (which loops may contain this point?).
-class BoxIndex {
-public:
-    explicit BoxIndex(const std::vector<Box>& boxes) {
-        Box all;
-        double sumSide_m = 0.0;
-        for (const Box& box : boxes) {
-            all.lo = glm::min(all.lo, box.lo);
-            all.hi = glm::max(all.hi, box.hi);
-            sumSide_m += std::max(box.hi.x - box.lo.x, box.hi.y - box.lo.y);
-        }
-        if (boxes.empty()) {
-            m_start.assign(2, 0);
-            return;
-        }
-        m_origin = all.lo;
-        const Point2 extent = glm::max(all.hi - all.lo, Point2(1e-6));
-        const double minCell_m = std::sqrt(extent.x * extent.y / (4.0 * static_cast<double>(boxes.size())));
-        m_cell_m = std::max({sumSide_m / static_cast<double>(boxes.size()), minCell_m, 1e-6});
-        m_columns = static_cast<std::int64_t>(extent.x / m_cell_m) + 1;
-        m_rows = static_cast<std::int64_t>(extent.y / m_cell_m) + 1;
-        const std::size_t cells = static_cast<std::size_t>(m_columns * m_rows);
-        std::vector<std::uint32_t> counts(cells + 1, 0);
-        const auto forEachCell = [&](const Box& box, const auto& visit) {
-            const auto [x0, y0] = cellOf(box.lo);
-            const auto [x1, y1] = cellOf(box.hi);
-            for (std::int64_t y = y0; y <= y1; ++y) {
-                for (std::int64_t x = x0; x <= x1; ++x) visit(static_cast<std::size_t>(y * m_columns + x));
-            }
-        };
-        for (const Box& box : boxes) forEachCell(box, [&](std::size_t cell) { ++counts[cell + 1]; });
-        for (std::size_t i = 1; i <= cells; ++i) counts[i] += counts[i - 1];
-        m_start = counts;
-        m_items.resize(counts[cells]);
-        for (std::uint32_t i = 0; i < boxes.size(); ++i) {
-            forEachCell(boxes[i], [&](std::size_t cell) { m_items[counts[cell]++] = i; });
-        }
+// A uniform grid over the loops' boxes for point queries (which loops may contain this point?), with
+// cells of about a loop's size: a point meets the few loops around it.
+geometry::UniformGrid loopIndex(const std::vector<Box2>& boxes) {
+    if (boxes.empty()) return {};
+    Box2 all;
+    double sumSide_m = 0.0;
+    for (const Box2& box : boxes) {
+        all.add(box);
+        sumSide_m += std::max(box.max.x - box.min.x, box.max.y - box.min.y);
     }
-
-    std::span<const std::uint32_t> near(Point2 p) const {
-        if (m_items.empty()) return {};
-        const auto [x, y] = cellOf(p);
-        const std::size_t cell = static_cast<std::size_t>(y * m_columns + x);
-        return {m_items.data() + m_start[cell], m_items.data() + m_start[cell + 1]};
-    }
-
-private:
-    std::pair<std::int64_t, std::int64_t> cellOf(Point2 p) const {
-        return {std::clamp<std::int64_t>(static_cast<std::int64_t>((p.x - m_origin.x) / m_cell_m), 0, m_columns - 1),
-                std::clamp<std::int64_t>(static_cast<std::int64_t>((p.y - m_origin.y) / m_cell_m), 0, m_rows - 1)};
-    }
-    Point2 m_origin{0.0};
-    double m_cell_m = 1.0;
-    std::int64_t m_columns = 1;
-    std::int64_t m_rows = 1;
-    std::vector<std::uint32_t> m_start;
-    std::vector<std::uint32_t> m_items;
-};
+    const Point2 extent = glm::max(all.max - all.min, Point2(1e-6));
+    const double minCell_m = std::sqrt(extent.x * extent.y / (4.0 * static_cast<double>(boxes.size())));
+    const double cell_m = std::max({sumSide_m / static_cast<double>(boxes.size()), minCell_m, 1e-6});
+    return geometry::UniformGrid(geometry::GridCells(all.min, extent, cell_m, geometry::GridCells::kUncapped), boxes);
+}
 
 bool insideRing(Point2 p, const std::vector<std::uint32_t>& ring, const std::vector<Point2>& vertices) {
     bool inside = false;
-    for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
-        const Point2 a = vertices[ring[i]];
-        const Point2 b = vertices[ring[j]];
-        if ((a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x) inside = !inside;
-    }
+    for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++)
+        if (geometry::rayCrossesEdge(p, vertices[ring[i]], vertices[ring[j]])) inside = !inside;
     return inside;
 }
 
@@ -125,7 +78,7 @@ void removeRedundantVertices(Ring& ring, double tolerance_m, std::vector<Repair>
             if (length <= 0.0) continue;
             const double along = glm::dot(ring[i] - prev, chord);
             if (along <= 0.0 || along >= length * length) continue;
-            if (std::abs(repair::orientation(prev, next, ring[i])) / length > tolerance_m) continue;
+            if (std::abs(geometry::orientation(prev, next, ring[i])) / length > tolerance_m) continue;
             repairs.push_back({RepairKind::RemovedRedundantVertex, ring[i], {}});
             ring.erase(ring.begin() + static_cast<std::ptrdiff_t>(i));
             changed = true;
@@ -205,21 +158,17 @@ FootprintRepair repairFootprints(std::span<const LineSegment> edges, const Repai
     }
 
     // Which loop (of another component) encloses each component, the innermost one.
-    std::vector<Box> boxes(bounded.size());
-    for (std::size_t i = 0; i < bounded.size(); ++i) {
-        for (const std::uint32_t v : planar.faces[bounded[i]].vertices) {
-            boxes[i].lo = glm::min(boxes[i].lo, graph.vertices[v]);
-            boxes[i].hi = glm::max(boxes[i].hi, graph.vertices[v]);
-        }
-    }
-    const BoxIndex index(boxes);
+    std::vector<Box2> boxes(bounded.size());
+    for (std::size_t i = 0; i < bounded.size(); ++i)
+        for (const std::uint32_t v : planar.faces[bounded[i]].vertices) boxes[i].add(graph.vertices[v]);
+    const geometry::UniformGrid index = loopIndex(boxes);
     std::vector<std::uint32_t> enclosingOf(planar.componentCount, kNone);  // index into `bounded`
     std::vector<std::vector<std::uint32_t>> enclosedBy(bounded.size());     // components
     for (std::uint32_t c = 0; c < planar.componentCount; ++c) {
         if (outlineOf[c] == kNone) continue;
         const Point2 probe = graph.vertices[planar.faces[outlineOf[c]].vertices.front()];
         double smallest = std::numeric_limits<double>::max();
-        for (const std::uint32_t i : index.near(probe)) {
+        for (const std::uint32_t i : index.itemsAt(probe)) {
             const Face& candidate = planar.faces[bounded[i]];
             if (candidate.component == c || !boxes[i].contains(probe)) continue;
             if (candidate.signedArea_m2 >= smallest || !insideRing(probe, candidate.vertices, graph.vertices)) continue;

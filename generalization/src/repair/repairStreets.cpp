@@ -16,6 +16,8 @@
 #include <cw/generalization/import.h>
 #include <cw/generalization/repair.h>
 
+#include "geometry/Box2.h"
+#include "geometry/predicates.h"
 #include "repair/SegmentGraph.h"
 
 #include <algorithm>
@@ -37,7 +39,7 @@ std::string metres(double value_m) {
     return text;
 }
 
-double cross(Point2 a, Point2 b) { return a.x * b.y - a.y * b.x; }
+using geometry::cross;
 
 struct NearestPoint {
     Point2 point{0.0};
@@ -83,15 +85,16 @@ struct RayHit {
     std::uint32_t vertex = kNone;
 };
 
-RayHit castRay(const SegmentGraph& graph, const repair::SegmentGrid& grid, std::uint32_t from, std::uint32_t ownEdge,
+RayHit castRay(const SegmentGraph& graph, const geometry::UniformGrid& grid, std::uint32_t from, std::uint32_t ownEdge,
                Point2 direction, double reach_m, double tolerance_m) {
     const Point2 p = graph.vertices[from];
     const Point2 end = p + direction * reach_m;
     const Point2 r = end - p;
     RayHit best;
-    grid.forEachInBox(glm::min(p, end) - Point2(tolerance_m), glm::max(p, end) + Point2(tolerance_m), [&](std::uint32_t f) {
+    const geometry::Box2 reach = geometry::Box2::around(p, end).expanded(tolerance_m);
+    grid.visit(reach, [&](std::uint32_t f) {
         const GraphEdge& edge = graph.edges[f];
-        if (f == ownEdge || edge.a == from || edge.b == from) return;
+        if (f == ownEdge || edge.a == from || edge.b == from) return true;
         const Point2 c = graph.vertices[edge.a];
         const Point2 q = graph.vertices[edge.b] - c;
         const double denominator = cross(r, q);
@@ -113,6 +116,7 @@ RayHit castRay(const SegmentGraph& graph, const repair::SegmentGrid& grid, std::
             if (std::abs(cross(direction, offset)) > tolerance_m) continue;
             best = {along_m, graph.vertices[v], f, 0.0, v};
         }
+        return true;
     });
     return best;
 }
@@ -126,7 +130,7 @@ void extendDeadEnds(SegmentGraph& graph, const RepairOptions& options, RepairRep
         ++degree[graph.edges[e].b];
         lastEdge[graph.edges[e].a] = lastEdge[graph.edges[e].b] = e;
     }
-    const repair::SegmentGrid grid(graph, 0.0);
+    const geometry::UniformGrid grid = repair::segmentGrid(graph, 0.0);
     const std::size_t originalVertices = graph.vertices.size();
     std::vector<repair::EdgeCut> cuts;
     std::vector<GraphEdge> added;

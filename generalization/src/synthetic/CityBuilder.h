@@ -125,8 +125,8 @@ private:
 
     // Buildings (rebuilt per calibration pass)
     std::vector<IndexedSegment> m_segments;
-    std::optional<StaticGrid> m_segmentIndex;
-    std::optional<DynamicGrid> m_buildingIndex;
+    std::optional<UniformGrid> m_segmentIndex;
+    std::optional<GrowingGrid> m_buildingIndex;
     Box2 m_indexExtent;
     std::vector<Obb> m_buildingParts;
     std::vector<PlacedBuilding> m_buildings;

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdint>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -118,8 +119,8 @@ struct Grid {
                          (vOffsets[static_cast<std::size_t>(j) + 1] - vOffsets[static_cast<std::size_t>(j)]) * k / sub;
     }
     Point2 at(double x, double y) const {
-        const double wx = x + warp_m * std::sin(2.0 * kPi * y / waveV_m + phaseV);
-        const double wy = y + warp_m * std::sin(2.0 * kPi * x / waveU_m + phaseU);
+        const double wx = x + warp_m * std::sin(2.0 * std::numbers::pi * y / waveV_m + phaseV);
+        const double wy = y + warp_m * std::sin(2.0 * std::numbers::pi * x / waveU_m + phaseU);
         return origin + wx * u + wy * v;
     }
     std::size_t blockIndex(int i, int j) const {

@@ -1,23 +1,32 @@
 #pragma once
-// Small 2D helpers for the synthetic city generator: oriented boxes, segment distances, uniform grids.
+// Small 2D helpers for the synthetic city generator: random draws, oriented boxes, point-in-ring by
+// strips. Boxes, predicates and the uniform grids are the generalization kernel's (src/geometry).
 // Private to src/synthetic; nothing here is part of the public contract.
 
 #include <cw/generalization/CityModel.h>
 
+#include "geometry/Box2.h"
+#include "geometry/UniformGrid.h"
+#include "geometry/distance.h"
+#include "geometry/predicates.h"
+
 #include <algorithm>
 #include <array>
-#include <initializer_list>
 #include <cmath>
 #include <cstdint>
-#include <limits>
+#include <initializer_list>
+#include <numbers>
 #include <random>
 #include <vector>
 
 namespace cw::generalization::synthetic {
 
-inline constexpr double kPi = 3.14159265358979323846;
+using geometry::Box2;
+using geometry::cross;
+using geometry::GrowingGrid;
+using geometry::GridCells;
+using geometry::UniformGrid;
 
-inline double cross(Point2 a, Point2 b) { return a.x * b.y - a.y * b.x; }
 inline double dot(Point2 a, Point2 b) { return a.x * b.x + a.y * b.y; }
 inline double length(Point2 a) { return std::sqrt(dot(a, a)); }
 inline Point2 perpLeft(Point2 v) { return {-v.y, v.x}; }
@@ -45,7 +54,7 @@ public:
     double normal() {
         // Box-Muller; 1 - uniform() keeps the logarithm's argument in (0, 1].
         const double radius = std::sqrt(-2.0 * std::log(1.0 - uniform()));
-        return radius * std::cos(2.0 * kPi * uniform());
+        return radius * std::cos(2.0 * std::numbers::pi * uniform());
     }
     template <typename T>
     void shuffle(std::vector<T>& items) {
@@ -68,26 +77,6 @@ inline std::uint64_t streamSeed(std::uint64_t seed, std::uint64_t stream) {
     return z ^ (z >> 31);
 }
 
-struct Box2 {
-    Point2 lo{std::numeric_limits<double>::max()};
-    Point2 hi{std::numeric_limits<double>::lowest()};
-    void add(Point2 p) {
-        lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
-        hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
-    }
-    Box2 expanded(double margin_m) const { return {lo - Point2{margin_m}, hi + Point2{margin_m}}; }
-    bool overlaps(const Box2& other) const {
-        return lo.x <= other.hi.x && other.lo.x <= hi.x && lo.y <= other.hi.y && other.lo.y <= hi.y;
-    }
-};
-
-inline Box2 segmentBox(Point2 a, Point2 b) {
-    Box2 box;
-    box.add(a);
-    box.add(b);
-    return box;
-}
-
 /// Proper intersection of segments p0-p1 and q0-q1: parameters t on p, s on q. Parallel: none.
 inline bool intersectSegments(Point2 p0, Point2 p1, Point2 q0, Point2 q1, double& t, double& s) {
     const Point2 r = p1 - p0;
@@ -98,13 +87,6 @@ inline bool intersectSegments(Point2 p0, Point2 p1, Point2 q0, Point2 q1, double
     t = cross(w, d) / denominator;
     s = cross(w, r) / denominator;
     return t >= 0.0 && t < 1.0 && s >= 0.0 && s <= 1.0;
-}
-
-inline double pointSegmentDistance(Point2 p, Point2 a, Point2 b) {
-    const Point2 ab = b - a;
-    const double lengthSquared = dot(ab, ab);
-    const double t = lengthSquared > 0.0 ? std::clamp(dot(p - a, ab) / lengthSquared, 0.0, 1.0) : 0.0;
-    return length(p - (a + t * ab));
 }
 
 /// An oriented rectangle: the conservative collision shape of (part of) a footprint.
@@ -156,7 +138,7 @@ inline double segmentObbDistance(const Obb& box, Point2 a, Point2 b) {
     double best = std::min(pointBox(la), pointBox(lb));
     for (int corner = 0; corner < 4; ++corner) {
         const Point2 c{(corner & 1) ? half.x : -half.x, (corner & 2) ? half.y : -half.y};
-        best = std::min(best, pointSegmentDistance(c, la, lb));
+        best = std::min(best, geometry::distanceToSegment(c, la, lb));
     }
     return best;
 }
@@ -173,106 +155,6 @@ inline bool obbsOverlap(const Obb& a, const Obb& b, double gap_m) {
     }
     return true;
 }
-
-/// Cell arithmetic shared by the two grids below.
-class GridCells {
-public:
-    GridCells(Box2 extent, double cellSize_m)
-        : m_origin(extent.lo),
-          m_cellSize_m(cellSize_m),
-          m_columns(std::max(1, static_cast<int>(std::ceil((extent.hi.x - extent.lo.x) / cellSize_m)))),
-          m_rows(std::max(1, static_cast<int>(std::ceil((extent.hi.y - extent.lo.y) / cellSize_m)))) {}
-
-    std::size_t cellCount() const { return static_cast<std::size_t>(m_columns) * static_cast<std::size_t>(m_rows); }
-    /// Calls cell(index) for every cell the box touches.
-    template <typename Cell>
-    bool forCells(const Box2& box, Cell&& cell) const {
-        auto clampCell = [&](double value, double origin, int count) {
-            return std::clamp(static_cast<int>(std::floor((value - origin) / m_cellSize_m)), 0, count - 1);
-        };
-        const int x0 = clampCell(box.lo.x, m_origin.x, m_columns);
-        const int x1 = clampCell(box.hi.x, m_origin.x, m_columns);
-        const int y0 = clampCell(box.lo.y, m_origin.y, m_rows);
-        const int y1 = clampCell(box.hi.y, m_origin.y, m_rows);
-        for (int y = y0; y <= y1; ++y)
-            for (int x = x0; x <= x1; ++x)
-                if (!cell(static_cast<std::size_t>(y) * static_cast<std::size_t>(m_columns) +
-                          static_cast<std::size_t>(x)))
-                    return false;
-        return true;
-    }
-
-private:
-    Point2 m_origin;
-    double m_cellSize_m;
-    int m_columns;
-    int m_rows;
-};
-
-/// A uniform grid over items known up front, stored compactly (one array of ids per cell range).
-class StaticGrid {
-public:
-    StaticGrid(Box2 extent, double cellSize_m, const std::vector<Box2>& boxes) : m_cells(extent, cellSize_m) {
-        m_start.assign(m_cells.cellCount() + 1, 0);
-        for (const Box2& box : boxes)
-            m_cells.forCells(box, [&](std::size_t c) {
-                ++m_start[c + 1];
-                return true;
-            });
-        for (std::size_t c = 1; c < m_start.size(); ++c) m_start[c] += m_start[c - 1];
-        m_ids.resize(m_start.back());
-        std::vector<std::uint32_t> fill(m_start.begin(), m_start.end() - 1);
-        for (std::size_t id = 0; id < boxes.size(); ++id)
-            m_cells.forCells(boxes[id], [&](std::size_t c) {
-                m_ids[fill[c]++] = static_cast<std::uint32_t>(id);
-                return true;
-            });
-    }
-    /// Calls visit(id) for items in cells touching box, possibly more than once; stops when visit is false.
-    template <typename Visit>
-    bool visit(const Box2& box, Visit&& visitItem) const {
-        return m_cells.forCells(box, [&](std::size_t c) {
-            for (std::uint32_t k = m_start[c]; k < m_start[c + 1]; ++k)
-                if (!visitItem(m_ids[k])) return false;
-            return true;
-        });
-    }
-
-private:
-    GridCells m_cells;
-    std::vector<std::uint32_t> m_start;
-    std::vector<std::uint32_t> m_ids;
-};
-
-/// A uniform grid that grows item by item: a linked list per cell in two flat arrays.
-class DynamicGrid {
-public:
-    DynamicGrid(Box2 extent, double cellSize_m) : m_cells(extent, cellSize_m), m_head(m_cells.cellCount(), -1) {}
-    void insert(const Box2& box, std::uint32_t id) {
-        m_cells.forCells(box, [&](std::size_t c) {
-            m_nodes.push_back({id, m_head[c]});
-            m_head[c] = static_cast<std::int32_t>(m_nodes.size() - 1);
-            return true;
-        });
-    }
-    template <typename Visit>
-    bool visit(const Box2& box, Visit&& visitItem) const {
-        return m_cells.forCells(box, [&](std::size_t c) {
-            for (std::int32_t n = m_head[c]; n >= 0; n = m_nodes[static_cast<std::size_t>(n)].next)
-                if (!visitItem(m_nodes[static_cast<std::size_t>(n)].id)) return false;
-            return true;
-        });
-    }
-
-private:
-    struct Node {
-        std::uint32_t id;
-        std::int32_t next;
-    };
-    GridCells m_cells;
-    std::vector<std::int32_t> m_head;
-    std::vector<Node> m_nodes;
-};
 
 /// A vector with fixed capacity on the stack: footprints are built per lot without allocating.
 template <typename T, std::size_t N>
@@ -317,7 +199,7 @@ public:
         if (m_ring.size() < 3) return;
         for (const Point2& p : m_ring) m_bounds.add(p);
         const int strips = std::clamp(static_cast<int>(m_ring.size() / 4), 1, 512);
-        m_stripHeight_m = std::max((m_bounds.hi.y - m_bounds.lo.y) / strips, 1e-9);
+        m_stripHeight_m = std::max((m_bounds.max.y - m_bounds.min.y) / strips, 1e-9);
         m_strips.resize(static_cast<std::size_t>(strips));
         for (std::size_t i = 0; i < m_ring.size(); ++i) {
             const Point2 a = m_ring[i];
@@ -329,24 +211,17 @@ public:
         }
     }
     bool contains(Point2 p) const {
-        if (m_strips.empty() || p.x < m_bounds.lo.x || p.x > m_bounds.hi.x || p.y < m_bounds.lo.y ||
-            p.y > m_bounds.hi.y)
-            return false;
+        if (m_strips.empty() || !m_bounds.contains(p)) return false;
         bool inside = false;
         for (const std::uint32_t i : m_strips[static_cast<std::size_t>(strip(p.y))]) {
-            const Point2 a = m_ring[i];
-            const Point2 b = m_ring[(i + 1) % m_ring.size()];
-            if ((a.y > p.y) != (b.y > p.y)) {
-                const double x = a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y);
-                if (p.x < x) inside = !inside;
-            }
+            if (geometry::rayCrossesEdge(p, m_ring[i], m_ring[(i + 1) % m_ring.size()])) inside = !inside;
         }
         return inside;
     }
 
 private:
     int strip(double y) const {
-        return std::clamp(static_cast<int>((y - m_bounds.lo.y) / m_stripHeight_m), 0,
+        return std::clamp(static_cast<int>((y - m_bounds.min.y) / m_stripHeight_m), 0,
                           static_cast<int>(m_strips.size()) - 1);
     }
     Ring m_ring;

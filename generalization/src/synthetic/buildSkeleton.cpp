@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <initializer_list>
+#include <numbers>
 #include <string>
 #include <utility>
 #include <vector>
@@ -54,7 +55,7 @@ void CityBuilder::buildSkeleton() {
         RingShape ring{plan.fraction * cityRadius_m, {}, {}};
         for (int h = 0; h < 3; ++h) {
             ring.amplitude[static_cast<std::size_t>(h)] = random.uniform(0.005, 0.025);
-            ring.phase[static_cast<std::size_t>(h)] = random.uniform(0.0, 2.0 * kPi);
+            ring.phase[static_cast<std::size_t>(h)] = random.uniform(0.0, 2.0 * std::numbers::pi);
         }
         rings.push_back(ring);
     }
@@ -76,7 +77,7 @@ void CityBuilder::buildSkeleton() {
         if (plan.newRadials == 0) continue;
         std::vector<double> angles;
         if (radials.empty()) {
-            const double step = 2.0 * kPi / plan.newRadials;
+            const double step = 2.0 * std::numbers::pi / plan.newRadials;
             // Offset half a step from the river so that no radial runs along it.
             for (int n = 0; n < plan.newRadials; ++n)
                 angles.push_back(m_riverAngle_rad + step * (n + 0.5) + random.uniform(-0.12, 0.12) * step);
@@ -84,7 +85,7 @@ void CityBuilder::buildSkeleton() {
             const int perGap = std::max(1, plan.newRadials / static_cast<int>(radials.size()));
             for (std::size_t n = 0; n < radials.size(); ++n) {
                 const double from = radials[n].angle_rad;
-                const double to = n + 1 < radials.size() ? radials[n + 1].angle_rad : radials[0].angle_rad + 2.0 * kPi;
+                const double to = n + 1 < radials.size() ? radials[n + 1].angle_rad : radials[0].angle_rad + 2.0 * std::numbers::pi;
                 for (int m = 0; m < perGap; ++m)
                     angles.push_back(from + (to - from) * ((m + 1.0) / (perGap + 1.0) + random.uniform(-0.08, 0.08)));
             }
@@ -104,14 +105,14 @@ void CityBuilder::buildSkeleton() {
                   [](const Radial& a, const Radial& b) { return a.angle_rad < b.angle_rad; });
     }
     // Gentle bends: far less than the gap to the neighbouring radials, over long wavelengths.
-    const double wiggle = std::min(0.1 * 2.0 * kPi / static_cast<double>(radials.size()), 0.04);
+    const double wiggle = std::min(0.1 * 2.0 * std::numbers::pi / static_cast<double>(radials.size()), 0.04);
     for (Radial& radial : radials) {
         radial.wiggle_rad = random.uniform(0.3, 1.0) * wiggle;
         radial.wave_m = random.uniform(0.5, 0.9) * cityRadius_m;
-        radial.phase = random.uniform(0.0, 2.0 * kPi);
+        radial.phase = random.uniform(0.0, 2.0 * std::numbers::pi);
     }
     auto radialAngle = [&](const Radial& radial, double radius_m) {
-        return radial.angle_rad + radial.wiggle_rad * std::sin(2.0 * kPi * radius_m / radial.wave_m + radial.phase);
+        return radial.angle_rad + radial.wiggle_rad * std::sin(2.0 * std::numbers::pi * radius_m / radial.wave_m + radial.phase);
     };
     // The motorway ring and one trunk radial that continues as a motorway out of town (an A115).
     int motorwayRing = -1;
@@ -121,7 +122,7 @@ void CityBuilder::buildSkeleton() {
     double bestSpur = 1e9;
     for (std::size_t n = 0; n < radials.size(); ++n) {
         if (radials[n].weight != 6) continue;
-        const double off = std::abs(std::remainder(radials[n].angle_rad - 225.0 * kPi / 180.0, 2.0 * kPi));
+        const double off = std::abs(std::remainder(radials[n].angle_rad - 225.0 * std::numbers::pi / 180.0, 2.0 * std::numbers::pi));
         if (off < bestSpur) {
             bestSpur = off;
             motorwaySpur = static_cast<int>(n);
@@ -158,7 +159,7 @@ void CityBuilder::buildSkeleton() {
             const std::size_t to = static_cast<std::size_t>(touch[(m + 1) % touch.size()]);
             const double a0 = crossingAngle[static_cast<std::size_t>(k)][from];
             double a1 = crossingAngle[static_cast<std::size_t>(k)][to];
-            if (m + 1 == touch.size()) a1 += 2.0 * kPi;
+            if (m + 1 == touch.size()) a1 += 2.0 * std::numbers::pi;
             const double arc_m = (a1 - a0) * rings[static_cast<std::size_t>(k)].radius_m;
             const int pieces = std::max(2, static_cast<int>(std::ceil(arc_m / step_m)));
             std::vector<Point2> line{crossing[static_cast<std::size_t>(k)][from]};
@@ -238,7 +239,7 @@ void CityBuilder::buildSkeleton() {
             append(region, radialPiece[static_cast<std::size_t>(from)][static_cast<std::size_t>(k)], true);
             double a0 = crossingAngle[static_cast<std::size_t>(k)][static_cast<std::size_t>(from)];
             double a1 = crossingAngle[static_cast<std::size_t>(k)][static_cast<std::size_t>(to)];
-            if (a1 < a0) a1 += 2.0 * kPi;
+            if (a1 < a0) a1 += 2.0 * std::numbers::pi;
             region.midAngle_rad = (a0 + a1) / 2.0;
             region.midRadius_m =
                 0.5 * (rings[static_cast<std::size_t>(k)].radius_m + rings[static_cast<std::size_t>(k) + 1].radius_m);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <numbers>
 #include <utility>
 #include <vector>
 
@@ -32,19 +33,19 @@ std::vector<Interval> CityBuilder::clip(const std::vector<Point2>& points, const
     std::vector<EdgeRef> candidates;
     auto consider = [&](const EdgeRef& edge) {
         const std::vector<Point2>& line = m_roads[static_cast<std::size_t>(edge.road)].line;
-        if (segmentBox(line[static_cast<std::size_t>(edge.segment)], line[static_cast<std::size_t>(edge.segment) + 1])
+        if (Box2::around(line[static_cast<std::size_t>(edge.segment)], line[static_cast<std::size_t>(edge.segment) + 1])
                 .overlaps(lineBox))
             candidates.push_back(edge);
     };
     for (const EdgeRef& edge : region.edges) consider(edge);
     for (const EdgeRef& edge : region.extraEdges) consider(edge);
     for (std::size_t k = 0; k + 1 < points.size(); ++k) {
-        const Box2 box = segmentBox(points[k], points[k + 1]);
+        const Box2 box = Box2::around(points[k], points[k + 1]);
         for (const EdgeRef& edge : candidates) {
             const std::vector<Point2>& line = m_roads[static_cast<std::size_t>(edge.road)].line;
             const Point2 q0 = line[static_cast<std::size_t>(edge.segment)];
             const Point2 q1 = line[static_cast<std::size_t>(edge.segment) + 1];
-            if (!segmentBox(q0, q1).overlaps(box)) continue;
+            if (!Box2::around(q0, q1).overlaps(box)) continue;
             double t, s;
             if (!intersectSegments(points[k], points[k + 1], q0, q1, t, s)) continue;
             // The end point is computed on the boundary road, where it will become a vertex.
@@ -114,7 +115,7 @@ void CityBuilder::buildGrid(int regionIndex, double blockScale) {
     case District::Residential:
         su = random.uniform(240.0, 335.0);
         sv = random.uniform(150.0, 200.0);
-        angle += kPi / 2.0 + random.uniform(-0.6, 0.6);
+        angle += std::numbers::pi / 2.0 + random.uniform(-0.6, 0.6);
         warped = random.chance(0.35);
         grid.perimeterBlocks = !warped && random.chance(0.35);
         dropChance = 0.08;
@@ -122,7 +123,7 @@ void CityBuilder::buildGrid(int regionIndex, double blockScale) {
     case District::Suburb:
         su = random.uniform(300.0, 400.0);
         sv = random.uniform(120.0, 155.0);
-        angle += random.uniform(0.0, kPi);
+        angle += random.uniform(0.0, std::numbers::pi);
         warped = random.chance(0.7);
         dropChance = 0.15;
         break;
@@ -145,8 +146,8 @@ void CityBuilder::buildGrid(int regionIndex, double blockScale) {
         grid.waveU_m = random.uniform(500.0, 900.0) * blockScale;
         grid.waveV_m = random.uniform(500.0, 900.0) * blockScale;
         grid.warp_m = random.uniform(0.025, 0.04) * std::min(grid.waveU_m, grid.waveV_m);
-        grid.phaseU = random.uniform(0.0, 2.0 * kPi);
-        grid.phaseV = random.uniform(0.0, 2.0 * kPi);
+        grid.phaseU = random.uniform(0.0, 2.0 * std::numbers::pi);
+        grid.phaseV = random.uniform(0.0, 2.0 * std::numbers::pi);
         grid.sub = 4;
     }
     double uMin = 1e18, uMax = -1e18, vMin = 1e18, vMax = -1e18;

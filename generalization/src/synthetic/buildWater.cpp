@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <numbers>
 #include <vector>
 
 namespace cw::generalization::synthetic {
@@ -20,16 +21,16 @@ void CityBuilder::buildRiver() {
     const double wave2_m = std::max(0.23 * cityRadius_m, 1200.0);
     const double amplitude1_m = 0.06 * cityRadius_m;
     const double amplitude2_m = 0.02 * cityRadius_m;
-    const double phase1 = random.uniform(0.0, 2.0 * kPi);
-    const double phase2 = random.uniform(0.0, 2.0 * kPi);
+    const double phase1 = random.uniform(0.0, 2.0 * std::numbers::pi);
+    const double phase2 = random.uniform(0.0, 2.0 * std::numbers::pi);
     const double shift_m = random.uniform(-0.04, 0.04) * cityRadius_m;
     const double extent_m = 1.2 * cityRadius_m;
     const double step_m = std::min(m_layout.sampleStep_m, 40.0);
     const int samples = static_cast<int>(std::ceil(2.0 * extent_m / step_m));
     for (int k = 0; k <= samples; ++k) {
         const double s = -extent_m + 2.0 * extent_m * k / samples;
-        const double offset = shift_m + amplitude1_m * std::sin(2.0 * kPi * s / wave1_m + phase1) +
-                              amplitude2_m * std::sin(2.0 * kPi * s / wave2_m + phase2);
+        const double offset = shift_m + amplitude1_m * std::sin(2.0 * std::numbers::pi * s / wave1_m + phase1) +
+                              amplitude2_m * std::sin(2.0 * std::numbers::pi * s / wave2_m + phase2);
         m_riverCentre.push_back(s * direction + offset * side);
     }
     // Offsets along the averaged vertex normals; the bends are far wider than the river.
@@ -99,10 +100,10 @@ void CityBuilder::buildLake() {
         double room = 1e18;
         for (std::size_t k = 0; k < region.polygon.size(); ++k)
             room = std::min(
-                room, pointSegmentDistance(centre, region.polygon[k], region.polygon[(k + 1) % region.polygon.size()]));
+                room, geometry::distanceToSegment(centre, region.polygon[k], region.polygon[(k + 1) % region.polygon.size()]));
         for (const EdgeRef& edge : region.extraEdges) {
             const std::vector<Point2>& line = m_roads[static_cast<std::size_t>(edge.road)].line;
-            room = std::min(room, pointSegmentDistance(centre, line[static_cast<std::size_t>(edge.segment)],
+            room = std::min(room, geometry::distanceToSegment(centre, line[static_cast<std::size_t>(edge.segment)],
                                                        line[static_cast<std::size_t>(edge.segment) + 1]));
         }
         if (!region.locator.contains(centre)) continue;
@@ -117,14 +118,14 @@ void CityBuilder::buildLake() {
     const double shoreGap_m = 18.0;
     const double radius_m = std::min((bestRoom - shoreGap_m - 60.0) / kShapeFactor, 0.12 * cityRadius_m);
     if (radius_m < 30.0) return;
-    const double phase2 = random.uniform(0.0, 2.0 * kPi);
-    const double phase3 = random.uniform(0.0, 2.0 * kPi);
+    const double phase2 = random.uniform(0.0, 2.0 * std::numbers::pi);
+    const double phase3 = random.uniform(0.0, 2.0 * std::numbers::pi);
     auto lakeRadius = [&](double angle) {
         return radius_m * (1.0 + 0.15 * std::sin(2.0 * angle + phase2) + 0.07 * std::sin(3.0 * angle + phase3));
     };
     constexpr int kVertices = 64;
     for (int k = 0; k < kVertices; ++k) {
-        const double angle = 2.0 * kPi * k / kVertices;
+        const double angle = 2.0 * std::numbers::pi * k / kVertices;
         m_lakeArea.outer.push_back(bestCentre + polar(lakeRadius(angle), angle));
         m_lakeShore.push_back(bestCentre + polar(lakeRadius(angle) + shoreGap_m, angle));
     }

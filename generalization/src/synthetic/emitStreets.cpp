@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <utility>
 #include <vector>
 
@@ -142,7 +143,7 @@ std::vector<CityBuilder::LaneSite> CityBuilder::laneSites(int wanted) const {
                         const std::vector<Point2>& line = m_roads[static_cast<std::size_t>(edge.road)].line;
                         const Point2 a = line[static_cast<std::size_t>(edge.segment)];
                         const Point2 b = line[static_cast<std::size_t>(edge.segment) + 1];
-                        if (segmentBox(a, b).overlaps(near) && pointSegmentDistance(p, a, b) < 25.0) return false;
+                        if (Box2::around(a, b).overlaps(near) && geometry::distanceToSegment(p, a, b) < 25.0) return false;
                     }
                 return true;
             };
@@ -163,7 +164,7 @@ std::vector<CityBuilder::LaneSite> CityBuilder::laneSites(int wanted) const {
                     const double y1 = grid.vOffsets[static_cast<std::size_t>(j) + 1];
                     if (width < 70.0 || y1 - y0 < 60.0) continue;
                     const double x = grid.subU(i, grid.sub / 2);
-                    if (region.hasLake && lake.overlaps(segmentBox(grid.at(x, y0), grid.at(x, y1)))) continue;
+                    if (region.hasLake && lake.overlaps(Box2::around(grid.at(x, y0), grid.at(x, y1)))) continue;
                     const bool bottom = covered(grid.uLines[static_cast<std::size_t>(j)], i) &&
                                         (land || (clearOfBoundary(grid.at(x, y0 + 0.25 * (y1 - y0))) &&
                                                   clearOfBoundary(grid.at(x, y0 + 0.45 * (y1 - y0)))));

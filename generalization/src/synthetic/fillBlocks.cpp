@@ -151,7 +151,7 @@ void CityBuilder::placeBuildings(double lotScale) {
     m_buildingParts.clear();
     m_points.clear();
     m_groups.clear();
-    m_buildingIndex.emplace(m_indexExtent, kIndexCell_m);
+    m_buildingIndex.emplace(GridCells::covering(m_indexExtent, kIndexCell_m));
     m_buildings.reserve(static_cast<std::size_t>(1.3 * m_spec.buildings) + 64);
     m_buildingParts.reserve(static_cast<std::size_t>(2.0 * m_spec.buildings) + 64);
     m_points.reserve(static_cast<std::size_t>(9.0 * m_spec.buildings) + 64);

@@ -5,6 +5,7 @@
 #include "Footprints.h"
 
 #include <cmath>
+#include <numbers>
 
 namespace cw::generalization::synthetic {
 
@@ -68,7 +69,7 @@ Shape roundShape(double radius_m, double centreY_m) {
     Shape shape;
     constexpr int kSides = 20;
     for (int k = 0; k < kSides; ++k) {
-        const double angle = 2.0 * kPi * k / kSides;
+        const double angle = 2.0 * std::numbers::pi * k / kSides;
         shape.outer.push_back({radius_m * std::cos(angle), centreY_m + radius_m * std::sin(angle)});
     }
     shape.parts.push_back({-radius_m, centreY_m - radius_m, radius_m, centreY_m + radius_m});

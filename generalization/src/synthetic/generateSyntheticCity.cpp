@@ -74,7 +74,7 @@ CityModel CityBuilder::build() {
         for (int road : m_bankRoads) {
             const std::vector<Point2>& line = m_roads[static_cast<std::size_t>(road)].line;
             for (std::size_t k = 0; k + 1 < line.size(); ++k)
-                if (segmentBox(line[k], line[k + 1]).overlaps(region.bounds))
+                if (Box2::around(line[k], line[k + 1]).overlaps(region.bounds))
                     region.extraEdges.push_back({road, static_cast<int>(k)});
         }
     buildLake();

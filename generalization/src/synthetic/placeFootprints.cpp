@@ -26,7 +26,7 @@ void CityBuilder::buildIndexes() {
     boxes.reserve(segmentCount);
     auto addSegment = [&](Point2 a, Point2 b, double clearance_m) {
         m_segments.push_back({a, b, clearance_m});
-        boxes.push_back(segmentBox(a, b).expanded(clearance_m));
+        boxes.push_back(Box2::around(a, b).expanded(clearance_m));
     };
     for (const RoadLine& road : m_roads)
         for (std::size_t k = 0; k + 1 < road.line.size(); ++k)
@@ -36,7 +36,7 @@ void CityBuilder::buildIndexes() {
         addSegment(m_riverCentre[k], m_riverCentre[k + 1], m_layout.riverHalfWidth_m + kWaterClearance_m);
     const Ring& lake = m_lakeArea.outer;
     for (std::size_t k = 0; k < lake.size(); ++k) addSegment(lake[k], lake[(k + 1) % lake.size()], kWaterClearance_m);
-    m_segmentIndex.emplace(m_indexExtent, kIndexCell_m, boxes);
+    m_segmentIndex.emplace(GridCells::covering(m_indexExtent, kIndexCell_m), boxes);
 }
 
 bool CityBuilder::tryPlace(const Shape& shape, const Frame& frame, int group, const Region* membership,
@@ -52,8 +52,7 @@ bool CityBuilder::tryPlace(const Shape& shape, const Frame& frame, int group, co
         box.halfX_m = 0.5 * (rect.x1 - rect.x0);
         box.halfY_m = 0.5 * (rect.y1 - rect.y0);
         const Box2 partBounds = box.bounds();
-        bounds.add(partBounds.lo);
-        bounds.add(partBounds.hi);
+        bounds.add(partBounds);
     }
     if (membership && !membership->locator.contains(parts[0].centre)) return false;
     // The outer ring stays within a few percent of the city radius: test the ring only near it.
@@ -73,7 +72,7 @@ bool CityBuilder::tryPlace(const Shape& shape, const Frame& frame, int group, co
         // Segments are indexed by their box grown by their clearance, so the part's own box suffices.
         clear = m_segmentIndex->visit(box.bounds(), [&](std::uint32_t id) {
             const IndexedSegment& segment = m_segments[id];
-            if (pointSegmentDistance(box.centre, segment.a, segment.b) > radius + segment.clearance_m) return true;
+            if (geometry::distanceToSegment(box.centre, segment.a, segment.b) > radius + segment.clearance_m) return true;
             return segmentObbDistance(box, segment.a, segment.b) >= segment.clearance_m;
         });
     }

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <numbers>
 
 namespace cw::generalization::synthetic {
 
@@ -15,9 +16,9 @@ void CityBuilder::placeGlobalLandmarks() {
     const int count = std::min(m_layout.landmarks, static_cast<int>(kGlobalLandmarks.size()));
     for (int n = 0; n < count; ++n) {
         const GlobalLandmark& landmark = kGlobalLandmarks[static_cast<std::size_t>(n)];
-        const Point2 target = polar(landmark.radiusFraction * m_layout.radius_m, landmark.angle_deg * kPi / 180.0);
+        const Point2 target = polar(landmark.radiusFraction * m_layout.radius_m, landmark.angle_deg * std::numbers::pi / 180.0);
         // Align with the district's streets where there is a grid.
-        Point2 axis = polar(1.0, random.uniform(0.0, kPi));
+        Point2 axis = polar(1.0, random.uniform(0.0, std::numbers::pi));
         for (const Region& region : m_regions)
             if (region.grid >= 0 && region.locator.contains(target))
                 axis = m_grids[static_cast<std::size_t>(region.grid)].u;

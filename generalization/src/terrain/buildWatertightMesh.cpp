@@ -17,6 +17,7 @@
 
 #include <cw/generalization/terrain.h>
 
+#include "geometry/predicates.h"
 #include "terrain/PolygonIndex.h"
 
 #include <algorithm>
@@ -115,7 +116,7 @@ ClosedMesh buildWatertightMesh(const CityModel& city) {
         const glm::dvec3 a = terrain.vertices[tri[0]], b = terrain.vertices[tri[1]], c = terrain.vertices[tri[2]];
         auto& group = groups.try_emplace(findRoot(parent, t), std::array<double, 3>{0.0, 0.0, -1e300}).first->second;
         group[2] = std::max({group[2], a.z, b.z, c.z});
-        const double area = 0.5 * std::abs((b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y));
+        const double area = 0.5 * std::abs(geometry::orientation(Point2(a), Point2(b), Point2(c)));
         index.containing(Point2((a + b + c) / 3.0), containing);
         double top = -std::numeric_limits<double>::infinity();
         for (std::uint32_t i : containing) top = std::max(top, city.buildings[i].baseZ_m + city.buildings[i].height_m);
