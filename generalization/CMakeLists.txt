@@ -32,6 +32,7 @@ cw_add_module(generalization
     src/synthetic/assignHeights.cpp
     # --- generalization core (helper: core) ---
     src/core/generalize.cpp
+    src/core/prepareInputs.cpp
     src/core/RoadArrangement.cpp
     src/core/blocks.cpp
     src/core/hierarchy.cpp

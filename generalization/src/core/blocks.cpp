@@ -29,21 +29,18 @@ ClipperLib::Path linePath(const std::vector<Point2>& line, std::size_t first, st
     return path;
 }
 
-ClipperLib::Paths offsetOpen(const ClipperLib::Path& path, double halfWidth_m) {
-    ClipperLib::ClipperOffset offset(2.0, kArcTolerance_m * kClipperUnitsPerMetre);
-    offset.AddPath(path, ClipperLib::jtRound, ClipperLib::etOpenRound);
+// Clipper's offset with our arc tolerance and miter limit 2: round joins and ends buffer a road
+// line, mitred joins of closed paths erode and dilate blocks keeping right-angled corners square.
+ClipperLib::Paths offset(const ClipperLib::Paths& paths, ClipperLib::JoinType join, ClipperLib::EndType end, double delta_m) {
+    ClipperLib::ClipperOffset clipperOffset(2.0, kArcTolerance_m * kClipperUnitsPerMetre);
+    clipperOffset.AddPaths(paths, join, end);
     ClipperLib::Paths result;
-    offset.Execute(result, halfWidth_m * kClipperUnitsPerMetre);
+    clipperOffset.Execute(result, delta_m * kClipperUnitsPerMetre);
     return result;
 }
 
-// Mitred offset of closed paths: erosion/dilation that keeps right-angled block corners square.
 ClipperLib::Paths offsetClosed(const ClipperLib::Paths& paths, double delta_m) {
-    ClipperLib::ClipperOffset offset(2.0, kArcTolerance_m * kClipperUnitsPerMetre);
-    offset.AddPaths(paths, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
-    ClipperLib::Paths result;
-    offset.Execute(result, delta_m * kClipperUnitsPerMetre);
-    return result;
+    return offset(paths, ClipperLib::jtMiter, ClipperLib::etClosedPolygon, delta_m);
 }
 
 }  // namespace
@@ -185,7 +182,7 @@ RoadBuffer bufferRoad(const std::vector<Point2>& line, double halfWidth_m) {
         const std::size_t last = std::min(first + kSegmentsPerChunk, whole.size() - 1);
         ClipperLib::Path chunk(whole.begin() + static_cast<std::ptrdiff_t>(first),
                                whole.begin() + static_cast<std::ptrdiff_t>(last) + 1);
-        buffer.chunks.push_back(offsetOpen(chunk, halfWidth_m));
+        buffer.chunks.push_back(offset({chunk}, ClipperLib::jtRound, ClipperLib::etOpenRound, halfWidth_m));
         all.insert(all.end(), buffer.chunks.back().begin(), buffer.chunks.back().end());
     }
     std::vector<Polygon> pieces = polygonsFromPaths(all);
@@ -197,66 +194,65 @@ RoadBuffer bufferRoad(const std::vector<Point2>& line, double halfWidth_m) {
     return buffer;
 }
 
-CellBlocks buildCellBlocks(const ClipperLib::Paths& cell, const std::vector<const ClipperLib::Paths*>& obstacles,
-                           const std::vector<CellBuilding>& buildings, const BlockParameters& parameters) {
-    CellBlocks result;
-    result.pieceOfBuilding.assign(buildings.size(), -1);
-    if (buildings.empty() || cell.empty()) return result;
+namespace {
 
-    Clock::time_point start = Clock::now();
+// Boolean operations: the cell minus its obstacles (one difference against their non-zero union).
+ClipperLib::Paths subtractObstacles(const ClipperLib::Paths& cell, const std::vector<const ClipperLib::Paths*>& obstacles,
+                                    CellBlocks& result) {
+    const Clock::time_point start = Clock::now();
     ClipperLib::Paths clip;
     for (const ClipperLib::Paths* obstacle : obstacles) clip.insert(clip.end(), obstacle->begin(), obstacle->end());
     ClipperLib::Paths block = clip.empty() ? cell : boolean(ClipperLib::ctDifference, cell, clip);
     result.booleanOps_s += secondsSince(start);
+    return block;
+}
 
-    double footprintArea_m2 = 0.0;
-    double heightSum_m = 0.0;
-    for (const CellBuilding& building : buildings) {
-        footprintArea_m2 += building.area_m2;
-        heightSum_m += building.height_m;
-    }
-    const double cellMeanHeight_m = heightSum_m / static_cast<double>(buildings.size());
-    const double blockArea_m2 = pathsArea_m2(block);
-    if (!(blockArea_m2 > 0.0)) return result;
+// Sparse cells (§6.2): where the footprints cover less than minCoverage of the block, the block
+// becomes its built-up area.
+void shrinkSparseCell(ClipperLib::Paths& block, double blockArea_m2, double footprintArea_m2,
+                      const std::vector<CellBuilding>& buildings, const BlockParameters& parameters, CellBlocks& result) {
+    if (!(footprintArea_m2 / blockArea_m2 < parameters.minCoverage && parameters.builtUpRadius_m > 0.0)) return;
+    Clock::time_point start = Clock::now();
+    const ClipperLib::Paths builtUp = builtUpArea(buildings, parameters.builtUpRadius_m);
+    result.buffering_s += secondsSince(start);
+    start = Clock::now();
+    block = boolean(ClipperLib::ctIntersection, block, builtUp);
+    result.booleanOps_s += secondsSince(start);
+    result.shrunk = true;
+}
 
-    // (a) coverage: a sparse cell becomes its built-up area.
-    if (footprintArea_m2 / blockArea_m2 < parameters.minCoverage && parameters.builtUpRadius_m > 0.0) {
-        start = Clock::now();
-        const ClipperLib::Paths builtUp = builtUpArea(buildings, parameters.builtUpRadius_m);
-        result.buffering_s += secondsSince(start);
-        start = Clock::now();
-        block = boolean(ClipperLib::ctIntersection, block, builtUp);
-        result.booleanOps_s += secondsSince(start);
-        result.shrunk = true;
-    }
-
-    // (b) slivers: an opening removes what is thinner than sliverWidth_m.
+// Slivers (§6.2): an opening removes what is thinner than sliverWidth_m; the removed parts of a
+// sliver's area or more are counted. Returns the opened block.
+ClipperLib::Paths removeSlivers(const ClipperLib::Paths& block, const BlockParameters& parameters, CellBlocks& result) {
     ClipperLib::Paths opened = block;
     const double sliverArea_m2 = parameters.sliverWidth_m * parameters.sliverWidth_m;
-    if (parameters.sliverWidth_m > 0.0) {
+    if (!(parameters.sliverWidth_m > 0.0)) return opened;
+    Clock::time_point start = Clock::now();
+    opened = offsetClosed(offsetClosed(block, -0.5 * parameters.sliverWidth_m), 0.5 * parameters.sliverWidth_m);
+    result.buffering_s += secondsSince(start);
+    // Mitred growth keeps square corners square, but where the shrink split a neck it grows new
+    // corners that can poke out of the block, into the road beside it: clip them back. A block the
+    // opening left as it was (the same area to a square millimetre) has nothing to clip.
+    if (std::abs(pathsArea_m2(opened) - pathsArea_m2(block)) > 1e-6) {
         start = Clock::now();
-        opened = offsetClosed(offsetClosed(block, -0.5 * parameters.sliverWidth_m), 0.5 * parameters.sliverWidth_m);
-        result.buffering_s += secondsSince(start);
-        // Mitred growth keeps square corners square, but where the shrink split a neck it grows new
-        // corners that can poke out of the block, into the road beside it: clip them back. A block the
-        // opening left as it was (the same area to a square millimetre) has nothing to clip.
-        if (std::abs(pathsArea_m2(opened) - pathsArea_m2(block)) > 1e-6) {
-            start = Clock::now();
-            opened = boolean(ClipperLib::ctIntersection, opened, block);
-            result.booleanOps_s += secondsSince(start);
-        }
-        // The opening also trims acute corners a little; only a loss of a sliver's area or more can
-        // contain a sliver, so the difference is computed only then.
-        if (pathsArea_m2(block) - pathsArea_m2(opened) >= sliverArea_m2) {
-            start = Clock::now();
-            const ClipperLib::Paths removed = boolean(ClipperLib::ctDifference, block, opened);
-            for (const Polygon& part : polygonsFromPaths(removed))
-                if (area_m2(part) >= sliverArea_m2) ++result.slivers;
-            result.booleanOps_s += secondsSince(start);
-        }
+        opened = boolean(ClipperLib::ctIntersection, opened, block);
+        result.booleanOps_s += secondsSince(start);
     }
+    // The opening also trims acute corners a little; only a loss of a sliver's area or more can
+    // contain a sliver, so the difference is computed only then.
+    if (pathsArea_m2(block) - pathsArea_m2(opened) >= sliverArea_m2) {
+        start = Clock::now();
+        const ClipperLib::Paths removed = boolean(ClipperLib::ctDifference, block, opened);
+        for (const Polygon& part : polygonsFromPaths(removed))
+            if (area_m2(part) >= sliverArea_m2) ++result.slivers;
+        result.booleanOps_s += secondsSince(start);
+    }
+    return opened;
+}
 
-    start = Clock::now();
+// The pieces of the (simplified) block of at least minBlockArea_m2; smaller ones count as slivers.
+void cutIntoPieces(ClipperLib::Paths opened, const BlockParameters& parameters, CellBlocks& result) {
+    const Clock::time_point start = Clock::now();
     if (parameters.simplifyTolerance_m > 0.0) opened = simplifyOutline(opened, parameters.simplifyTolerance_m);
     for (Polygon& polygon : polygonsFromPaths(opened)) {
         const double area = area_m2(polygon);
@@ -271,9 +267,12 @@ CellBlocks buildCellBlocks(const ClipperLib::Paths& cell, const std::vector<cons
         result.pieces.push_back(std::move(piece));
     }
     result.booleanOps_s += secondsSince(start);
-    if (result.pieces.empty()) return result;
+}
 
-    start = Clock::now();
+// Point-in-polygon: each building goes to the piece holding its point, else to the nearest piece;
+// a piece's height is the mean of its buildings' (the cell's mean for a piece with none).
+void assignBuildings(const std::vector<CellBuilding>& buildings, double cellMeanHeight_m, CellBlocks& result) {
+    const Clock::time_point start = Clock::now();
     std::vector<double> heightSums(result.pieces.size(), 0.0);
     std::vector<Box2> pieceBoxes;
     for (const BlockPiece& piece : result.pieces) pieceBoxes.push_back(boundsOf(piece.polygon.outer));
@@ -309,6 +308,31 @@ CellBlocks buildCellBlocks(const ClipperLib::Paths& cell, const std::vector<cons
         piece.height_m = piece.buildingCount > 0 ? heightSums[p] / piece.buildingCount : cellMeanHeight_m;
     }
     result.pointInPolygon_s += secondsSince(start);
+}
+
+}  // namespace
+
+CellBlocks buildCellBlocks(const ClipperLib::Paths& cell, const std::vector<const ClipperLib::Paths*>& obstacles,
+                           const std::vector<CellBuilding>& buildings, const BlockParameters& parameters) {
+    CellBlocks result;
+    result.pieceOfBuilding.assign(buildings.size(), -1);
+    if (buildings.empty() || cell.empty()) return result;
+
+    ClipperLib::Paths block = subtractObstacles(cell, obstacles, result);
+    double footprintArea_m2 = 0.0;
+    double heightSum_m = 0.0;
+    for (const CellBuilding& building : buildings) {
+        footprintArea_m2 += building.area_m2;
+        heightSum_m += building.height_m;
+    }
+    const double cellMeanHeight_m = heightSum_m / static_cast<double>(buildings.size());
+    const double blockArea_m2 = pathsArea_m2(block);
+    if (!(blockArea_m2 > 0.0)) return result;
+
+    shrinkSparseCell(block, blockArea_m2, footprintArea_m2, buildings, parameters, result);
+    cutIntoPieces(removeSlivers(block, parameters, result), parameters, result);
+    if (result.pieces.empty()) return result;
+    assignBuildings(buildings, cellMeanHeight_m, result);
     return result;
 }
 

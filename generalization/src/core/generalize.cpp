@@ -1,15 +1,26 @@
-// generalize(): the pipeline of seed §4 over LOA1..n. Phases, each parallel where its items are
-// independent (no global mutable state; every parallel item writes only its own slot):
-//   A  road buffers, and per LOA the road arrangement with the location of every building in it
-//   B  cell statistics, local landmarks (LOA1), the landmark hierarchy and each LOA's landmarks
-//   C  blocks, one work item per (LOA, cell)
-//   D  ids and the generalizes-to links into the next LOA
+// generalize(): the pipeline of seed §4 over LOA1..n, one function per phase, in the paper's order:
+//   prepareInputs()        §4.1  buildings, roads and water made ready, the frame around them
+//   planLoas()             §4.2  LOA i keeps the roads of the i-th lowest weight and above
+//   arrangeAndBuffer()     §4.2  per LOA the road arrangement (cells) and the buildings' location in
+//                                LOA1; beside it the road buffers and the water tiles
+//   locateInCoarserLoas()  §4.2  point-in-polygon for LOA2..n through the cells' parents
+//   cellStatistics()       §4.2  per cell the buildings, their mean height and height variance
+//   localLandmarks()       §4.2  eq. 1 on LOA1's cells (CAD models always count)
+//   assignLandmarks()      §4.3  the landmark hierarchy's levels, one per LOA
+//   buildBlocks()          §4.2  cells minus buffered roads, water and landmarks (Boolean
+//                                operations), sparse cells shrunk, slivers removed (core/blocks.h)
+//   assembleLoas()         Fig. 4  ids for every feature of every LOA
+//   linkGeneralizesTo()    Fig. 4  the generalizes-to links into the next LOA
+//   dynamicLandmarks()     §5.1  the landmarks that stay visible across the LOAs
+// Each phase is parallel where its items are independent (no global mutable state; every parallel
+// item writes only its own slot).
 // Loa::seconds: each stage time is summed over the workers that ran it (CPU-seconds of that LOA's
 // stage, comparable with the single-core times of seed Table 1); the road buffers, made once and
 // shared by all LOAs, count in LOA1's buffering; total_s adds statistics and assembly.
 #include <cw/generalization/generalize.h>
 
 #include "ClipperConvert.h"
+#include "core/PreparedInputs.h"
 #include "core/RoadArrangement.h"
 #include "core/blocks.h"
 #include "core/geometry.h"
@@ -20,10 +31,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <mutex>
 #include <optional>
 #include <set>
-#include <stdexcept>
 
 namespace cw::generalization {
 
@@ -37,36 +48,27 @@ using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
 constexpr const char* kSource = "generalization";
-/// Margin of the bounding frame around the data: every building lies in a bounded cell.
-constexpr double kFrameMargin_m = 50.0;
-/// Bucket size of the obstacle grids: about a street block, so a cell queries a handful of buckets.
-constexpr double kGridCell_m = 200.0;
 
-struct PreparedBuilding {
-    bool valid = false;
-    Point2 point{0.0};   // representative point, inside the footprint
-    Point2 centre{0.0};  // footprint centroid (the hierarchy's vertex, the dynamic landmark's centre)
-    double area_m2 = 0.0;
-    ClipperLib::Paths paths;
-    Box2 box;
-};
+/// What every phase reads: the input, the options, the worker count and the progress sink (which
+/// the workers share, so it is called under a lock).
+class Run {
+public:
+    Run(const CityModel& city, const GeneralizationOptions& options, const ProgressSink& progress)
+        : city(city), options(options), threads(resolveThreadCount(options.threads)), m_progress(progress) {}
 
-struct PreparedRoad {
-    std::uint32_t road = 0;  // index into CityModel::roads
-    int weight = 0;
-    std::vector<Point2> line;  // finite, no repeated points
-    RoadBuffer buffer;
-};
+    void report(const std::string& stage) {
+        if (!m_progress) return;
+        const std::lock_guard lock(m_mutex);
+        m_progress(stage);
+    }
 
-struct PreparedWater {
-    std::uint32_t water = 0;  // index into CityModel::water
-    ClipperLib::Paths paths;
-};
+    const CityModel& city;
+    const GeneralizationOptions& options;
+    const unsigned threads;
 
-struct ObstacleChunk {
-    const ClipperLib::Paths* paths = nullptr;
-    int weight = 0;  // roads: the road's weight; water: INT_MAX so every LOA subtracts it
-    Box2 box;
+private:
+    const ProgressSink& m_progress;
+    std::mutex m_mutex;
 };
 
 struct LoaPlan {
@@ -86,157 +88,32 @@ struct LoaWork {
     LoaTimings seconds;
 };
 
-std::vector<Point2> cleanLine(const std::vector<Point2>& line, bool& finite) {
-    finite = true;
-    std::vector<Point2> cleaned;
-    cleaned.reserve(line.size());
-    for (const Point2& point : line) {
-        if (!isFinite(point)) {
-            finite = false;
-            return {};
-        }
-        // Compare on the 1 mm grid the arrangement and Clipper use: closer points are the same node.
-        if (cleaned.empty() || snapToGrid(cleaned.back()) != snapToGrid(point)) cleaned.push_back(point);
-    }
-    return cleaned;
-}
+/// What the road buffers and water tiles phase leaves for the blocks.
+struct Buffers {
+    std::vector<ClipperLib::Paths> waterTiles;
+    double roads_s = 0.0;  ///< the time of the shared road buffers (LOA1's buffering)
+};
 
-double halfWidthFor(const GeneralizationOptions& options, int weight) {
-    if (options.roadHalfWidth_m.empty()) return 0.0;
-    const int index = std::clamp(weight, 0, static_cast<int>(options.roadHalfWidth_m.size()) - 1);
-    return options.roadHalfWidth_m[static_cast<std::size_t>(index)];
-}
+struct ObstacleChunk {
+    const ClipperLib::Paths* paths = nullptr;
+    int weight = 0;  // roads: the road's weight; water: INT_MAX so every LOA subtracts it
+    Box2 box;
+};
 
-std::vector<PreparedBuilding> prepareBuildings(const CityModel& city, unsigned threads, std::vector<Warning>& warnings) {
-    std::vector<PreparedBuilding> prepared(city.buildings.size());
-    std::vector<const char*> reasons(city.buildings.size(), nullptr);
-    constexpr std::size_t kBatch = 1024;
-    parallelFor((city.buildings.size() + kBatch - 1) / kBatch, threads, [&](std::size_t batch, unsigned) {
-        const std::size_t end = std::min(city.buildings.size(), (batch + 1) * kBatch);
-        for (std::size_t i = batch * kBatch; i < end; ++i) {
-            const Building& building = city.buildings[i];
-            PreparedBuilding& out = prepared[i];
-            if (!isFinite(building.footprint) || !std::isfinite(building.height_m)) {
-                reasons[i] = "building has non-finite coordinates or height";
-                continue;
-            }
-            if (building.footprint.outer.size() < 3) {
-                reasons[i] = "building footprint has fewer than three points";
-                continue;
-            }
-            const std::optional<Point2> point = interiorPointOf(building.footprint);
-            out.paths = toOrientedClipperPaths(building.footprint);
-            out.area_m2 = area_m2(building.footprint);
-            if (!point || out.paths.empty() || !(out.area_m2 > 0.0)) {
-                reasons[i] = "building footprint has no interior";
-                out.paths.clear();
-                continue;
-            }
-            out.point = *point;
-            out.centre = centroidOf(building.footprint);
-            out.box = boundsOf(building.footprint.outer);
-            out.valid = true;
-        }
-    });
-    for (std::size_t i = 0; i < reasons.size(); ++i)
-        if (reasons[i]) warnings.push_back({kSource, city.buildings[i].sourceId, reasons[i]});
-    return prepared;
-}
+/// What a cell subtracts, indexed: road buffer chunks and water tiles (all LOAs), landmarks (per LOA).
+struct Obstacles {
+    std::vector<ObstacleChunk> chunks;
+    geometry::UniformGrid chunkGrid;
+    std::vector<geometry::UniformGrid> landmarkGrids;  ///< per LOA, item ids are building indices
+};
 
-// Splits large water polygons along the grid, so a cell subtracts only the water near it.
-void tileWater(const PreparedWater& water, const Box2& frame, std::vector<ClipperLib::Paths>& tiles) {
-    const Box2 box = boundsOf(water.paths);
-    const bool small = box.max.x - box.min.x <= kGridCell_m && box.max.y - box.min.y <= kGridCell_m;
-    if (small) {
-        tiles.push_back(water.paths);
-        return;
-    }
-    const auto tileIndex = [&](double value, double origin) { return static_cast<long>(std::floor((value - origin) / kGridCell_m)); };
-    const auto clip = [](const ClipperLib::Paths& subject, Point2 low, Point2 high) {
-        const ClipperLib::Path rectangle{toClipper(low), toClipper({high.x, low.y}), toClipper(high), toClipper({low.x, high.y})};
-        ClipperLib::Clipper clipper;
-        clipper.AddPaths(subject, ClipperLib::ptSubject, true);
-        clipper.AddPath(rectangle, ClipperLib::ptClip, true);
-        ClipperLib::Paths piece;
-        clipper.Execute(ClipperLib::ctIntersection, piece, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
-        return piece;
-    };
-    // Row strips first, then tiles of each strip: a long river clipped tile by tile against its whole
-    // outline cost tiles x vertices.
-    const long firstColumn = tileIndex(box.min.x, frame.min.x), lastColumn = tileIndex(box.max.x, frame.min.x);
-    for (long ty = tileIndex(box.min.y, frame.min.y); ty <= tileIndex(box.max.y, frame.min.y); ++ty) {
-        const double low_y = frame.min.y + static_cast<double>(ty) * kGridCell_m;
-        const ClipperLib::Paths strip =
-            clip(water.paths, {frame.min.x + static_cast<double>(firstColumn) * kGridCell_m, low_y},
-                 {frame.min.x + static_cast<double>(lastColumn + 1) * kGridCell_m, low_y + kGridCell_m});
-        if (strip.empty()) continue;
-        for (long tx = firstColumn; tx <= lastColumn; ++tx) {
-            const Point2 low = frame.min + Point2{static_cast<double>(tx), static_cast<double>(ty)} * kGridCell_m;
-            ClipperLib::Paths piece = clip(strip, low, low + Point2{kGridCell_m});
-            if (!piece.empty()) tiles.push_back(std::move(piece));
-        }
-    }
-}
-
-}  // namespace
-
-GeneralizedCity generalize(const CityModel& city, const GeneralizationOptions& options, const ProgressSink& progress) {
-    GeneralizedCity result;
-    const unsigned threads = resolveThreadCount(options.threads);
-    std::mutex progressMutex;
-    auto report = [&](const std::string& stage) {
-        if (!progress) return;
-        const std::lock_guard lock(progressMutex);
-        progress(stage);
-    };
-    const std::size_t buildingCount = city.buildings.size();
-    const FeatureId firstId = static_cast<FeatureId>(buildingCount);
-
-    // --- inputs ------------------------------------------------------------------------------
-    report("preparing buildings");
-    const std::vector<PreparedBuilding> buildings = prepareBuildings(city, threads, result.warnings);
-
-    std::vector<PreparedRoad> roads;
-    for (std::size_t r = 0; r < city.roads.size(); ++r) {
-        const Road& road = city.roads[r];
-        bool finite = true;
-        std::vector<Point2> line = cleanLine(road.line, finite);
-        if (!finite) {
-            result.warnings.push_back({kSource, road.sourceId, "road has non-finite coordinates"});
-            continue;
-        }
-        if (line.size() < 2) {
-            result.warnings.push_back({kSource, road.sourceId, "road has fewer than two distinct points"});
-            continue;
-        }
-        roads.push_back({static_cast<std::uint32_t>(r), road.weight, std::move(line), {}});
-    }
-
-    std::vector<PreparedWater> water;
-    for (std::size_t w = 0; w < city.water.size(); ++w) {
-        const WaterArea& area = city.water[w];
-        ClipperLib::Paths paths = isFinite(area.area) ? toOrientedClipperPaths(area.area) : ClipperLib::Paths{};
-        if (paths.empty() || !(pathsArea_m2(paths) > 0.0)) {
-            result.warnings.push_back({kSource, area.sourceId, "water area is degenerate"});
-            continue;
-        }
-        water.push_back({static_cast<std::uint32_t>(w), std::move(paths)});
-    }
-
-    Box2 data;
-    for (const PreparedBuilding& building : buildings)
-        if (building.valid) data.add(building.box);
-    for (const PreparedRoad& road : roads)
-        for (const Point2& point : road.line) data.add(point);
-    for (const PreparedWater& area : water) data.add(boundsOf(area.paths));
-    const Box2 frame = data.expanded(kFrameMargin_m);
-
-    // LOA i uses the roads of the i-th lowest weight and above; one more LOA without roads ends it.
+// LOA i uses the roads of the i-th lowest weight and above; one more LOA without roads ends it.
+std::vector<LoaPlan> planLoas(const std::vector<PreparedRoad>& roads, int loas) {
     std::set<int> weightSet;
     for (const PreparedRoad& road : roads) weightSet.insert(road.weight);
     const std::vector<int> weights(weightSet.begin(), weightSet.end());
     std::vector<LoaPlan> plans;
-    const std::size_t maxLoas = static_cast<std::size_t>(std::max(1, options.loas));
+    const std::size_t maxLoas = static_cast<std::size_t>(std::max(1, loas));
     for (std::size_t i = 0; i <= weights.size() && plans.size() < maxLoas; ++i) {
         LoaPlan plan;
         plan.minRoadWeight = i < weights.size() ? weights[i] : (weights.empty() ? 0 : weights.back() + 1);
@@ -244,49 +121,67 @@ GeneralizedCity generalize(const CityModel& city, const GeneralizationOptions& o
             if (roads[r].weight >= plan.minRoadWeight) plan.roads.push_back(r);
         plans.push_back(std::move(plan));
     }
-    const std::size_t loaCount = plans.size();
-    std::vector<LoaWork> work(loaCount);
+    return plans;
+}
 
-    // --- A: road buffers and arrangements -----------------------------------------------------
-    std::vector<Point2> points(buildingCount, Point2{std::numeric_limits<double>::quiet_NaN()});
-    for (std::size_t b = 0; b < buildingCount; ++b)
-        if (buildings[b].valid) points[b] = buildings[b].point;
+// Per building its representative point, NaN for the invalid ones (located nowhere).
+std::vector<Point2> buildingPoints(const PreparedInputs& inputs) {
+    std::vector<Point2> points(inputs.buildings.size(), Point2{std::numeric_limits<double>::quiet_NaN()});
+    for (std::size_t b = 0; b < inputs.buildings.size(); ++b)
+        if (inputs.buildings[b].valid) points[b] = inputs.buildings[b].point;
+    return points;
+}
 
-    std::vector<ClipperLib::Paths> waterTiles;
-    double roadBuffering_s = 0.0;
-    auto bufferAll = [&] {
-        report("buffering roads");
-        const Clock::time_point start = Clock::now();
-        for (PreparedRoad& road : roads) road.buffer = bufferRoad(road.line, halfWidthFor(options, road.weight));
-        for (const PreparedWater& area : water) tileWater(area, frame, waterTiles);
-        roadBuffering_s = secondsSince(start);
-    };
-    auto arrange = [&](std::size_t loa) {
-        report("LOA " + std::to_string(loa + 1) + ": arrangement");
-        Clock::time_point start = Clock::now();
-        std::vector<Segment2> segments;
-        for (std::uint32_t r : plans[loa].roads)
-            for (std::size_t i = 0; i + 1 < roads[r].line.size(); ++i) segments.push_back({roads[r].line[i], roads[r].line[i + 1]});
-        work[loa].arrangement = RoadArrangement::build(segments, frame);
-        work[loa].seconds.arrangement_s = secondsSince(start);
-        if (loa != 0) return;
-        report("LOA 1: point location");
-        start = Clock::now();
-        work[0].cellOfBuilding = work[0].arrangement->locate(points);
-        work[0].seconds.pointInPolygon_s += secondsSince(start);
-    };
+Buffers bufferRoadsAndWater(Run& run, PreparedInputs& inputs) {
+    run.report("buffering roads");
+    Buffers buffers;
+    const Clock::time_point start = Clock::now();
+    for (PreparedRoad& road : inputs.roads) road.buffer = bufferRoad(road.line, halfWidthFor(run.options, road.weight));
+    for (const PreparedWater& area : inputs.water) tileWater(area, inputs.frame, buffers.waterTiles);
+    buffers.roads_s = secondsSince(start);
+    return buffers;
+}
+
+// The cells of one LOA; LOA1 also locates every building (the coarser LOAs go through the parents).
+void arrange(Run& run, const PreparedInputs& inputs, const LoaPlan& plan, std::size_t loa,
+             const std::vector<Point2>& points, LoaWork& work) {
+    run.report("LOA " + std::to_string(loa + 1) + ": arrangement");
+    Clock::time_point start = Clock::now();
+    std::vector<Segment2> segments;
+    for (std::uint32_t r : plan.roads)
+        for (std::size_t i = 0; i + 1 < inputs.roads[r].line.size(); ++i)
+            segments.push_back({inputs.roads[r].line[i], inputs.roads[r].line[i + 1]});
+    work.arrangement = RoadArrangement::build(segments, inputs.frame);
+    work.seconds.arrangement_s = secondsSince(start);
+    if (loa != 0) return;
+    run.report("LOA 1: point location");
+    start = Clock::now();
+    work.cellOfBuilding = work.arrangement->locate(points);
+    work.seconds.pointInPolygon_s += secondsSince(start);
+}
+
+// The arrangements of all LOAs and, beside them, the road buffers and water tiles.
+Buffers arrangeAndBuffer(Run& run, PreparedInputs& inputs, const std::vector<LoaPlan>& plans, std::vector<LoaWork>& work) {
+    const std::vector<Point2> points = buildingPoints(inputs);
+    Buffers buffers;
     // Order: LOA1 (the largest) first, so the other worker takes the buffering and the smaller LOAs.
-    parallelFor(loaCount + 1, threads, [&](std::size_t task, unsigned) {
-        if (task == 1) bufferAll();
-        else arrange(task == 0 ? 0 : task - 1);
+    parallelFor(plans.size() + 1, run.threads, [&](std::size_t task, unsigned) {
+        if (task == 1) buffers = bufferRoadsAndWater(run, inputs);
+        else {
+            const std::size_t loa = task == 0 ? 0 : task - 1;
+            arrange(run, inputs, plans[loa], loa, points, work[loa]);
+        }
     });
+    return buffers;
+}
 
-    // The roads of LOA i+1 are a subset of those of LOA i, so each cell of LOA i lies in exactly one
-    // cell of LOA i+1: locating one interior point per cell gives that parent, and a building's cell
-    // in LOA i+1 is the parent of its cell in LOA i. That replaces a sweep over all buildings per LOA
-    // by one over the (far fewer) cells.
+// The roads of LOA i+1 are a subset of those of LOA i, so each cell of LOA i lies in exactly one
+// cell of LOA i+1: locating one interior point per cell gives that parent. parentCell[i][c] is the
+// cell of LOA i+1 holding cell c of LOA i, or -1.
+std::vector<std::vector<int>> parentCells(Run& run, std::vector<LoaWork>& work) {
+    const std::size_t loaCount = work.size();
     std::vector<std::vector<int>> parentCell(loaCount);
-    parallelFor(loaCount > 0 ? loaCount - 1 : 0, threads, [&](std::size_t loa, unsigned) {
+    parallelFor(loaCount > 0 ? loaCount - 1 : 0, run.threads, [&](std::size_t loa, unsigned) {
         const Clock::time_point start = Clock::now();
         const std::vector<Polygon>& cells = work[loa].arrangement->cells();
         std::vector<Point2> probes;
@@ -296,7 +191,16 @@ GeneralizedCity generalize(const CityModel& city, const GeneralizationOptions& o
         parentCell[loa] = work[loa + 1].arrangement->locate(probes);
         work[loa + 1].seconds.pointInPolygon_s += secondsSince(start);
     });
-    for (std::size_t loa = 1; loa < loaCount; ++loa) {
+    return parentCell;
+}
+
+// Point-in-polygon for LOA2..n: a building's cell in LOA i+1 is the parent of its cell in LOA i,
+// which replaces a sweep over all buildings per LOA by one over the (far fewer) cells. Returns the
+// parents (for the generalizes-to links).
+std::vector<std::vector<int>> locateInCoarserLoas(Run& run, const PreparedInputs& inputs, std::vector<LoaWork>& work) {
+    std::vector<std::vector<int>> parentCell = parentCells(run, work);
+    const std::size_t buildingCount = inputs.buildings.size();
+    for (std::size_t loa = 1; loa < work.size(); ++loa) {
         const Clock::time_point start = Clock::now();
         std::vector<int>& cellOf = work[loa].cellOfBuilding;
         const std::vector<int>& below = work[loa - 1].cellOfBuilding;
@@ -305,8 +209,8 @@ GeneralizedCity generalize(const CityModel& city, const GeneralizationOptions& o
         std::vector<std::size_t> orphanIndex;
         for (std::size_t b = 0; b < buildingCount; ++b) {
             if (below[b] >= 0) cellOf[b] = parentCell[loa - 1][static_cast<std::size_t>(below[b])];
-            if (cellOf[b] < 0 && buildings[b].valid) {
-                orphans.push_back(points[b]);
+            if (cellOf[b] < 0 && inputs.buildings[b].valid) {
+                orphans.push_back(inputs.buildings[b].point);
                 orphanIndex.push_back(b);
             }
         }
@@ -316,22 +220,32 @@ GeneralizedCity generalize(const CityModel& city, const GeneralizationOptions& o
         }
         work[loa].seconds.pointInPolygon_s += secondsSince(start);
     }
+    return parentCell;
+}
 
-    // --- B: statistics, landmarks, hierarchy ----------------------------------------------------
-    report("landmarks and hierarchy");
-    std::vector<std::vector<CellStats>> stats(loaCount);
-    for (std::size_t loa = 0; loa < loaCount; ++loa) {
+// Files the buildings of each cell (CSR: LoaWork::cellStart, buildingsByCell).
+void groupByCell(LoaWork& w, std::size_t buildingCount) {
+    const std::size_t cellCount = w.arrangement->cells().size();
+    w.cellStart.assign(cellCount + 1, 0);
+    for (std::size_t b = 0; b < buildingCount; ++b)
+        if (w.cellOfBuilding[b] >= 0) ++w.cellStart[static_cast<std::size_t>(w.cellOfBuilding[b]) + 1];
+    for (std::size_t c = 0; c < cellCount; ++c) w.cellStart[c + 1] += w.cellStart[c];
+    w.buildingsByCell.resize(w.cellStart.back());
+    std::vector<std::uint32_t> fill(w.cellStart.begin(), w.cellStart.end() - 1);
+    for (std::size_t b = 0; b < buildingCount; ++b)
+        if (w.cellOfBuilding[b] >= 0)
+            w.buildingsByCell[fill[static_cast<std::size_t>(w.cellOfBuilding[b])]++] = static_cast<std::uint32_t>(b);
+}
+
+// Per LOA and cell: the buildings' count, footprint area, mean height and height variance.
+std::vector<std::vector<CellStats>> cellStatistics(const CityModel& city, const PreparedInputs& inputs,
+                                                   std::vector<LoaWork>& work) {
+    std::vector<std::vector<CellStats>> stats(work.size());
+    for (std::size_t loa = 0; loa < work.size(); ++loa) {
         LoaWork& w = work[loa];
         const Clock::time_point start = Clock::now();
+        groupByCell(w, inputs.buildings.size());
         const std::size_t cellCount = w.arrangement->cells().size();
-        w.cellStart.assign(cellCount + 1, 0);
-        for (std::size_t b = 0; b < buildingCount; ++b)
-            if (w.cellOfBuilding[b] >= 0) ++w.cellStart[static_cast<std::size_t>(w.cellOfBuilding[b]) + 1];
-        for (std::size_t c = 0; c < cellCount; ++c) w.cellStart[c + 1] += w.cellStart[c];
-        w.buildingsByCell.resize(w.cellStart.back());
-        std::vector<std::uint32_t> fill(w.cellStart.begin(), w.cellStart.end() - 1);
-        for (std::size_t b = 0; b < buildingCount; ++b)
-            if (w.cellOfBuilding[b] >= 0) w.buildingsByCell[fill[static_cast<std::size_t>(w.cellOfBuilding[b])]++] = static_cast<std::uint32_t>(b);
         stats[loa].resize(cellCount);
         for (std::size_t c = 0; c < cellCount; ++c) {
             CellStats& s = stats[loa][c];
@@ -339,7 +253,7 @@ GeneralizedCity generalize(const CityModel& city, const GeneralizationOptions& o
             for (std::uint32_t i = w.cellStart[c]; i < w.cellStart[c + 1]; ++i) {
                 const std::uint32_t b = w.buildingsByCell[i];
                 sum += city.buildings[b].height_m;
-                s.footprintArea_m2 += buildings[b].area_m2;
+                s.footprintArea_m2 += inputs.buildings[b].area_m2;
             }
             s.buildingCount = w.cellStart[c + 1] - w.cellStart[c];
             if (s.buildingCount == 0) continue;
@@ -353,241 +267,303 @@ GeneralizedCity generalize(const CityModel& city, const GeneralizationOptions& o
         }
         w.seconds.total_s += secondsSince(start);
     }
+    return stats;
+}
 
-    // Local landmarks of LOA1 (eq. 1); CAD models are the detailed landmarks and always count.
+// Local landmarks of LOA1 (eq. 1): taller than the cell's mean by k standard deviations. CAD
+// models are the detailed landmarks and always count.
+std::vector<std::uint32_t> localLandmarks(const CityModel& city, const GeneralizationOptions& options,
+                                          const PreparedInputs& inputs, const LoaWork& loa1,
+                                          const std::vector<CellStats>& stats) {
     std::vector<std::uint32_t> level0;
-    for (std::size_t b = 0; b < buildingCount; ++b) {
-        if (!buildings[b].valid) continue;
+    for (std::size_t b = 0; b < inputs.buildings.size(); ++b) {
+        if (!inputs.buildings[b].valid) continue;
         bool landmark = city.buildings[b].cadModel >= 0;
-        const int cell = work[0].cellOfBuilding[b];
+        const int cell = loa1.cellOfBuilding[b];
         if (!landmark && cell >= 0) {
-            const CellStats& s = stats[0][static_cast<std::size_t>(cell)];
+            const CellStats& s = stats[static_cast<std::size_t>(cell)];
             landmark = city.buildings[b].height_m > s.meanHeight_m + options.k * std::sqrt(s.heightVariance_m2);
         }
         if (landmark) level0.push_back(static_cast<std::uint32_t>(b));
     }
-    std::vector<Point2> centres(buildingCount, Point2{0.0});
-    for (std::size_t b = 0; b < buildingCount; ++b) centres[b] = buildings[b].centre;
-    const IndexLess salience = strictSalience(city.buildings, options.lessSalient);
-    result.hierarchy = buildLandmarkHierarchy(level0, centres, salience);
+    return level0;
+}
 
-    for (std::size_t loa = 0; loa < loaCount; ++loa) {
+std::vector<Point2> buildingCentres(const PreparedInputs& inputs) {
+    std::vector<Point2> centres(inputs.buildings.size(), Point2{0.0});
+    for (std::size_t b = 0; b < inputs.buildings.size(); ++b) centres[b] = inputs.buildings[b].centre;
+    return centres;
+}
+
+// §4.3: LOA i shows level i - 1 of the hierarchy (its top level beyond).
+void assignLandmarks(const LandmarkHierarchy& hierarchy, std::size_t buildingCount, std::vector<LoaWork>& work) {
+    for (std::size_t loa = 0; loa < work.size(); ++loa) {
         LoaWork& w = work[loa];
-        if (!result.hierarchy.levels.empty())
-            w.landmarks = result.hierarchy.levels[std::min(loa, result.hierarchy.levels.size() - 1)];
+        if (!hierarchy.levels.empty()) w.landmarks = hierarchy.levels[std::min(loa, hierarchy.levels.size() - 1)];
         w.isLandmark.assign(buildingCount, 0);
         for (std::uint32_t b : w.landmarks) w.isLandmark[b] = 1;
     }
+}
 
-    // --- C: blocks ---------------------------------------------------------------------------
-    const geometry::GridCells gridCells = geometry::GridCells::covering(frame, kGridCell_m);
-    std::vector<ObstacleChunk> chunks;
-    for (const PreparedRoad& road : roads)
-        for (const ClipperLib::Paths& chunk : road.buffer.chunks) chunks.push_back({&chunk, road.weight, boundsOf(chunk)});
-    for (const ClipperLib::Paths& tile : waterTiles) chunks.push_back({&tile, std::numeric_limits<int>::max(), boundsOf(tile)});
+// The road buffer chunks and water tiles in one grid (each chunk knows its road's weight, so every
+// LOA takes only its own roads from it), and per LOA its landmarks' footprints in another.
+Obstacles indexObstacles(const PreparedInputs& inputs, const Buffers& buffers, const std::vector<LoaWork>& work) {
+    const geometry::GridCells gridCells = geometry::GridCells::covering(inputs.frame, kGridCell_m);
+    Obstacles obstacles;
+    for (const PreparedRoad& road : inputs.roads)
+        for (const ClipperLib::Paths& chunk : road.buffer.chunks)
+            obstacles.chunks.push_back({&chunk, road.weight, boundsOf(chunk)});
+    for (const ClipperLib::Paths& tile : buffers.waterTiles)
+        obstacles.chunks.push_back({&tile, std::numeric_limits<int>::max(), boundsOf(tile)});
     std::vector<Box2> chunkBoxes;
-    chunkBoxes.reserve(chunks.size());
-    for (const ObstacleChunk& chunk : chunks) chunkBoxes.push_back(chunk.box);
-    const geometry::UniformGrid roadGrid(gridCells, chunkBoxes);
-    std::vector<geometry::UniformGrid> landmarkGrids;
-    for (std::size_t loa = 0; loa < loaCount; ++loa) {
-        std::vector<Box2> landmarkBoxes(buildingCount);  // empty (not filed) but for this LOA's landmarks
-        for (std::uint32_t b : work[loa].landmarks) landmarkBoxes[b] = buildings[b].box;
-        landmarkGrids.emplace_back(gridCells, landmarkBoxes);
+    chunkBoxes.reserve(obstacles.chunks.size());
+    for (const ObstacleChunk& chunk : obstacles.chunks) chunkBoxes.push_back(chunk.box);
+    obstacles.chunkGrid = geometry::UniformGrid(gridCells, chunkBoxes);
+    for (const LoaWork& w : work) {
+        std::vector<Box2> landmarkBoxes(inputs.buildings.size());  // empty (not filed) but for this LOA's landmarks
+        for (std::uint32_t b : w.landmarks) landmarkBoxes[b] = inputs.buildings[b].box;
+        obstacles.landmarkGrids.emplace_back(gridCells, landmarkBoxes);
     }
+    return obstacles;
+}
 
-    const BlockParameters blockParameters{options.minCoverage, options.builtUpRadius_m, options.sliverWidth_m,
-                                          options.minBlockArea_m2, options.simplifyTolerance_m};
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> cellTasks;  // (LOA, cell)
-    for (std::size_t loa = 0; loa < loaCount; ++loa) {
-        report("LOA " + std::to_string(loa + 1) + ": blocks");
-        work[loa].cellBlocks.resize(work[loa].arrangement->cells().size());
-        for (std::uint32_t c = 0; c < work[loa].cellBlocks.size(); ++c) cellTasks.emplace_back(static_cast<std::uint32_t>(loa), c);
+// Per worker, reused from cell to cell.
+struct BlockScratch {
+    std::vector<std::uint32_t> items;
+    std::vector<const ClipperLib::Paths*> obstacles;
+    std::vector<CellBuilding> cellBuildings;
+};
+
+// The blocks of one cell (core/blocks.h: Boolean operations, sparse cells, slivers). The cell's
+// ordinary buildings go in in cell order; assembleLoa() walks them in the same order.
+CellBlocks blocksOfCell(const CityModel& city, const GeneralizationOptions& options, const PreparedInputs& inputs,
+                        const LoaPlan& plan, const Obstacles& obstacles, std::size_t loa, const LoaWork& w,
+                        std::uint32_t cell, BlockScratch& s) {
+    s.cellBuildings.clear();
+    for (std::uint32_t i = w.cellStart[cell]; i < w.cellStart[cell + 1]; ++i) {
+        const std::uint32_t b = w.buildingsByCell[i];
+        if (w.isLandmark[b]) continue;
+        const PreparedBuilding& building = inputs.buildings[b];
+        s.cellBuildings.push_back({&building.paths, building.point, building.area_m2, city.buildings[b].height_m});
     }
-    // Largest cells first: a few cells of thousands of buildings dominate, and handed out last they
-    // would leave one worker finishing alone.
+    if (s.cellBuildings.empty()) return {};  // a cell without ordinary buildings has no block
+    const Polygon& polygon = w.arrangement->cells()[cell];
+    const Box2 box = boundsOf(polygon.outer);
+    s.obstacles.clear();
+    obstacles.chunkGrid.query(box, s.items);
+    for (std::uint32_t i : s.items)
+        if (obstacles.chunks[i].weight >= plan.minRoadWeight && obstacles.chunks[i].box.overlaps(box))
+            s.obstacles.push_back(obstacles.chunks[i].paths);
+    obstacles.landmarkGrids[loa].query(box, s.items);
+    for (std::uint32_t b : s.items)
+        if (inputs.buildings[b].box.overlaps(box)) s.obstacles.push_back(&inputs.buildings[b].paths);
+    BlockParameters parameters{options.minCoverage, options.builtUpRadius_m, options.sliverWidth_m,
+                               options.minBlockArea_m2, options.simplifyTolerance_m};
+    parameters.simplifyTolerance_m *= static_cast<double>(loa + 1);  // LOA n is seen from n times higher
+    return buildCellBlocks(toOrientedClipperPaths(polygon), s.obstacles, s.cellBuildings, parameters);
+}
+
+// The blocks of every (LOA, cell), largest cells first.
+void buildBlocks(Run& run, const PreparedInputs& inputs, const std::vector<LoaPlan>& plans, const Obstacles& obstacles,
+                 std::vector<LoaWork>& work) {
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> cellTasks;  // (LOA, cell)
+    for (std::size_t loa = 0; loa < work.size(); ++loa) {
+        run.report("LOA " + std::to_string(loa + 1) + ": blocks");
+        work[loa].cellBlocks.resize(work[loa].arrangement->cells().size());
+        for (std::uint32_t c = 0; c < work[loa].cellBlocks.size(); ++c)
+            cellTasks.emplace_back(static_cast<std::uint32_t>(loa), c);
+    }
+    // A few cells of thousands of buildings dominate, and handed out last they would leave one
+    // worker finishing alone.
     const auto cellSize = [&](const std::pair<std::uint32_t, std::uint32_t>& task) {
         const LoaWork& w = work[task.first];
         return w.cellStart[task.second + 1] - w.cellStart[task.second];
     };
-    std::stable_sort(cellTasks.begin(), cellTasks.end(),
-                     [&](const auto& a, const auto& b) { return cellSize(a) > cellSize(b); });
-    struct Scratch {
-        std::vector<std::uint32_t> items;
-        std::vector<const ClipperLib::Paths*> obstacles;
-        std::vector<CellBuilding> cellBuildings;
-    };
-    std::vector<Scratch> scratch(threads);
-    parallelFor(cellTasks.size(), threads, [&](std::size_t task, unsigned worker) {
+    std::stable_sort(cellTasks.begin(), cellTasks.end(), [&](const auto& a, const auto& b) { return cellSize(a) > cellSize(b); });
+    std::vector<BlockScratch> scratch(run.threads);
+    parallelFor(cellTasks.size(), run.threads, [&](std::size_t task, unsigned worker) {
         const auto [loa, cell] = cellTasks[task];
-        const LoaWork& w = work[loa];
-        Scratch& s = scratch[worker];
-        s.cellBuildings.clear();
-        for (std::uint32_t i = w.cellStart[cell]; i < w.cellStart[cell + 1]; ++i) {
-            const std::uint32_t b = w.buildingsByCell[i];
-            if (w.isLandmark[b]) continue;
-            s.cellBuildings.push_back({&buildings[b].paths, buildings[b].point, buildings[b].area_m2, city.buildings[b].height_m});
-        }
-        if (s.cellBuildings.empty()) return;  // a cell without ordinary buildings has no block
-        const Polygon& polygon = w.arrangement->cells()[cell];
-        const Box2 box = boundsOf(polygon.outer);
-        s.obstacles.clear();
-        roadGrid.query(box, s.items);
-        for (std::uint32_t i : s.items)
-            if (chunks[i].weight >= plans[loa].minRoadWeight && chunks[i].box.overlaps(box))
-                s.obstacles.push_back(chunks[i].paths);
-        landmarkGrids[loa].query(box, s.items);
-        for (std::uint32_t b : s.items)
-            if (buildings[b].box.overlaps(box)) s.obstacles.push_back(&buildings[b].paths);
-        BlockParameters parameters = blockParameters;
-        parameters.simplifyTolerance_m *= static_cast<double>(loa + 1);  // LOA n is seen from n times higher
-        work[loa].cellBlocks[cell] = buildCellBlocks(toOrientedClipperPaths(polygon), s.obstacles, s.cellBuildings, parameters);
-        // pieceOfBuilding refers to s.cellBuildings, which is rebuilt in phase D in the same order.
+        work[loa].cellBlocks[cell] =
+            blocksOfCell(run.city, run.options, inputs, plans[loa], obstacles, loa, work[loa], cell, scratch[worker]);
     });
+}
 
-    // --- D: assemble, ids, generalizes-to -------------------------------------------------------
-    report("assembling LOAs");
-    // Each LOA takes a contiguous id range, known before any is assembled, so the LOAs are assembled
-    // side by side: most of the work is copying polygons.
-    std::vector<FeatureId> firstIdOfLoa(loaCount + 1, firstId);
-    for (std::size_t loa = 0; loa < loaCount; ++loa) {
-        std::size_t ids = work[loa].arrangement->cells().size() + water.size();
+// Each LOA takes a contiguous id range after the buildings', known before any is assembled, so the
+// LOAs are assembled side by side. firstIdOfLoa[loaCount] is the next free id.
+std::vector<FeatureId> idRanges(const PreparedInputs& inputs, const std::vector<LoaPlan>& plans,
+                                const std::vector<LoaWork>& work) {
+    std::vector<FeatureId> firstIdOfLoa(work.size() + 1, static_cast<FeatureId>(inputs.buildings.size()));
+    for (std::size_t loa = 0; loa < work.size(); ++loa) {
+        std::size_t ids = work[loa].arrangement->cells().size() + inputs.water.size();
         for (const CellBlocks& blocks : work[loa].cellBlocks) ids += blocks.pieces.size();
-        for (std::uint32_t r : plans[loa].roads) ids += roads[r].buffer.area.outer.empty() ? 0 : 1;
+        for (std::uint32_t r : plans[loa].roads) ids += inputs.roads[r].buffer.area.outer.empty() ? 0 : 1;
         firstIdOfLoa[loa + 1] = firstIdOfLoa[loa] + static_cast<FeatureId>(ids);
     }
-    result.loas.resize(loaCount);
-    std::vector<std::vector<Warning>> loaWarnings(loaCount);
-    parallelFor(loaCount, threads, [&](std::size_t loa, unsigned) {
-        LoaWork& w = work[loa];
-        Loa& out = result.loas[loa];
-        std::vector<Warning>& warnings = loaWarnings[loa];
-        FeatureId nextId = firstIdOfLoa[loa];
-        const Clock::time_point start = Clock::now();
-        out.level = static_cast<int>(loa) + 1;
-        out.minRoadWeight = plans[loa].minRoadWeight;
-        out.streets = plans[loa].roads.size();
-        out.landmarks = w.landmarks;
-        const std::vector<Polygon>& cellPolygons = w.arrangement->cells();
-        out.cells.resize(cellPolygons.size());
-        for (std::size_t c = 0; c < cellPolygons.size(); ++c) {
-            out.cells[c].id = nextId++;
-            out.cells[c].polygon = cellPolygons[c];
-            out.cells[c].stats = stats[loa][c];
-        }
-        out.buildingGeneralizesTo.assign(buildingCount, kNoFeature);
-        for (std::uint32_t b : w.landmarks) out.buildingGeneralizesTo[b] = b;
-        w.blockStart.assign(cellPolygons.size() + 1, 0);
-        double footprintInBlocks_m2 = 0.0;
-        double blockArea_m2 = 0.0;
-        for (std::size_t c = 0; c < cellPolygons.size(); ++c) {
-            CellBlocks& blocks = w.cellBlocks[c];
-            w.blockStart[c] = static_cast<std::uint32_t>(out.blocks.size());
-            out.slivers += blocks.slivers;
-            out.shrunkCells += blocks.shrunk ? 1 : 0;
-            w.seconds.buffering_s += blocks.buffering_s;
-            w.seconds.booleanOps_s += blocks.booleanOps_s;
-            w.seconds.pointInPolygon_s += blocks.pointInPolygon_s;
-            const FeatureId firstBlockId = nextId;
-            for (BlockPiece& piece : blocks.pieces) {
-                Block block;
-                block.id = nextId++;
-                block.cell = out.cells[c].id;
-                block.polygon = std::move(piece.polygon);
-                block.height_m = piece.height_m;
-                block.coverage = piece.area_m2 > 0.0 ? piece.footprintArea_m2 / piece.area_m2 : 0.0;
-                block.buildingCount = piece.buildingCount;
-                footprintInBlocks_m2 += piece.footprintArea_m2;
-                blockArea_m2 += piece.area_m2;
-                out.blocks.push_back(std::move(block));
-            }
-            std::size_t ordinary = 0;  // the same order buildCellBlocks saw the cell's buildings in
-            for (std::uint32_t i = w.cellStart[c]; i < w.cellStart[c + 1]; ++i) {
-                const std::uint32_t b = w.buildingsByCell[i];
-                if (w.isLandmark[b]) continue;
-                const int piece = ordinary < blocks.pieceOfBuilding.size() ? blocks.pieceOfBuilding[ordinary] : -1;
-                ++ordinary;
-                if (piece >= 0) out.buildingGeneralizesTo[b] = firstBlockId + static_cast<FeatureId>(piece);
-                else warnings.push_back({kSource, city.buildings[b].sourceId, "building not in any block"});
-            }
-        }
-        w.blockStart[cellPolygons.size()] = static_cast<std::uint32_t>(out.blocks.size());
-        for (std::size_t b = 0; b < buildingCount; ++b)
-            if (buildings[b].valid && w.cellOfBuilding[b] < 0 && !w.isLandmark[b])
-                warnings.push_back({kSource, city.buildings[b].sourceId, "building not in any cell"});
-        out.coverage = blockArea_m2 > 0.0 ? footprintInBlocks_m2 / blockArea_m2 : 0.0;
-        for (std::uint32_t r : plans[loa].roads) {
-            if (roads[r].buffer.area.outer.empty()) continue;
-            out.roads.push_back({nextId++, FeatureKind::Road, roads[r].buffer.area, roads[r].weight});
-        }
-        for (const PreparedWater& area : water)
-            out.water.push_back({nextId++, FeatureKind::Water, city.water[area.water].area, 0});
-        w.seconds.total_s += secondsSince(start);
+    return firstIdOfLoa;
+}
+
+// The blocks of cell c into out.blocks, and each of the cell's ordinary buildings' link to its block.
+// Adds the pieces' footprint and block areas to the sums.
+void assembleCellBlocks(const CityModel& city, std::size_t c, LoaWork& w, Loa& out, FeatureId& nextId,
+                        std::vector<Warning>& warnings, double& footprintInBlocks_m2, double& blockArea_m2) {
+    CellBlocks& blocks = w.cellBlocks[c];
+    w.blockStart[c] = static_cast<std::uint32_t>(out.blocks.size());
+    out.slivers += blocks.slivers;
+    out.shrunkCells += blocks.shrunk ? 1 : 0;
+    w.seconds.buffering_s += blocks.buffering_s;
+    w.seconds.booleanOps_s += blocks.booleanOps_s;
+    w.seconds.pointInPolygon_s += blocks.pointInPolygon_s;
+    const FeatureId firstBlockId = nextId;
+    for (BlockPiece& piece : blocks.pieces) {
+        Block block;
+        block.id = nextId++;
+        block.cell = out.cells[c].id;
+        block.polygon = std::move(piece.polygon);
+        block.height_m = piece.height_m;
+        block.coverage = piece.area_m2 > 0.0 ? piece.footprintArea_m2 / piece.area_m2 : 0.0;
+        block.buildingCount = piece.buildingCount;
+        footprintInBlocks_m2 += piece.footprintArea_m2;
+        blockArea_m2 += piece.area_m2;
+        out.blocks.push_back(std::move(block));
+    }
+    std::size_t ordinary = 0;  // the same order buildCellBlocks saw the cell's buildings in
+    for (std::uint32_t i = w.cellStart[c]; i < w.cellStart[c + 1]; ++i) {
+        const std::uint32_t b = w.buildingsByCell[i];
+        if (w.isLandmark[b]) continue;
+        const int piece = ordinary < blocks.pieceOfBuilding.size() ? blocks.pieceOfBuilding[ordinary] : -1;
+        ++ordinary;
+        if (piece >= 0) out.buildingGeneralizesTo[b] = firstBlockId + static_cast<FeatureId>(piece);
+        else warnings.push_back({kSource, city.buildings[b].sourceId, "building not in any block"});
+    }
+}
+
+// One LOA's features with ids from nextId on: cells, blocks, roads, water.
+void assembleLoa(const CityModel& city, const PreparedInputs& inputs, const LoaPlan& plan,
+                 const std::vector<CellStats>& stats, std::size_t loa, FeatureId nextId, LoaWork& w, Loa& out,
+                 std::vector<Warning>& warnings) {
+    const Clock::time_point start = Clock::now();
+    const std::size_t buildingCount = inputs.buildings.size();
+    out.level = static_cast<int>(loa) + 1;
+    out.minRoadWeight = plan.minRoadWeight;
+    out.streets = plan.roads.size();
+    out.landmarks = w.landmarks;
+    const std::vector<Polygon>& cellPolygons = w.arrangement->cells();
+    out.cells.resize(cellPolygons.size());
+    for (std::size_t c = 0; c < cellPolygons.size(); ++c) {
+        out.cells[c].id = nextId++;
+        out.cells[c].polygon = cellPolygons[c];
+        out.cells[c].stats = stats[c];
+    }
+    out.buildingGeneralizesTo.assign(buildingCount, kNoFeature);
+    for (std::uint32_t b : w.landmarks) out.buildingGeneralizesTo[b] = b;
+    w.blockStart.assign(cellPolygons.size() + 1, 0);
+    double footprintInBlocks_m2 = 0.0;
+    double blockArea_m2 = 0.0;
+    for (std::size_t c = 0; c < cellPolygons.size(); ++c)
+        assembleCellBlocks(city, c, w, out, nextId, warnings, footprintInBlocks_m2, blockArea_m2);
+    w.blockStart[cellPolygons.size()] = static_cast<std::uint32_t>(out.blocks.size());
+    for (std::size_t b = 0; b < buildingCount; ++b)
+        if (inputs.buildings[b].valid && w.cellOfBuilding[b] < 0 && !w.isLandmark[b])
+            warnings.push_back({kSource, city.buildings[b].sourceId, "building not in any cell"});
+    out.coverage = blockArea_m2 > 0.0 ? footprintInBlocks_m2 / blockArea_m2 : 0.0;
+    for (std::uint32_t r : plan.roads) {
+        if (inputs.roads[r].buffer.area.outer.empty()) continue;
+        out.roads.push_back({nextId++, FeatureKind::Road, inputs.roads[r].buffer.area, inputs.roads[r].weight});
+    }
+    for (const PreparedWater& area : inputs.water)
+        out.water.push_back({nextId++, FeatureKind::Water, city.water[area.water].area, 0});
+    w.seconds.total_s += secondsSince(start);
+}
+
+// Every LOA's features, side by side; warnings in LOA order. Returns the next free id.
+FeatureId assembleLoas(Run& run, const PreparedInputs& inputs, const std::vector<LoaPlan>& plans,
+                       const std::vector<std::vector<CellStats>>& stats, std::vector<LoaWork>& work,
+                       GeneralizedCity& result) {
+    run.report("assembling LOAs");
+    const std::vector<FeatureId> firstIdOfLoa = idRanges(inputs, plans, work);
+    result.loas.resize(work.size());
+    std::vector<std::vector<Warning>> loaWarnings(work.size());
+    parallelFor(work.size(), run.threads, [&](std::size_t loa, unsigned) {
+        assembleLoa(run.city, inputs, plans[loa], stats[loa], loa, firstIdOfLoa[loa], work[loa], result.loas[loa],
+                    loaWarnings[loa]);
     });
     for (const std::vector<Warning>& warnings : loaWarnings)
         result.warnings.insert(result.warnings.end(), warnings.begin(), warnings.end());
-    const FeatureId nextId = firstIdOfLoa[loaCount];
-    work[0].seconds.buffering_s += roadBuffering_s;  // the shared road buffers serve every LOA; LOA1 made them
-    result.nextFeatureId = nextId;
+    return firstIdOfLoa[work.size()];
+}
 
-    // generalizes-to: cells by their parent; blocks by locating an interior point in the next LOA.
-    parallelFor(loaCount > 0 ? loaCount - 1 : 0, threads, [&](std::size_t loa, unsigned) {
+// Generalizes-to from LOA `loa` into the next: a cell to its parent; a block to the next LOA's block
+// holding an interior point of it, else to the largest block of the cell holding that point.
+void linkToNextLoa(const std::vector<int>& parentCell, const LoaWork& nextWork, const Loa& next, Loa& out) {
+    for (std::size_t c = 0; c < out.cells.size(); ++c)
+        if (parentCell[c] >= 0) out.cells[c].generalizesTo = next.cells[static_cast<std::size_t>(parentCell[c])].id;
+    std::vector<Point2> probes;
+    probes.reserve(out.blocks.size());
+    for (const Block& block : out.blocks)
+        probes.push_back(interiorPointOf(block.polygon).value_or(Point2{std::numeric_limits<double>::quiet_NaN()}));
+    const std::vector<int> located = nextWork.arrangement->locate(probes);
+    // Per next-LOA block its box (a cheap reject before the point-in-polygon test), and per next-LOA
+    // cell its largest block (the fallback target).
+    std::vector<Box2> nextBoxes;
+    nextBoxes.reserve(next.blocks.size());
+    for (const Block& block : next.blocks) nextBoxes.push_back(boundsOf(block.polygon.outer));
+    std::vector<FeatureId> largestOfCell(next.cells.size(), kNoFeature);
+    for (std::size_t c = 0; c < next.cells.size(); ++c) {
+        double largest = -1.0;
+        for (std::uint32_t j = nextWork.blockStart[c]; j < nextWork.blockStart[c + 1]; ++j)
+            if (const double area = area_m2(next.blocks[j].polygon); area > largest) {
+                largest = area;
+                largestOfCell[c] = next.blocks[j].id;
+            }
+    }
+    for (std::size_t i = 0; i < out.blocks.size(); ++i) {
+        const int cell = located[i];
+        if (cell < 0) continue;
+        const std::uint32_t first = nextWork.blockStart[static_cast<std::size_t>(cell)];
+        const std::uint32_t last = nextWork.blockStart[static_cast<std::size_t>(cell) + 1];
+        const ClipperLib::IntPoint probe = toClipper(probes[i]);
+        FeatureId target = kNoFeature;
+        for (std::uint32_t j = first; j < last && target == kNoFeature; ++j)
+            if (nextBoxes[j].contains(probes[i]) && pointInPaths(probe, toOrientedClipperPaths(next.blocks[j].polygon)) != 0)
+                target = next.blocks[j].id;
+        if (target == kNoFeature && largestOfCell[static_cast<std::size_t>(cell)] != kNoFeature)
+            target = largestOfCell[static_cast<std::size_t>(cell)];
+        out.blocks[i].generalizesTo = target;
+    }
+}
+
+void linkGeneralizesTo(Run& run, const std::vector<std::vector<int>>& parentCell, std::vector<LoaWork>& work,
+                       GeneralizedCity& result) {
+    const std::size_t loaCount = work.size();
+    parallelFor(loaCount > 0 ? loaCount - 1 : 0, run.threads, [&](std::size_t loa, unsigned) {
         const Clock::time_point start = Clock::now();
-        Loa& out = result.loas[loa];
-        const Loa& next = result.loas[loa + 1];
-        const LoaWork& nextWork = work[loa + 1];
-        for (std::size_t c = 0; c < out.cells.size(); ++c)
-            if (parentCell[loa][c] >= 0) out.cells[c].generalizesTo = next.cells[static_cast<std::size_t>(parentCell[loa][c])].id;
-        std::vector<Point2> probes;
-        probes.reserve(out.blocks.size());
-        for (const Block& block : out.blocks)
-            probes.push_back(interiorPointOf(block.polygon).value_or(Point2{std::numeric_limits<double>::quiet_NaN()}));
-        const std::vector<int> located = nextWork.arrangement->locate(probes);
-        // Per next-LOA block its box (a cheap reject before the point-in-polygon test), and per
-        // next-LOA cell its largest block (the fallback target).
-        std::vector<Box2> nextBoxes;
-        nextBoxes.reserve(next.blocks.size());
-        for (const Block& block : next.blocks) nextBoxes.push_back(boundsOf(block.polygon.outer));
-        std::vector<FeatureId> largestOfCell(next.cells.size(), kNoFeature);
-        for (std::size_t c = 0; c < next.cells.size(); ++c) {
-            double largest = -1.0;
-            for (std::uint32_t j = nextWork.blockStart[c]; j < nextWork.blockStart[c + 1]; ++j)
-                if (const double area = area_m2(next.blocks[j].polygon); area > largest) {
-                    largest = area;
-                    largestOfCell[c] = next.blocks[j].id;
-                }
-        }
-        for (std::size_t i = 0; i < out.blocks.size(); ++i) {
-            const int cell = located[i];
-            if (cell < 0) continue;
-            const std::uint32_t first = nextWork.blockStart[static_cast<std::size_t>(cell)];
-            const std::uint32_t last = nextWork.blockStart[static_cast<std::size_t>(cell) + 1];
-            const ClipperLib::IntPoint probe = toClipper(probes[i]);
-            FeatureId target = kNoFeature;
-            for (std::uint32_t j = first; j < last && target == kNoFeature; ++j)
-                if (nextBoxes[j].overlaps(Box2{probes[i], probes[i]}) && pointInPaths(probe, toOrientedClipperPaths(next.blocks[j].polygon)) != 0)
-                    target = next.blocks[j].id;
-            if (target == kNoFeature && largestOfCell[static_cast<std::size_t>(cell)] != kNoFeature)
-                target = largestOfCell[static_cast<std::size_t>(cell)];
-            out.blocks[i].generalizesTo = target;
-        }
+        linkToNextLoa(parentCell[loa], work[loa + 1], result.loas[loa + 1], result.loas[loa]);
         work[loa].seconds.pointInPolygon_s += secondsSince(start);
     });
+}
 
-    for (std::size_t loa = 0; loa < loaCount; ++loa) {
+// Each LOA's stage times, with the total over all of them.
+void reportTimings(std::vector<LoaWork>& work, GeneralizedCity& result) {
+    for (std::size_t loa = 0; loa < work.size(); ++loa) {
         LoaTimings& t = work[loa].seconds;
         t.total_s += t.arrangement_s + t.pointInPolygon_s + t.buffering_s + t.booleanOps_s;
         result.loas[loa].seconds = t;
     }
+}
 
-    // --- dynamic landmarks (seed §5.1) ------------------------------------------------------------
+// §5.1: the landmarks that stay visible over a distance range of their own.
+std::vector<DynamicLandmark> dynamicLandmarks(const CityModel& city, const GeneralizationOptions& options,
+                                              const PreparedInputs& inputs, const std::vector<Point2>& centres,
+                                              const LandmarkHierarchy& hierarchy) {
+    const Box2& frame = inputs.frame;
     const double frameDiagonal_m = frame.empty() ? 0.0 : std::hypot(frame.max.x - frame.min.x, frame.max.y - frame.min.y);
-    for (const DynamicPick& pick : pickDynamicLandmarks(result.hierarchy, centres, options.maxDynamicLandmarks)) {
+    std::vector<DynamicLandmark> landmarks;
+    for (const DynamicPick& pick : pickDynamicLandmarks(hierarchy, centres, options.maxDynamicLandmarks)) {
         const Building& building = city.buildings[pick.building];
         DynamicLandmark landmark;
         landmark.building = pick.building;
         landmark.id = pick.building;
-        landmark.centre = buildings[pick.building].centre;
+        landmark.centre = inputs.buildings[pick.building].centre;
         landmark.baseZ_m = building.baseZ_m;
         landmark.height_m = building.height_m;
         for (const Point2& vertex : building.footprint.outer)
@@ -596,8 +572,44 @@ GeneralizedCity generalize(const CityModel& city, const GeneralizationOptions& o
         landmark.dEnd_m = pick.dEnd_m > 0.0 ? pick.dEnd_m : frameDiagonal_m;
         landmark.dStart_m = std::min(options.dStart_m, landmark.dEnd_m / kMinEndToStartRatio);
         landmark.topLevel = pick.topLevel;
-        result.dynamicLandmarks.push_back(landmark);
+        landmarks.push_back(landmark);
     }
+    return landmarks;
+}
+
+}  // namespace
+
+GeneralizedCity generalize(const CityModel& city, const GeneralizationOptions& options, const ProgressSink& progress) {
+    Run run(city, options, progress);
+    GeneralizedCity result;
+    run.report("preparing buildings");
+    PreparedInputs inputs = prepareInputs(city, run.threads, result.warnings);
+    const std::vector<LoaPlan> plans = planLoas(inputs.roads, options.loas);
+    std::vector<LoaWork> work(plans.size());
+
+    // §4.2: cells of the road network per LOA, and where the buildings lie in them.
+    const Buffers buffers = arrangeAndBuffer(run, inputs, plans, work);
+    const std::vector<std::vector<int>> parentCell = locateInCoarserLoas(run, inputs, work);
+
+    // §4.2 eq. 1 and §4.3: local landmarks, their hierarchy, each LOA's level of it.
+    run.report("landmarks and hierarchy");
+    const std::vector<std::vector<CellStats>> stats = cellStatistics(city, inputs, work);
+    const std::vector<Point2> centres = buildingCentres(inputs);
+    result.hierarchy = buildLandmarkHierarchy(localLandmarks(city, options, inputs, work[0], stats[0]), centres,
+                                              strictSalience(city.buildings, options.lessSalient));
+    assignLandmarks(result.hierarchy, inputs.buildings.size(), work);
+
+    // §4.2: blocks, each cell minus the buffered roads, water and landmarks, sparse cells shrunk,
+    // slivers removed.
+    buildBlocks(run, inputs, plans, indexObstacles(inputs, buffers, work), work);
+
+    // Fig. 4: ids, and the generalizes-to links between the LOAs.
+    result.nextFeatureId = assembleLoas(run, inputs, plans, stats, work, result);
+    work[0].seconds.buffering_s += buffers.roads_s;  // the shared road buffers serve every LOA; LOA1 made them
+    linkGeneralizesTo(run, parentCell, work, result);
+    reportTimings(work, result);
+
+    result.dynamicLandmarks = dynamicLandmarks(city, options, inputs, centres, result.hierarchy);
     return result;
 }
 
