@@ -7,6 +7,8 @@ cw_add_module(generalization
     src/ClipperConvert.cpp
     src/polygon.cpp
     src/FootprintNeighbours.cpp
+    # --- geometry kernel: boxes, predicates, the uniform grid (header-only but the exact fallback) ---
+    src/geometry/predicates.cpp
     # --- import (helper: import) ---
     src/import/importInputs.cpp
     src/import/OsmReader.cpp
@@ -29,6 +31,7 @@ cw_add_module(generalization
     src/synthetic/assignHeights.cpp
     # --- generalization core (helper: core) ---
     src/core/generalize.cpp
+    src/core/prepareInputs.cpp
     src/core/RoadArrangement.cpp
     src/core/blocks.cpp
     src/core/hierarchy.cpp

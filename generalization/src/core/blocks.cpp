@@ -1,6 +1,8 @@
 #include "core/blocks.h"
 
 #include "ClipperConvert.h"
+#include "geometry/UniformGrid.h"
+#include "geometry/convexHull.h"
 
 #include <algorithm>
 #include <chrono>
@@ -27,21 +29,18 @@ ClipperLib::Path linePath(const std::vector<Point2>& line, std::size_t first, st
     return path;
 }
 
-ClipperLib::Paths offsetOpen(const ClipperLib::Path& path, double halfWidth_m) {
-    ClipperLib::ClipperOffset offset(2.0, kArcTolerance_m * kClipperUnitsPerMetre);
-    offset.AddPath(path, ClipperLib::jtRound, ClipperLib::etOpenRound);
+// Clipper's offset with our arc tolerance and miter limit 2: round joins and ends buffer a road
+// line, mitred joins of closed paths erode and dilate blocks keeping right-angled corners square.
+ClipperLib::Paths offset(const ClipperLib::Paths& paths, ClipperLib::JoinType join, ClipperLib::EndType end, double delta_m) {
+    ClipperLib::ClipperOffset clipperOffset(2.0, kArcTolerance_m * kClipperUnitsPerMetre);
+    clipperOffset.AddPaths(paths, join, end);
     ClipperLib::Paths result;
-    offset.Execute(result, halfWidth_m * kClipperUnitsPerMetre);
+    clipperOffset.Execute(result, delta_m * kClipperUnitsPerMetre);
     return result;
 }
 
-// Mitred offset of closed paths: erosion/dilation that keeps right-angled block corners square.
 ClipperLib::Paths offsetClosed(const ClipperLib::Paths& paths, double delta_m) {
-    ClipperLib::ClipperOffset offset(2.0, kArcTolerance_m * kClipperUnitsPerMetre);
-    offset.AddPaths(paths, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
-    ClipperLib::Paths result;
-    offset.Execute(result, delta_m * kClipperUnitsPerMetre);
-    return result;
+    return offset(paths, ClipperLib::jtMiter, ClipperLib::etClosedPolygon, delta_m);
 }
 
 }  // namespace
@@ -88,32 +87,21 @@ ClipperLib::Paths boolean(ClipperLib::ClipType type, const ClipperLib::Paths& su
 // Footprints per tile above which the closing runs tile by tile (see builtUpArea()).
 constexpr std::size_t kBuildingsPerClosingTile = 300;
 
-// The convex hull of a footprint's outer rings (Andrew's monotone chain), counter-clockwise.
+// The convex hull of a footprint's outer rings, counter-clockwise.
 ClipperLib::Path convexHull(const ClipperLib::Paths& footprint) {
     ClipperLib::Path points;
     for (const ClipperLib::Path& ring : footprint)
         if (ClipperLib::Orientation(ring)) points.insert(points.end(), ring.begin(), ring.end());
-    std::sort(points.begin(), points.end(), [](const ClipperLib::IntPoint& a, const ClipperLib::IntPoint& b) {
+    const auto less = [](const ClipperLib::IntPoint& a, const ClipperLib::IntPoint& b) {
         return a.X < b.X || (a.X == b.X && a.Y < b.Y);
-    });
-    points.erase(std::unique(points.begin(), points.end()), points.end());
-    if (points.size() < 3) return points;
-    const auto cross = [](const ClipperLib::IntPoint& o, const ClipperLib::IntPoint& a, const ClipperLib::IntPoint& b) {
+    };
+    // Differences of Clipper's integers are exact; their products in doubles are what
+    // geometry::orientation() computes for points in metres.
+    const auto orientation = [](const ClipperLib::IntPoint& o, const ClipperLib::IntPoint& a, const ClipperLib::IntPoint& b) {
         return static_cast<double>(a.X - o.X) * static_cast<double>(b.Y - o.Y) -
                static_cast<double>(a.Y - o.Y) * static_cast<double>(b.X - o.X);
     };
-    ClipperLib::Path hull(2 * points.size());
-    std::size_t k = 0;
-    for (std::size_t i = 0; i < points.size(); ++i) {
-        while (k >= 2 && cross(hull[k - 2], hull[k - 1], points[i]) <= 0.0) --k;
-        hull[k++] = points[i];
-    }
-    for (std::size_t i = points.size() - 1, lower = k + 1; i > 0; --i) {
-        while (k >= lower && cross(hull[k - 2], hull[k - 1], points[i - 1]) <= 0.0) --k;
-        hull[k++] = points[i - 1];
-    }
-    hull.resize(k - 1);
-    return hull;
+    return geometry::convexHull(std::move(points), less, orientation);
 }
 
 }  // namespace
@@ -154,8 +142,7 @@ ClipperLib::Paths builtUpArea(const std::vector<CellBuilding>& buildings, double
     const double tile_m = std::max(8.0 * radius_m,
                                    std::sqrt(area_m2 * kBuildingsPerClosingTile / static_cast<double>(buildings.size())));
     const double margin_m = 3.0 * radius_m;
-    BoxGrid grid(extent, tile_m);
-    for (std::uint32_t i = 0; i < boxes.size(); ++i) grid.insert(i, boxes[i]);
+    const geometry::UniformGrid grid(geometry::GridCells::covering(extent, tile_m), boxes);
     std::vector<std::uint32_t> near;
     const int columns = std::max(1, static_cast<int>(std::ceil((extent.max.x - extent.min.x) / tile_m)));
     const int rows = std::max(1, static_cast<int>(std::ceil((extent.max.y - extent.min.y) / tile_m)));
@@ -195,7 +182,7 @@ RoadBuffer bufferRoad(const std::vector<Point2>& line, double halfWidth_m) {
         const std::size_t last = std::min(first + kSegmentsPerChunk, whole.size() - 1);
         ClipperLib::Path chunk(whole.begin() + static_cast<std::ptrdiff_t>(first),
                                whole.begin() + static_cast<std::ptrdiff_t>(last) + 1);
-        buffer.chunks.push_back(offsetOpen(chunk, halfWidth_m));
+        buffer.chunks.push_back(offset({chunk}, ClipperLib::jtRound, ClipperLib::etOpenRound, halfWidth_m));
         all.insert(all.end(), buffer.chunks.back().begin(), buffer.chunks.back().end());
     }
     std::vector<Polygon> pieces = polygonsFromPaths(all);
@@ -207,113 +194,65 @@ RoadBuffer bufferRoad(const std::vector<Point2>& line, double halfWidth_m) {
     return buffer;
 }
 
-BoxGrid::BoxGrid(const Box2& extent, double cellSize_m) : m_extent(extent), m_cellSize_m(cellSize_m) {
-    if (m_extent.empty()) m_extent = Box2{Point2{0.0}, Point2{0.0}};
-    if (!(m_cellSize_m > 0.0)) m_cellSize_m = 100.0;
-    const Point2 size = m_extent.max - m_extent.min;
-    // Cap the grid at 4M buckets: beyond that the index costs more memory than it saves time.
-    constexpr double kMaxCellsPerAxis = 2048.0;
-    m_cellSize_m = std::max({m_cellSize_m, size.x / kMaxCellsPerAxis, size.y / kMaxCellsPerAxis});
-    m_columns = std::max(1, static_cast<int>(std::ceil(size.x / m_cellSize_m)));
-    m_rows = std::max(1, static_cast<int>(std::ceil(size.y / m_cellSize_m)));
-    m_buckets.resize(static_cast<std::size_t>(m_columns) * static_cast<std::size_t>(m_rows));
-}
+namespace {
 
-void BoxGrid::cellRange(const Box2& box, int& x0, int& y0, int& x1, int& y1) const {
-    auto column = [&](double x) {
-        return std::clamp(static_cast<int>(std::floor((x - m_extent.min.x) / m_cellSize_m)), 0, m_columns - 1);
-    };
-    auto row = [&](double y) {
-        return std::clamp(static_cast<int>(std::floor((y - m_extent.min.y) / m_cellSize_m)), 0, m_rows - 1);
-    };
-    x0 = column(box.min.x);
-    x1 = column(box.max.x);
-    y0 = row(box.min.y);
-    y1 = row(box.max.y);
-}
-
-void BoxGrid::insert(std::uint32_t item, const Box2& box) {
-    if (box.empty() || !isFinite(box.min) || !isFinite(box.max)) return;
-    int x0, y0, x1, y1;
-    cellRange(box, x0, y0, x1, y1);
-    for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x) m_buckets[static_cast<std::size_t>(y) * m_columns + x].push_back(item);
-}
-
-void BoxGrid::query(const Box2& box, std::vector<std::uint32_t>& items) const {
-    items.clear();
-    if (box.empty()) return;
-    int x0, y0, x1, y1;
-    cellRange(box, x0, y0, x1, y1);
-    for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x) {
-            const auto& bucket = m_buckets[static_cast<std::size_t>(y) * m_columns + x];
-            items.insert(items.end(), bucket.begin(), bucket.end());
-        }
-    std::sort(items.begin(), items.end());
-    items.erase(std::unique(items.begin(), items.end()), items.end());
-}
-
-CellBlocks buildCellBlocks(const ClipperLib::Paths& cell, const std::vector<const ClipperLib::Paths*>& obstacles,
-                           const std::vector<CellBuilding>& buildings, const BlockParameters& parameters) {
-    CellBlocks result;
-    result.pieceOfBuilding.assign(buildings.size(), -1);
-    if (buildings.empty() || cell.empty()) return result;
-
-    Clock::time_point start = Clock::now();
+// Boolean operations: the cell minus its obstacles (one difference against their non-zero union).
+ClipperLib::Paths subtractObstacles(const ClipperLib::Paths& cell, const std::vector<const ClipperLib::Paths*>& obstacles,
+                                    CellBlocks& result) {
+    const Clock::time_point start = Clock::now();
     ClipperLib::Paths clip;
     for (const ClipperLib::Paths* obstacle : obstacles) clip.insert(clip.end(), obstacle->begin(), obstacle->end());
     ClipperLib::Paths block = clip.empty() ? cell : boolean(ClipperLib::ctDifference, cell, clip);
     result.booleanOps_s += secondsSince(start);
+    return block;
+}
 
-    double footprintArea_m2 = 0.0;
-    double heightSum_m = 0.0;
-    for (const CellBuilding& building : buildings) {
-        footprintArea_m2 += building.area_m2;
-        heightSum_m += building.height_m;
-    }
-    const double cellMeanHeight_m = heightSum_m / static_cast<double>(buildings.size());
-    const double blockArea_m2 = pathsArea_m2(block);
-    if (!(blockArea_m2 > 0.0)) return result;
+// Sparse cells (§6.2): where the footprints cover less than minCoverage of the block, the block
+// becomes its built-up area.
+void shrinkSparseCell(ClipperLib::Paths& block, double blockArea_m2, double footprintArea_m2,
+                      const std::vector<CellBuilding>& buildings, const BlockParameters& parameters, CellBlocks& result) {
+    if (!(footprintArea_m2 / blockArea_m2 < parameters.minCoverage && parameters.builtUpRadius_m > 0.0)) return;
+    Clock::time_point start = Clock::now();
+    const ClipperLib::Paths builtUp = builtUpArea(buildings, parameters.builtUpRadius_m);
+    result.buffering_s += secondsSince(start);
+    start = Clock::now();
+    block = boolean(ClipperLib::ctIntersection, block, builtUp);
+    result.booleanOps_s += secondsSince(start);
+    result.shrunk = true;
+}
 
-    // (a) coverage: a sparse cell becomes its built-up area.
-    if (footprintArea_m2 / blockArea_m2 < parameters.minCoverage && parameters.builtUpRadius_m > 0.0) {
-        start = Clock::now();
-        const ClipperLib::Paths builtUp = builtUpArea(buildings, parameters.builtUpRadius_m);
-        result.buffering_s += secondsSince(start);
-        start = Clock::now();
-        block = boolean(ClipperLib::ctIntersection, block, builtUp);
-        result.booleanOps_s += secondsSince(start);
-        result.shrunk = true;
-    }
-
-    // (b) slivers: an opening removes what is thinner than sliverWidth_m.
+// Slivers (§6.2): an opening removes what is thinner than sliverWidth_m; the removed parts of a
+// sliver's area or more are counted. Returns the opened block.
+ClipperLib::Paths removeSlivers(const ClipperLib::Paths& block, const BlockParameters& parameters, CellBlocks& result) {
     ClipperLib::Paths opened = block;
     const double sliverArea_m2 = parameters.sliverWidth_m * parameters.sliverWidth_m;
-    if (parameters.sliverWidth_m > 0.0) {
+    if (!(parameters.sliverWidth_m > 0.0)) return opened;
+    Clock::time_point start = Clock::now();
+    opened = offsetClosed(offsetClosed(block, -0.5 * parameters.sliverWidth_m), 0.5 * parameters.sliverWidth_m);
+    result.buffering_s += secondsSince(start);
+    // Mitred growth keeps square corners square, but where the shrink split a neck it grows new
+    // corners that can poke out of the block, into the road beside it: clip them back. A block the
+    // opening left as it was (the same area to a square millimetre) has nothing to clip.
+    if (std::abs(pathsArea_m2(opened) - pathsArea_m2(block)) > 1e-6) {
         start = Clock::now();
-        opened = offsetClosed(offsetClosed(block, -0.5 * parameters.sliverWidth_m), 0.5 * parameters.sliverWidth_m);
-        result.buffering_s += secondsSince(start);
-        // Mitred growth keeps square corners square, but where the shrink split a neck it grows new
-        // corners that can poke out of the block, into the road beside it: clip them back. A block the
-        // opening left as it was (the same area to a square millimetre) has nothing to clip.
-        if (std::abs(pathsArea_m2(opened) - pathsArea_m2(block)) > 1e-6) {
-            start = Clock::now();
-            opened = boolean(ClipperLib::ctIntersection, opened, block);
-            result.booleanOps_s += secondsSince(start);
-        }
-        // The opening also trims acute corners a little; only a loss of a sliver's area or more can
-        // contain a sliver, so the difference is computed only then.
-        if (pathsArea_m2(block) - pathsArea_m2(opened) >= sliverArea_m2) {
-            start = Clock::now();
-            const ClipperLib::Paths removed = boolean(ClipperLib::ctDifference, block, opened);
-            for (const Polygon& part : polygonsFromPaths(removed))
-                if (area_m2(part) >= sliverArea_m2) ++result.slivers;
-            result.booleanOps_s += secondsSince(start);
-        }
+        opened = boolean(ClipperLib::ctIntersection, opened, block);
+        result.booleanOps_s += secondsSince(start);
     }
+    // The opening also trims acute corners a little; only a loss of a sliver's area or more can
+    // contain a sliver, so the difference is computed only then.
+    if (pathsArea_m2(block) - pathsArea_m2(opened) >= sliverArea_m2) {
+        start = Clock::now();
+        const ClipperLib::Paths removed = boolean(ClipperLib::ctDifference, block, opened);
+        for (const Polygon& part : polygonsFromPaths(removed))
+            if (area_m2(part) >= sliverArea_m2) ++result.slivers;
+        result.booleanOps_s += secondsSince(start);
+    }
+    return opened;
+}
 
-    start = Clock::now();
+// The pieces of the (simplified) block of at least minBlockArea_m2; smaller ones count as slivers.
+void cutIntoPieces(ClipperLib::Paths opened, const BlockParameters& parameters, CellBlocks& result) {
+    const Clock::time_point start = Clock::now();
     if (parameters.simplifyTolerance_m > 0.0) opened = simplifyOutline(opened, parameters.simplifyTolerance_m);
     for (Polygon& polygon : polygonsFromPaths(opened)) {
         const double area = area_m2(polygon);
@@ -328,29 +267,27 @@ CellBlocks buildCellBlocks(const ClipperLib::Paths& cell, const std::vector<cons
         result.pieces.push_back(std::move(piece));
     }
     result.booleanOps_s += secondsSince(start);
-    if (result.pieces.empty()) return result;
+}
 
-    start = Clock::now();
+// Point-in-polygon: each building goes to the piece holding its point, else to the nearest piece;
+// a piece's height is the mean of its buildings' (the cell's mean for a piece with none).
+void assignBuildings(const std::vector<CellBuilding>& buildings, double cellMeanHeight_m, CellBlocks& result) {
+    const Clock::time_point start = Clock::now();
     std::vector<double> heightSums(result.pieces.size(), 0.0);
     std::vector<Box2> pieceBoxes;
     for (const BlockPiece& piece : result.pieces) pieceBoxes.push_back(boundsOf(piece.polygon.outer));
-    auto boxDistance2 = [](const Box2& box, Point2 point) {
-        const double dx = std::max({box.min.x - point.x, 0.0, point.x - box.max.x});
-        const double dy = std::max({box.min.y - point.y, 0.0, point.y - box.max.y});
-        return dx * dx + dy * dy;
-    };
     for (std::size_t b = 0; b < buildings.size(); ++b) {
         const Point2 where = buildings[b].point;
         const ClipperLib::IntPoint point = toClipper(where);
         int found = -1;
         for (std::size_t p = 0; p < result.pieces.size() && found < 0; ++p)
-            if (boxDistance2(pieceBoxes[p], where) == 0.0 && pointInPaths(point, result.pieces[p].paths) != 0)
+            if (pieceBoxes[p].squaredDistanceTo(where) == 0.0 && pointInPaths(point, result.pieces[p].paths) != 0)
                 found = static_cast<int>(p);
         if (found < 0) {
             // Outside every piece (its ground was cut away): the nearest piece aggregates it.
             double best = std::numeric_limits<double>::infinity();
             for (std::size_t p = 0; p < result.pieces.size(); ++p) {
-                if (boxDistance2(pieceBoxes[p], where) >= best) continue;  // cannot be nearer
+                if (pieceBoxes[p].squaredDistanceTo(where) >= best) continue;  // cannot be nearer
                 const double distance2 = squaredDistanceToBoundary(result.pieces[p].polygon, where);
                 if (distance2 < best) {
                     best = distance2;
@@ -371,6 +308,31 @@ CellBlocks buildCellBlocks(const ClipperLib::Paths& cell, const std::vector<cons
         piece.height_m = piece.buildingCount > 0 ? heightSums[p] / piece.buildingCount : cellMeanHeight_m;
     }
     result.pointInPolygon_s += secondsSince(start);
+}
+
+}  // namespace
+
+CellBlocks buildCellBlocks(const ClipperLib::Paths& cell, const std::vector<const ClipperLib::Paths*>& obstacles,
+                           const std::vector<CellBuilding>& buildings, const BlockParameters& parameters) {
+    CellBlocks result;
+    result.pieceOfBuilding.assign(buildings.size(), -1);
+    if (buildings.empty() || cell.empty()) return result;
+
+    ClipperLib::Paths block = subtractObstacles(cell, obstacles, result);
+    double footprintArea_m2 = 0.0;
+    double heightSum_m = 0.0;
+    for (const CellBuilding& building : buildings) {
+        footprintArea_m2 += building.area_m2;
+        heightSum_m += building.height_m;
+    }
+    const double cellMeanHeight_m = heightSum_m / static_cast<double>(buildings.size());
+    const double blockArea_m2 = pathsArea_m2(block);
+    if (!(blockArea_m2 > 0.0)) return result;
+
+    shrinkSparseCell(block, blockArea_m2, footprintArea_m2, buildings, parameters, result);
+    cutIntoPieces(removeSlivers(block, parameters, result), parameters, result);
+    if (result.pieces.empty()) return result;
+    assignBuildings(buildings, cellMeanHeight_m, result);
     return result;
 }
 
