@@ -2,6 +2,7 @@
 /// \file
 /// Reading map data of every supported kind into one CityModel.
 
+#include <cw/core/Error.h>
 #include <cw/generalization/CityModel.h>
 #include <cw/generalization/heights.h>  // assignMissingHeights(), called by importInputs()
 
@@ -12,9 +13,10 @@
 namespace cw::generalization {
 
 /// A fatal input problem: the message is one line naming the file and, where known, the feature.
-class InputError : public std::runtime_error {
+/// A cw::Error, the one error type across module edges.
+class InputError : public Error {
 public:
-    using std::runtime_error::runtime_error;
+    using Error::Error;
 };
 
 struct ImportOptions {
