@@ -38,6 +38,9 @@ target_link_libraries(cw_osmium INTERFACE ZLIB::ZLIB BZip2::BZip2 EXPAT::EXPAT T
 # takes the device away from every other program).
 pkg_check_modules(APRILTAG REQUIRED IMPORTED_TARGET apriltag)
 pkg_check_modules(HIDAPI REQUIRED IMPORTED_TARGET hidapi-hidraw)
+# libusb only for its hot-plug notifications, which wake the SpaceMouse driver when a device is
+# plugged in or pulled (tracking/src/UsbHotplug.cpp); it never opens a device.
+pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)
 # clang's libFuzzer builds the protocol parsers' fuzz targets when clang++ is there (ctest runs
 # each for a few seconds); without it they are left out and say so.

@@ -20,6 +20,9 @@ cw_add_module(tracking
     src/HidApiSession.cpp
     src/HidRecording.cpp
     src/HidReportSource.cpp
+    src/DeviceArrivals.cpp
+    src/RescanSchedule.cpp
+    src/UsbHotplug.cpp
     src/PlaybackClock.cpp
     src/Replay.cpp
     src/CameraModel.cpp
@@ -27,7 +30,7 @@ cw_add_module(tracking
     src/AprilTagBody.cpp
     src/AprilTagTracker.cpp
   PUBLIC_DEPS glm::glm Threads::Threads
-  PRIVATE_DEPS nlohmann_json::nlohmann_json PkgConfig::APRILTAG PkgConfig::HIDAPI
+  PRIVATE_DEPS nlohmann_json::nlohmann_json PkgConfig::APRILTAG PkgConfig::HIDAPI PkgConfig::LIBUSB
     opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d
 )
 target_include_directories(cw_tracking SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
