@@ -11,9 +11,11 @@ cw_add_test_executable(cw_tracking_udp_tests
   DEPS cw::tracking
 )
 cw_add_test_executable(cw_tracking_input_tests
-  SOURCES SpaceMouseTest.cpp ReplayTest.cpp
+  SOURCES SpaceMouseTest.cpp SpaceMouseHotplugTest.cpp ReplayTest.cpp
   DEPS cw::tracking
 )
+# The hot-plug tests drive the driver's private news (DeviceArrivals) and report sources in src/ on purpose.
+target_include_directories(cw_tracking_input_tests PRIVATE ${PROJECT_SOURCE_DIR}/tracking/src)
 cw_add_test_executable(cw_tracking_apriltag_tests
   SOURCES AprilTagTrackerTest.cpp AprilTagRealImagesTest.cpp CameraModelTest.cpp SyntheticTagImage.cpp
   DEPS cw::tracking PkgConfig::APRILTAG opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d

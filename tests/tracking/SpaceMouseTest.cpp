@@ -355,7 +355,7 @@ TEST(SpaceMouseDevice, TrackerRunsTheRecordedSessionToTheEnd) {
 
 // ---- no device, bad specs, bad files ------------------------------------------------------
 
-TEST(SpaceMouseDevice, OpenWithoutADeviceFailsWithOneLineNamingTheKnownIds) {
+TEST(SpaceMouseDevice, OpenWithoutADeviceFailsWithOneLineNamingTheKnownIdsAndWhatFollows) {
     std::string error;
     auto device = makeDevice("spacemouse", error);
     ASSERT_TRUE(device) << "an absent device is no spec error: " << error;
@@ -364,8 +364,12 @@ TEST(SpaceMouseDevice, OpenWithoutADeviceFailsWithOneLineNamingTheKnownIds) {
         GTEST_SKIP() << "a SpaceMouse is plugged into this machine";
     }
     EXPECT_EQ(error.rfind("no SpaceMouse found (known ids: 046d:c603 046d:c605 ", 0), 0u) << error;
-    EXPECT_NE(error.find("256f:c635"), std::string::npos) << error;
-    EXPECT_EQ(error.back(), ')') << error;
+    EXPECT_NE(error.find("256f:c652), "), std::string::npos) << "the id list is whole: " << error;
+    // What the tracker does next, where libusb can watch this machine's USB and where it cannot.
+    const bool watching = error.ends_with("), waiting for one to be plugged in (USB hot-plug)");
+    const bool retrying = error.find("), retrying every 0.5 s (no USB hot-plug: libusb") != std::string::npos &&
+                          error.back() == ')';
+    EXPECT_TRUE(watching || retrying) << error;
     EXPECT_EQ(error.find('\n'), std::string::npos) << error;
     CollectingSink sink;
     EXPECT_EQ(device->poll(10ms, sink), PollStatus::Lost) << "poll before a successful open";

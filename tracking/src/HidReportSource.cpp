@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <system_error>
 #include <thread>
 
 #include <hidapi.h>
@@ -50,7 +52,34 @@ std::string findDevicePath(const HidSelector& selector) {
     return preferred.empty() ? fallback : preferred;
 }
 
+std::optional<unsigned> readSysfsNumber(const std::filesystem::path& file) {
+    std::ifstream in(file);
+    unsigned value = 0;
+    if (!(in >> value)) return std::nullopt;
+    return value;
+}
+
 }  // namespace
+
+std::optional<UsbLocation> usbLocationOfHidraw(const std::filesystem::path& devicePath,
+                                               const std::filesystem::path& sysRoot) {
+    const std::string name = devicePath.filename().string();
+    if (name.rfind("hidraw", 0) != 0) return std::nullopt;
+    std::error_code error;
+    // .../usbB/B-P/B-P:C.I/VVVV:PPPP:VVVV:PPPP.NNNN: the hid device's parent is a USB interface
+    // (it has bInterfaceNumber) and that one's parent the USB device. A Bluetooth device's parent
+    // is an hci connection instead, even when the adapter itself sits on the USB.
+    const std::filesystem::path hidDevice =
+        std::filesystem::canonical(sysRoot / "class/hidraw" / name / "device", error);
+    if (error) return std::nullopt;
+    const std::filesystem::path usbInterface = hidDevice.parent_path();
+    if (!std::filesystem::exists(usbInterface / "bInterfaceNumber", error)) return std::nullopt;
+    const std::filesystem::path usbDevice = usbInterface.parent_path();
+    const std::optional<unsigned> bus = readSysfsNumber(usbDevice / "busnum");
+    const std::optional<unsigned> address = readSysfsNumber(usbDevice / "devnum");
+    if (!bus || !address || *bus > 255 || *address > 255) return std::nullopt;
+    return UsbLocation{static_cast<std::uint8_t>(*bus), static_cast<std::uint8_t>(*address)};
+}
 
 std::unique_ptr<LiveHidSource> LiveHidSource::open(const HidSelector& selector, std::string& error) {
     std::optional<HidApiSession> session = HidApiSession::acquire(error);
@@ -72,7 +101,7 @@ std::unique_ptr<LiveHidSource> LiveHidSource::open(const HidSelector& selector, 
                 " (permissions of the hidraw node?)";
         return nullptr;
     }
-    return std::unique_ptr<LiveHidSource>(new LiveHidSource(std::move(*session), device));
+    return std::unique_ptr<LiveHidSource>(new LiveHidSource(std::move(*session), device, usbLocationOfHidraw(path)));
 }
 
 LiveHidSource::~LiveHidSource() { hid_close(m_device); }

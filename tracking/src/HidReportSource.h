@@ -5,12 +5,14 @@
 
 #include <chrono>
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "DeviceArrivals.h"
 #include "HidApiSession.h"
 #include "HidRecording.h"
 #include "PlaybackClock.h"
@@ -37,13 +39,18 @@ public:
     virtual ~HidReportSource() = default;
     /// Waits at most `timeout` for one report and copies it into `buffer` (a longer one is cut).
     virtual HidRead read(std::span<std::uint8_t> buffer, std::chrono::milliseconds timeout) = 0;
+    /// Where the device sits on the USB, so that a hot-plug departure can be matched to it;
+    /// std::nullopt when it is not a USB device (Bluetooth, a recording).
+    virtual std::optional<UsbLocation> usbLocation() const { return std::nullopt; }
 };
 
-/// USB vendor and product id.
-struct HidId {
-    std::uint16_t vendorId = 0;
-    std::uint16_t productId = 0;
-};
+using HidId = UsbId;
+
+/// The USB device behind the hidraw node `devicePath` ("/dev/hidraw3"), read from sysfs under
+/// `sysRoot`: the nearest parent of /sys/class/hidraw/NAME/device with `busnum` and `devnum`.
+/// std::nullopt for a node that is not a hidraw one or not on the USB.
+std::optional<UsbLocation> usbLocationOfHidraw(const std::filesystem::path& devicePath,
+                                               const std::filesystem::path& sysRoot = "/sys");
 
 /// Which device to open: the first one with a known id, or one with this serial number or path.
 struct HidSelector {
@@ -63,11 +70,14 @@ public:
     LiveHidSource& operator=(const LiveHidSource&) = delete;
 
     HidRead read(std::span<std::uint8_t> buffer, std::chrono::milliseconds timeout) override;
+    std::optional<UsbLocation> usbLocation() const override { return m_location; }
 
 private:
-    LiveHidSource(HidApiSession session, hid_device_* device) : m_session(std::move(session)), m_device(device) {}
+    LiveHidSource(HidApiSession session, hid_device_* device, std::optional<UsbLocation> location)
+        : m_session(std::move(session)), m_device(device), m_location(location) {}
     HidApiSession m_session;
     hid_device_* m_device;
+    std::optional<UsbLocation> m_location;
 };
 
 /// A recording played back: each report is returned when its recorded time is due (the time of

@@ -1,5 +1,7 @@
 #include <cw/tracking/SpaceMouse.h>
 
+#include <cw/tracking/Tracker.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -10,6 +12,7 @@
 #include "HidRecording.h"
 #include "HidReportSource.h"
 #include "PlaybackClock.h"
+#include "SpaceMouseDriver.h"
 
 namespace cw::tracking {
 namespace {
@@ -112,25 +115,39 @@ std::string describeFault(std::span<const std::uint8_t> report) {
            " bytes, expected " + expected;
 }
 
-/// One driver for live devices and recordings: a source of reports (made anew on every open(),
-/// so a replugged device is found again), the decoder, and optionally a recording of the reports.
+/// One driver for live devices and recordings: a source of reports (made anew on every scan, so a
+/// replugged device is found again), the decoder, optionally a recording of the reports, and the
+/// hot-plug news that say when scanning is worth it (RescanSchedule.h).
 class SpaceMouseDevice final : public TrackerDevice {
 public:
-    using SourceFactory = std::function<std::unique_ptr<detail::HidReportSource>(std::string& error)>;
-
-    SpaceMouseDevice(SourceFactory makeSource, std::optional<detail::HidRecordingWriter> recorder)
-        : m_makeSource(std::move(makeSource)), m_recorder(std::move(recorder)),
-          m_recordingStart(std::chrono::steady_clock::now()) {}
+    SpaceMouseDevice(detail::HidSourceFactory makeSource, detail::HotplugNews news,
+                     std::optional<detail::HidRecordingWriter> recorder)
+        : m_makeSource(std::move(makeSource)), m_news(std::move(news)), m_schedule(m_news.arrivals, m_news.timing),
+          m_recorder(std::move(recorder)), m_recordingStart(std::chrono::steady_clock::now()) {}
 
     bool open(std::string& error) override {
+        const auto now = std::chrono::steady_clock::now();
+        if (!m_schedule.scanDue(now)) {
+            // Nothing arrived since the last scan found nothing: it would find nothing again.
+            error = m_lastScanError;
+            return false;
+        }
         m_source = m_makeSource(error);
-        if (!m_source) return false;
+        m_schedule.scanned(m_source != nullptr, now);
+        if (!m_source) {
+            error += m_news.waitingNote;
+            m_lastScanError = error;
+            return false;
+        }
+        m_location = m_source->usbLocation();
+        if (m_news.arrivals) m_news.arrivals->discardDepartures();
         m_decoder.resetState();
         return true;
     }
 
     PollStatus poll(std::chrono::milliseconds timeout, SampleSink& sink) override {
         if (!m_source) return PollStatus::Lost;
+        if (m_location && m_news.arrivals && m_news.arrivals->takeDeparture(*m_location)) return lose(sink);
         PollStatus status = PollStatus::Ok;
         detail::HidRead read = m_source->read(m_buffer, timeout);
         for (int taken = 1;; ++taken) {
@@ -140,10 +157,7 @@ public:
                 break;
             }
             if (read.status == detail::HidRead::Status::Lost) {
-                // The last sample would otherwise hold the puck deflected for as long as it is away.
-                m_decoder.resetState();
-                publish(sink, std::nullopt);
-                status = PollStatus::Lost;
+                status = lose(sink);
                 break;
             }
             handle(std::span<const std::uint8_t>(m_buffer.data(), read.length), read.recordedTime_us, sink);
@@ -154,7 +168,22 @@ public:
         return status;
     }
 
-    void close() noexcept override { m_source.reset(); }
+    void close() noexcept override {
+        if (m_source) m_schedule.lost(std::chrono::steady_clock::now());
+        m_source.reset();
+        m_location.reset();
+    }
+
+    bool waitForArrival(std::chrono::milliseconds timeout) override { return m_schedule.waitUntilScanDue(timeout); }
+
+private:
+    PollStatus lose(SampleSink& sink) {
+        // The last sample would otherwise hold the puck deflected for as long as it is away.
+        m_decoder.resetState();
+        publish(sink, std::nullopt);
+        return PollStatus::Lost;
+    }
+
 
 private:
     void handle(std::span<const std::uint8_t> report, std::optional<std::uint64_t> recordedTime_us, SampleSink& sink) {
@@ -207,7 +236,11 @@ private:
         m_recorder.reset();
     }
 
-    SourceFactory m_makeSource;
+    detail::HidSourceFactory m_makeSource;
+    detail::HotplugNews m_news;
+    detail::RescanSchedule m_schedule;
+    std::string m_lastScanError;
+    std::optional<detail::UsbLocation> m_location;  // of the open device, when it is on the USB
     std::optional<detail::HidRecordingWriter> m_recorder;
     std::chrono::steady_clock::time_point m_recordingStart;
     std::unique_ptr<detail::HidReportSource> m_source;
@@ -215,6 +248,25 @@ private:
     std::array<std::uint8_t, detail::kMaxHidReportSize> m_buffer{};
     std::uint64_t m_frame = 0;
 };
+
+/// News from libusb when it can watch this machine's USB; otherwise none, and the open error says
+/// that the tracker falls back to retrying by interval.
+detail::HotplugNews usbHotplugNews(std::vector<detail::UsbId> ids) {
+    detail::HotplugNews news;
+    auto arrivals = std::make_shared<detail::DeviceArrivals>();
+    auto monitor = std::make_unique<detail::UsbHotplugMonitor>(std::move(ids), arrivals);
+    if (monitor->active()) {
+        news.arrivals = std::move(arrivals);
+        news.monitor = std::move(monitor);
+        news.waitingNote = ", waiting for one to be plugged in (USB hot-plug)";
+    } else {
+        char interval[32];
+        std::snprintf(interval, sizeof interval, "%g s", std::chrono::duration<double>(kReopenInterval).count());
+        news.waitingNote = std::string(", retrying every ") + interval + " (no USB hot-plug: " +
+                           monitor->unavailableReason() + ")";
+    }
+    return news;
+}
 
 }  // namespace
 
@@ -233,7 +285,8 @@ std::unique_ptr<TrackerDevice> makeSpaceMouseDevice(const TrackerSpec& spec, std
                                    error))
         return nullptr;
 
-    SpaceMouseDevice::SourceFactory makeSource;
+    detail::HidSourceFactory makeSource;
+    std::optional<detail::HidSelector> live;
     if (playback) {
         const std::optional<double> speed = detail::parsePlaybackSpeed(spec, error);
         if (!speed) return nullptr;
@@ -253,9 +306,10 @@ std::unique_ptr<TrackerDevice> makeSpaceMouseDevice(const TrackerSpec& spec, std
             error = "give serial or path, not both";
             return nullptr;
         }
-        makeSource = [selector = std::move(selector)](std::string& openError) -> std::unique_ptr<detail::HidReportSource> {
+        makeSource = [selector](std::string& openError) -> std::unique_ptr<detail::HidReportSource> {
             return detail::LiveHidSource::open(selector, openError);
         };
+        live = std::move(selector);
     }
 
     std::optional<detail::HidRecordingWriter> recorder;
@@ -263,7 +317,19 @@ std::unique_ptr<TrackerDevice> makeSpaceMouseDevice(const TrackerSpec& spec, std
         recorder = detail::HidRecordingWriter::create(*recordPath, error);
         if (!recorder) return nullptr;
     }
-    return std::make_unique<SpaceMouseDevice>(std::move(makeSource), std::move(recorder));
+    // A node given by path may hold any id, so then every USB arrival is news.
+    detail::HotplugNews news;
+    if (live) news = usbHotplugNews(live->path ? std::vector<detail::UsbId>{} : live->knownIds);
+    return detail::makeSpaceMouseDriver(std::move(makeSource), std::move(news), std::move(recorder));
 }
+
+namespace detail {
+
+std::unique_ptr<TrackerDevice> makeSpaceMouseDriver(HidSourceFactory makeSource, HotplugNews news,
+                                                    std::optional<HidRecordingWriter> recorder) {
+    return std::make_unique<SpaceMouseDevice>(std::move(makeSource), std::move(news), std::move(recorder));
+}
+
+}  // namespace detail
 
 }  // namespace cw::tracking

@@ -108,11 +108,13 @@ void Tracker::runLoop() {
     Counters& counters = *m_counters;
     // Between a failed open or a lost device and the next open: in short steps, so that the
     // destructor never waits a whole interval, and never not at all, so that a device that opens
-    // and fails at once (a camera node that gives no frames) cannot spin the thread.
+    // and fails at once (a camera node that gives no frames) cannot spin the thread. A device that
+    // hears it was plugged in ends the pause early (TrackerDevice::waitForArrival); not ending it
+    // at once every time is then that device's duty.
     const auto pauseBeforeReopening = [this] {
         for (auto waited = std::chrono::milliseconds(0); waited < kReopenInterval && !m_stop.load();
              waited += std::chrono::milliseconds(20))
-            std::this_thread::sleep_for(std::chrono::milliseconds(20));
+            if (m_device->waitForArrival(std::chrono::milliseconds(20))) break;
     };
     bool everOpened = false;
     while (!m_stop.load(std::memory_order_relaxed)) {

@@ -111,9 +111,12 @@ private:
 /// Makes the device for a `spacemouse` spec (see the file comment). nullptr and a one-line
 /// `error` for unknown or conflicting options, a bad speed, or a recording that cannot be read
 /// (missing, bad magic, a record past the end of the file). A device that is not plugged in is no
-/// error here: its open() fails with "no SpaceMouse found (known ids: ...)" and the tracker
-/// retries; a read error (unplugged) makes poll() publish one sample at rest, so nothing keeps
-/// moving, and return PollStatus::Lost.
+/// error here: its open() fails with "no SpaceMouse found (known ids: ...), waiting for one to be
+/// plugged in (USB hot-plug)" and the tracker retries when libusb reports a known id arriving (and
+/// every few seconds besides); where libusb cannot watch (no /dev/bus/usb), the message ends
+/// "retrying every 0.5 s (no USB hot-plug: WHY)" and the tracker retries by interval. A read error
+/// or libusb reporting the open device gone (unplugged) makes poll() publish one sample at rest,
+/// so nothing keeps moving, and return PollStatus::Lost.
 std::unique_ptr<TrackerDevice> makeSpaceMouseDevice(const TrackerSpec& spec, std::string& error);
 
 }  // namespace cw::tracking

@@ -3,12 +3,15 @@
 /// The interface every driver implements (DTrack, OpenTrack, SpaceMouse, AprilTag camera, replay)
 /// and the sink it hands samples and faults to. A Tracker runs one device on its own thread:
 /// open(), then poll() in a loop; a poll that reports the device lost closes it, and open() is
-/// retried until the device is back (hot-plug). Nothing a device does can block the render thread.
+/// retried until the device is back (hot-plug). Between attempts the tracker waits through the
+/// device's waitForArrival(), so a device that hears of its own arrival (USB hot-plug) ends the
+/// wait at once. Nothing a device does can block the render thread.
 
 #include <chrono>
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <thread>
 
 #include <cw/tracking/Sample.h>
 
@@ -47,6 +50,15 @@ public:
     virtual PollStatus poll(std::chrono::milliseconds timeout, SampleSink& sink) = 0;
     /// Releases the device; open() may follow.
     virtual void close() noexcept = 0;
+    /// Waits, while the device is not open, at most `timeout` for a sign that open() is worth
+    /// calling now; true when one came (the tracker then calls open() at once), false after the
+    /// whole timeout. The tracker calls it in short slices between a failed open() or a lost
+    /// device and the next open(). The default has no such sign: it sleeps `timeout`, so open()
+    /// is retried every kReopenInterval (Tracker.h).
+    virtual bool waitForArrival(std::chrono::milliseconds timeout) {
+        std::this_thread::sleep_for(timeout);
+        return false;
+    }
 };
 
 }  // namespace cw::tracking
