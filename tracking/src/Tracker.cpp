@@ -109,12 +109,16 @@ void Tracker::runLoop() {
     Counters& counters = *m_counters;
     // Between a failed open or a lost device and the next open: in short steps, so that the
     // destructor never waits a whole interval, and never not at all, so that a device that opens
-    // and fails at once (a camera node that gives no frames) cannot spin the thread.
+    // and fails at once (a camera node that gives no frames) cannot spin the thread. A device that
+    // hears it was plugged in ends the pause early (TrackerDevice::waitForArrival); not ending it
+    // at once every time is then that device's duty. The interval itself is on the tracker's clock.
     const Clock& clock = *m_options.clock;
     const auto pauseBeforeReopening = [&] {
         const double reopenAt_s = clock.now_s() + std::chrono::duration<double>(kReopenInterval).count();
-        while (!m_stop.load(std::memory_order_relaxed) && clock.now_s() < reopenAt_s)
+        while (!m_stop.load(std::memory_order_relaxed) && clock.now_s() < reopenAt_s) {
+            if (m_device->waitForArrival(std::chrono::milliseconds(20))) break;
             clock.waitUntil(reopenAt_s, std::chrono::milliseconds(20));
+        }
     };
     bool everOpened = false;
     while (!m_stop.load(std::memory_order_relaxed)) {
