@@ -13,6 +13,7 @@ cw_add_module(generalization
     src/import/OsmReader.cpp
     src/import/GdalReader.cpp
     src/import/CityGmlReader.cpp
+    src/import/CadManifest.cpp
     src/import/CadManifestReader.cpp
     src/import/heights.cpp
     # --- synthetic city ---

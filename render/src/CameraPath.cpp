@@ -145,18 +145,21 @@ CameraPose CameraPath::at(double t_s) const noexcept {
 }
 
 std::optional<CameraPath> loadCameraPath(const std::filesystem::path& file, std::string& error) {
-    const std::string name = file.string();
     std::ifstream stream(file, std::ios::binary);
     if (!stream) {
-        error = name + ": cannot open camera path file";
+        error = file.string() + ": cannot open camera path file";
         return std::nullopt;
     }
     std::ostringstream text;
     text << stream.rdbuf();
+    return parseCameraPath(text.str(), file.string(), error);
+}
 
+std::optional<CameraPath> parseCameraPath(std::string_view text, std::string_view sourceName, std::string& error) {
+    const std::string name(sourceName);
     nlohmann::json document;
     try {
-        document = nlohmann::json::parse(text.str());
+        document = nlohmann::json::parse(text);
     } catch (const nlohmann::json::exception& e) {
         // e.what() is one line: "[json.exception.parse_error.101] parse error at line 3, column 5: ...".
         error = name + ": not valid JSON: " + e.what();

@@ -1,8 +1,9 @@
-# libFuzzer targets for the UDP protocol parsers (DTrack2 ASCII, opentrack). libFuzzer needs
-# clang, the project builds with g++: so each fuzzer is one clang command over its source and the
-# parser's own translation unit, which needs nothing but the standard library, GLM and the
-# tracking public headers. ctest runs each for a few seconds from the seed corpus committed under
-# corpus/<name>/, writing what it finds to a fresh corpus in the build tree.
+# libFuzzer targets for every parser of outside input (UDP protocols, replay and HID recordings,
+# camera.json, the scene file, wall files, camera paths, CAD manifests, manual joins). libFuzzer
+# needs clang, the project builds with g++: so each fuzzer is one clang command over its source and
+# the parser's own translation units, which need nothing but the standard library, GLM,
+# nlohmann-json, zlib and the modules' headers. ctest runs each for a few seconds from the seed
+# corpus committed under corpus/<name>/, writing what it finds to a fresh corpus in the build tree.
 #
 # Longer local runs: build-udp/tests/fuzz/FuzzDTrack -max_total_time=60 <build>/tests/fuzz/corpus/dtrack \
 #   tests/fuzz/corpus/dtrack -dict=tests/fuzz/dtrack.dict
@@ -27,15 +28,26 @@ foreach(directory IN LISTS cw_glm_includes)
   endif()
 endforeach()
 
-# cw_add_fuzzer(<Binary> <parser source, relative to the project> <name> [dictionary]): builds the
-# binary <Binary> from <Binary>.cpp (target cw_fuzz_<name>) and adds the ctest test fuzz_<name>.
-function(cw_add_fuzzer target parser corpus)
+# cw_add_fuzzer(<Binary> NAME <name> SOURCES <parser sources, relative to the project>...
+#               [INCLUDES <directories, relative to the project>...] [LIBS <linker flags>...]
+#               [DICT <dictionary>]): builds the binary <Binary> from <Binary>.cpp and the parser's
+# sources (target cw_fuzz_<name>) and adds the ctest test fuzz_<name> over corpus/<name>/.
+function(cw_add_fuzzer target)
+  cmake_parse_arguments(PARSE_ARGV 1 fuzz "" "NAME;DICT" "SOURCES;INCLUDES;LIBS")
+  set(corpus ${fuzz_NAME})
   set(binary ${CMAKE_CURRENT_BINARY_DIR}/${target})
-  set(sources ${CMAKE_CURRENT_SOURCE_DIR}/${target}.cpp ${PROJECT_SOURCE_DIR}/${parser})
+  set(sources ${CMAKE_CURRENT_SOURCE_DIR}/${target}.cpp)
+  foreach(source IN LISTS fuzz_SOURCES)
+    list(APPEND sources ${PROJECT_SOURCE_DIR}/${source})
+  endforeach()
+  set(includes ${cw_fuzz_includes})
+  foreach(directory IN LISTS fuzz_INCLUDES)
+    list(APPEND includes -I${PROJECT_SOURCE_DIR}/${directory})
+  endforeach()
   add_custom_command(OUTPUT ${binary}
     COMMAND ${CW_CLANGXX} -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined
-            -fno-sanitize-recover=undefined ${cw_fuzz_includes} -MD -MF ${binary}.d
-            ${sources} -o ${binary}
+            -fno-sanitize-recover=undefined ${includes} -MD -MF ${binary}.d
+            ${sources} ${fuzz_LIBS} -o ${binary}
     DEPENDS ${sources}
     DEPFILE ${binary}.d
     COMMENT "Building libFuzzer target ${target} with ${CW_CLANGXX}"
@@ -45,8 +57,8 @@ function(cw_add_fuzzer target parser corpus)
   set(found ${CMAKE_CURRENT_BINARY_DIR}/corpus/${corpus})
   set(options -max_total_time=${cw_fuzz_time_s} -timeout=10 -print_final_stats=1 -create_missing_dirs=1
       -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/${target}-)
-  if(ARGC GREATER 3)
-    list(APPEND options -dict=${CMAKE_CURRENT_SOURCE_DIR}/${ARGV3})
+  if(fuzz_DICT)
+    list(APPEND options -dict=${CMAKE_CURRENT_SOURCE_DIR}/${fuzz_DICT})
   endif()
   add_test(NAME fuzz_${corpus}_fresh_corpus COMMAND ${CMAKE_COMMAND} -E rm -rf ${found})
   add_test(NAME fuzz_${corpus} COMMAND ${binary} ${options} ${found} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${corpus})
@@ -55,5 +67,23 @@ function(cw_add_fuzzer target parser corpus)
     TIMEOUT 120 LABELS fuzz)
 endfunction()
 
-cw_add_fuzzer(FuzzDTrack tracking/src/DTrackParser.cpp dtrack dtrack.dict)
-cw_add_fuzzer(FuzzOpenTrack tracking/src/OpenTrackParser.cpp opentrack)
+# Tracking: the UDP protocols and the files a tracker replays or reads.
+cw_add_fuzzer(FuzzDTrack NAME dtrack SOURCES tracking/src/DTrackParser.cpp DICT dtrack.dict)
+cw_add_fuzzer(FuzzOpenTrack NAME opentrack SOURCES tracking/src/OpenTrackParser.cpp)
+cw_add_fuzzer(FuzzReplay NAME replay
+  SOURCES tracking/src/Replay.cpp tracking/src/PlaybackClock.cpp tracking/src/TrackerSpec.cpp tracking/src/Sample.cpp
+  INCLUDES tracking/src DICT replay.dict)
+cw_add_fuzzer(FuzzHidRecording NAME hid_recording SOURCES tracking/src/HidRecording.cpp INCLUDES tracking/src)
+cw_add_fuzzer(FuzzCameraJson NAME camera_json SOURCES tracking/src/CameraModel.cpp DICT camera_json.dict)
+
+# Render: the baked scene, the wall description and camera paths.
+cw_add_fuzzer(FuzzSceneFile NAME scene_file SOURCES render/src/SceneFile.cpp INCLUDES render/include LIBS -lz)
+cw_add_fuzzer(FuzzWallConfig NAME wall_config SOURCES render/src/WallConfig.cpp render/src/StereoViews.cpp
+  INCLUDES render/include DICT wall.dict)
+cw_add_fuzzer(FuzzCameraPath NAME camera_path SOURCES render/src/CameraPath.cpp INCLUDES render/include DICT camera_path.dict)
+
+# Generalization: the CAD manifest and the manual joins of `citywall repair --joins`.
+cw_add_fuzzer(FuzzCadManifest NAME cad_manifest SOURCES generalization/src/import/CadManifest.cpp
+  INCLUDES generalization/include generalization/src/import DICT cad_manifest.dict)
+cw_add_fuzzer(FuzzManualJoins NAME manual_joins SOURCES generalization/src/repair/readManualJoins.cpp
+  INCLUDES generalization/include DICT manual_joins.dict)

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <system_error>
 #include <unistd.h>
 
@@ -15,6 +16,7 @@ using Json = nlohmann::json;
 constexpr std::array<const char*, 5> kDistortionNames{"k1", "k2", "p1", "p2", "k3"};
 
 std::string where(const std::filesystem::path& path) { return path.string() + ": "; }
+std::string where(std::string_view source) { return std::string(source) + ": "; }
 
 // The checks shared by reading and writing, so that a file we write is always one we can read.
 // Empty when `intrinsics` is valid, else what is wrong (without the file name).
@@ -69,20 +71,25 @@ bool readNumber(const Json& root, const char* key, double& value, std::string& p
 }  // namespace
 
 std::optional<CameraIntrinsics> readCameraJson(const std::filesystem::path& path, std::string& error) {
-    std::ifstream in(path);
+    std::ifstream in(path, std::ios::binary);
     if (!in) {
         error = where(path) + "cannot open camera file";
         return std::nullopt;
     }
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    return parseCameraJson(text, path.string(), error);
+}
+
+std::optional<CameraIntrinsics> parseCameraJson(std::string_view text, std::string_view sourceName, std::string& error) {
     Json root;
     try {
-        root = Json::parse(in);
+        root = Json::parse(text);
     } catch (const Json::exception& failure) {
-        error = where(path) + "not valid JSON (" + failure.what() + ")";
+        error = where(sourceName) + "not valid JSON (" + failure.what() + ")";
         return std::nullopt;
     }
     if (!root.is_object()) {
-        error = where(path) + "expected a JSON object";
+        error = where(sourceName) + "expected a JSON object";
         return std::nullopt;
     }
 
@@ -91,28 +98,28 @@ std::optional<CameraIntrinsics> readCameraJson(const std::filesystem::path& path
     if (!readInteger(root, "width", intrinsics.width, problem) || !readInteger(root, "height", intrinsics.height, problem) ||
         !readNumber(root, "fx", intrinsics.fx, problem) || !readNumber(root, "fy", intrinsics.fy, problem) ||
         !readNumber(root, "cx", intrinsics.cx, problem) || !readNumber(root, "cy", intrinsics.cy, problem)) {
-        error = where(path) + problem;
+        error = where(sourceName) + problem;
         return std::nullopt;
     }
     const auto distortion = root.find("distortion");
     if (distortion == root.end()) {
-        error = where(path) + "\"distortion\" is missing";
+        error = where(sourceName) + "\"distortion\" is missing";
         return std::nullopt;
     }
     if (!distortion->is_array() || distortion->size() != intrinsics.distortion.size()) {
-        error = where(path) + "\"distortion\" must be an array of 5 numbers [k1, k2, p1, p2, k3]";
+        error = where(sourceName) + "\"distortion\" must be an array of 5 numbers [k1, k2, p1, p2, k3]";
         return std::nullopt;
     }
     for (std::size_t i = 0; i < intrinsics.distortion.size(); ++i) {
         const Json& coefficient = (*distortion)[i];
         if (!coefficient.is_number()) {
-            error = where(path) + "\"distortion\" " + kDistortionNames[i] + " must be a number";
+            error = where(sourceName) + "\"distortion\" " + kDistortionNames[i] + " must be a number";
             return std::nullopt;
         }
         intrinsics.distortion[i] = coefficient.get<double>();
     }
     if (problem = checkIntrinsics(intrinsics); !problem.empty()) {
-        error = where(path) + problem;
+        error = where(sourceName) + problem;
         return std::nullopt;
     }
     return intrinsics;

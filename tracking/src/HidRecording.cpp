@@ -42,6 +42,12 @@ std::optional<std::vector<HidRecord>> readHidRecording(const std::filesystem::pa
         error = name + ": cannot read: " + std::strerror(errno);
         return std::nullopt;
     }
+    return parseHidRecording(bytes, name, error);
+}
+
+std::optional<std::vector<HidRecord>> parseHidRecording(std::span<const std::uint8_t> bytes, std::string_view sourceName,
+                                                        std::string& error) {
+    const std::string name(sourceName);
     const std::size_t magicSize = kHidRecordingMagic.size();
     if (bytes.size() < magicSize || std::memcmp(bytes.data(), kHidRecordingMagic.data(), magicSize) != 0) {
         error = name + ": not a HID recording (the file does not start with \"CWHID1\\n\")";

@@ -30,6 +30,10 @@ struct HidRecord {
 /// kMaxHidReportSize, or a time that goes backwards.
 std::optional<std::vector<HidRecord>> readHidRecording(const std::filesystem::path& path, std::string& error);
 
+/// The same for a recording's bytes already in memory; `sourceName` (a path) starts every message.
+std::optional<std::vector<HidRecord>> parseHidRecording(std::span<const std::uint8_t> bytes, std::string_view sourceName,
+                                                        std::string& error);
+
 /// Appends records to a recording as they arrive. Not atomic on purpose: a capture that is cut
 /// short (the program killed) keeps everything up to the last flush().
 class HidRecordingWriter {

@@ -200,10 +200,16 @@ std::filesystem::path temporaryPathFor(const std::filesystem::path& destination)
 
 std::optional<ReplayReader> ReplayReader::read(const std::filesystem::path& path, std::string& error,
                                                std::string_view mocapTarget) {
-    const std::string file = path.string();
     std::optional<std::string> text = readWholeFile(path, error);
     if (!text) return std::nullopt;
-    std::string_view rest = *text;
+    return parse(*text, path.string(), error, mocapTarget);
+}
+
+std::optional<ReplayReader> ReplayReader::parse(std::string_view text, std::string_view sourceName, std::string& error,
+                                                std::string_view mocapTarget) {
+    const std::filesystem::path path(sourceName);
+    const std::string file(sourceName);
+    std::string_view rest = text;
     if (rest.substr(0, 3) == "\xEF\xBB\xBF") rest.remove_prefix(3);  // a UTF-8 byte order mark
 
     ReplayReader reader;

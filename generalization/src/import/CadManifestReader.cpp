@@ -10,6 +10,7 @@
 //                  "up": "y",               // the model's up axis: "y" (glTF, OBJ convention) or "z"
 //                  "name": "Castle"}]}
 
+#include "CadManifest.h"
 #include "ClipperConvert.h"
 #include "SourceData.h"
 #include "unionFromAbove.h"
@@ -19,6 +20,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <numbers>
 #include <string>
@@ -30,13 +32,10 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
-#include <nlohmann/json.hpp>
 
 namespace cw::generalization::detail {
 
 namespace {
-
-using nlohmann::json;
 
 constexpr double kDegreesPerRadian = 180.0 / std::numbers::pi;
 
@@ -65,67 +64,13 @@ glm::dvec3 eulerFromRotation(const glm::dmat3& m) {
     return glm::dvec3(x, y, z) * kDegreesPerRadian;
 }
 
-double numberAt(const json& value, const std::string& path, const std::string& what) {
-    if (!value.is_number()) throwInputError(path, what + " must be a number");
-    return value.get<double>();
-}
-
-glm::dvec3 vectorAt(const json& value, const std::string& path, const std::string& what) {
-    if (!value.is_array() || value.size() != 3) throwInputError(path, what + " must be an array of three numbers");
-    return {numberAt(value[0], path, what), numberAt(value[1], path, what), numberAt(value[2], path, what)};
-}
-
-struct ModelEntry {
-    std::filesystem::path file;
-    glm::dvec3 position{0.0};
-    glm::dvec3 rotation_deg{0.0};
-    double scale = 1.0;
-    bool yUp = true;
-    std::string name;
-};
-
-ModelEntry parseModel(const json& model, std::size_t index, const std::string& path, const std::filesystem::path& directory) {
-    const std::string where = "model " + std::to_string(index);
-    if (!model.is_object()) throwInputError(path, where + " is not an object");
-    ModelEntry entry;
-    bool haveFile = false;
-    for (const auto& [key, value] : model.items()) {
-        if (key == "file") {
-            if (!value.is_string()) throwInputError(path, where + ": \"file\" must be a string");
-            entry.file = value.get<std::string>();
-            if (entry.file.is_relative()) entry.file = directory / entry.file;
-            entry.file = entry.file.lexically_normal();
-            haveFile = true;
-        } else if (key == "position") {
-            entry.position = vectorAt(value, path, where + ": \"position\"");
-        } else if (key == "rotation_deg") {
-            entry.rotation_deg = value.is_number() ? glm::dvec3(0.0, 0.0, value.get<double>())
-                                                   : vectorAt(value, path, where + ": \"rotation_deg\"");
-        } else if (key == "scale") {
-            entry.scale = numberAt(value, path, where + ": \"scale\"");
-            if (!(entry.scale > 0.0) || !std::isfinite(entry.scale)) throwInputError(path, where + ": \"scale\" must be positive");
-        } else if (key == "up") {
-            const std::string up = value.is_string() ? value.get<std::string>() : std::string();
-            if (up != "y" && up != "z") throwInputError(path, where + ": \"up\" must be \"y\" or \"z\"");
-            entry.yUp = up == "y";
-        } else if (key == "name") {
-            if (!value.is_string()) throwInputError(path, where + ": \"name\" must be a string");
-            entry.name = value.get<std::string>();
-        } else {
-            throwInputError(path, where + ": unknown key \"" + key + "\"");
-        }
-    }
-    if (!haveFile) throwInputError(path, where + ": missing \"file\"");
-    return entry;
-}
-
 struct ModelShape {
     ClipperLib::Paths triangles;  // seen from above, counter-clockwise, metres relative to the position
     double zMin_m = std::numeric_limits<double>::infinity();
     double zMax_m = -std::numeric_limits<double>::infinity();
 };
 
-ModelShape loadShape(const ModelEntry& entry, const glm::dmat3& rotation, const std::string& manifestPath) {
+ModelShape loadShape(const CadManifestEntry& entry, const glm::dmat3& rotation, const std::string& manifestPath) {
     const std::string file = entry.file.string();
     if (!std::filesystem::is_regular_file(entry.file)) throwInputError(file, "CAD model not found (listed in " + manifestPath + ")");
     Assimp::Importer importer;
@@ -169,40 +114,23 @@ ModelShape loadShape(const ModelEntry& entry, const glm::dmat3& rotation, const 
 SourceData readCadManifest(const std::string& path, const ImportOptions& /*options*/) {
     SourceData data;
     data.source = path;
-    json manifest;
+    std::string text;
     {
-        std::ifstream stream(path);
+        std::ifstream stream(path, std::ios::binary);
         if (!stream) throwInputError(path, "cannot open");
-        try {
-            manifest = json::parse(stream);
-        } catch (const json::exception& error) {
-            throwInputError(path, std::string("malformed JSON: ") + error.what());
-        }
+        text.assign(std::istreambuf_iterator<char>(stream), std::istreambuf_iterator<char>());
     }
-    if (!manifest.is_object()) throwInputError(path, "a CAD manifest must be a JSON object");
-    std::string crs = "local";
-    const json* models = nullptr;
-    for (const auto& [key, value] : manifest.items()) {
-        if (key == "crs") {
-            if (!value.is_string()) throwInputError(path, "\"crs\" must be a string");
-            crs = value.get<std::string>();
-        } else if (key == "models") {
-            if (!value.is_array()) throwInputError(path, "\"models\" must be an array");
-            models = &value;
-        } else {
-            throwInputError(path, "unknown key \"" + key + "\"");
-        }
-    }
-    if (!models) throwInputError(path, "missing \"models\"");
+    const std::filesystem::path manifestPath(path);
+    const std::filesystem::path directory = std::filesystem::absolute(manifestPath).parent_path();
+    const CadManifest manifest = parseCadManifest(text, path, directory);
+    const std::string& crs = manifest.crs;
     std::string lower = crs;
     std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     data.crs = lower == "local" ? kCityFrameCrs : crs;
 
-    const std::filesystem::path manifestPath(path);
-    const std::filesystem::path directory = std::filesystem::absolute(manifestPath).parent_path();
     const std::string manifestName = manifestPath.filename().string();
-    for (std::size_t i = 0; i < models->size(); ++i) {
-        const ModelEntry entry = parseModel((*models)[i], i, path, directory);
+    for (std::size_t i = 0; i < manifest.models.size(); ++i) {
+        const CadManifestEntry& entry = manifest.models[i];
         // A y-up model is first turned z-up (+90 degrees about x), then by the manifest's rotation;
         // CadModel::rotation_deg holds the product, so the renderer needs no up-axis flag.
         const glm::dmat3 upToZ = entry.yUp ? rotationAbout(0, 90.0) : glm::dmat3(1.0);

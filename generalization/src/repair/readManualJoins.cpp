@@ -5,6 +5,7 @@
 #include <cw/generalization/repair.h>
 
 #include <fstream>
+#include <iterator>
 
 #include <nlohmann/json.hpp>
 
@@ -25,11 +26,17 @@ Point2 pointOf(const nlohmann::json& value, const std::filesystem::path& path, c
 }  // namespace
 
 std::vector<ManualJoin> readManualJoins(const std::filesystem::path& path) {
-    std::ifstream file(path);
+    std::ifstream file(path, std::ios::binary);
     if (!file) fail(path, "cannot open the manual joins file");
+    const std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+    return parseManualJoins(text, path.string());
+}
+
+std::vector<ManualJoin> parseManualJoins(std::string_view text, std::string_view sourceName) {
+    const std::filesystem::path path(sourceName);
     nlohmann::json document;
     try {
-        document = nlohmann::json::parse(file);
+        document = nlohmann::json::parse(text);
     } catch (const nlohmann::json::parse_error& error) {
         fail(path, std::string("not JSON: ") + error.what());
     }

@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace cw::generalization {
@@ -111,6 +112,9 @@ struct ManualJoin {
 /// Reads `{"joins": [{"from": [x, y], "to": [x, y]}, ...]}` (coordinates in the inputs' CRS).
 /// \throws InputError naming the file and the join on unreadable or malformed input.
 std::vector<ManualJoin> readManualJoins(const std::filesystem::path& path);
+/// The same for the file's contents `text` already in memory; `sourceName` (a path) starts every
+/// message.
+std::vector<ManualJoin> parseManualJoins(std::string_view text, std::string_view sourceName);
 
 struct StreetRepair {
     /// The repaired network: lines between junctions, each with the source id, name and weight of

@@ -33,6 +33,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -85,5 +86,9 @@ private:
 /// (cannot open, not JSON, no "keys" array, missing or wrongly typed field, non-finite value, t not
 /// increasing).
 std::optional<CameraPath> loadCameraPath(const std::filesystem::path& file, std::string& error);
+
+/// The same, for the file's contents `text` already in memory; `sourceName` (a path or "<stdin>")
+/// starts every message.
+std::optional<CameraPath> parseCameraPath(std::string_view text, std::string_view sourceName, std::string& error);
 
 }  // namespace cw::render

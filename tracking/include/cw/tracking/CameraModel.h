@@ -17,6 +17,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include <glm/glm.hpp>
 
@@ -35,6 +36,10 @@ struct CameraIntrinsics {
 /// is missing or unparsable, a key is missing, or a value is out of range (sizes must be positive
 /// integers, focal lengths positive and finite, the rest finite, "distortion" exactly 5 numbers).
 std::optional<CameraIntrinsics> readCameraJson(const std::filesystem::path& path, std::string& error);
+
+/// The same checks for a camera file's contents `text` already in memory; `sourceName` (a path)
+/// starts every message.
+std::optional<CameraIntrinsics> parseCameraJson(std::string_view text, std::string_view sourceName, std::string& error);
 
 /// Writes `intrinsics` (which must pass the checks readCameraJson makes) to `path` atomically:
 /// a temporary beside it, renamed over it, so a reader sees the old file or the new one.

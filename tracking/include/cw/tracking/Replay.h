@@ -73,6 +73,10 @@ public:
     /// count, a bad number, a partial pose, a non-unit quaternion or an axis out of range.
     static std::optional<ReplayReader> read(const std::filesystem::path& path, std::string& error,
                                             std::string_view mocapTarget = {});
+    /// The same for a file's contents `text` already in memory; `sourceName` (a path) stands for
+    /// the file in messages, in path() and, for a motion-capture file, as the default target.
+    static std::optional<ReplayReader> parse(std::string_view text, std::string_view sourceName, std::string& error,
+                                             std::string_view mocapTarget = {});
 
     ReplayFormat format() const noexcept { return m_format; }
     const std::vector<ReplayRecord>& records() const noexcept { return m_records; }

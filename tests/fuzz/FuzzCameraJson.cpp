@@ -1,0 +1,36 @@
+// libFuzzer target for parseCameraJson(): any bytes give either intrinsics that pass the checks of
+// CameraModel.h (positive sizes and focal lengths, every value finite) or a one-line error that
+// starts with the file name.
+
+#include <cw/tracking/CameraModel.h>
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <string_view>
+
+namespace {
+
+void require(bool condition) {
+    if (!condition) std::abort();
+}
+
+constexpr std::string_view kSource = "camera.json";
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    const std::string_view text(reinterpret_cast<const char*>(data), size);
+    std::string error;
+    const std::optional<cw::tracking::CameraIntrinsics> camera = cw::tracking::parseCameraJson(text, kSource, error);
+    if (!camera) {
+        require(error.starts_with(kSource) && error.find('\n') == std::string::npos);
+        return 0;
+    }
+    require(camera->width > 0 && camera->height > 0);
+    require(std::isfinite(camera->fx) && camera->fx > 0.0 && std::isfinite(camera->fy) && camera->fy > 0.0);
+    require(std::isfinite(camera->cx) && std::isfinite(camera->cy));
+    for (const double coefficient : camera->distortion) require(std::isfinite(coefficient));
+    return 0;
+}

@@ -1,0 +1,48 @@
+// libFuzzer target for parseCameraPath(): any bytes give either a path whose poses are finite
+// with yaw in [-pi, pi] and pitch within kMaxPitch_rad wherever it is sampled, or a one-line
+// error that starts with the file name.
+
+#include <cw/render/CameraPath.h>
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <numbers>
+#include <string_view>
+
+namespace {
+
+void require(bool condition) {
+    if (!condition) std::abort();
+}
+
+constexpr std::string_view kSource = "flight.json";
+
+void checkPose(const cw::render::CameraPose& pose) {
+    for (int axis = 0; axis < 3; ++axis) require(std::isfinite(pose.position_city_m[axis]));
+    require(std::abs(pose.yaw_rad) <= std::numbers::pi);
+    require(std::abs(pose.pitch_rad) <= cw::render::kMaxPitch_rad);
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    const std::string_view text(reinterpret_cast<const char*>(data), size);
+    std::string error;
+    const std::optional<cw::render::CameraPath> path = cw::render::parseCameraPath(text, kSource, error);
+    if (!path) {
+        require(error.starts_with(kSource) && error.find('\n') == std::string::npos);
+        return 0;
+    }
+    const auto& keys = path->keys();
+    require(!keys.empty());
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+        checkPose(path->at(keys[i].t_s));
+        if (i + 1 < keys.size()) checkPose(path->at(keys[i].t_s + 0.5 * (keys[i + 1].t_s - keys[i].t_s)));
+    }
+    checkPose(path->at(path->startTime_s() - 1.0));
+    checkPose(path->at(path->endTime_s() + 1.0));
+    require(!(path->duration_s() < 0.0));
+    return 0;
+}

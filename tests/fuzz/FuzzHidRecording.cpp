@@ -1,0 +1,40 @@
+// libFuzzer target for parseHidRecording(): any bytes give either records that account for every
+// byte after the magic, each at most kMaxHidReportSize long and none earlier than the one before,
+// or a one-line error that starts with the file name.
+
+#include "HidRecording.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <span>
+#include <string_view>
+
+namespace {
+
+void require(bool condition) {
+    if (!condition) std::abort();
+}
+
+constexpr std::string_view kSource = "fuzz.cwhid";
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    namespace detail = cw::tracking::detail;
+    std::string error;
+    const auto records = detail::parseHidRecording(std::span(data, size), kSource, error);
+    if (!records) {
+        require(error.starts_with(kSource) && error.find('\n') == std::string::npos);
+        return 0;
+    }
+    std::size_t bytes = detail::kHidRecordingMagic.size();
+    for (std::size_t i = 0; i < records->size(); ++i) {
+        const detail::HidRecord& record = (*records)[i];
+        require(record.report.size() <= detail::kMaxHidReportSize);
+        if (i > 0) require(record.time_us >= (*records)[i - 1].time_us);
+        bytes += detail::kHidRecordHeaderSize + record.report.size();
+    }
+    require(bytes == size);
+    return 0;
+}
