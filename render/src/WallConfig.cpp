@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <initializer_list>
+#include <limits>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -12,6 +14,24 @@ namespace cw::render {
 namespace {
 
 using nlohmann::json;
+
+/// `text` with control characters written as \xNN: keys and names come from the file, and a
+/// "\n" in one must not break the one-line message.
+std::string oneLine(const std::string& text) {
+    static constexpr char kHex[] = "0123456789abcdef";
+    std::string out;
+    for (const char c : text) {
+        const auto byte = static_cast<unsigned char>(c);
+        if (byte >= 0x20 && byte != 0x7f) {
+            out += c;
+        } else {
+            out += "\\x";
+            out += kHex[byte >> 4];
+            out += kHex[byte & 0xf];
+        }
+    }
+    return out;
+}
 
 /// A parse failure: the message is already "SOURCE: KEY: what".
 struct WallError {
@@ -23,7 +43,7 @@ public:
     explicit Reader(std::string_view source) : m_source(source) {}
 
     [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-        throw WallError{m_source + ": " + key + ": " + what};
+        throw WallError{oneLine(m_source + ": " + key + ": " + what)};
     }
 
     void onlyKeys(const json& object, const std::string& where, std::initializer_list<std::string_view> allowed) const {
@@ -51,6 +71,11 @@ public:
 
     int integer(const json& value, const std::string& key) const {
         if (!value.is_number_integer()) fail(key, "is not an integer");
+        // get<int>() would wrap a wider value silently.
+        const bool fits = value.is_number_unsigned() ? value.get<std::uint64_t>() <= std::numeric_limits<int>::max()
+                                                     : value.get<std::int64_t>() >= std::numeric_limits<int>::min() &&
+                                                           value.get<std::int64_t>() <= std::numeric_limits<int>::max();
+        if (!fits) fail(key, "is out of range");
         return value.get<int>();
     }
 
@@ -212,7 +237,8 @@ WallConfig readWall(const Reader& r, const json& root, std::string_view source) 
             if (wall.screens.size() > 1) r.fail(key + ".viewport", "is missing (needed when a wall has several screens)");
             v = whole;
         }
-        if (v.x_px < 0 || v.y_px < 0 || v.x_px + v.width_px > whole.width_px || v.y_px + v.height_px > whole.height_px)
+        // Compared as differences: x + width may overflow an int.
+        if (v.x_px < 0 || v.y_px < 0 || v.width_px > whole.width_px - v.x_px || v.height_px > whole.height_px - v.y_px)
             r.fail(key + ".viewport", "reaches outside the " + std::to_string(whole.width_px) + "x" +
                                           std::to_string(whole.height_px) + " window");
         for (std::size_t j = 0; j < i; ++j) {
@@ -258,6 +284,9 @@ std::optional<WallConfig> parseWallConfig(std::string_view text, std::string_vie
         root = json::parse(text);
     } catch (const json::parse_error& e) {
         error = std::string(source) + ": not valid JSON (byte " + std::to_string(e.byte) + ")";
+        return std::nullopt;
+    } catch (const json::exception& e) {  // a number too large for a double: out_of_range
+        error = std::string(source) + ": not valid JSON (" + e.what() + ")";
         return std::nullopt;
     }
     const Reader reader(source);

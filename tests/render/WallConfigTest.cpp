@@ -117,7 +117,17 @@ INSTANTIATE_TEST_SUITE_P(
         BadWall{R"({"filtering": {"predict": 10}, "screens": [{"name": "a", "pa": [0,0,0], "pb": [1,0,0], "pc": [0,1,0]}]})",
                 "filtering.predict: unknown key"},
         BadWall{R"({"head_target": 3, "screens": [{"name": "a", "pa": [0,0,0], "pb": [1,0,0], "pc": [0,1,0]}]})",
-                "head_target: is not a string"}));
+                "head_target: is not a string"},
+        // Found by FuzzWallConfig: x + width overflowed an int (undefined behaviour).
+        BadWall{R"({"screens": [{"name": "s", "pa": [0, 0, 0], "pb": [1, 0, 0], "pc": [0, 1, 0], "viewport": [2147483647, 0, 1, 1]}]})",
+                "screens[0].viewport: reaches outside the 1280x720 window"},
+        // An integer wider than an int was wrapped silently (2^32 + 100 read as 100).
+        BadWall{R"({"screens": [{"name": "s", "pa": [0, 0, 0], "pb": [1, 0, 0], "pc": [0, 1, 0], "viewport": [4294967396, 0, 1, 1]}]})",
+                "screens[0].viewport[0]: is out of range"},
+        // Found by FuzzWallConfig: a number past a double's range threw out of the parser.
+        BadWall{R"({"eye_separation_m": 1e999, "screens": []})", "not valid JSON ("},
+        // Found by FuzzWallConfig: a line break in a key broke the message over two lines.
+        BadWall{R"({"scre\ns": [], "screens": []})", "wall.json: scre\\x0as: unknown key"}));
 
 }  // namespace
 }  // namespace cw::render
