@@ -22,6 +22,11 @@ double wrapAngle(double angle_rad) noexcept {
     return wrapped;
 }
 
+// Bounds that keep every difference and Hermite tangent finite (a step of 2e9 m in 1 us is 2e15
+// m/s): far past any city, and 1 us is below any frame time.
+constexpr double kMaxCoordinate_m = 1e9;
+constexpr double kMinKeyStep_s = 1e-6;
+
 bool isFinite(const glm::dvec3& v) noexcept { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 std::string keyLabel(std::size_t index) { return "keys[" + std::to_string(index) + "]"; }
@@ -87,9 +92,14 @@ std::optional<CameraPath> CameraPath::create(std::vector<CameraKey> keys, std::s
             error = keyLabel(i) + ": " + field + " is not finite";
             return std::nullopt;
         }
-        if (i > 0 && !(key.t_s > keys[i - 1].t_s)) {
-            char buffer[128];
-            std::snprintf(buffer, sizeof buffer, ": t = %.9g s is not after %s's t = %.9g s (t must increase)",
+        const glm::dvec3& p = key.pose.position_city_m;
+        if (std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)}) > kMaxCoordinate_m) {
+            error = keyLabel(i) + ": position is farther than 1e9 m from the city origin";
+            return std::nullopt;
+        }
+        if (i > 0 && !(key.t_s - keys[i - 1].t_s >= kMinKeyStep_s)) {
+            char buffer[160];
+            std::snprintf(buffer, sizeof buffer, ": t = %.9g s is not after %s's t = %.9g s (t must increase by 1 us or more)",
                           key.t_s, keyLabel(i - 1).c_str(), keys[i - 1].t_s);
             error = keyLabel(i) + buffer;
             return std::nullopt;

@@ -143,6 +143,18 @@ TEST(CameraPath, CreateRejectsBadKeys) {
     EXPECT_FALSE(CameraPath::create(keys, error));
     EXPECT_NE(error.find("keys[0]: yaw"), std::string::npos) << error;
 
+    // Found fuzzing: keys 1e308 m apart made the Hermite tangent infinite and at() non-finite; so
+    // did any jump over a time step near zero.
+    EXPECT_FALSE(CameraPath::create({key(0.0, {1e308, 0.0, 0.0}), key(1.0, {-1e308, 0.0, 0.0})}, error));
+    EXPECT_NE(error.find("keys[0]: position is farther than 1e9 m"), std::string::npos) << error;
+    EXPECT_FALSE(CameraPath::create({key(0.0, glm::dvec3(0.0)), key(1e-300, {1e9, 0.0, 0.0})}, error));
+    EXPECT_NE(error.find("keys[1]: t = 1e-300 s is not after keys[0]"), std::string::npos) << error;
+    const CameraPath far = makePath({key(0.0, {1e9, 0.0, 0.0}), key(1e-6, {-1e9, 0.0, 0.0}), key(1.0, glm::dvec3(1e9))});
+    for (const double t_s : {0.25e-6, 0.5e-6, 0.5, 0.75}) {
+        const CameraPose pose = far.at(t_s);
+        EXPECT_TRUE(std::isfinite(pose.position_city_m.x) && std::isfinite(pose.position_city_m.y)) << t_s;
+    }
+
     // A single key is a valid (still) path; pitch is clamped.
     const CameraPath still = makePath({key(5.0, {1.0, 2.0, 3.0}, 0.0, -90.0)});
     EXPECT_EQ(still.duration_s(), 0.0);

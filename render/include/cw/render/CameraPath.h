@@ -11,7 +11,8 @@
 ///       ]
 ///     }
 ///
-///  - "keys": a non-empty array, strictly increasing "t" (any start, need not be 0).
+///  - "keys": a non-empty array, strictly increasing "t", each at least 1 us after the one before
+///    (any start, need not be 0); positions within 1e9 m of the origin on each axis.
 ///  - every key needs all four fields: "t" (s), "position" (an array of three numbers, metres),
 ///    "yaw_deg" and "pitch_deg" (degrees, the conventions of Navigation.h: yaw 0 north, +90 east;
 ///    pitch positive up). Pitch is clamped to [-89, 89] degrees; yaw may be any value.
@@ -53,8 +54,8 @@ struct CameraKey {
 class CameraPath {
 public:
     /// A path through `keys`: std::nullopt and a one-line message naming the key index and the
-    /// field in `error` when there are no keys, a value is not finite or t is not strictly
-    /// increasing. Pitches are clamped to kMaxPitch_rad.
+    /// field in `error` when there are no keys, a value is not finite, a position is more than
+    /// 1e9 m out or t does not increase by at least 1 us. Pitches are clamped to kMaxPitch_rad.
     static std::optional<CameraPath> create(std::vector<CameraKey> keys, std::string& error);
 
     /// The interpolated pose at t_s (the path's clock, seconds), clamped to the first / last key
