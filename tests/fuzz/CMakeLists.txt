@@ -5,8 +5,9 @@
 # nlohmann-json, zlib and the modules' headers. ctest runs each for a few seconds from the seed
 # corpus committed under corpus/<name>/, writing what it finds to a fresh corpus in the build tree.
 #
-# Longer local runs: build-udp/tests/fuzz/FuzzDTrack -max_total_time=60 <build>/tests/fuzz/corpus/dtrack \
-#   tests/fuzz/corpus/dtrack -dict=tests/fuzz/dtrack.dict
+# Longer local runs, one at a time (the 5-minute runs of issue 11):
+#   nice -n 10 build/tests/fuzz/FuzzWallConfig -max_total_time=300 -print_final_stats=1 \
+#     -dict=tests/fuzz/wall.dict build/tests/fuzz/corpus/wall_config tests/fuzz/corpus/wall_config
 
 set(cw_fuzz_time_s 5)
 
