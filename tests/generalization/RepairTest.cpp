@@ -358,6 +358,19 @@ TEST(RepairStreets, ManualJoinsFileIsReadAndCheckedWithOneLineErrors) {
     std::filesystem::remove_all(directory);
 }
 
+// Found by FuzzManualJoins: a number past a double's range threw nlohmann's out_of_range, not an
+// InputError naming the file.
+TEST(RepairStreets, ManualJoinsNumberTooLargeIsAnInputError) {
+    try {
+        parseManualJoins(R"({"joins": [{"from": [11e999, 2.3], "to": [1]}]})", "joins.json");
+        FAIL() << "expected an InputError";
+    } catch (const InputError& error) {
+        const std::string message = error.what();
+        EXPECT_EQ(message.rfind("joins.json: not JSON: ", 0), 0u) << message;
+        EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    }
+}
+
 }  // namespace
 }  // namespace cw::generalization
 

@@ -37,7 +37,7 @@ std::vector<ManualJoin> parseManualJoins(std::string_view text, std::string_view
     nlohmann::json document;
     try {
         document = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& error) {
+    } catch (const nlohmann::json::exception& error) {  // parse_error, or out_of_range for a number past a double
         fail(path, std::string("not JSON: ") + error.what());
     }
     if (!document.is_object() || !document.contains("joins") || !document["joins"].is_array()) {
