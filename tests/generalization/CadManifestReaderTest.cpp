@@ -2,6 +2,7 @@
 // its scratch directory (the models themselves are never copied).
 
 #include "ClipperConvert.h"
+#include "import/CadManifest.h"
 
 #include <cw/generalization/import.h>
 
@@ -160,6 +161,16 @@ TEST(CadManifestReader, UnknownKeysAreErrors) {
     expectManifestError("CadManifestBadKey", badModelKey, "landmarks.json");
     const json badTopKey = {{"models", json::array()}, {"units", "m"}};
     expectManifestError("CadManifestBadTopKey", badTopKey, "units");
+}
+
+// Found by FuzzCadManifest: a key holding a line break (JSON "\n") broke the message in two.
+TEST(CadManifestReader, ALineBreakInAKeyKeepsTheErrorOnOneLine) {
+    try {
+        detail::parseCadManifest(R"({"models": [], "a\nb": 1})", "landmarks.json", "/city");
+        ADD_FAILURE() << "no InputError";
+    } catch (const InputError& error) {
+        EXPECT_EQ(std::string(error.what()), R"(landmarks.json: unknown key "a\x0ab")");
+    }
 }
 
 TEST(CadManifestReader, UnreadableModelsAreErrors) {
