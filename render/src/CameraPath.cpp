@@ -14,6 +14,11 @@ namespace cw::render {
 
 namespace {
 
+// Bounds that keep every difference and Hermite tangent finite (a step of 2e9 m in 1 us is 2e15
+// m/s): far past any city, and 1 us is below any frame time.
+constexpr double kMaxCoordinate_m = 1e9;
+constexpr double kMinKeyStep_s = 1e-6;
+
 bool isFinite(const glm::dvec3& v) noexcept { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 std::string keyLabel(std::size_t index) { return "keys[" + std::to_string(index) + "]"; }
@@ -79,9 +84,14 @@ std::optional<CameraPath> CameraPath::create(std::vector<CameraKey> keys, std::s
             error = keyLabel(i) + ": " + field + " is not finite";
             return std::nullopt;
         }
-        if (i > 0 && !(key.t_s > keys[i - 1].t_s)) {
-            char buffer[128];
-            std::snprintf(buffer, sizeof buffer, ": t = %.9g s is not after %s's t = %.9g s (t must increase)",
+        const glm::dvec3& p = key.pose.position_city_m;
+        if (std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)}) > kMaxCoordinate_m) {
+            error = keyLabel(i) + ": position is farther than 1e9 m from the city origin";
+            return std::nullopt;
+        }
+        if (i > 0 && !(key.t_s - keys[i - 1].t_s >= kMinKeyStep_s)) {
+            char buffer[160];
+            std::snprintf(buffer, sizeof buffer, ": t = %.9g s is not after %s's t = %.9g s (t must increase by 1 us or more)",
                           key.t_s, keyLabel(i - 1).c_str(), keys[i - 1].t_s);
             error = keyLabel(i) + buffer;
             return std::nullopt;
@@ -137,18 +147,21 @@ CameraPose CameraPath::at(double t_s) const noexcept {
 }
 
 std::optional<CameraPath> loadCameraPath(const std::filesystem::path& file, std::string& error) {
-    const std::string name = file.string();
     std::ifstream stream(file, std::ios::binary);
     if (!stream) {
-        error = name + ": cannot open camera path file";
+        error = file.string() + ": cannot open camera path file";
         return std::nullopt;
     }
     std::ostringstream text;
     text << stream.rdbuf();
+    return parseCameraPath(text.str(), file.string(), error);
+}
 
+std::optional<CameraPath> parseCameraPath(std::string_view text, std::string_view sourceName, std::string& error) {
+    const std::string name(sourceName);
     nlohmann::json document;
     try {
-        document = nlohmann::json::parse(text.str());
+        document = nlohmann::json::parse(text);
     } catch (const nlohmann::json::exception& e) {
         // e.what() is one line: "[json.exception.parse_error.101] parse error at line 3, column 5: ...".
         error = name + ": not valid JSON: " + e.what();
