@@ -10,28 +10,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cw/core/Error.h>
+
 namespace cw::render {
 namespace {
 
 using nlohmann::json;
-
-/// `text` with control characters written as \xNN: keys and names come from the file, and a
-/// "\n" in one must not break the one-line message.
-std::string oneLine(const std::string& text) {
-    static constexpr char kHex[] = "0123456789abcdef";
-    std::string out;
-    for (const char c : text) {
-        const auto byte = static_cast<unsigned char>(c);
-        if (byte >= 0x20 && byte != 0x7f) {
-            out += c;
-        } else {
-            out += "\\x";
-            out += kHex[byte >> 4];
-            out += kHex[byte & 0xf];
-        }
-    }
-    return out;
-}
 
 /// A parse failure: the message is already "SOURCE: KEY: what".
 struct WallError {

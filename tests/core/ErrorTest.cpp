@@ -24,6 +24,13 @@ TEST(Error, WithoutAPlaceIsJustTheMessage) {
     EXPECT_TRUE(Error(std::string("m")).where().empty());
 }
 
+TEST(Error, StaysOneLineWhateverTheInputQuoted) {
+    const Error error("wall.json", std::string("screens[0].name: 'a\nb\x7f' is used twice\r"));
+    EXPECT_STREQ(error.what(), "wall.json: screens[0].name: 'a\\x0ab\\x7f' is used twice\\x0d");
+    EXPECT_EQ(oneLine("plain"), "plain");
+    EXPECT_STREQ(Error(std::string("x\ty")).what(), "x\\x09y");
+}
+
 TEST(Angles, WrapIntoMinusPiExclusiveToPiInclusive) {
     constexpr double pi = std::numbers::pi;
     EXPECT_DOUBLE_EQ(wrapAngle_rad(0.0), 0.0);

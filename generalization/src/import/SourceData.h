@@ -38,23 +38,10 @@ struct SourceData {
     }
 };
 
-/// `path: message` as an InputError, the single format of every fatal import problem. Control
-/// characters are written as \xNN: a key or name quoted from the input may hold a line break,
-/// and the message must stay one line.
+/// `path: message` as an InputError, the single format of every fatal import problem (one line:
+/// cw::Error escapes control characters quoted from the input).
 [[noreturn]] inline void throwInputError(const std::string& path, const std::string& message) {
-    static constexpr char kHex[] = "0123456789abcdef";
-    std::string line;
-    for (const char c : path + ": " + message) {
-        const auto byte = static_cast<unsigned char>(c);
-        if (byte >= 0x20 && byte != 0x7f) {
-            line += c;
-        } else {
-            line += "\\x";
-            line += kHex[byte >> 4];
-            line += kHex[byte & 0xf];
-        }
-    }
-    throw InputError(line);
+    throw InputError(path, message);
 }
 
 SourceData readOsm(const std::string& path, const ImportOptions& options);

@@ -19,11 +19,15 @@
 
 namespace cw {
 
+/// `text` with control characters written as \xNN: names and keys quoted from an input may hold
+/// a line break, and a message must stay one line.
+std::string oneLine(std::string_view text);
+
 class Error : public std::runtime_error {
 public:
-    /// "where: what", or just `what` when `where` is empty.
+    /// "where: what", or just `what` when `where` is empty; control characters escaped (oneLine).
     Error(std::string_view where, std::string_view what);
-    /// A message that already names its place.
+    /// A message that already names its place; control characters escaped (oneLine).
     explicit Error(const std::string& message);
 
     /// The place the message names (a path, "tracker 'dtrack:udp://:5000'", a key); may be empty.
