@@ -8,12 +8,18 @@ target_compile_definitions(cw_test_support INTERFACE
   CW_DEFAULT_TEST_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
   CW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# cw_add_test_executable(<name> SOURCES ... DEPS ... [LABELS ...]): one GoogleTest executable, each
+# test its own ctest test. GL tests (files *GLTest.cpp) carry the label `gl`.
 function(cw_add_test_executable name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} cw_test_support GTest::gtest GTest::gtest_main)
   cw_set_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "CW_TEST_BINARY_DIR=${PROJECT_BINARY_DIR}")
+  set(properties ENVIRONMENT "CW_TEST_BINARY_DIR=${PROJECT_BINARY_DIR}")
+  if(ARG_LABELS)
+    list(APPEND properties LABELS "${ARG_LABELS}")
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
 endfunction()
 
 add_subdirectory(headers)

@@ -14,6 +14,11 @@ target_compile_definitions(cw_app_tests PRIVATE CW_CITYWALL_EXE="$<TARGET_FILE:c
 
 # In process: the viewer's own pieces (cw_app) with a real tracker over loopback UDP and the GL renderer.
 cw_add_test_executable(cw_wall_simulation_tests
-  SOURCES TrackedWallSimulationTest.cpp HandNavigationTest.cpp
+  SOURCES TrackedWallSimulationGLTest.cpp
+  DEPS cw_app
+  LABELS gl
+)
+cw_add_test_executable(cw_hand_navigation_tests
+  SOURCES HandNavigationTest.cpp
   DEPS cw_app
 )

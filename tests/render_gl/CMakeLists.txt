@@ -2,14 +2,15 @@
 # without a display, except under CI.
 cw_add_test_executable(cw_render_gl_tests
   SOURCES
-    GlContextTest.cpp
-    PassesTest.cpp
-    LandmarkDepictionTest.cpp
-    RendererTest.cpp
-    ImageWallTest.cpp
-    RendererSurfacesTest.cpp
+    GlContextGLTest.cpp
+    PassesGLTest.cpp
+    LandmarkDepictionGLTest.cpp
+    RendererGLTest.cpp
+    ImageWallGLTest.cpp
+    RendererSurfacesGLTest.cpp
   DEPS cw::render cw::shaders
+  LABELS gl
 )
-# PassesTest reaches the renderer's private passes (render/src), as generalization's tests do.
+# PassesGLTest reaches the renderer's private passes (render/src), as generalization's tests do.
 target_include_directories(cw_render_gl_tests PRIVATE ${PROJECT_SOURCE_DIR}/render/src)
 target_link_libraries(cw_render_gl_tests PRIVATE PkgConfig::EPOXY)
