@@ -23,17 +23,13 @@ bool writeImage(const std::filesystem::path& path, const Image& image, std::stri
         return false;
     }
     const OIIO::ImageSpec spec(image.width, image.height, image.channels, OIIO::TypeDesc::UINT8);
-    try {
+    return reportErrorInto(error, [&] {
         writeFileAtomically(path, [&](const std::filesystem::path& temporary) {
             if (!output->open(temporary.string(), spec) ||
                 !output->write_image(OIIO::TypeDesc::UINT8, image.pixels.data()) || !output->close())
                 throw Error(path.string(), "cannot write image: " + output->geterror());
         });
-    } catch (const Error& failure) {
-        error = failure.what();
-        return false;
-    }
-    return true;
+    });
 }
 
 std::optional<Image> readImage(const std::filesystem::path& path, std::string& error) {

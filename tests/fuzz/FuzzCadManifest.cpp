@@ -13,11 +13,12 @@
 #include <string>
 #include <string_view>
 
+#include "FuzzSupport.h"
+
 namespace {
 
-void require(bool condition) {
-    if (!condition) std::abort();
-}
+using cw::fuzz::require;
+using cw::fuzz::requireOneLineError;
 
 const std::string kSource = "fuzz/landmarks.json";
 

@@ -10,11 +10,12 @@
 #include <cstdlib>
 #include <string_view>
 
+#include "FuzzSupport.h"
+
 namespace {
 
-void require(bool condition) {
-    if (!condition) std::abort();
-}
+using cw::fuzz::require;
+using cw::fuzz::requireOneLineError;
 
 constexpr std::string_view kSource = "camera.json";
 
@@ -25,7 +26,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::string error;
     const std::optional<cw::tracking::CameraIntrinsics> camera = cw::tracking::parseCameraJson(text, kSource, error);
     if (!camera) {
-        require(error.starts_with(kSource) && error.find('\n') == std::string::npos);
+        requireOneLineError(error, kSource);
         return 0;
     }
     require(camera->width > 0 && camera->height > 0);

@@ -11,11 +11,12 @@
 #include <numbers>
 #include <string_view>
 
+#include "FuzzSupport.h"
+
 namespace {
 
-void require(bool condition) {
-    if (!condition) std::abort();
-}
+using cw::fuzz::require;
+using cw::fuzz::requireOneLineError;
 
 constexpr std::string_view kSource = "flight.json";
 
@@ -32,7 +33,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::string error;
     const std::optional<cw::render::CameraPath> path = cw::render::parseCameraPath(text, kSource, error);
     if (!path) {
-        require(error.starts_with(kSource) && error.find('\n') == std::string::npos);
+        requireOneLineError(error, kSource);
         return 0;
     }
     const auto& keys = path->keys();

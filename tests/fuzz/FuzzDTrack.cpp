@@ -11,11 +11,12 @@
 #include <cstdlib>
 #include <string_view>
 
+#include "FuzzSupport.h"
+
 namespace {
 
-void require(bool condition) {
-    if (!condition) std::abort();
-}
+using cw::fuzz::require;
+using cw::fuzz::requireOneLineError;
 
 void checkPosition(const glm::dvec3& position_m) {
     for (int axis = 0; axis < 3; ++axis) require(std::isfinite(position_m[axis]) && std::abs(position_m[axis]) <= 1000.0);

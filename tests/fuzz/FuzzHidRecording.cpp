@@ -10,11 +10,12 @@
 #include <span>
 #include <string_view>
 
+#include "FuzzSupport.h"
+
 namespace {
 
-void require(bool condition) {
-    if (!condition) std::abort();
-}
+using cw::fuzz::require;
+using cw::fuzz::requireOneLineError;
 
 constexpr std::string_view kSource = "fuzz.cwhid";
 
@@ -25,7 +26,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::string error;
     const auto records = detail::parseHidRecording(std::span(data, size), kSource, error);
     if (!records) {
-        require(error.starts_with(kSource) && error.find('\n') == std::string::npos);
+        requireOneLineError(error, kSource);
         return 0;
     }
     std::size_t bytes = detail::kHidRecordingMagic.size();

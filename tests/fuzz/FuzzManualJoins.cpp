@@ -11,11 +11,12 @@
 #include <cstdlib>
 #include <string_view>
 
+#include "FuzzSupport.h"
+
 namespace {
 
-void require(bool condition) {
-    if (!condition) std::abort();
-}
+using cw::fuzz::require;
+using cw::fuzz::requireOneLineError;
 
 constexpr std::string_view kSource = "joins.json";
 

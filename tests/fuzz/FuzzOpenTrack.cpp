@@ -9,11 +9,12 @@
 #include <cstdlib>
 #include <span>
 
+#include "FuzzSupport.h"
+
 namespace {
 
-void require(bool condition) {
-    if (!condition) std::abort();
-}
+using cw::fuzz::require;
+using cw::fuzz::requireOneLineError;
 
 }  // namespace
 

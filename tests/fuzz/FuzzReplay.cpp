@@ -10,11 +10,12 @@
 #include <cstdlib>
 #include <string_view>
 
+#include "FuzzSupport.h"
+
 namespace {
 
-void require(bool condition) {
-    if (!condition) std::abort();
-}
+using cw::fuzz::require;
+using cw::fuzz::requireOneLineError;
 
 constexpr std::string_view kSource = "fuzz.csv";
 
@@ -25,7 +26,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::string error;
     const std::optional<cw::tracking::ReplayReader> reader = cw::tracking::ReplayReader::parse(text, kSource, error);
     if (!reader) {
-        require(error.starts_with(kSource) && error.find('\n') == std::string::npos);
+        requireOneLineError(error, kSource);
         return 0;
     }
     for (const cw::tracking::ReplayRecord& record : reader->records()) {

@@ -15,11 +15,12 @@
 
 #include <zlib.h>
 
+#include "FuzzSupport.h"
+
 namespace {
 
-void require(bool condition) {
-    if (!condition) std::abort();
-}
+using cw::fuzz::require;
+using cw::fuzz::requireOneLineError;
 
 constexpr std::string_view kSource = "fuzz.cwscene";
 // Where SceneFileHeader (SceneFile.cpp) keeps the checksum and the file size.
@@ -62,7 +63,7 @@ void parse(std::vector<std::byte> bytes) {
     std::string error;
     const std::optional<cw::scene::SceneFile> scene = cw::scene::SceneFile::fromBytes(std::move(bytes), kSource, error);
     if (!scene) {
-        require(error.starts_with(kSource) && error.find('\n') == std::string::npos);
+        requireOneLineError(error, kSource);
         return;
     }
     walk(*scene);

@@ -11,11 +11,12 @@
 #include <cstdlib>
 #include <string_view>
 
+#include "FuzzSupport.h"
+
 namespace {
 
-void require(bool condition) {
-    if (!condition) std::abort();
-}
+using cw::fuzz::require;
+using cw::fuzz::requireOneLineError;
 
 constexpr std::string_view kSource = "fuzz-wall.json";
 
@@ -30,7 +31,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::string error;
     const std::optional<cw::render::WallConfig> wall = cw::render::parseWallConfig(text, kSource, error);
     if (!wall) {
-        require(error.starts_with(kSource) && error.find('\n') == std::string::npos);
+        requireOneLineError(error, kSource);
         return 0;
     }
     require(!wall->screens.empty());

@@ -153,13 +153,7 @@ bool writeCameraJson(const std::filesystem::path& path, const CameraIntrinsics& 
         root[key] = value;
     }
 
-    try {
-        writeFileAtomically(path, root.dump(2) + "\n");
-    } catch (const Error& failure) {
-        error = failure.what();
-        return false;
-    }
-    return true;
+    return reportErrorInto(error, [&] { writeFileAtomically(path, root.dump(2) + "\n"); });
 }
 
 std::optional<glm::dvec2> projectToPixel(const CameraIntrinsics& intrinsics, const glm::dvec3& p_camera) noexcept {

@@ -106,34 +106,18 @@ bool HidRecordingWriter::append(std::uint64_t time_us, std::span<const std::uint
     std::array<std::uint8_t, kHidRecordHeaderSize> header{};
     writeLittleEndian(header.data(), report.size(), 4);
     writeLittleEndian(header.data() + 4, time_us, 8);
-    try {
+    return reportErrorInto(error, [&] {
         m_file.write(std::as_bytes(std::span(header)));
         m_file.write(std::as_bytes(report));
-    } catch (const Error& failure) {
-        error = failure.what();
-        return false;
-    }
-    return true;
+    });
 }
 
 bool HidRecordingWriter::flush(std::string& error) {
-    try {
-        m_file.flush();
-    } catch (const Error& failure) {
-        error = failure.what();
-        return false;
-    }
-    return true;
+    return reportErrorInto(error, [&] { m_file.flush(); });
 }
 
 bool HidRecordingWriter::commit(std::string& error) {
-    try {
-        m_file.commit();
-    } catch (const Error& failure) {
-        error = failure.what();
-        return false;
-    }
-    return true;
+    return reportErrorInto(error, [&] { m_file.commit(); });
 }
 
 }  // namespace cw::tracking::detail

@@ -311,7 +311,7 @@ bool ReplayWriter::write(std::string_view target, const TrackerSample& sample, d
         appendNumber(line, sample.axes[i]);
     }
     line += '\n';
-    try {
+    return reportErrorInto(m_error, [&] {
         m_file.write(line);
         ++m_rows;
         // Handed to the kernel about once a second, so that a crash loses little of a long session.
@@ -320,22 +320,12 @@ bool ReplayWriter::write(std::string_view target, const TrackerSample& sample, d
             m_lastFlush_s = now_s;
             m_file.flush();
         }
-    } catch (const Error& failure) {
-        m_error = failure.what();
-        return false;
-    }
-    return true;
+    });
 }
 
 bool ReplayWriter::commit(std::string& error) {
     if (!m_file.isOpen() && m_error.empty()) fail("the recording was already committed or aborted");
-    if (m_error.empty()) {
-        try {
-            m_file.commit();
-        } catch (const Error& failure) {
-            m_error = failure.what();
-        }
-    }
+    if (m_error.empty()) reportErrorInto(m_error, [&] { m_file.commit(); });
     if (!m_error.empty()) {
         error = m_error;
         abort();

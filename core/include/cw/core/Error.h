@@ -37,4 +37,18 @@ private:
     std::string m_where;
 };
 
+/// Runs `body`; a cw::Error it throws becomes `error` (its one-line message) and false. The bridge
+/// for the interfaces that still answer `bool` plus a message (render, tracking, calibration) while
+/// they move to throwing.
+template <typename Body>
+bool reportErrorInto(std::string& error, Body&& body) {
+    try {
+        body();
+        return true;
+    } catch (const Error& failure) {
+        error = failure.what();
+        return false;
+    }
+}
+
 }  // namespace cw
