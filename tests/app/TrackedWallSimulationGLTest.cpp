@@ -189,18 +189,16 @@ protected:
         clock.advance(1.0 / 60.0);
         ASSERT_TRUE(sender->send(headPacket(frame, head, T_wall_device)));
         const auto start = std::chrono::steady_clock::now();
-        auto resend = start + std::chrono::milliseconds(50);
-        while (true) {
+        const tracking::Tracker& tracker = *tracking->trackers()[0];
+        const auto arrived = [&] {
             const auto sample = tracking->latest("body0");
-            if (sample && sample->frame == frame) return;
+            return sample && sample->frame == frame;
+        };
+        while (!tracker.waitUntil(arrived, std::chrono::milliseconds(50))) {
             const auto now = std::chrono::steady_clock::now();
             ASSERT_LT(now - start, std::chrono::seconds(60)) << "frame " << frame << " never reached the tracker";
-            if (!sample && now > resend) {
-                // The first datagrams may beat the tracker thread's bind(): send again.
-                ASSERT_TRUE(sender->send(headPacket(frame, head, T_wall_device)));
-                resend = now + std::chrono::milliseconds(50);
-            }
-            std::this_thread::sleep_for(std::chrono::milliseconds(1));
+            // Nothing yet after 50 ms: the first datagrams may beat the tracker thread's bind().
+            if (!tracking->latest("body0")) ASSERT_TRUE(sender->send(headPacket(frame, head, T_wall_device)));
         }
     }
 

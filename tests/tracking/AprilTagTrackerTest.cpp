@@ -295,7 +295,7 @@ TEST(AprilTagTracker, RunsInsideATracker) {
                                      cameraPath.string(), {}, error);
     ASSERT_TRUE(tracker) << error;
     // Awaited by condition; the deadline only bounds a failing test.
-    for (int i = 0; i < 6000 && !tracker->stats().finished; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    tracker->waitUntil([&] { return tracker->stats().finished; }, std::chrono::seconds(60));
     EXPECT_TRUE(tracker->stats().finished);
     EXPECT_EQ(tracker->stats().samples, 3u);
     const auto head = tracker->latest("head");

@@ -466,8 +466,8 @@ TEST(ReplayDevice, TrackerMapsTheReplayedPosesIntoTheWallFrame) {
     std::string error;
     auto tracker = Tracker::open("replay:" + path.string() + "?speed=max", std::move(options), error);
     ASSERT_TRUE(tracker) << error;
-    const auto giveUp = std::chrono::steady_clock::now() + 60s;  // bounds a failing test only
-    while (!tracker->stats().finished && std::chrono::steady_clock::now() < giveUp) std::this_thread::sleep_for(5ms);
+    // Awaited by condition; the deadline only bounds a failing test.
+    tracker->waitUntil([&] { return tracker->stats().finished; }, std::chrono::seconds(60));
     EXPECT_TRUE(tracker->stats().finished);
     EXPECT_EQ(tracker->stats().samples, 5u);
     const std::optional<TrackerSample> head = tracker->latest("head");

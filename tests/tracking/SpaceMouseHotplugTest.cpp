@@ -40,15 +40,9 @@ namespace detail = cw::tracking::detail;
 
 constexpr std::chrono::seconds kGenerousDeadline{20};
 
-/// Polls `done` every few milliseconds until it holds or `limit` passes; returns whether it held.
-bool waitFor(const std::function<bool()>& done, std::chrono::milliseconds limit = kGenerousDeadline) {
-    const auto giveUp = std::chrono::steady_clock::now() + limit;
-    while (!done()) {
-        if (std::chrono::steady_clock::now() > giveUp) return false;
-        std::this_thread::sleep_for(5ms);
-    }
-    return true;
-}
+/// Waits until `done` holds (checked after everything the tracker's thread does: scans happen in
+/// its open attempts) or the generous deadline passes; returns whether it held.
+bool waitFor(const Tracker& tracker, const std::function<bool()>& done) { return tracker.waitUntil(done, kGenerousDeadline); }
 
 /// A puck pushed right (raw x 175: tx 0.5) at once, then nothing for ten minutes, so playback
 /// never finishes while a test runs.
@@ -180,16 +174,16 @@ TEST(SpaceMouseHotplug, AnArrivalOpensTheDeviceAtOnceAndNothingElseScans) {
     RunningTracker running(mouse, newsFrom(arrivals, arrivalsOnly()));
 
     // Three attempts of the tracker (about a second), one scan: the first; the rest just repeat its answer.
-    ASSERT_TRUE(waitFor([&] { return running.opens.load() >= 3; }));
+    ASSERT_TRUE(waitFor(*running.tracker, [&] { return running.opens.load() >= 3; }));
     EXPECT_EQ(mouse.scans(), 1);
     EXPECT_FALSE(running.tracker->connected());
     EXPECT_EQ(running.tracker->stats().lastError, "no SpaceMouse found (simulated), waiting (test)");
 
     mouse.plugged = true;
     arrivals->notifyArrived();
-    ASSERT_TRUE(waitFor([&] { return running.tracker->connected(); })) << "the next scan is an hour away";
+    ASSERT_TRUE(waitFor(*running.tracker, [&] { return running.tracker->connected(); })) << "the next scan is an hour away";
     EXPECT_EQ(mouse.scans(), 2);
-    EXPECT_TRUE(waitFor([&] { return running.pushedRight(); }));
+    EXPECT_TRUE(waitFor(*running.tracker, [&] { return running.pushedRight(); }));
     EXPECT_EQ(running.tracker->stats().reconnects, 0u);
 }
 
@@ -197,12 +191,12 @@ TEST(SpaceMouseHotplug, AnArrivalBeforeTheNodeIsReadyIsFollowedUpUntilItOpens) {
     SimulatedSpaceMouse mouse;
     auto arrivals = std::make_shared<detail::DeviceArrivals>();
     RunningTracker running(mouse, newsFrom(arrivals, arrivalsOnly()));
-    ASSERT_TRUE(waitFor([&] { return mouse.scans() >= 1; }));
+    ASSERT_TRUE(waitFor(*running.tracker, [&] { return mouse.scans() >= 1; }));
 
     mouse.unreadyScans = 2;
     mouse.plugged = true;
     arrivals->notifyArrived();
-    ASSERT_TRUE(waitFor([&] { return running.tracker->connected(); }));
+    ASSERT_TRUE(waitFor(*running.tracker, [&] { return running.tracker->connected(); }));
     EXPECT_EQ(mouse.scans(), 1 + 3) << "the arrival's scan and two follow-ups found no node, the third opened it";
 }
 
@@ -211,20 +205,20 @@ TEST(SpaceMouseHotplug, ADepartureClosesTheOpenDeviceAtRestAndTheNextArrivalReop
     mouse.plugged = true;
     auto arrivals = std::make_shared<detail::DeviceArrivals>();
     RunningTracker running(mouse, newsFrom(arrivals, arrivalsOnly()));
-    ASSERT_TRUE(waitFor([&] { return running.tracker->connected() && running.pushedRight(); }));
+    ASSERT_TRUE(waitFor(*running.tracker, [&] { return running.tracker->connected() && running.pushedRight(); }));
     EXPECT_EQ(mouse.scans(), 1);
 
     // The recording would go on playing: only the departure news can close it.
     mouse.plugged = false;
     arrivals->notifyLeft(SimulatedSpaceMouse::kLocation);
-    ASSERT_TRUE(waitFor([&] { return !running.tracker->connected(); }));
+    ASSERT_TRUE(waitFor(*running.tracker, [&] { return !running.tracker->connected(); }));
     EXPECT_TRUE(running.atRest()) << "a pulled puck must not stay deflected";
     // One scan follows a loss (it might have been a read error, not a pull); it finds nothing.
-    ASSERT_TRUE(waitFor([&] { return mouse.scans() == 2; }));
+    ASSERT_TRUE(waitFor(*running.tracker, [&] { return mouse.scans() == 2; }));
 
     mouse.plugged = true;
     arrivals->notifyArrived();
-    ASSERT_TRUE(waitFor([&] { return running.tracker->connected() && running.pushedRight(); }));
+    ASSERT_TRUE(waitFor(*running.tracker, [&] { return running.tracker->connected() && running.pushedRight(); }));
     EXPECT_EQ(mouse.scans(), 3);
     EXPECT_EQ(running.tracker->stats().reconnects, 1u);
 }
@@ -232,9 +226,9 @@ TEST(SpaceMouseHotplug, ADepartureClosesTheOpenDeviceAtRestAndTheNextArrivalReop
 TEST(SpaceMouseHotplug, WithoutNewsTheTrackerRetriesByInterval) {
     SimulatedSpaceMouse mouse;
     RunningTracker running(mouse, newsFrom(nullptr));
-    ASSERT_TRUE(waitFor([&] { return mouse.scans() >= 2; }));
+    ASSERT_TRUE(waitFor(*running.tracker, [&] { return mouse.scans() >= 2; }));
     mouse.plugged = true;  // and nobody says so
-    ASSERT_TRUE(waitFor([&] { return running.tracker->connected(); }));
+    ASSERT_TRUE(waitFor(*running.tracker, [&] { return running.tracker->connected(); }));
     EXPECT_EQ(mouse.scans(), running.opens.load()) << "every attempt scans";
 
     const auto times = mouse.scanTimes();
@@ -248,9 +242,9 @@ TEST(SpaceMouseHotplug, AMissedArrivalIsCaughtByTheSafetyNetRescan) {
     detail::RescanTiming timing;
     timing.rescanInterval = 300ms;
     RunningTracker running(mouse, newsFrom(arrivals, timing));
-    ASSERT_TRUE(waitFor([&] { return mouse.scans() >= 1; }));
+    ASSERT_TRUE(waitFor(*running.tracker, [&] { return mouse.scans() >= 1; }));
     mouse.plugged = true;  // libusb missed it
-    ASSERT_TRUE(waitFor([&] { return running.tracker->connected(); }));
+    ASSERT_TRUE(waitFor(*running.tracker, [&] { return running.tracker->connected(); }));
     const auto times = mouse.scanTimes();
     for (std::size_t i = 1; i < times.size(); ++i) EXPECT_GE(times[i] - times[i - 1], timing.rescanInterval);
 }

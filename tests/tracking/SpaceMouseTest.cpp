@@ -357,8 +357,8 @@ TEST(SpaceMouseDevice, TrackerRunsTheRecordedSessionToTheEnd) {
     std::string error;
     auto tracker = Tracker::open("spacemouse:" + kSession.string() + "?speed=max", {}, error);
     ASSERT_TRUE(tracker) << error;
-    const auto giveUp = std::chrono::steady_clock::now() + 60s;  // bounds a failing test only
-    while (!tracker->stats().finished && std::chrono::steady_clock::now() < giveUp) std::this_thread::sleep_for(5ms);
+    // Awaited by condition; the deadline only bounds a failing test.
+    tracker->waitUntil([&] { return tracker->stats().finished; }, std::chrono::seconds(60));
     const TrackerStats stats = tracker->stats();
     EXPECT_TRUE(stats.finished);
     EXPECT_EQ(stats.samples, kSessionSamples.size());

@@ -63,14 +63,15 @@ private:
     std::uint64_t m_frame = 0;
 };
 
-/// Waits for `done`, moving `clock` on by 0.1 s per real millisecond or so: the tracker thread
-/// lives through simulated time while the test waits. The real deadline only bounds a failing test.
-bool waitFor(const std::function<bool()>& done, ManualClock* clock = nullptr) {
+/// Waits until `done` holds, checked after everything `tracker`'s thread does. With `clock`, time
+/// moves on by 0.1 s at every check that fails, so the thread lives through simulated time while the
+/// test waits. The real deadline only bounds a failing test.
+bool waitFor(const Tracker& tracker, const std::function<bool()>& done, ManualClock* clock = nullptr) {
+    if (!clock) return tracker.waitUntil(done, 60s);
     const auto end = std::chrono::steady_clock::now() + 60s;
-    while (!done()) {
+    while (!tracker.waitUntil(done, 1ms)) {
         if (std::chrono::steady_clock::now() > end) return false;
-        if (clock) clock->advance(0.1);
-        std::this_thread::sleep_for(1ms);
+        clock->advance(0.1);
     }
     return true;
 }
@@ -88,7 +89,7 @@ TEST(Tracker, MapsSamplesIntoTheWallFrameAndTellsTheListener) {
     };
     auto tracker = Tracker::run(std::make_unique<ScriptedDevice>(0, std::deque{Step::Sample, Step::Finish}),
                                 "scripted", options);
-    ASSERT_TRUE(waitFor([&] { return tracker->stats().finished; }));
+    ASSERT_TRUE(waitFor(*tracker, [&] { return tracker->stats().finished; }));
     const auto head = tracker->latest("head");
     ASSERT_TRUE(head);
     EXPECT_NEAR(head->pose.position_m.x, 0.0, 1e-12);
@@ -108,12 +109,12 @@ TEST(Tracker, RetriesAnAbsentDeviceAndReopensALostOne) {
         std::make_unique<ScriptedDevice>(2, std::deque{Step::Sample, Step::Lost, Step::Throw, Step::Garbage,
                                                        Step::Sample, Step::Finish}),
         "scripted", options);
-    EXPECT_TRUE(waitFor([&] { return !tracker->stats().lastError.empty(); }));
+    EXPECT_TRUE(waitFor(*tracker, [&] { return !tracker->stats().lastError.empty(); }));
     EXPECT_NE(tracker->stats().lastError.find("not plugged in"), std::string::npos);
     // Time stands still: the thread waits out its reopen interval and never opens again.
     for (int i = 0; i < 20; ++i) std::this_thread::yield();
     EXPECT_EQ(tracker->stats().samples, 0u);
-    ASSERT_TRUE(waitFor([&] { return tracker->stats().finished; }, &clock));
+    ASSERT_TRUE(waitFor(*tracker, [&] { return tracker->stats().finished; }, &clock));
     EXPECT_GE(clock.now_s() - 1000.0, 4 * std::chrono::duration<double>(kReopenInterval).count())
         << "two failed opens, a loss and a fault: four reopen intervals of simulated time";
     const TrackerStats stats = tracker->stats();
@@ -130,7 +131,7 @@ TEST(Tracker, StopsWhileTheDeviceIsAbsentEvenIfTimeStandsStill) {
     TrackerOptions options;
     options.clock = &clock;
     auto tracker = Tracker::run(std::make_unique<ScriptedDevice>(1000, std::deque<Step>{}), "absent", options);
-    ASSERT_TRUE(waitFor([&] { return !tracker->stats().lastError.empty(); })) << "the first open failed";
+    ASSERT_TRUE(waitFor(*tracker, [&] { return !tracker->stats().lastError.empty(); })) << "the first open failed";
     tracker.reset();  // returns (a hang here is the failure; ctest's timeout reports it)
     SUCCEED();
 }

@@ -1,5 +1,6 @@
 #include <cw/tracking/Tracker.h>
 
+#include <condition_variable>
 #include <mutex>
 
 #include <cw/tracking/AprilTagTracker.h>
@@ -16,6 +17,14 @@ struct Tracker::Counters {
     std::atomic<bool> connected{false}, finished{false};
     mutable std::mutex errorMutex;  // guards lastError only; never taken on the render thread's hot path
     std::string lastError;
+    // waitUntil(): taken by the device thread once per change, never by the render thread.
+    mutable std::mutex changeMutex;
+    mutable std::condition_variable changed;
+
+    void notifyChange() {
+        { const std::lock_guard lock(changeMutex); }  // a waiter is either before its check or waiting
+        changed.notify_all();
+    }
 
     void setError(std::string_view error) {
         const std::lock_guard lock(errorMutex);
@@ -40,6 +49,7 @@ public:
         m_tracker.m_board.publish(*slot, wall);
         counters.samples.fetch_add(1, std::memory_order_relaxed);
         if (m_tracker.m_options.onSample) m_tracker.m_options.onSample(target, wall);
+        counters.notifyChange();
     }
     void countPacket() noexcept override { m_tracker.m_counters->packets.fetch_add(1, std::memory_order_relaxed); }
     void countMalformed(std::string_view what) noexcept override {
@@ -132,12 +142,14 @@ void Tracker::runLoop() {
             }
             if (!opened) {
                 counters.setError(error);
+                counters.notifyChange();
                 pauseBeforeReopening();
                 continue;
             }
             if (everOpened) counters.reconnects.fetch_add(1, std::memory_order_relaxed);
             everOpened = true;
             counters.connected.store(true, std::memory_order_relaxed);
+            counters.notifyChange();
         }
         PollStatus status = PollStatus::Lost;
         try {
@@ -145,13 +157,13 @@ void Tracker::runLoop() {
         } catch (const std::exception& e) {
             counters.setError(std::string("device fault: ") + e.what());
         }
+        counters.notifyChange();  // faults counted during the poll
         if (status == PollStatus::Ok) continue;
         m_device->close();
         counters.connected.store(false, std::memory_order_relaxed);
-        if (status == PollStatus::Finished) {
-            counters.finished.store(true, std::memory_order_relaxed);
-            return;
-        }
+        if (status == PollStatus::Finished) counters.finished.store(true, std::memory_order_relaxed);
+        counters.notifyChange();
+        if (status == PollStatus::Finished) return;
         pauseBeforeReopening();
     }
     m_device->close();
@@ -159,6 +171,11 @@ void Tracker::runLoop() {
 }
 
 bool Tracker::connected() const noexcept { return m_counters->connected.load(std::memory_order_relaxed); }
+
+bool Tracker::waitUntil(const std::function<bool()>& done, std::chrono::milliseconds timeout) const {
+    std::unique_lock lock(m_counters->changeMutex);
+    return m_counters->changed.wait_for(lock, timeout, done);
+}
 
 TrackerStats Tracker::stats() const {
     const Counters& c = *m_counters;

@@ -80,6 +80,11 @@ public:
     TrackerStats stats() const;
     /// Any thread, lock-free: the device is open now.
     bool connected() const noexcept;
+    /// Blocks until `done()` holds or `timeout` passes; true when it held. `done` is checked at
+    /// once and again after everything the device thread does (a sample, a fault, an open attempt,
+    /// the end of the input), so a tool or test waits for a condition instead of sleeping. Never
+    /// on the render thread; `done` must not call waitUntil().
+    bool waitUntil(const std::function<bool()>& done, std::chrono::milliseconds timeout) const;
     const std::string& name() const noexcept { return m_name; }
 
 private:
