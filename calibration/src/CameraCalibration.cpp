@@ -1,3 +1,4 @@
+#include <cw/core/Angles.h>
 #include <cw/calibration/CameraCalibration.h>
 
 #include <algorithm>
@@ -126,7 +127,7 @@ double viewSpread_deg(std::span<const ViewPose> poses) {
             const double cosine = glm::dot(boardNormal_camera(poses[a]), boardNormal_camera(poses[b]));
             largest_rad = std::max(largest_rad, std::acos(std::clamp(cosine, -1.0, 1.0)));
         }
-    return largest_rad * 180.0 / std::numbers::pi;
+    return degreesFromRadians(largest_rad);
 }
 
 // The largest normalised radius at which a corner is seen: how much of the lens the views cover.

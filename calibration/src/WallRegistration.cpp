@@ -1,3 +1,4 @@
+#include <cw/core/Angles.h>
 #include <cw/calibration/WallRegistration.h>
 
 #include <algorithm>
@@ -60,7 +61,7 @@ std::string screenGeometryProblem(const ScreenToCalibrate& s) {
     if (glm::length(right) < 1e-3 || glm::length(up) < 1e-3) return "an edge is shorter than 1 mm";
     // The same tolerance as the wall file's (render::kScreenRightAngleTolerance_rad, 0.5 degrees).
     const double cosine = glm::dot(right, up) / (glm::length(right) * glm::length(up));
-    if (std::abs(cosine) > std::sin(0.5 * std::numbers::pi / 180.0))
+    if (std::abs(cosine) > std::sin(radiansFromDegrees(0.5)))
         return "pb - pa and pc - pa are not at a right angle";
     return {};
 }

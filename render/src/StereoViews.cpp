@@ -55,10 +55,9 @@ std::optional<std::string> validateScreen(const Screen& screen, double rightAngl
     const double angle_rad = std::acos(cosAngle);
     constexpr double kRightAngle_rad = 0.5 * std::numbers::pi;
     if (std::abs(angle_rad - kRightAngle_rad) > rightAngleTolerance_rad) {
-        constexpr double kDegPerRad = 180.0 / std::numbers::pi;
         std::snprintf(buffer, sizeof buffer,
                       ": pb - pa and pc - pa are %.3f degrees apart, not 90 (tolerance %.3f degrees)",
-                      angle_rad * kDegPerRad, rightAngleTolerance_rad * kDegPerRad);
+                      degreesFromRadians(angle_rad), degreesFromRadians(rightAngleTolerance_rad));
         return screenLabel(screen) + buffer;
     }
     return std::nullopt;

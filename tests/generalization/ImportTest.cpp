@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <fstream>
 #include <optional>
 #include <random>
@@ -68,7 +69,7 @@ double ringArea_m2(const Ring& ring) {
 std::string tinyOsm() {
     constexpr double kLat0 = 52.52, kLon0 = 13.4;
     constexpr double kMetresPerDegreeLat = 111'320.0;
-    const double metresPerDegreeLon = kMetresPerDegreeLat * std::cos(kLat0 * 3.14159265358979 / 180.0);
+    const double metresPerDegreeLon = kMetresPerDegreeLat * std::cos(kLat0 * std::numbers::pi / 180.0);
     struct NodeXY {
         int id;
         double x, y;

@@ -2,6 +2,7 @@
 // one shared vertex, so arterial pieces meet exactly; the faces between them become the districts,
 // each given a type (centre, residential, suburb, industrial, park, forest) by its distance out.
 
+#include <cw/core/Angles.h>
 #include "CityBuilder.h"
 
 #include <algorithm>
@@ -122,7 +123,7 @@ void CityBuilder::buildSkeleton() {
     double bestSpur = 1e9;
     for (std::size_t n = 0; n < radials.size(); ++n) {
         if (radials[n].weight != 6) continue;
-        const double off = std::abs(std::remainder(radials[n].angle_rad - 225.0 * std::numbers::pi / 180.0, 2.0 * std::numbers::pi));
+        const double off = std::abs(std::remainder(radials[n].angle_rad - radiansFromDegrees(225.0), 2.0 * std::numbers::pi));
         if (off < bestSpur) {
             bestSpur = off;
             motorwaySpur = static_cast<int>(n);

@@ -1,6 +1,7 @@
 // The named global landmarks go in before any block is filled, each spiralling out from its planned
 // spot until its footprint clears roads and water.
 
+#include <cw/core/Angles.h>
 #include "CityBuilder.h"
 #include "GlobalLandmarks.h"
 
@@ -16,7 +17,7 @@ void CityBuilder::placeGlobalLandmarks() {
     const int count = std::min(m_layout.landmarks, static_cast<int>(kGlobalLandmarks.size()));
     for (int n = 0; n < count; ++n) {
         const GlobalLandmark& landmark = kGlobalLandmarks[static_cast<std::size_t>(n)];
-        const Point2 target = polar(landmark.radiusFraction * m_layout.radius_m, landmark.angle_deg * std::numbers::pi / 180.0);
+        const Point2 target = polar(landmark.radiusFraction * m_layout.radius_m, radiansFromDegrees(landmark.angle_deg));
         // Align with the district's streets where there is a grid.
         Point2 axis = polar(1.0, random.uniform(0.0, std::numbers::pi));
         for (const Region& region : m_regions)

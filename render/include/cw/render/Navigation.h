@@ -32,6 +32,7 @@
 
 #include <glm/glm.hpp>
 
+#include <cw/core/Angles.h>
 #include <cw/render/StereoViews.h>
 
 namespace cw::render {
@@ -40,7 +41,7 @@ namespace cw::render {
 inline constexpr double kWalkEyeHeight_m = 1.7;
 
 /// Pitch limit (89 degrees): at +-90 the view direction would be parallel to up and yaw undefined.
-inline constexpr double kMaxPitch_rad = 89.0 * std::numbers::pi / 180.0;
+inline constexpr double kMaxPitch_rad = radiansFromDegrees(89.0);
 
 /// The range of the giant factor G (how many times the user is enlarged in giant mode).
 inline constexpr double kMinGiantFactor = 1.0;
@@ -126,7 +127,7 @@ struct NavigationSettings {
     double giantEyeHeight_m = kWalkEyeHeight_m;
     /// The pitch set when giant mode is entered: looking down onto the table. About -45 degrees
     /// suits a desktop monitor; 0 suits a head-tracked wall where the user looks down physically.
-    double giantPitch_rad = -45.0 * std::numbers::pi / 180.0;
+    double giantPitch_rad = radiansFromDegrees(-45.0);
     /// The giant's walking speed, physical metres per second: G * this in city metres.
     double giantWalkSpeed_mps = 1.4;
     /// G factor per zoom step (NavigationInput::zoomInSteps).

@@ -29,6 +29,8 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include <cw/core/Angles.h>
+
 namespace cw::render {
 
 /// A planar rectangular screen given by three corners, as in Kooima's paper and Equalizer's `wall`.
@@ -44,7 +46,7 @@ struct Screen {
 /// How far pb - pa and pc - pa may be from a right angle: 0.5 degrees. Hand-measured corners of a
 /// real wall are good to a few millimetres over metres (about 0.1 degrees); a larger error means a
 /// swapped or mistyped corner, which would silently shear every frame.
-inline constexpr double kScreenRightAngleTolerance_rad = 0.5 * std::numbers::pi / 180.0;
+inline constexpr double kScreenRightAngleTolerance_rad = radiansFromDegrees(0.5);
 
 /// Shorter screen edges than this (1 mm) are degenerate.
 inline constexpr double kMinScreenEdge_m = 1e-3;
