@@ -15,6 +15,8 @@
 
 #include <cw/core/Error.h>
 
+#include "TestData.h"
+
 namespace cw {
 namespace {
 
@@ -24,10 +26,7 @@ class AtomicFile : public ::testing::Test {
 protected:
     void SetUp() override {
         const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        m_directory = fs::temp_directory_path() /
-                      ("cw_atomic_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-        fs::remove_all(m_directory);
-        fs::create_directories(m_directory);
+        m_directory = test::scratchDirectory(std::string("AtomicFile.") + info->name());
     }
     void TearDown() override { fs::remove_all(m_directory); }
 
