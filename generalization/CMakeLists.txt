@@ -59,6 +59,7 @@ cw_add_module(generalization
     src/terrain/checkClosedMesh.cpp
     src/terrain/writeClosedMesh.cpp
   PUBLIC_DEPS cw::core glm::glm
+  PRECOMPILED_HEADERS
   PRIVATE_DEPS
     CGAL::CGAL PkgConfig::CLIPPER GDAL::GDAL PROJ::proj cw_osmium citygml assimp::assimp
     TinyGLTF::TinyGLTF PkgConfig::CAIRO nlohmann_json::nlohmann_json Threads::Threads

@@ -30,5 +30,6 @@ cw_add_module(render
     src/Renderer.cpp
     src/ImageWall.cpp
   PUBLIC_DEPS cw::core cw::scene glm::glm
+  PRECOMPILED_HEADERS
   PRIVATE_DEPS cw::shaders glfw PkgConfig::EPOXY OpenGL::GL PkgConfig::OPENIMAGEIO nlohmann_json::nlohmann_json PkgConfig::CAIRO
 )

@@ -15,6 +15,11 @@ function(cw_add_test_executable name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} cw_test_support GTest::gtest GTest::gtest_main)
   cw_set_warnings(${name})
+  # Test sources are drivers: the code under test is in the -O3 libraries. -O1 keeps the tests'
+  # own loops fast and takes a third off compiling gtest's macro expansions (measured: 8.9 s at -O3,
+  # 6.2 s at -O1 for WallCommandTest.cpp).
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
+  cw_precompile_headers(${name} <gtest/gtest.h>)
   set(properties ENVIRONMENT "CW_TEST_BINARY_DIR=${PROJECT_BINARY_DIR}")
   if(ARG_LABELS)
     list(APPEND properties LABELS "${ARG_LABELS}")

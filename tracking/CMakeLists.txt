@@ -29,6 +29,7 @@ cw_add_module(tracking
     src/AprilTagBody.cpp
     src/AprilTagTracker.cpp
   PUBLIC_DEPS cw::core glm::glm Threads::Threads
+  PRECOMPILED_HEADERS
   PRIVATE_DEPS nlohmann_json::nlohmann_json PkgConfig::APRILTAG PkgConfig::HIDAPI PkgConfig::LIBUSB
     opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d
 )
