@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -15,8 +14,21 @@
 
 #include <cw/calibration/Board.h>
 #include <cw/calibration/CameraCalibration.h>
+#include <cw/core/Error.h>
 
 namespace cw::app {
+namespace {
+
+/// The board --board names; its cw::Error again, led by the option it came from.
+calibration::BoardSpec boardOption(const std::string& spec) {
+    try {
+        return calibration::parseBoardSpec(spec);
+    } catch (const Error& failure) {
+        throw Error("--board", failure.what());
+    }
+}
+
+}  // namespace
 
 CommandRunner addCalibrateCameraCommand(CLI::App& calibrate) {
     CLI::App* command = calibrate.add_subcommand("camera", "Camera intrinsics (pinhole, k1 k2 p1 p2 k3) from photos of a board");
@@ -37,22 +49,19 @@ CommandRunner addCalibrateCameraCommand(CLI::App& calibrate) {
         ->required();
     command->add_option("--report", raw->report, "Also write a JSON report: rms_px, images_used, images_rejected, per-image RMS");
     return [raw] {
-        std::string error;
-        const auto board = calibration::parseBoardSpec(raw->board, error);
-        if (!board) throw std::runtime_error("--board: " + error);
+        const calibration::BoardSpec board = boardOption(raw->board);
         const std::vector<std::filesystem::path> images(raw->images.begin(), raw->images.end());
-        const auto result = calibration::calibrateCameraFromImages(images, *board, {}, error);
-        if (!result) throw std::runtime_error(error);
-        if (!calibration::writeCameraCalibration(*result, raw->output, raw->report, error)) throw std::runtime_error(error);
+        const calibration::CameraCalibrationResult result = calibration::calibrateCameraFromImages(images, board, {});
+        calibration::writeCameraCalibration(result, raw->output, raw->report);
 
-        const tracking::CameraIntrinsics& camera = result->intrinsics;
-        for (const calibration::CalibrationImage& image : result->images)
+        const tracking::CameraIntrinsics& camera = result.intrinsics;
+        for (const calibration::CalibrationImage& image : result.images)
             if (!image.used) std::printf("rejected %s: %s\n", image.name.c_str(), image.rejection.c_str());
-        std::printf("RMS %.3f px over %d images (%d rejected)\n", result->rms_px, result->imagesUsed(), result->imagesRejected());
+        std::printf("RMS %.3f px over %d images (%d rejected)\n", result.rms_px, result.imagesUsed(), result.imagesRejected());
         std::printf("fx %.2f  fy %.2f  cx %.2f  cy %.2f px  (%dx%d)\n", camera.fx, camera.fy, camera.cx, camera.cy, camera.width,
                     camera.height);
         std::printf("k1 %.5f  k2 %.5f  p1 %.5f  p2 %.5f  k3 %.5f%s\n", camera.distortion[0], camera.distortion[1],
-                    camera.distortion[2], camera.distortion[3], camera.distortion[4], result->k3Estimated ? "" : " (fixed)");
+                    camera.distortion[2], camera.distortion[3], camera.distortion[4], result.k3Estimated ? "" : " (fixed)");
         std::printf("wrote %s%s%s\n", raw->output.c_str(), raw->report.empty() ? "" : " and ", raw->report.c_str());
         return 0;
     };

@@ -19,8 +19,9 @@
 #include <nlohmann/json.hpp>
 
 #include <cw/calibration/WallPattern.h>
-#include <cw/core/AtomicFile.h>
 #include <cw/calibration/WallRegistration.h>
+#include <cw/core/AtomicFile.h>
+#include <cw/core/Error.h>
 #include <cw/render/GlWindow.h>
 #include <cw/render/ImageFile.h>
 #include <cw/render/ImageWall.h>
@@ -117,6 +118,16 @@ json reportJson(const render::WallConfig& wall, const calibration::WallRegistrat
             {"screens", std::move(screens)}, {"images", std::move(images)}, {"tags", std::move(tags)}};
 }
 
+/// The patterns of the wall's screens; a screen that cannot show one fails with its cw::Error led
+/// by the wall file's path.
+std::vector<calibration::ScreenPattern> patternsOf(const render::WallConfig& wall, const std::string& wallPath) {
+    try {
+        return calibration::planWallPatterns(screensToCalibrate(wall));
+    } catch (const Error& failure) {
+        throw Error(wallPath, failure.what());
+    }
+}
+
 /// The patterns in the wall's window, each 1:1 in its screen's viewport, until the window is closed
 /// or Esc is pressed: what the calibration photos are taken of.
 int showPatterns(const render::WallConfig& wall, const std::vector<calibration::ScreenPattern>& patterns,
@@ -149,21 +160,20 @@ int showPatterns(const render::WallConfig& wall, const std::vector<calibration::
 
 int runPattern(const std::string& wallPath, const std::string& outDirectory) {
     const render::WallConfig wall = loadWall(wallPath);
-    std::string error;
-    const auto patterns = calibration::planWallPatterns(screensToCalibrate(wall), error);
-    if (!patterns) throw std::runtime_error(wallPath + ": " + error);
+    const std::vector<calibration::ScreenPattern> patterns = patternsOf(wall, wallPath);
     // Every image is made before the first is written, so that a bad wall writes none.
     std::vector<render::Image> images;
-    for (const calibration::ScreenPattern& pattern : *patterns) {
+    for (const calibration::ScreenPattern& pattern : patterns) {
         calibration::GrayImage gray = calibration::renderPattern(pattern);
         images.push_back({gray.width_px, gray.height_px, 1, std::move(gray.pixels)});
     }
-    if (outDirectory.empty()) return showPatterns(wall, *patterns, images);
+    if (outDirectory.empty()) return showPatterns(wall, patterns, images);
     std::error_code directoryError;
     std::filesystem::create_directories(outDirectory, directoryError);
     if (directoryError) throw std::runtime_error(outDirectory + ": cannot create the directory: " + directoryError.message());
-    for (std::size_t i = 0; i < patterns->size(); ++i) {
-        const calibration::ScreenPattern& pattern = (*patterns)[i];
+    std::string error;
+    for (std::size_t i = 0; i < patterns.size(); ++i) {
+        const calibration::ScreenPattern& pattern = patterns[i];
         const std::filesystem::path path = std::filesystem::path(outDirectory) / (pattern.screenName + ".png");
         if (!render::writeImage(path, images[i], error)) throw std::runtime_error(error);
         std::printf("%s: %dx%d px, tags %d to %d (%s)\n", path.string().c_str(), pattern.width_px, pattern.height_px,
@@ -198,41 +208,39 @@ int runWall(const WallOptions& options) {
     }
     std::vector<calibration::WallPhoto> photos;
     for (const std::string& path : imagePaths) {
-        std::optional<calibration::WallPhoto> photo = calibration::loadWallPhoto(path, error);
-        if (!photo) throw std::runtime_error(error);
-        photo->name = path;
-        photos.push_back(std::move(*photo));
+        calibration::WallPhoto photo = calibration::loadWallPhoto(path);
+        photo.name = path;
+        photos.push_back(std::move(photo));
     }
-    const auto result = calibration::registerWall(screensToCalibrate(wall), *camera, photos, error);
-    if (!result) throw std::runtime_error(error);
+    const calibration::WallRegistrationResult result = calibration::registerWall(screensToCalibrate(wall), *camera, photos);
 
     std::optional<std::pair<std::size_t, tracking::RigidTransform>> tied;
     if (trackerIndex) {
-        const auto photo = std::find_if(result->photos.begin(), result->photos.end(),
+        const auto photo = std::find_if(result.photos.begin(), result.photos.end(),
                                         [&](const calibration::PhotoReport& p) { return p.name == options.trackingCamera; });
-        if (photo == result->photos.end() || !photo->T_wall_camera)
+        if (photo == result.photos.end() || !photo->T_wall_camera)
             throw std::runtime_error("--tracking-camera " + options.trackingCamera + ": the photo was not used (" +
-                                     (photo == result->photos.end() ? std::string("missing") : photo->rejection) +
+                                     (photo == result.photos.end() ? std::string("missing") : photo->rejection) +
                                      "), so it cannot tie the tracker to the screens");
         tied.emplace(*trackerIndex, *photo->T_wall_camera);
     }
-    const std::string calibrated = render::formatWallConfig(calibratedWall(wall, *result, tied));
+    const std::string calibrated = render::formatWallConfig(calibratedWall(wall, result, tied));
     // What is written must load again: a registration that broke the wall's own checks (a
     // default head now behind a screen, say) is reported instead of written.
     if (!render::parseWallConfig(calibrated, options.output, error))
         throw std::runtime_error("the calibrated wall does not pass the wall file's checks: " + error);
     // The report and the calibrated wall together, the wall last: it is the file a user waits for.
-    const std::string report = options.report.empty() ? std::string() : reportJson(wall, *result).dump(2) + "\n";
+    const std::string report = options.report.empty() ? std::string() : reportJson(wall, result).dump(2) + "\n";
     std::vector<FileContent> files;
     if (!options.report.empty()) files.push_back({options.report, report});
     files.push_back({options.output, calibrated});
     writeFilesAtomically(files);
 
     std::printf("%s: %zu screen(s) registered from %d photo(s) (%d rejected), %.3f px RMS\n", options.output.c_str(),
-                result->screens.size(), result->imagesUsed, result->imagesRejected, result->rms_px);
-    for (const calibration::PhotoReport& photo : result->photos)
+                result.screens.size(), result.imagesUsed, result.imagesRejected, result.rms_px);
+    for (const calibration::PhotoReport& photo : result.photos)
         if (!photo.used) std::printf("  rejected %s: %s\n", photo.name.c_str(), photo.rejection.c_str());
-    for (const calibration::RegisteredScreen& s : result->screens)
+    for (const calibration::RegisteredScreen& s : result.screens)
         std::printf("  %s%s: %.3f px RMS over %d corners in %d photo(s)\n", s.name.c_str(), s.measured ? " (measured)" : "",
                     s.rms_px, s.corners, s.photos);
     return 0;

@@ -2,6 +2,7 @@
 
 #include <charconv>
 
+#include <cw/core/Error.h>
 #include <cw/tracking/AprilTagDetector.h>
 
 namespace cw::calibration {
@@ -40,43 +41,40 @@ glm::dvec3 tagCorner(double x, double y, double size, int corner) {
 
 }  // namespace
 
-std::optional<BoardSpec> parseBoardSpec(std::string_view text, std::string& error) {
-    const auto fail = [&](const std::string& what) {
-        error = "board '" + std::string(text) + "': " + what;
-        return std::nullopt;
-    };
+BoardSpec parseBoardSpec(std::string_view text) {
+    const auto specError = [&](const std::string& what) { return Error("board '" + std::string(text) + "'", what); };
     const std::vector<std::string_view> parts = split(text, ':');
     BoardSpec board;
     board.text = std::string(text);
     if (parts[0] == "aprilgrid") board.kind = BoardKind::AprilGrid;
     else if (parts[0] == "tags") board.kind = BoardKind::TagGrid;
     else if (parts[0] == "chessboard") board.kind = BoardKind::Chessboard;
-    else return fail("unknown board '" + std::string(parts[0]) + "' (aprilgrid:ROWSxCOLS:TAG_M:SPACING, "
-                     "tags:ROWSxCOLS:TAG:SPACING[:FIRST_ID], chessboard:COLSxROWS:SQUARE_M)");
+    else throw specError("unknown board '" + std::string(parts[0]) + "' (aprilgrid:ROWSxCOLS:TAG_M:SPACING, "
+                         "tags:ROWSxCOLS:TAG:SPACING[:FIRST_ID], chessboard:COLSxROWS:SQUARE_M)");
     const std::size_t expected = board.kind == BoardKind::Chessboard ? 3 : board.kind == BoardKind::AprilGrid ? 4 : 0;
     if ((expected && parts.size() != expected) || (!expected && parts.size() != 4 && parts.size() != 5))
-        return fail("expected " + std::string(board.kind == BoardKind::Chessboard ? "chessboard:COLSxROWS:SQUARE_M"
-                                               : board.kind == BoardKind::AprilGrid ? "aprilgrid:ROWSxCOLS:TAG_M:SPACING"
-                                                                                    : "tags:ROWSxCOLS:TAG:SPACING[:FIRST_ID]"));
+        throw specError("expected " + std::string(board.kind == BoardKind::Chessboard ? "chessboard:COLSxROWS:SQUARE_M"
+                                                    : board.kind == BoardKind::AprilGrid ? "aprilgrid:ROWSxCOLS:TAG_M:SPACING"
+                                                                                         : "tags:ROWSxCOLS:TAG:SPACING[:FIRST_ID]"));
     const std::vector<std::string_view> grid = split(parts[1], 'x');
     int first = 0, second = 0;
     if (grid.size() != 2 || !parseInteger(grid[0], first) || !parseInteger(grid[1], second))
-        return fail("'" + std::string(parts[1]) + "' is not " +
-                    (board.kind == BoardKind::Chessboard ? "COLSxROWS" : "ROWSxCOLS"));
+        throw specError("'" + std::string(parts[1]) + "' is not " +
+                        (board.kind == BoardKind::Chessboard ? "COLSxROWS" : "ROWSxCOLS"));
     if (board.kind == BoardKind::Chessboard) board.cols = first, board.rows = second;
     else board.rows = first, board.cols = second;
     const int minimum = board.kind == BoardKind::Chessboard ? 2 : 1;
     if (board.rows < minimum || board.cols < minimum || board.rows > 100 || board.cols > 100)
-        return fail("rows and columns must be " + std::to_string(minimum) + " to 100");
+        throw specError("rows and columns must be " + std::to_string(minimum) + " to 100");
     if (!parseNumber(parts[2], board.size) || !(board.size > 0.0))
-        return fail("size '" + std::string(parts[2]) + "' is not a positive number");
+        throw specError("size '" + std::string(parts[2]) + "' is not a positive number");
     if (board.kind != BoardKind::Chessboard && (!parseNumber(parts[3], board.spacing) || !(board.spacing >= 0.0)))
-        return fail("spacing '" + std::string(parts[3]) + "' is not a ratio >= 0");
+        throw specError("spacing '" + std::string(parts[3]) + "' is not a ratio >= 0");
     if (parts.size() == 5 && (!parseInteger(parts[4], board.firstId) || board.firstId < 0))
-        return fail("first id '" + std::string(parts[4]) + "' is not an id");
+        throw specError("first id '" + std::string(parts[4]) + "' is not an id");
     if (board.firstId + board.tagCount() > tracking::kTag36h11Count)
-        return fail("ids " + std::to_string(board.firstId) + " to " + std::to_string(board.firstId + board.tagCount() - 1) +
-                    " exceed tag36h11's " + std::to_string(tracking::kTag36h11Count) + " codes");
+        throw specError("ids " + std::to_string(board.firstId) + " to " + std::to_string(board.firstId + board.tagCount() - 1) +
+                        " exceed tag36h11's " + std::to_string(tracking::kTag36h11Count) + " codes");
     return board;
 }
 

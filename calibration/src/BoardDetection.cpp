@@ -4,12 +4,14 @@
 #include <array>
 #include <cmath>
 #include <map>
-#include <system_error>
+#include <optional>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include <cw/core/Error.h>
 
 #include "GrayImageFile.h"
 
@@ -121,7 +123,7 @@ struct BoardDetector::Impl {
     std::map<std::pair<int, int>, BoardPoint> points;  // by (id, corner)
     std::optional<tracking::AprilTagDetector> tags;     // tag boards only
 
-    std::optional<BoardView> detectTags(const tracking::GrayImageView& image, BoardView view, std::string& error);
+    BoardView detectTags(const tracking::GrayImageView& image, BoardView view);
     BoardView detectChessboard(const tracking::GrayImageView& image, BoardView view) const;
 };
 
@@ -137,34 +139,29 @@ BoardDetector& BoardDetector::operator=(BoardDetector&&) noexcept = default;
 
 const BoardSpec& BoardDetector::board() const noexcept { return m_impl->board; }
 
-std::optional<BoardView> BoardDetector::detect(const tracking::GrayImageView& image, std::string_view name, std::string& error) {
+BoardView BoardDetector::detect(const tracking::GrayImageView& image, std::string_view name) {
     BoardView view;
     view.name = std::string(name);
     view.width_px = image.width_px;
     view.height_px = image.height_px;
     if (image.width_px <= 0 || image.height_px <= 0 || !image.pixels) return view;
     if (m_impl->board.kind == BoardKind::Chessboard) return m_impl->detectChessboard(image, std::move(view));
-    return m_impl->detectTags(image, std::move(view), error);
+    return m_impl->detectTags(image, std::move(view));
 }
 
-std::optional<BoardView> BoardDetector::detectFile(const std::filesystem::path& path, std::string& error) {
-    const std::optional<cv::Mat> read = detail::readGrayImage(path, error);
-    if (!read) return std::nullopt;
-    const cv::Mat& gray = *read;
+BoardView BoardDetector::detectFile(const std::filesystem::path& path) {
+    const cv::Mat gray = detail::readGrayImage(path);
     const tracking::GrayImageView image{gray.cols, gray.rows, static_cast<int>(gray.step[0]), gray.data};
-    return detect(image, path.string(), error);
+    return detect(image, path.string());
 }
 
-std::optional<BoardView> BoardDetector::Impl::detectTags(const tracking::GrayImageView& image, BoardView view,
-                                                         std::string& error) {
+BoardView BoardDetector::Impl::detectTags(const tracking::GrayImageView& image, BoardView view) {
     std::map<int, tracking::AprilTagDetection> found;
     for (const tracking::AprilTagDetection& tag : tags->detect(image)) {
         if (!points.contains({tag.id, 0})) continue;
-        if (!found.try_emplace(tag.id, tag).second) {
-            error = view.name + ": tag id " + std::to_string(tag.id) + " of board '" + board.text +
-                    "' seen twice (a second board or a reflection in view?)";
-            return std::nullopt;
-        }
+        if (!found.try_emplace(tag.id, tag).second)
+            throw Error(view.name, "tag id " + std::to_string(tag.id) + " of board '" + board.text +
+                                       "' seen twice (a second board or a reflection in view?)");
     }
     const cv::Mat gray = matOf(image);
     const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 40, 0.01);

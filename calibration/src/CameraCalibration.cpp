@@ -164,14 +164,13 @@ ceres::Solver::Summary bundleAdjust(std::span<const BoardView* const> views, Int
     return summary;
 }
 
-// true and the error when the views' board normals all lie within settings.minViewSpread_deg.
-bool parallelViews(std::span<const ViewPose> poses, const CameraCalibrationSettings& settings, std::string& error) {
+// Throws cw::Error when the views' board normals all lie within settings.minViewSpread_deg.
+void requireViewSpread(std::span<const ViewPose> poses, const CameraCalibrationSettings& settings) {
     const double spread_deg = viewSpread_deg(poses);
-    if (spread_deg >= settings.minViewSpread_deg) return false;
-    error = "camera calibration: the " + std::to_string(poses.size()) + " views see the board from one direction (normals within " +
-            formatted("%.1f", spread_deg) + " deg, need " + formatted("%.0f", settings.minViewSpread_deg) +
-            "): tilt the board between photos";
-    return true;
+    if (spread_deg >= settings.minViewSpread_deg) return;
+    throw Error("camera calibration", "the " + std::to_string(poses.size()) + " views see the board from one direction (normals within " +
+                                          formatted("%.1f", spread_deg) + " deg, need " + formatted("%.0f", settings.minViewSpread_deg) +
+                                          "): tilt the board between photos");
 }
 
 std::string rejectedList(const std::vector<CalibrationImage>& images) {
@@ -189,11 +188,11 @@ std::string rejectedList(const std::vector<CalibrationImage>& images) {
     return list.empty() ? "" : "; rejected: " + list;
 }
 
-std::string tooFewViews(int usable, const CameraCalibrationSettings& settings, const std::vector<CalibrationImage>& images) {
-    return "camera calibration: " + std::to_string(usable) + " usable view" + (usable == 1 ? "" : "s") + " of the board in " +
-           std::to_string(images.size()) + " image" + (images.size() == 1 ? "" : "s") + ", need at least " +
-           std::to_string(settings.minViews) + " (a planar board gives the intrinsics only from several views at different angles)" +
-           rejectedList(images);
+Error tooFewViews(int usable, const CameraCalibrationSettings& settings, const std::vector<CalibrationImage>& images) {
+    return Error("camera calibration", std::to_string(usable) + " usable view" + (usable == 1 ? "" : "s") + " of the board in " +
+                     std::to_string(images.size()) + " image" + (images.size() == 1 ? "" : "s") + ", need at least " +
+                     std::to_string(settings.minViews) + " (a planar board gives the intrinsics only from several views at different angles)" +
+                     rejectedList(images));
 }
 
 }  // namespace
@@ -204,18 +203,12 @@ int CameraCalibrationResult::imagesUsed() const noexcept {
 
 int CameraCalibrationResult::imagesRejected() const noexcept { return static_cast<int>(images.size()) - imagesUsed(); }
 
-std::optional<CameraCalibrationResult> calibrateCamera(std::span<const BoardView> views, const CameraCalibrationSettings& settings,
-                                                       std::string& error) {
-    if (views.empty()) {
-        error = "camera calibration: no images given";
-        return std::nullopt;
-    }
+CameraCalibrationResult calibrateCamera(std::span<const BoardView> views, const CameraCalibrationSettings& settings) {
+    if (views.empty()) throw Error("camera calibration", "no images given");
     for (const BoardView& view : views)
-        if (view.width_px != views.front().width_px || view.height_px != views.front().height_px) {
-            error = "camera calibration: " + view.name + " is " + sizeText(view) + " but " + views.front().name + " is " +
-                    sizeText(views.front()) + " (one camera mode per calibration)";
-            return std::nullopt;
-        }
+        if (view.width_px != views.front().width_px || view.height_px != views.front().height_px)
+            throw Error("camera calibration", view.name + " is " + sizeText(view) + " but " + views.front().name + " is " +
+                                                  sizeText(views.front()) + " (one camera mode per calibration)");
 
     CameraCalibrationResult result;
     std::vector<std::size_t> used;  // indices into views
@@ -239,16 +232,11 @@ std::optional<CameraCalibrationResult> calibrateCamera(std::span<const BoardView
     };
     // At least one view whatever the settings say: everything below reads the first.
     const std::size_t minViews = static_cast<std::size_t>(std::max(settings.minViews, 1));
-    if (used.size() < minViews) {
-        error = tooFewViews(static_cast<int>(used.size()), settings, result.images);
-        return std::nullopt;
-    }
+    if (used.size() < minViews) throw tooFewViews(static_cast<int>(used.size()), settings, result.images);
 
     std::optional<Intrinsics> initial = initialIntrinsics(usedViews());
-    if (!initial) {
-        error = "camera calibration: no initial focal length from the board's homographies (are the views all parallel?)";
-        return std::nullopt;
-    }
+    if (!initial)
+        throw Error("camera calibration", "no initial focal length from the board's homographies (are the views all parallel?)");
     Intrinsics intrinsics = *initial;
     std::vector<ViewPose> poses;
     for (std::size_t k = 0; k < used.size();) {
@@ -264,23 +252,18 @@ std::optional<CameraCalibrationResult> calibrateCamera(std::span<const BoardView
     bool estimateK3 = settings.k3 == K3Policy::Estimate;
     ceres::Solver::Summary summary;
     for (int round = 0;; ++round) {
-        if (used.size() < minViews) {
-            error = tooFewViews(static_cast<int>(used.size()), settings, result.images);
-            return std::nullopt;
-        }
-        if (parallelViews(poses, settings, error)) return std::nullopt;
+        if (used.size() < minViews) throw tooFewViews(static_cast<int>(used.size()), settings, result.images);
+        requireViewSpread(poses, settings);
         const std::vector<const BoardView*> list = usedViews();
         summary = bundleAdjust(list, intrinsics, poses, estimateK3, settings);
         // The initial poses come from a guessed focal length and no distortion, so nearly
         // parallel views can look tilted until the adjustment has run (and then it often fails
         // to converge, as focal length and distance trade off): the spread is checked again.
-        if (parallelViews(poses, settings, error)) return std::nullopt;
-        if (summary.termination_type != ceres::CONVERGENCE) {
-            // Ceres counts the evaluation at the start as iteration 0.
-            error = "camera calibration: the solver did not converge after " + std::to_string(summary.iterations.size() - 1) +
-                    " iterations (" + summary.message + ")";
-            return std::nullopt;
-        }
+        requireViewSpread(poses, settings);
+        // Ceres counts the evaluation at the start as iteration 0.
+        if (summary.termination_type != ceres::CONVERGENCE)
+            throw Error("camera calibration", "the solver did not converge after " + std::to_string(summary.iterations.size() - 1) +
+                                                  " iterations (" + summary.message + ")");
         std::size_t corners = 0;
         for (const BoardView* view : list) corners += view->corners.size();
         if (settings.k3 == K3Policy::Auto && !estimateK3 && largestRadius(list, poses) >= settings.k3MinRadius &&
@@ -312,11 +295,9 @@ std::optional<CameraCalibrationResult> calibrateCamera(std::span<const BoardView
     const bool plausible = std::all_of(intrinsics.begin(), intrinsics.end(), [](double v) { return std::isfinite(v); }) &&
                            intrinsics[0] > 0.0 && intrinsics[1] > 0.0 && intrinsics[2] >= 0.0 && intrinsics[3] >= 0.0 &&
                            intrinsics[2] < views.front().width_px && intrinsics[3] < views.front().height_px;
-    if (!plausible) {
-        error = "camera calibration: degenerate solution (fx " + formatted("%.1f", intrinsics[0]) + ", cx " +
-                formatted("%.1f", intrinsics[2]) + " px): the views do not determine the intrinsics";
-        return std::nullopt;
-    }
+    if (!plausible)
+        throw Error("camera calibration", "degenerate solution (fx " + formatted("%.1f", intrinsics[0]) + ", cx " +
+                                              formatted("%.1f", intrinsics[2]) + " px): the views do not determine the intrinsics");
 
     for (std::size_t i : used) result.images[i].used = true;
     double sum = 0.0;
@@ -340,31 +321,25 @@ std::optional<CameraCalibrationResult> calibrateCamera(std::span<const BoardView
     return result;
 }
 
-std::optional<CameraCalibrationResult> calibrateCameraFromImages(std::span<const std::filesystem::path> images,
-                                                                 const BoardSpec& board,
-                                                                 const CameraCalibrationSettings& settings, std::string& error) {
+CameraCalibrationResult calibrateCameraFromImages(std::span<const std::filesystem::path> images, const BoardSpec& board,
+                                                  const CameraCalibrationSettings& settings) {
     BoardDetector detector(board);
     std::vector<BoardView> views;
     for (const std::filesystem::path& path : images) {
-        auto view = detector.detectFile(path, error);
-        if (!view) return std::nullopt;
-        if (!views.empty() && (view->width_px != views.front().width_px || view->height_px != views.front().height_px)) {
-            error = view->name + ": image is " + sizeText(*view) + " but " + views.front().name + " is " + sizeText(views.front()) +
-                    " (one camera mode per calibration)";
-            return std::nullopt;
-        }
-        views.push_back(std::move(*view));
+        BoardView view = detector.detectFile(path);
+        if (!views.empty() && (view.width_px != views.front().width_px || view.height_px != views.front().height_px))
+            throw Error(view.name, "image is " + sizeText(view) + " but " + views.front().name + " is " + sizeText(views.front()) +
+                                       " (one camera mode per calibration)");
+        views.push_back(std::move(view));
     }
-    if (!views.empty() && std::all_of(views.begin(), views.end(), [](const BoardView& v) { return v.corners.empty(); })) {
-        error = "camera calibration: board '" + board.text + "' not found in any of the " + std::to_string(views.size()) +
-                " images (wrong --board?)";
-        return std::nullopt;
-    }
-    return calibrateCamera(views, settings, error);
+    if (!views.empty() && std::all_of(views.begin(), views.end(), [](const BoardView& v) { return v.corners.empty(); }))
+        throw Error("camera calibration", "board '" + board.text + "' not found in any of the " + std::to_string(views.size()) +
+                                              " images (wrong --board?)");
+    return calibrateCamera(views, settings);
 }
 
-bool writeCameraCalibration(const CameraCalibrationResult& result, const std::filesystem::path& cameraJsonPath,
-                            const std::filesystem::path& reportPath, std::string& error) {
+void writeCameraCalibration(const CameraCalibrationResult& result, const std::filesystem::path& cameraJsonPath,
+                            const std::filesystem::path& reportPath) {
     const tracking::CameraIntrinsics& c = result.intrinsics;
     std::string reportText;
     if (!reportPath.empty()) {
@@ -388,16 +363,15 @@ bool writeCameraCalibration(const CameraCalibrationResult& result, const std::fi
     }
     const std::map<std::string, double, std::less<>> extras{{"rms_px", result.rms_px}};
     // The camera file first: it is what the next command needs; the report only describes it.
-    if (!tracking::writeCameraJson(cameraJsonPath, c, error, extras)) return false;
-    if (!reportPath.empty()) {
-        try {
-            writeFileAtomically(reportPath, reportText);
-        } catch (const Error& failure) {
-            error = std::string(failure.what()) + " (camera file " + cameraJsonPath.string() + " was written)";
-            return false;
-        }
+    std::string error;
+    if (!tracking::writeCameraJson(cameraJsonPath, c, error, extras)) throw Error(error);
+    if (reportPath.empty()) return;
+    try {
+        writeFileAtomically(reportPath, reportText);
+    } catch (const Error& failure) {
+        // The message already names the report; the user must also learn that camera.json is new.
+        throw Error(std::string(failure.what()) + " (camera file " + cameraJsonPath.string() + " was written)");
     }
-    return true;
 }
 
 }  // namespace cw::calibration

@@ -3,15 +3,13 @@
 // command gives for a photo it cannot use.
 
 #include <filesystem>
-#include <optional>
-#include <string>
 
 #include <opencv2/core.hpp>
 
 namespace cw::calibration::detail {
 
-/// The image at `path` as CV_8UC1; std::nullopt and "PATH: cannot read image (no such file)" or
-/// "PATH: cannot read image" in `error` otherwise.
-std::optional<cv::Mat> readGrayImage(const std::filesystem::path& path, std::string& error);
+/// The image at `path` as CV_8UC1. Throws cw::Error "PATH: cannot read image (no such file)" when
+/// there is no such file, "PATH: cannot read image" when OpenCV cannot decode it.
+cv::Mat readGrayImage(const std::filesystem::path& path);
 
 }  // namespace cw::calibration::detail

@@ -7,6 +7,7 @@
 #include <apriltag/apriltag.h>
 #include <apriltag/tag36h11.h>
 
+#include <cw/core/Error.h>
 #include <cw/tracking/AprilTagDetector.h>
 
 namespace cw::calibration {
@@ -38,15 +39,12 @@ struct ImageDeleter {
 
 }  // namespace
 
-std::optional<std::vector<ScreenPattern>> planWallPatterns(std::span<const ScreenToCalibrate> screens, std::string& error) {
+std::vector<ScreenPattern> planWallPatterns(std::span<const ScreenToCalibrate> screens) {
     std::vector<ScreenPattern> patterns;
     int nextId = 0;
     for (const ScreenToCalibrate& screen : screens) {
         const std::string where = "screen '" + screen.name + "'";
-        if (screen.width_px <= 0 || screen.height_px <= 0) {
-            error = where + ": the viewport has no pixels";
-            return std::nullopt;
-        }
+        if (screen.width_px <= 0 || screen.height_px <= 0) throw Error(where, "the viewport has no pixels");
         const int smaller = std::min(screen.width_px, screen.height_px);
         const int cell = std::max(kMinPatternCell_px, smaller / (kTagsAcrossSmallerSide * kTagCells));
         const int tag = kTagCells * cell;
@@ -55,16 +53,12 @@ std::optional<std::vector<ScreenPattern>> planWallPatterns(std::span<const Scree
         const int margin = gap / 2;
         const int cols = (screen.width_px - 2 * margin + gap) / (tag + gap);
         const int rows = (screen.height_px - 2 * margin + gap) / (tag + gap);
-        if (cols < 2 || rows < 2) {
-            error = where + ": the " + std::to_string(screen.width_px) + "x" + std::to_string(screen.height_px) +
-                    " px viewport is too small for 2 x 2 tags of " + std::to_string(tag) + " px";
-            return std::nullopt;
-        }
-        if (nextId + rows * cols > tracking::kTag36h11Count) {
-            error = where + ": the wall needs more than tag36h11's " + std::to_string(tracking::kTag36h11Count) +
-                    " tags (" + std::to_string(nextId + rows * cols) + " up to this screen); use fewer or smaller viewports";
-            return std::nullopt;
-        }
+        if (cols < 2 || rows < 2)
+            throw Error(where, "the " + std::to_string(screen.width_px) + "x" + std::to_string(screen.height_px) +
+                                   " px viewport is too small for 2 x 2 tags of " + std::to_string(tag) + " px");
+        if (nextId + rows * cols > tracking::kTag36h11Count)
+            throw Error(where, "the wall needs more than tag36h11's " + std::to_string(tracking::kTag36h11Count) + " tags (" +
+                                   std::to_string(nextId + rows * cols) + " up to this screen); use fewer or smaller viewports");
         ScreenPattern pattern;
         pattern.screenName = screen.name;
         pattern.width_px = screen.width_px;
@@ -73,13 +67,9 @@ std::optional<std::vector<ScreenPattern>> planWallPatterns(std::span<const Scree
         const std::string spec = "tags:" + std::to_string(rows) + "x" + std::to_string(cols) + ":" + std::to_string(tag) +
                                  ":0.5:" +
                                  std::to_string(nextId);
-        std::string specError;
-        const std::optional<BoardSpec> board = parseBoardSpec(spec, specError);
-        if (!board) {  // cannot happen for the numbers above; kept so that a change cannot go unnoticed
-            error = where + ": " + specError;
-            return std::nullopt;
-        }
-        pattern.board = *board;
+        // parseBoardSpec cannot throw for the numbers above; it still checks them, so that a change
+        // here cannot go unnoticed (its message names the spec).
+        pattern.board = parseBoardSpec(spec);
         const int boardWidth = cols * (tag + gap) - gap;
         const int boardHeight = rows * (tag + gap) - gap;
         pattern.origin_px = {(screen.width_px - boardWidth) / 2, (screen.height_px - boardHeight) / 2};

@@ -14,6 +14,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include <cw/core/Error.h>
 #include <cw/tracking/AprilTagDetector.h>
 
 #include "GrayImageFile.h"
@@ -99,42 +100,33 @@ double rmsOf(double sumSquares, int count) { return count > 0 ? std::sqrt(sumSqu
 
 }  // namespace
 
-std::optional<WallPhoto> loadWallPhoto(const std::filesystem::path& path, std::string& error) {
-    const std::optional<cv::Mat> read = detail::readGrayImage(path, error);
-    if (!read) return std::nullopt;
-    const cv::Mat& gray = *read;
+WallPhoto loadWallPhoto(const std::filesystem::path& path) {
+    const cv::Mat gray = detail::readGrayImage(path);
     WallPhoto photo{path.filename().string(), {gray.cols, gray.rows, {}}};
     photo.image.pixels.resize(static_cast<std::size_t>(gray.cols) * gray.rows);
     for (int y = 0; y < gray.rows; ++y) std::copy_n(gray.ptr<std::uint8_t>(y), gray.cols, photo.image.pixels.data() + y * gray.cols);
     return photo;
 }
 
-std::optional<WallRegistrationResult> registerWall(std::span<const ScreenToCalibrate> screens,
-                                                   const tracking::CameraIntrinsics& camera,
-                                                   std::span<const WallPhoto> photos, std::string& error,
-                                                   const WallRegistrationSettings& settings) {
-    const auto fail = [&](std::string message) {
-        error = std::move(message);
-        return std::nullopt;
-    };
-    if (screens.empty()) return fail("wall registration: the wall has no screens");
+WallRegistrationResult registerWall(std::span<const ScreenToCalibrate> screens, const tracking::CameraIntrinsics& camera,
+                                    std::span<const WallPhoto> photos, const WallRegistrationSettings& settings) {
+    if (screens.empty()) throw Error("wall registration: the wall has no screens");
     for (const ScreenToCalibrate& s : screens)
         if (const std::string problem = screenGeometryProblem(s); !problem.empty())
-            return fail("screen '" + s.name + "': impossible geometry: " + problem);
+            throw Error("screen '" + s.name + "': impossible geometry: " + problem);
     if (std::none_of(screens.begin(), screens.end(), [](const ScreenToCalibrate& s) { return s.measured; }))
-        return fail("nothing fixes the scale: mark a screen measured (\"measured\": true in the wall file)");
-    if (photos.empty()) return fail("wall registration: no photos given");
+        throw Error("nothing fixes the scale: mark a screen measured (\"measured\": true in the wall file)");
+    if (photos.empty()) throw Error("wall registration: no photos given");
     for (const WallPhoto& photo : photos)
         if (photo.image.width_px != camera.width || photo.image.height_px != camera.height)
-            return fail("photo '" + photo.name + "': " + std::to_string(photo.image.width_px) + "x" +
+            throw Error("photo '" + photo.name + "': " + std::to_string(photo.image.width_px) + "x" +
                         std::to_string(photo.image.height_px) + " px, but the camera is calibrated for " +
                         std::to_string(camera.width) + "x" + std::to_string(camera.height) + " px");
 
-    const std::optional<std::vector<ScreenPattern>> patterns = planWallPatterns(screens, error);
-    if (!patterns) return std::nullopt;
+    const std::vector<ScreenPattern> patterns = planWallPatterns(screens);
     std::map<int, TagOnScreen> tagsById;
-    for (std::size_t s = 0; s < patterns->size(); ++s)
-        for (const PatternCorner& corner : patternCorners((*patterns)[s])) {
+    for (std::size_t s = 0; s < patterns.size(); ++s)
+        for (const PatternCorner& corner : patternCorners(patterns[s])) {
             TagOnScreen& tag = tagsById[corner.id];
             tag.screen = static_cast<int>(s);
             tag.corners_px[corner.corner] = corner.p_px;
@@ -166,7 +158,7 @@ std::optional<WallRegistrationResult> registerWall(std::span<const ScreenToCalib
         std::sort(detections.begin(), detections.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
         for (std::size_t i = 1; i < detections.size(); ++i)
             if (detections[i].id == detections[i - 1].id)
-                return fail("photo '" + photo.name + "': tag " + std::to_string(detections[i].id) +
+                throw Error("photo '" + photo.name + "': tag " + std::to_string(detections[i].id) +
                             " is seen twice (a reflection, or the pattern shown twice?)");
         report.tags = static_cast<int>(detections.size());
         if (report.tags < settings.minTagsPerPhoto) {
@@ -219,7 +211,7 @@ std::optional<WallRegistrationResult> registerWall(std::span<const ScreenToCalib
         result.photos.push_back(report);
     }
     if (cameraPoses.empty())
-        return fail("no photo shows at least " + std::to_string(settings.minTagsPerPhoto) +
+        throw Error("no photo shows at least " + std::to_string(settings.minTagsPerPhoto) +
                     " of the patterns' tags (are the patterns shown, and camera.json this camera's?)");
 
     // Each screen must be seen, by enough tags, and tied to a measured screen by photos that show
@@ -240,15 +232,15 @@ std::optional<WallRegistrationResult> registerWall(std::span<const ScreenToCalib
         for (int s : seen) group[root(s)] = root(seen.front());
     for (std::size_t s = 0; s < screens.size(); ++s) {
         const std::string where = "screen '" + screens[s].name + "'";
-        if (tagsOfScreen[s].empty()) return fail(where + " appears in no usable photo");
+        if (tagsOfScreen[s].empty()) throw Error(where + " appears in no usable photo");
         if (screens[s].measured) continue;
         if (static_cast<int>(tagsOfScreen[s].size()) < settings.minTagsPerPhoto)
-            return fail(where + ": only " + std::to_string(tagsOfScreen[s].size()) + " of its tags seen (at least " +
+            throw Error(where + ": only " + std::to_string(tagsOfScreen[s].size()) + " of its tags seen (at least " +
                         std::to_string(settings.minTagsPerPhoto) + " needed for its pose and pitch)");
         bool tied = false;
         for (std::size_t m = 0; m < screens.size(); ++m) tied |= screens[m].measured && root(static_cast<int>(m)) == root(static_cast<int>(s));
         if (!tied)
-            return fail(where + " shares no photo with a measured screen (directly or through other screens): "
+            throw Error(where + " shares no photo with a measured screen (directly or through other screens): "
                         "take photos that show it together with a measured one");
     }
 
@@ -275,10 +267,10 @@ std::optional<WallRegistrationResult> registerWall(std::span<const ScreenToCalib
     try {
         ceres::Solve(options, &problem, &summary);
     } catch (const std::exception& e) {
-        return fail(std::string("wall registration: the adjustment failed: ") + e.what());
+        throw Error(std::string("wall registration: the adjustment failed: ") + e.what());
     }
     if (!summary.IsSolutionUsable())
-        return fail("wall registration: the adjustment failed (" + summary.message + ")");
+        throw Error("wall registration: the adjustment failed (" + summary.message + ")");
 
     // Rank-deficient (a screen whose pose or pitch the photos leave open): the covariance of the
     // free screens' unknowns does not exist.
@@ -294,7 +286,7 @@ std::optional<WallRegistrationResult> registerWall(std::span<const ScreenToCalib
                 blocks.emplace_back(states[s].pitch_m.data(), states[s].pitch_m.data());
             }
         if (!blocks.empty() && !covariance.Compute(blocks, &problem))
-            return fail("wall registration: the photos do not determine the screens (rank-deficient); "
+            throw Error("wall registration: the photos do not determine the screens (rank-deficient); "
                         "take photos from more positions, each showing two screens or more");
     }
 
@@ -318,7 +310,7 @@ std::optional<WallRegistrationResult> registerWall(std::span<const ScreenToCalib
     }
     result.rms_px = rmsOf(totalSum, static_cast<int>(observations.size()));
     if (!(result.rms_px <= settings.maxRms_px))
-        return fail("wall registration: the adjustment ends at " + std::to_string(result.rms_px) + " px RMS (at most " +
+        throw Error("wall registration: the adjustment ends at " + std::to_string(result.rms_px) + " px RMS (at most " +
                     std::to_string(settings.maxRms_px) + " allowed): is camera.json this camera's, did a screen move?");
 
     for (std::size_t p = 0; p < photos.size(); ++p) {

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "ThrownError.h"
+
 namespace {
 
 using cw::calibration::BoardKind;
@@ -15,17 +17,11 @@ using cw::calibration::BoardSpec;
 using cw::calibration::boardPoints;
 using cw::calibration::parseBoardSpec;
 
-BoardSpec parsed(const char* text) {
-    std::string error;
-    const auto board = parseBoardSpec(text, error);
-    EXPECT_TRUE(board) << error;
-    return board.value_or(BoardSpec{});
-}
+BoardSpec parsed(const char* text) { return parseBoardSpec(text); }
 
 std::string parseError(const char* text) {
-    std::string error;
-    EXPECT_FALSE(parseBoardSpec(text, error)) << text;
-    return error;
+    SCOPED_TRACE(text);
+    return cw::test::thrownMessage([&] { parseBoardSpec(text); });
 }
 
 const BoardPoint& pointOf(const std::vector<BoardPoint>& points, int id, int corner) {

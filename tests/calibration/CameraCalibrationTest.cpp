@@ -21,6 +21,7 @@
 
 #include "SyntheticBoardCapture.h"
 #include "TestData.h"
+#include "ThrownError.h"
 
 namespace {
 
@@ -39,12 +40,7 @@ CameraIntrinsics trueCamera() {
     return camera;
 }
 
-BoardSpec spec(const char* text) {
-    std::string error;
-    auto board = parseBoardSpec(text, error);
-    EXPECT_TRUE(board) << error;
-    return board.value_or(BoardSpec{});
-}
+BoardSpec spec(const char* text) { return parseBoardSpec(text); }
 
 /// Eight poses that tilt the board up to ~35 degrees and move it about the image, at 0.35..0.55 m.
 std::vector<BoardPose> calibrationPoses(const glm::dvec3& boardCentre) {
@@ -75,13 +71,11 @@ std::filesystem::path saved(const std::filesystem::path& directory, const std::s
     return path;
 }
 
-/// What `citywall calibrate camera` does: calibrate, and write camera.json only on success.
-std::string calibrateToFile(std::span<const std::filesystem::path> images, const BoardSpec& board,
-                            const std::filesystem::path& cameraJson) {
-    std::string error;
-    const auto result = calibrateCameraFromImages(images, board, {}, error);
-    if (result && !writeCameraCalibration(*result, cameraJson, {}, error)) return error;
-    return result ? std::string() : error;
+/// What `citywall calibrate camera` does (calibrate, then write camera.json), for images it must
+/// refuse: the message of the cw::Error it throws (a test failure when it does not throw).
+std::string calibrationRefusal(std::span<const std::filesystem::path> images, const BoardSpec& board,
+                               const std::filesystem::path& cameraJson) {
+    return thrownMessage([&] { writeCameraCalibration(calibrateCameraFromImages(images, board, {}), cameraJson, {}); });
 }
 
 void expectNear(const CameraIntrinsics& truth, const CameraIntrinsics& found, const char* what) {
@@ -121,29 +115,25 @@ TEST_F(SyntheticCaptures, TagBoardRecoversTheFocalLength) {
     std::uint64_t seed = 1;
     for (const BoardPose& pose : calibrationPoses(tagBoardCentre(board))) {
         const cv::Mat image = capture(m_rays, texture, pose, seed++);
-        std::string error;
-        auto view = detector.detect({image.cols, image.rows, static_cast<int>(image.step[0]), image.data}, numbered("view", seed), error);
-        ASSERT_TRUE(view) << error;
-        EXPECT_GE(view->tagCount, 30) << view->name;
-        for (const BoardCorner& corner : view->corners) {
+        BoardView view = detector.detect({image.cols, image.rows, static_cast<int>(image.step[0]), image.data}, numbered("view", seed));
+        EXPECT_GE(view.tagCount, 30) << view.name;
+        for (const BoardCorner& corner : view.corners) {
             const auto truth = cw::tracking::projectToPixel(m_camera, pose.rotation_camera_board * corner.point.p_board + pose.translation_m);
             ASSERT_TRUE(truth);
             cornerErrors_px.push_back(glm::length(*truth - corner.pixel_px));
         }
-        views.push_back(std::move(*view));
+        views.push_back(std::move(view));
     }
     std::sort(cornerErrors_px.begin(), cornerErrors_px.end());
     std::printf("tags board: %zu corners from the truth: median %.3f px, 95%% %.3f px, max %.3f px\n", cornerErrors_px.size(),
                 cornerErrors_px[cornerErrors_px.size() / 2], cornerErrors_px[cornerErrors_px.size() * 95 / 100], cornerErrors_px.back());
     EXPECT_LT(cornerErrors_px[cornerErrors_px.size() * 95 / 100], 0.5);
-    std::string error;
-    const auto result = calibrateCamera(views, {}, error);
-    ASSERT_TRUE(result) << error;
-    std::printf("tags board: RMS %.3f px over %d views, k3 %s\n", result->rms_px, result->imagesUsed(),
-                result->k3Estimated ? "estimated" : "fixed at 0");
-    expectNear(m_camera, result->intrinsics, "tags board");
-    EXPECT_LT(result->rms_px, 0.3);
-    EXPECT_EQ(result->imagesRejected(), 0);
+    const CameraCalibrationResult result = calibrateCamera(views, {});
+    std::printf("tags board: RMS %.3f px over %d views, k3 %s\n", result.rms_px, result.imagesUsed(),
+                result.k3Estimated ? "estimated" : "fixed at 0");
+    expectNear(m_camera, result.intrinsics, "tags board");
+    EXPECT_LT(result.rms_px, 0.3);
+    EXPECT_EQ(result.imagesRejected(), 0);
 }
 
 TEST_F(SyntheticCaptures, ChessboardRecoversTheFocalLength) {
@@ -155,18 +145,14 @@ TEST_F(SyntheticCaptures, ChessboardRecoversTheFocalLength) {
     std::uint64_t seed = 100;
     for (const BoardPose& pose : calibrationPoses(centre)) {
         const cv::Mat image = capture(m_rays, texture, pose, seed++);
-        std::string error;
-        auto view = detector.detect({image.cols, image.rows, static_cast<int>(image.step[0]), image.data}, numbered("chess", seed), error);
-        ASSERT_TRUE(view) << error;
-        EXPECT_EQ(view->corners.size(), 54u) << view->name;
-        views.push_back(std::move(*view));
+        BoardView view = detector.detect({image.cols, image.rows, static_cast<int>(image.step[0]), image.data}, numbered("chess", seed));
+        EXPECT_EQ(view.corners.size(), 54u) << view.name;
+        views.push_back(std::move(view));
     }
-    std::string error;
-    const auto result = calibrateCamera(views, {}, error);
-    ASSERT_TRUE(result) << error;
-    std::printf("chessboard: RMS %.3f px over %d views\n", result->rms_px, result->imagesUsed());
-    expectNear(m_camera, result->intrinsics, "chessboard");
-    EXPECT_LT(result->rms_px, 0.3);
+    const CameraCalibrationResult result = calibrateCamera(views, {});
+    std::printf("chessboard: RMS %.3f px over %d views\n", result.rms_px, result.imagesUsed());
+    expectNear(m_camera, result.intrinsics, "chessboard");
+    EXPECT_LT(result.rms_px, 0.3);
 }
 
 // A wide-angle lens (about 95 degrees across) seen out to its edges: k3 is estimated.
@@ -191,29 +177,25 @@ TEST(SyntheticWideAngleCaptures, WideFieldEstimatesK3) {
           poseLookingAt(centre, {-0.25, 0.0, 0.31}, 35, 5), poseLookingAt(centre, {0.0, 0.19, 0.30}, 0, 35),
           poseLookingAt(centre, {0.0, -0.19, 0.30}, 5, -35)}) {
         const cv::Mat image = capture(rays, texture, pose, seed++);
-        std::string error;
-        auto view = detector.detect({image.cols, image.rows, static_cast<int>(image.step[0]), image.data}, numbered("wide", seed), error);
-        ASSERT_TRUE(view) << error;
-        EXPECT_GE(view->tagCount, 10) << view->name;
-        for (const BoardCorner& corner : view->corners) {
+        BoardView view = detector.detect({image.cols, image.rows, static_cast<int>(image.step[0]), image.data}, numbered("wide", seed));
+        EXPECT_GE(view.tagCount, 10) << view.name;
+        for (const BoardCorner& corner : view.corners) {
             const auto truth = cw::tracking::projectToPixel(camera, pose.rotation_camera_board * corner.point.p_board + pose.translation_m);
             ASSERT_TRUE(truth);
             cornerErrors_px.push_back(glm::length(*truth - corner.pixel_px));
         }
-        views.push_back(std::move(*view));
+        views.push_back(std::move(view));
     }
     std::sort(cornerErrors_px.begin(), cornerErrors_px.end());
     std::printf("wide angle: %zu corners from the truth: median %.3f px, 95%% %.3f px, max %.3f px\n", cornerErrors_px.size(),
                 cornerErrors_px[cornerErrors_px.size() / 2], cornerErrors_px[cornerErrors_px.size() * 95 / 100], cornerErrors_px.back());
-    std::string error;
-    const auto result = calibrateCamera(views, {}, error);
-    ASSERT_TRUE(result) << error;
-    std::printf("wide angle: RMS %.3f px over %d views, k3 %s: %.4f (truth %.4f)\n", result->rms_px, result->imagesUsed(),
-                result->k3Estimated ? "estimated" : "fixed at 0", result->intrinsics.distortion[4], camera.distortion[4]);
-    EXPECT_TRUE(result->k3Estimated);
-    expectNear(camera, result->intrinsics, "wide angle");
+    const CameraCalibrationResult result = calibrateCamera(views, {});
+    std::printf("wide angle: RMS %.3f px over %d views, k3 %s: %.4f (truth %.4f)\n", result.rms_px, result.imagesUsed(),
+                result.k3Estimated ? "estimated" : "fixed at 0", result.intrinsics.distortion[4], camera.distortion[4]);
+    EXPECT_TRUE(result.k3Estimated);
+    expectNear(camera, result.intrinsics, "wide angle");
     // Tags near the edges are small and squeezed, so their corners are found less well.
-    EXPECT_LT(result->rms_px, 0.5);
+    EXPECT_LT(result.rms_px, 0.5);
 }
 
 TEST_F(SyntheticCaptures, OutlierViewIsNamedAndDropped) {
@@ -224,21 +206,17 @@ TEST_F(SyntheticCaptures, OutlierViewIsNamedAndDropped) {
     std::uint64_t seed = 200;
     for (const BoardPose& pose : calibrationPoses(tagBoardCentre(board))) {
         const cv::Mat image = capture(m_rays, texture, pose, seed++);
-        std::string error;
-        auto view = detector.detect({image.cols, image.rows, static_cast<int>(image.step[0]), image.data}, numbered("v", seed), error);
-        ASSERT_TRUE(view) << error;
-        views.push_back(std::move(*view));
+        BoardView view = detector.detect({image.cols, image.rows, static_cast<int>(image.step[0]), image.data}, numbered("v", seed));
+        views.push_back(std::move(view));
     }
     // Corrupt one view as a moving board would (corners smeared along a direction by several px).
     for (std::size_t i = 0; i < views[3].corners.size(); ++i) views[3].corners[i].pixel_px += glm::dvec2(i % 2 ? 4.0 : -4.0, i % 3 ? 3.0 : 0.0);
-    std::string error;
-    const auto result = calibrateCamera(views, {}, error);
-    ASSERT_TRUE(result) << error;
-    EXPECT_EQ(result->imagesRejected(), 1);
-    EXPECT_FALSE(result->images[3].used);
-    EXPECT_THAT(result->images[3].rejection, HasSubstr("outlier: RMS "));
-    EXPECT_GT(result->images[3].rms_px, 1.0);
-    expectNear(m_camera, result->intrinsics, "with an outlier dropped");
+    const CameraCalibrationResult result = calibrateCamera(views, {});
+    EXPECT_EQ(result.imagesRejected(), 1);
+    EXPECT_FALSE(result.images[3].used);
+    EXPECT_THAT(result.images[3].rejection, HasSubstr("outlier: RMS "));
+    EXPECT_GT(result.images[3].rms_px, 1.0);
+    expectNear(m_camera, result.intrinsics, "with an outlier dropped");
 }
 
 TEST_F(SyntheticCaptures, RefusesOneView) {
@@ -246,7 +224,7 @@ TEST_F(SyntheticCaptures, RefusesOneView) {
     const auto directory = cw::test::scratchDirectory("calibration-one-view");
     const std::vector<std::filesystem::path> images{
         saved(directory, "only.png", capture(m_rays, tagBoardTexture(board), calibrationPoses(tagBoardCentre(board))[1], 7))};
-    EXPECT_EQ(calibrateToFile(images, board, directory / "camera.json"),
+    EXPECT_EQ(calibrationRefusal(images, board, directory / "camera.json"),
               "camera calibration: 1 usable view of the board in 1 image, need at least 3 (a planar board gives the intrinsics "
               "only from several views at different angles)");
     EXPECT_FALSE(std::filesystem::exists(directory / "camera.json"));
@@ -260,7 +238,7 @@ TEST_F(SyntheticCaptures, RefusesViewsWithTooFewTags) {
     const std::vector<std::filesystem::path> images{saved(directory, "a.png", capture(m_rays, full, poses[1], 1)),
                                                     saved(directory, "b.png", capture(m_rays, full, poses[2], 2)),
                                                     saved(directory, "c.png", capture(m_rays, three, poses[3], 3))};
-    EXPECT_EQ(calibrateToFile(images, board, directory / "camera.json"),
+    EXPECT_EQ(calibrationRefusal(images, board, directory / "camera.json"),
               "camera calibration: 2 usable views of the board in 3 images, need at least 3 (a planar board gives the intrinsics "
               "only from several views at different angles); rejected: " + images[2].string() + " (3 tags, need 4)");
     EXPECT_FALSE(std::filesystem::exists(directory / "camera.json"));
@@ -275,13 +253,10 @@ TEST_F(SyntheticCaptures, RefusesParallelViews) {
     // The board slid about and moved nearer, never tilted: focal length and distance trade off.
     for (const glm::dvec3 at : {glm::dvec3(0, 0, 0.45), glm::dvec3(0.05, 0.03, 0.40), glm::dvec3(-0.05, -0.02, 0.50), glm::dvec3(0.02, -0.04, 0.38)}) {
         const cv::Mat image = capture(m_rays, texture, poseLookingAt(centre, at, 0, 0), 11);
-        std::string error;
-        auto view = detector.detect({image.cols, image.rows, static_cast<int>(image.step[0]), image.data}, "p", error);
-        ASSERT_TRUE(view) << error;
-        views.push_back(std::move(*view));
+        BoardView view = detector.detect({image.cols, image.rows, static_cast<int>(image.step[0]), image.data}, "p");
+        views.push_back(std::move(view));
     }
-    std::string error;
-    EXPECT_FALSE(calibrateCamera(views, {}, error));
+    const std::string error = thrownMessage([&] { calibrateCamera(views, {}); });
     std::printf("parallel views: %s\n", error.c_str());
     EXPECT_THAT(error, ::testing::StartsWith("camera calibration: the 4 views see the board from one direction (normals within "));
     EXPECT_THAT(error, ::testing::EndsWith(" deg, need 5): tilt the board between photos"));
@@ -299,15 +274,14 @@ TEST_F(SyntheticCaptures, ReportAndCameraFileHoldTheResult) {
         ++seed;
     }
     images.push_back(saved(directory, "empty.png", cv::Mat(480, 640, CV_8U, cv::Scalar(120))));
+    const CameraCalibrationResult result = calibrateCameraFromImages(images, board, {});
+    EXPECT_EQ(result.imagesUsed(), 8);
+    EXPECT_EQ(result.images.back().rejection, "board not found");
+    writeCameraCalibration(result, directory / "camera.json", directory / "report.json");
     std::string error;
-    const auto result = calibrateCameraFromImages(images, board, {}, error);
-    ASSERT_TRUE(result) << error;
-    EXPECT_EQ(result->imagesUsed(), 8);
-    EXPECT_EQ(result->images.back().rejection, "board not found");
-    ASSERT_TRUE(writeCameraCalibration(*result, directory / "camera.json", directory / "report.json", error)) << error;
     const auto camera = cw::tracking::readCameraJson(directory / "camera.json", error);
     ASSERT_TRUE(camera) << error;
-    EXPECT_DOUBLE_EQ(camera->fx, result->intrinsics.fx);
+    EXPECT_DOUBLE_EQ(camera->fx, result.intrinsics.fx);
     EXPECT_EQ(camera->width, 640);
     std::ifstream in(directory / "report.json");
     std::stringstream text;
@@ -325,9 +299,9 @@ TEST(CameraCalibrationInput, UnreadableImage) {
     const auto directory = cw::test::scratchDirectory("calibration-unreadable");
     std::ofstream(directory / "notes.png") << "not an image";
     const std::vector<std::filesystem::path> images{directory / "notes.png", directory / "absent.png"};
-    EXPECT_EQ(calibrateToFile(images, spec(kTagBoard), directory / "camera.json"), (directory / "notes.png").string() + ": cannot read image");
+    EXPECT_EQ(calibrationRefusal(images, spec(kTagBoard), directory / "camera.json"), (directory / "notes.png").string() + ": cannot read image");
     const std::vector<std::filesystem::path> missing{directory / "absent.png"};
-    EXPECT_EQ(calibrateToFile(missing, spec(kTagBoard), directory / "camera.json"),
+    EXPECT_EQ(calibrationRefusal(missing, spec(kTagBoard), directory / "camera.json"),
               (directory / "absent.png").string() + ": cannot read image (no such file)");
     EXPECT_FALSE(std::filesystem::exists(directory / "camera.json"));
 }
@@ -336,7 +310,7 @@ TEST(CameraCalibrationInput, ImagesOfDifferentSizes) {
     const auto directory = cw::test::scratchDirectory("calibration-sizes");
     const std::vector<std::filesystem::path> images{saved(directory, "a.png", cv::Mat(480, 640, CV_8U, cv::Scalar(100))),
                                                     saved(directory, "b.png", cv::Mat(240, 320, CV_8U, cv::Scalar(100)))};
-    EXPECT_EQ(calibrateToFile(images, spec(kTagBoard), directory / "camera.json"),
+    EXPECT_EQ(calibrationRefusal(images, spec(kTagBoard), directory / "camera.json"),
               images[1].string() + ": image is 320x240 but " + images[0].string() + " is 640x480 (one camera mode per calibration)");
     EXPECT_FALSE(std::filesystem::exists(directory / "camera.json"));
 }
@@ -347,7 +321,7 @@ TEST(CameraCalibrationInput, NoTagsVisible) {
     cv::RNG(5).fill(noise, cv::RNG::UNIFORM, 0, 255);
     const std::vector<std::filesystem::path> images{saved(directory, "a.png", noise),
                                                     saved(directory, "b.png", cv::Mat(480, 640, CV_8U, cv::Scalar(90)))};
-    EXPECT_EQ(calibrateToFile(images, spec(kTagBoard), directory / "camera.json"),
+    EXPECT_EQ(calibrationRefusal(images, spec(kTagBoard), directory / "camera.json"),
               std::string("camera calibration: board '") + kTagBoard + "' not found in any of the 2 images (wrong --board?)");
     EXPECT_FALSE(std::filesystem::exists(directory / "camera.json"));
 }
@@ -369,7 +343,7 @@ TEST_F(SyntheticCaptures, DuplicateTagIds) {
     ASSERT_LT(tag0.br().x, 600);
     image(tag0).copyTo(image(cv::Rect(cv::Point(20, 400), tag0.size())));
     const std::vector<std::filesystem::path> images{saved(directory, "twice.png", image)};
-    EXPECT_EQ(calibrateToFile(images, board, directory / "camera.json"),
+    EXPECT_EQ(calibrationRefusal(images, board, directory / "camera.json"),
               images[0].string() + ": tag id 0 of board '" + kTagBoard + "' seen twice (a second board or a reflection in view?)");
     EXPECT_FALSE(std::filesystem::exists(directory / "camera.json"));
 }
@@ -393,11 +367,9 @@ TEST(CameraCalibrationRealPhotos, YacD435iAprilGridAgreesWithOpenCv) {
     std::vector<BoardView> views;
     std::size_t tags = 0;
     for (const auto& path : images) {
-        std::string error;
-        auto view = detector.detectFile(path, error);
-        ASSERT_TRUE(view) << error;
-        tags += static_cast<std::size_t>(view->tagCount);
-        views.push_back(std::move(*view));
+        BoardView view = detector.detectFile(path);
+        tags += static_cast<std::size_t>(view.tagCount);
+        views.push_back(std::move(view));
     }
     std::printf("yac D435i: %zu grid tags found in %zu images\n", tags, images.size());
     EXPECT_GT(tags, 30u * 25u);
@@ -426,18 +398,16 @@ TEST(CameraCalibrationRealPhotos, YacD435iAprilGridAgreesWithOpenCv) {
                 distances_px[distances_px.size() / 2], distances_px[distances_px.size() * 95 / 100],
                 distances_px[distances_px.size() * 99 / 100], distances_px.back());
     EXPECT_LT(distances_px[distances_px.size() * 95 / 100], 0.5);
-    std::string error;
-    const auto result = calibrateCamera(views, {}, error);
-    ASSERT_TRUE(result) << error;
-    const CameraIntrinsics& ours = result->intrinsics;
-    for (const CalibrationImage& image : result->images)
+    const CameraCalibrationResult result = calibrateCamera(views, {});
+    const CameraIntrinsics& ours = result.intrinsics;
+    for (const CalibrationImage& image : result.images)
         if (!image.used) std::printf("  rejected %s: %s\n", image.name.c_str(), image.rejection.c_str());
     std::printf("ours:   RMS %.3f px, %d used, %d rejected, fx %.2f fy %.2f cx %.2f cy %.2f k %.4f %.4f %.5f %.5f %.4f (k3 %s)\n",
-                result->rms_px, result->imagesUsed(), result->imagesRejected(), ours.fx, ours.fy, ours.cx, ours.cy,
+                result.rms_px, result.imagesUsed(), result.imagesRejected(), ours.fx, ours.fy, ours.cx, ours.cy,
                 ours.distortion[0], ours.distortion[1], ours.distortion[2], ours.distortion[3], ours.distortion[4],
-                result->k3Estimated ? "estimated" : "fixed");
-    EXPECT_LT(result->rms_px, 1.0);
-    EXPECT_GE(result->imagesUsed(), 25);
+                result.k3Estimated ? "estimated" : "fixed");
+    EXPECT_LT(result.rms_px, 1.0);
+    EXPECT_GE(result.imagesUsed(), 25);
 
     // OpenCV on the same detections (all views, its own initialisation, least squares).
     std::vector<std::vector<cv::Point3f>> objects;
@@ -454,7 +424,7 @@ TEST(CameraCalibrationRealPhotos, YacD435iAprilGridAgreesWithOpenCv) {
     cv::Mat K, distortion;
     std::vector<cv::Mat> rvecs, tvecs;
     const double opencvRms = cv::calibrateCamera(objects, pixels, cv::Size(640, 480), K, distortion, rvecs, tvecs,
-                                                 result->k3Estimated ? 0 : cv::CALIB_FIX_K3);
+                                                 result.k3Estimated ? 0 : cv::CALIB_FIX_K3);
     const double fx = K.at<double>(0, 0), fy = K.at<double>(1, 1);
     std::printf("OpenCV: RMS %.3f px, fx %.2f fy %.2f cx %.2f cy %.2f; ours differ by %.3f %% (fx), %.3f %% (fy)\n", opencvRms, fx, fy,
                 K.at<double>(0, 2), K.at<double>(1, 2), 100 * (ours.fx - fx) / fx, 100 * (ours.fy - fy) / fy);
@@ -470,25 +440,23 @@ TEST(CameraCalibrationRealPhotos, EurocAprilGridThreeImages) {
     BoardDetector detector(board);
     std::vector<BoardView> views;
     for (const auto& path : images) {
-        std::string error;
-        auto view = detector.detectFile(path, error);
-        ASSERT_TRUE(view) << error;
-        std::printf("EuRoC %s: %d grid tags\n", path.filename().c_str(), view->tagCount);
-        EXPECT_GE(view->tagCount, 4) << path;
-        views.push_back(std::move(*view));
+        BoardView view = detector.detectFile(path);
+        std::printf("EuRoC %s: %d grid tags\n", path.filename().c_str(), view.tagCount);
+        EXPECT_GE(view.tagCount, 4) << path;
+        views.push_back(std::move(view));
     }
     // Three views of two cameras (cam0, cam1 of a stereo rig: nearly the same lens): a result
     // must be sane, a refusal must say why.
-    std::string error;
-    if (const auto result = calibrateCamera(views, {}, error)) {
-        std::printf("EuRoC: RMS %.3f px, fx %.1f fy %.1f cx %.1f cy %.1f\n", result->rms_px, result->intrinsics.fx,
-                    result->intrinsics.fy, result->intrinsics.cx, result->intrinsics.cy);
-        EXPECT_LT(result->rms_px, 2.0);
-        EXPECT_GT(result->intrinsics.fx, 300.0);
-        EXPECT_LT(result->intrinsics.fx, 700.0);
-    } else {
-        std::printf("EuRoC: refused: %s\n", error.c_str());
-        EXPECT_THAT(error, ::testing::StartsWith("camera calibration: "));
+    try {
+        const CameraCalibrationResult result = calibrateCamera(views, {});
+        std::printf("EuRoC: RMS %.3f px, fx %.1f fy %.1f cx %.1f cy %.1f\n", result.rms_px, result.intrinsics.fx,
+                    result.intrinsics.fy, result.intrinsics.cx, result.intrinsics.cy);
+        EXPECT_LT(result.rms_px, 2.0);
+        EXPECT_GT(result.intrinsics.fx, 300.0);
+        EXPECT_LT(result.intrinsics.fx, 700.0);
+    } catch (const cw::Error& refusal) {
+        std::printf("EuRoC: refused: %s\n", refusal.what());
+        EXPECT_THAT(refusal.what(), ::testing::StartsWith("camera calibration: "));
     }
 }
 
@@ -496,14 +464,12 @@ TEST(CameraCalibrationRealPhotos, SingleChessboardPhotoIsRefused) {
     CW_REQUIRE_TEST_DATA(image, "apriltag/chessboard_yac/img0.jpg");
     const BoardSpec board = spec("chessboard:7x6:0.028");
     BoardDetector detector(board);
-    std::string error;
-    const auto view = detector.detectFile(image, error);
-    ASSERT_TRUE(view) << error;
-    std::printf("chessboard_yac: %zu corners\n", view->corners.size());
-    EXPECT_EQ(view->corners.size(), 42u);
+    const BoardView view = detector.detectFile(image);
+    std::printf("chessboard_yac: %zu corners\n", view.corners.size());
+    EXPECT_EQ(view.corners.size(), 42u);
     const auto directory = cw::test::scratchDirectory("calibration-chessboard-yac");
     const std::vector<std::filesystem::path> images{image};
-    EXPECT_EQ(calibrateToFile(images, board, directory / "camera.json"),
+    EXPECT_EQ(calibrationRefusal(images, board, directory / "camera.json"),
               "camera calibration: 1 usable view of the board in 1 image, need at least 3 (a planar board gives the intrinsics "
               "only from several views at different angles)");
     EXPECT_FALSE(std::filesystem::exists(directory / "camera.json"));

@@ -7,6 +7,8 @@
 
 #include <cw/tracking/AprilTagDetector.h>
 
+#include "ThrownError.h"
+
 namespace cw::calibration {
 namespace {
 
@@ -21,11 +23,9 @@ ScreenToCalibrate screenOfSize(const std::string& name, int width_px, int height
 TEST(WallPattern, FillsEachScreenWithAMarginAndWholePixelCells) {
     const std::vector<ScreenToCalibrate> screens = {screenOfSize("left", 1280, 1024), screenOfSize("front", 1280, 1024),
                                                     screenOfSize("right", 1920, 1080)};
-    std::string error;
-    const auto patterns = planWallPatterns(screens, error);
-    ASSERT_TRUE(patterns) << error;
-    ASSERT_EQ(patterns->size(), 3u);
-    for (const ScreenPattern& pattern : *patterns) {
+    const std::vector<ScreenPattern> patterns = planWallPatterns(screens);
+    ASSERT_EQ(patterns.size(), 3u);
+    for (const ScreenPattern& pattern : patterns) {
         SCOPED_TRACE(pattern.screenName);
         EXPECT_GE(pattern.cell_px, kMinPatternCell_px);
         EXPECT_DOUBLE_EQ(pattern.board.size, 8.0 * pattern.cell_px);  // the tag edge is 8 cells
@@ -45,20 +45,17 @@ TEST(WallPattern, FillsEachScreenWithAMarginAndWholePixelCells) {
         EXPECT_GT(maxY - minY, pattern.height_px - 12.0 * pattern.cell_px - 4.0 * pattern.cell_px);
     }
     // 1280x1024: 16 px cells, 128 px tags, 5 rows of 6.
-    EXPECT_EQ((*patterns)[0].cell_px, 16);
-    EXPECT_EQ((*patterns)[0].board.rows, 5);
-    EXPECT_EQ((*patterns)[0].board.cols, 6);
+    EXPECT_EQ(patterns[0].cell_px, 16);
+    EXPECT_EQ(patterns[0].board.rows, 5);
+    EXPECT_EQ(patterns[0].board.cols, 6);
 }
 
 TEST(WallPattern, IdRangesRunOnOverTheScreensInWallOrder) {
     const std::vector<ScreenToCalibrate> screens = {screenOfSize("a", 1280, 1024), screenOfSize("b", 800, 600),
                                                     screenOfSize("c", 1280, 1024)};
-    std::string error;
-    const auto patterns = planWallPatterns(screens, error);
-    ASSERT_TRUE(patterns) << error;
     int expectedFirst = 0;
     std::set<int> ids;
-    for (const ScreenPattern& pattern : *patterns) {
+    for (const ScreenPattern& pattern : planWallPatterns(screens)) {
         EXPECT_EQ(pattern.board.firstId, expectedFirst);
         for (const PatternCorner& corner : patternCorners(pattern)) ids.insert(corner.id);
         expectedFirst += pattern.board.tagCount();
@@ -70,29 +67,24 @@ TEST(WallPattern, IdRangesRunOnOverTheScreensInWallOrder) {
 TEST(WallPattern, TooManyTagsForTag36h11IsAnError) {
     std::vector<ScreenToCalibrate> screens;
     for (int i = 0; i < 12; ++i) screens.push_back(screenOfSize("s" + std::to_string(i), 1920, 1080));  // 50 tags each
-    std::string error;
-    EXPECT_FALSE(planWallPatterns(screens, error));
+    const std::string error = test::thrownMessage([&] { planWallPatterns(screens); });
     EXPECT_NE(error.find("587"), std::string::npos) << error;
     EXPECT_NE(error.find("screen 's11'"), std::string::npos) << error;
 }
 
 TEST(WallPattern, TooSmallOrEmptyViewportIsAnError) {
-    std::string error;
     const std::vector<ScreenToCalibrate> tiny = {screenOfSize("tiny", 120, 100)};
-    EXPECT_FALSE(planWallPatterns(tiny, error));
-    EXPECT_NE(error.find("screen 'tiny': the 120x100 px viewport is too small"), std::string::npos) << error;
+    const std::string tooSmall = test::thrownMessage([&] { planWallPatterns(tiny); });
+    EXPECT_NE(tooSmall.find("screen 'tiny': the 120x100 px viewport is too small"), std::string::npos) << tooSmall;
     const std::vector<ScreenToCalibrate> empty = {screenOfSize("empty", 0, 100)};
-    EXPECT_FALSE(planWallPatterns(empty, error));
-    EXPECT_NE(error.find("screen 'empty'"), std::string::npos) << error;
+    const std::string noPixels = test::thrownMessage([&] { planWallPatterns(empty); });
+    EXPECT_NE(noPixels.find("screen 'empty'"), std::string::npos) << noPixels;
 }
 
 TEST(WallPattern, RenderedPatternIsDetectedAtItsPixelCorners) {
     const std::vector<ScreenToCalibrate> screens = {screenOfSize("first", 640, 512), screenOfSize("second", 800, 600)};
-    std::string error;
-    const auto patterns = planWallPatterns(screens, error);
-    ASSERT_TRUE(patterns) << error;
     tracking::AprilTagDetector detector({.threads = 1, .quadDecimate = 1.0f, .borderCells = 1});
-    for (const ScreenPattern& pattern : *patterns) {
+    for (const ScreenPattern& pattern : planWallPatterns(screens)) {
         SCOPED_TRACE(pattern.screenName);
         const GrayImage image = renderPattern(pattern);
         ASSERT_EQ(image.width_px, pattern.width_px);

@@ -16,6 +16,7 @@
 
 #include "CitywallRunner.h"
 #include "TestData.h"
+#include "ThrownError.h"
 
 namespace cw::calibration {
 namespace {
@@ -150,11 +151,8 @@ class WallRegistrationCapture : public ::testing::Test {
 protected:
     static void SetUpTestSuite() {
         const std::vector<ScreenToCalibrate> truth = caveTruth();
-        std::string error;
-        const auto patterns = planWallPatterns(truth, error);
-        ASSERT_TRUE(patterns) << error;
         std::vector<GrayImage> shown;
-        for (const ScreenPattern& pattern : *patterns) shown.push_back(renderPattern(pattern));
+        for (const ScreenPattern& pattern : planWallPatterns(truth)) shown.push_back(renderPattern(pattern));
         const std::vector<glm::dvec2> rays = subpixelRays(testCamera());
         s_photos = new std::vector<WallPhoto>();
         for (std::size_t i = 0; i < placements().size(); ++i)
@@ -184,13 +182,11 @@ TEST_F(WallRegistrationCapture, RecoversEveryScreenCornerWithin2mm) {
     std::vector<WallPhoto> photos = WallRegistrationCapture::photos();
     photos.push_back({"blank.png", {1280, 960, std::vector<std::uint8_t>(1280 * 960, 90)}});
     const std::vector<ScreenToCalibrate> taped = tapedWall();
-    std::string error;
-    const auto result = registerWall(taped, testCamera(), photos, error);
-    ASSERT_TRUE(result) << error;
+    const WallRegistrationResult result = registerWall(taped, testCamera(), photos);
     const std::vector<ScreenToCalibrate> truth = caveTruth();
     double worst_m = 0.0;
     for (std::size_t s = 0; s < truth.size(); ++s) {
-        const RegisteredScreen& got = result->screens[s];
+        const RegisteredScreen& got = result.screens[s];
         EXPECT_EQ(got.name, truth[s].name);
         EXPECT_GE(got.photos, 2) << got.name;
         for (const auto& [estimate, expected] : {std::pair{got.pa_m, truth[s].pa_m}, std::pair{got.pb_m, truth[s].pb_m},
@@ -200,17 +196,17 @@ TEST_F(WallRegistrationCapture, RecoversEveryScreenCornerWithin2mm) {
         EXPECT_NEAR(got.pitchY_m, 2.4 / 1024, 2.4 / 1024 * 1e-3) << got.name;
     }
     std::printf("worst screen corner error %.2f mm, reprojection RMS %.3f px over %d photos\n", worst_m * 1e3,
-                result->rms_px, result->imagesUsed);
-    for (const PhotoReport& photo : result->photos)
+                result.rms_px, result.imagesUsed);
+    for (const PhotoReport& photo : result.photos)
         std::printf("  %s: %s, %d tags, %.3f px%s%s\n", photo.name.c_str(), photo.used ? "used" : "rejected", photo.tags,
                     photo.rms_px, photo.rejection.empty() ? "" : ": ", photo.rejection.c_str());
     EXPECT_LT(worst_m, 2e-3);
-    EXPECT_LT(result->rms_px, 0.5);
+    EXPECT_LT(result.rms_px, 0.5);
     // Each photo's camera pose in the wall frame: a tracking camera's photo gives its T_wall_device.
     double worstPosition_m = 0.0, worstAxis_deg = 0.0;
     for (std::size_t i = 0; i < placements().size(); ++i) {
-        const auto& pose = result->photos[i].T_wall_camera;
-        ASSERT_TRUE(pose) << result->photos[i].name;
+        const auto& pose = result.photos[i].T_wall_camera;
+        ASSERT_TRUE(pose) << result.photos[i].name;
         const CameraPlacement& truthPose = placements()[i];
         worstPosition_m = std::max(worstPosition_m, glm::length(pose->translation_m - truthPose.position_m));
         const glm::dvec3 forward = pose->rotation * glm::dvec3(0.0, 0.0, 1.0);
@@ -220,35 +216,32 @@ TEST_F(WallRegistrationCapture, RecoversEveryScreenCornerWithin2mm) {
     std::printf("camera poses: worst position %.2f mm, worst viewing axis %.3f deg\n", worstPosition_m * 1e3, worstAxis_deg);
     EXPECT_LT(worstPosition_m, 3e-3);
     EXPECT_LT(worstAxis_deg, 0.1);
-    EXPECT_EQ(result->imagesUsed, static_cast<int>(placements().size()));
-    EXPECT_EQ(result->imagesRejected, 1);
-    EXPECT_FALSE(result->photos.back().used);
-    EXPECT_NE(result->photos.back().rejection.find("0 pattern tags decoded"), std::string::npos);
-    EXPECT_EQ(result->screens[1].pa_m, truth[1].pa_m);  // measured: kept as given
-    EXPECT_GT(result->tags.size(), 40u);
-    for (const TagReport& tag : result->tags) EXPECT_EQ(tag.observations % 4, 0);
+    EXPECT_EQ(result.imagesUsed, static_cast<int>(placements().size()));
+    EXPECT_EQ(result.imagesRejected, 1);
+    EXPECT_FALSE(result.photos.back().used);
+    EXPECT_NE(result.photos.back().rejection.find("0 pattern tags decoded"), std::string::npos);
+    EXPECT_EQ(result.screens[1].pa_m, truth[1].pa_m);  // measured: kept as given
+    EXPECT_GT(result.tags.size(), 40u);
+    for (const TagReport& tag : result.tags) EXPECT_EQ(tag.observations % 4, 0);
 }
 
 TEST_F(WallRegistrationCapture, ScreenInNoPhotoFails) {
     const std::vector<WallPhoto> leftOnly(photos().begin(), photos().begin() + 3);
-    std::string error;
-    EXPECT_FALSE(registerWall(tapedWall(), testCamera(), leftOnly, error));
-    EXPECT_EQ(error, "screen 'right' appears in no usable photo");
+    EXPECT_EQ(test::thrownMessage([&] { registerWall(tapedWall(), testCamera(), leftOnly); }),
+              "screen 'right' appears in no usable photo");
 }
 
 TEST_F(WallRegistrationCapture, NoMeasuredScreenFails) {
     std::vector<ScreenToCalibrate> wall = tapedWall();
     wall[1].measured = false;
-    std::string error;
-    EXPECT_FALSE(registerWall(wall, testCamera(), photos(), error));
-    EXPECT_EQ(error, "nothing fixes the scale: mark a screen measured (\"measured\": true in the wall file)");
+    EXPECT_EQ(test::thrownMessage([&] { registerWall(wall, testCamera(), photos()); }),
+              "nothing fixes the scale: mark a screen measured (\"measured\": true in the wall file)");
 }
 
 TEST_F(WallRegistrationCapture, TooFewTagsFails) {
     WallRegistrationSettings settings;
     settings.minTagsPerPhoto = 200;  // more than any photo shows
-    std::string error;
-    EXPECT_FALSE(registerWall(tapedWall(), testCamera(), photos(), error, settings));
+    const std::string error = test::thrownMessage([&] { registerWall(tapedWall(), testCamera(), photos(), settings); });
     EXPECT_NE(error.find("no photo shows at least 200 of the patterns' tags"), std::string::npos) << error;
 }
 
@@ -257,8 +250,7 @@ TEST_F(WallRegistrationCapture, WrongCameraFailsOnItsResiduals) {
     other.fx *= 1.1;
     other.fy *= 1.1;
     other.distortion = {};
-    std::string error;
-    EXPECT_FALSE(registerWall(tapedWall(), other, photos(), error));
+    const std::string error = test::thrownMessage([&] { registerWall(tapedWall(), other, photos()); });
     EXPECT_NE(error.find("wall registration: the adjustment ends at"), std::string::npos) << error;
     EXPECT_NE(error.find("is camera.json this camera's"), std::string::npos) << error;
 }
@@ -266,9 +258,8 @@ TEST_F(WallRegistrationCapture, WrongCameraFailsOnItsResiduals) {
 TEST_F(WallRegistrationCapture, PhotoOfAnotherSizeFails) {
     std::vector<WallPhoto> photos = WallRegistrationCapture::photos();
     photos.push_back({"small.png", {640, 480, std::vector<std::uint8_t>(640 * 480, 90)}});
-    std::string error;
-    EXPECT_FALSE(registerWall(tapedWall(), testCamera(), photos, error));
-    EXPECT_EQ(error, "photo 'small.png': 640x480 px, but the camera is calibrated for 1280x960 px");
+    EXPECT_EQ(test::thrownMessage([&] { registerWall(tapedWall(), testCamera(), photos); }),
+              "photo 'small.png': 640x480 px, but the camera is calibrated for 1280x960 px");
 }
 
 TEST(WallRegistration, DuplicateTagIdsInAPhotoFail) {
@@ -277,49 +268,42 @@ TEST(WallRegistration, DuplicateTagIdsInAPhotoFail) {
     std::vector<ScreenToCalibrate> small = wall;
     small[0].width_px = 640;
     small[0].height_px = 480;
-    std::string error;
-    const auto patterns = planWallPatterns(small, error);
-    ASSERT_TRUE(patterns) << error;
-    const GrayImage pattern = renderPattern(patterns->front());
+    const GrayImage pattern = renderPattern(planWallPatterns(small).front());
     GrayImage twice{1280, 960, std::vector<std::uint8_t>(1280 * 960, 255)};
     for (int y = 0; y < pattern.height_px; ++y)
         for (int copy = 0; copy < 2; ++copy)
             std::copy_n(pattern.pixels.data() + y * pattern.width_px, pattern.width_px,
                         twice.pixels.data() + (y + 200) * 1280 + copy * 640);
     const std::vector<WallPhoto> photos = {{"twice.png", twice}};
-    EXPECT_FALSE(registerWall(small, testCamera(), photos, error));
+    const std::string error = test::thrownMessage([&] { registerWall(small, testCamera(), photos); });
     EXPECT_NE(error.find("photo 'twice.png': tag 0 is seen twice"), std::string::npos) << error;
 }
 
 TEST(WallRegistration, ImpossibleScreenGeometryFails) {
     std::vector<ScreenToCalibrate> wall = caveTruth();
     wall[2].pc_m = wall[2].pa_m + glm::dvec3(0.0, 2.4, 0.5);  // 12 degrees off a right angle
-    std::string error;
-    EXPECT_FALSE(registerWall(wall, testCamera(), {}, error));
-    EXPECT_EQ(error, "screen 'right': impossible geometry: pb - pa and pc - pa are not at a right angle");
+    EXPECT_EQ(test::thrownMessage([&] { registerWall(wall, testCamera(), {}); }),
+              "screen 'right': impossible geometry: pb - pa and pc - pa are not at a right angle");
     wall[2].pb_m = wall[2].pa_m;
-    EXPECT_FALSE(registerWall(wall, testCamera(), {}, error));
-    EXPECT_EQ(error, "screen 'right': impossible geometry: an edge is shorter than 1 mm");
+    EXPECT_EQ(test::thrownMessage([&] { registerWall(wall, testCamera(), {}); }),
+              "screen 'right': impossible geometry: an edge is shorter than 1 mm");
 }
 
 TEST(WallRegistration, UnreadableImageIsAnError) {
     const std::filesystem::path directory = test::scratchDirectory("WallRegistration.UnreadableImage");
     const std::filesystem::path garbage = directory / "garbage.png";
     std::ofstream(garbage) << "not a PNG";
-    std::string error;
-    EXPECT_FALSE(loadWallPhoto(garbage, error));
-    EXPECT_EQ(error, garbage.string() + ": cannot read image");
-    EXPECT_FALSE(loadWallPhoto(directory / "missing.png", error));
-    EXPECT_EQ(error, (directory / "missing.png").string() + ": cannot read image (no such file)");
+    EXPECT_EQ(test::thrownMessage([&] { loadWallPhoto(garbage); }), garbage.string() + ": cannot read image");
+    EXPECT_EQ(test::thrownMessage([&] { loadWallPhoto(directory / "missing.png"); }),
+              (directory / "missing.png").string() + ": cannot read image (no such file)");
 
     const cv::Mat grey(48, 64, CV_8UC1, cv::Scalar(77));
     ASSERT_TRUE(cv::imwrite((directory / "grey.png").string(), grey));
-    const auto photo = loadWallPhoto(directory / "grey.png", error);
-    ASSERT_TRUE(photo) << error;
-    EXPECT_EQ(photo->name, "grey.png");
-    EXPECT_EQ(photo->image.width_px, 64);
-    EXPECT_EQ(photo->image.height_px, 48);
-    EXPECT_EQ(photo->image.pixels.at(100), 77);
+    const WallPhoto photo = loadWallPhoto(directory / "grey.png");
+    EXPECT_EQ(photo.name, "grey.png");
+    EXPECT_EQ(photo.image.width_px, 64);
+    EXPECT_EQ(photo.image.height_px, 48);
+    EXPECT_EQ(photo.image.pixels.at(100), 77);
 }
 
 // The command line end to end: the photos on disk, a taped wall file with an AprilTag head tracker,

@@ -45,10 +45,11 @@ struct BoardSpec {
     int borderCells() const noexcept { return kind == BoardKind::AprilGrid ? 2 : 1; }
 };
 
-/// std::nullopt and a one-line `error` naming the spec and the bad part otherwise (sizes must be
+/// The board `text` names (see the file comment). Throws cw::Error naming the spec and the bad part
+/// ("board 'tags:2x2:-1:0.3': size '-1' is not a positive number") otherwise: sizes must be
 /// positive, rows and columns 1 to 100 (2 to 100 inner corners for chessboards), ids within
-/// tag36h11's 587 codes).
-std::optional<BoardSpec> parseBoardSpec(std::string_view text, std::string& error);
+/// tag36h11's 587 codes.
+BoardSpec parseBoardSpec(std::string_view text);
 
 /// One known point of a board: tag `id` corner `corner` (0..3), or a chessboard's inner corner
 /// `id` (row by row, corner 0).

@@ -2,10 +2,9 @@
 /// \file
 /// Finds a calibration board's corners in a grey photo and pairs each with its board point:
 ///
-///     BoardDetector detector(*parseBoardSpec("aprilgrid:6x6:0.088:0.3", error));
-///     std::string error;
-///     if (auto view = detector.detectFile("img0.jpg", error))
-///         for (const BoardCorner& corner : view->corners) use(corner.point.p_board, corner.pixel_px);
+///     BoardDetector detector(parseBoardSpec("aprilgrid:6x6:0.088:0.3"));
+///     const BoardView view = detector.detectFile("img0.jpg");  // throws cw::Error when unreadable
+///     for (const BoardCorner& corner : view.corners) use(corner.point.p_board, corner.pixel_px);
 ///
 /// Tag boards go through libapriltag (cw::tracking::AprilTagDetector at full resolution). Its
 /// border lines bend where an AprilGrid's small squares touch the tags (corners off by a few
@@ -17,7 +16,6 @@
 
 #include <filesystem>
 #include <memory>
-#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -56,14 +54,16 @@ public:
     BoardDetector& operator=(const BoardDetector&) = delete;
 
     /// The board's corners in `image` (named `name` in messages). Tags not on the board are
-    /// ignored; a board not seen gives a view without corners (a calibration drops it). std::nullopt
-    /// and a one-line `error` naming the image and the id when a board tag is seen twice (a second
-    /// board, or a reflection, in view: which of them is the board cannot be told).
-    std::optional<BoardView> detect(const tracking::GrayImageView& image, std::string_view name, std::string& error);
+    /// ignored; a board not seen gives a view without corners (a result, not an error: a
+    /// calibration drops it). Throws cw::Error naming the image and the id when a board tag is
+    /// seen twice (a second board, or a reflection, in view: which of them is the board cannot be
+    /// told).
+    BoardView detect(const tracking::GrayImageView& image, std::string_view name);
 
-    /// detect() on the file at `path` (any format OpenCV reads, turned grey). Also std::nullopt
-    /// and "PATH: cannot read image" when it is not an image ("... (no such file)" when missing).
-    std::optional<BoardView> detectFile(const std::filesystem::path& path, std::string& error);
+    /// detect() on the file at `path` (any format OpenCV reads, turned grey). Also throws
+    /// cw::Error "PATH: cannot read image" when it is not an image ("... (no such file)" when
+    /// missing).
+    BoardView detectFile(const std::filesystem::path& path);
 
     const BoardSpec& board() const noexcept;
 

@@ -3,15 +3,15 @@
 /// A camera's intrinsics (OpenCV's pinhole with k1 k2 p1 p2 k3) from several views of a planar
 /// calibration board, and the files that record them:
 ///
-///     std::string error;
-///     auto result = calibrateCameraFromImages(paths, *parseBoardSpec("aprilgrid:6x6:0.088:0.3", error), {}, error);
-///     if (!result || !writeCameraCalibration(*result, "camera.json", "report.json", error)) fail(error);
-///     std::printf("%.3f px RMS over %d images\n", result->rms_px, result->imagesUsed());
+///     // Each step throws cw::Error with a one-line message when it fails.
+///     const auto result = calibrateCameraFromImages(paths, parseBoardSpec("aprilgrid:6x6:0.088:0.3"), {});
+///     writeCameraCalibration(result, "camera.json", "report.json");
+///     std::printf("%.3f px RMS over %d images\n", result.rms_px, result.imagesUsed());
 ///
 /// The solver: intrinsics from Zhang's homographies (cv::initCameraMatrix2D), each view's pose
 /// by solvePnP, then one Ceres bundle adjustment of the 9 intrinsics and every view's pose with
 /// a Huber loss. Views whose RMS is far above the median are named, dropped and the problem
-/// solved again. It refuses (std::nullopt and a one-line error) rather than guess when the views
+/// solved again. It refuses (throws cw::Error, one line) rather than guess when the views
 /// cannot determine the intrinsics: too few usable views, all views nearly parallel, no
 /// convergence.
 ///
@@ -21,7 +21,6 @@
 /// Kalibr's and yac's "radtan4").
 
 #include <filesystem>
-#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -82,24 +81,25 @@ struct CameraCalibrationResult {
     int imagesRejected() const noexcept;
 };
 
-/// Calibrates from detected views, which must all have one image size. std::nullopt and a
-/// one-line `error` (starting "camera calibration:") when the views cannot determine the
-/// intrinsics (see the file comment) or differ in size.
-std::optional<CameraCalibrationResult> calibrateCamera(std::span<const BoardView> views, const CameraCalibrationSettings& settings,
-                                                       std::string& error);
+/// Calibrates from detected views, which must all have one image size. Images the solver cannot
+/// use (board not found, too few tags, an outlier) are a result: named in
+/// CameraCalibrationResult::images with the reason. Throws cw::Error (one line, starting "camera
+/// calibration:") when the views cannot determine the intrinsics (see the file comment) or differ
+/// in size.
+CameraCalibrationResult calibrateCamera(std::span<const BoardView> views, const CameraCalibrationSettings& settings);
 
-/// Detects `board` in every image, then calibrateCamera(). Also std::nullopt and an error naming
-/// the image when one cannot be read, differs in size from the first, or shows a board tag twice.
-std::optional<CameraCalibrationResult> calibrateCameraFromImages(std::span<const std::filesystem::path> images,
-                                                                 const BoardSpec& board,
-                                                                 const CameraCalibrationSettings& settings, std::string& error);
+/// Detects `board` in every image, then calibrateCamera(). Also throws cw::Error naming the image
+/// when one cannot be read, differs in size from the first, or shows a board tag twice, and when
+/// the board is found in none of them.
+CameraCalibrationResult calibrateCameraFromImages(std::span<const std::filesystem::path> images, const BoardSpec& board,
+                                                  const CameraCalibrationSettings& settings);
 
 /// Writes camera.json (cw::tracking::writeCameraJson, with "rms_px" added) and, unless `reportPath` is empty, the report JSON: rms_px,
 /// images_used, images_rejected (counts), k3_estimated, the camera, and per image {name,
 /// corners, rms_px, used, rejection}. The report goes to a temporary first, camera.json is
 /// replaced atomically, then the temporary is renamed over the report: when writing either fails
-/// (false and a one-line `error` naming the file) no new file is left.
-bool writeCameraCalibration(const CameraCalibrationResult& result, const std::filesystem::path& cameraJsonPath,
-                            const std::filesystem::path& reportPath, std::string& error);
+/// (it throws cw::Error, one line naming the file) no new file is left.
+void writeCameraCalibration(const CameraCalibrationResult& result, const std::filesystem::path& cameraJsonPath,
+                            const std::filesystem::path& reportPath);
 
 }  // namespace cw::calibration

@@ -3,9 +3,8 @@
 /// The AprilTag patterns `citywall calibrate pattern` shows on the screens of a wall, one per
 /// screen, so that photos of them register the screens (WallRegistration.h):
 ///
-///     std::string error;
-///     const auto patterns = planWallPatterns(screens, error);  // ids consecutive over the screens
-///     for (const ScreenPattern& pattern : *patterns) show(pattern.screenName, renderPattern(pattern));
+///     const auto patterns = planWallPatterns(screens);  // ids consecutive over the screens
+///     for (const ScreenPattern& pattern : patterns) show(pattern.screenName, renderPattern(pattern));
 ///
 /// Each pattern is a `tags:` board (Board.h) in screen pixels, centred on the screen with a white
 /// margin: tag edge about 1/8 of the screen's smaller side, a whole number of pixels per code cell
@@ -17,7 +16,6 @@
 /// screen, so the screen's corners pc, pb, pa are (0, 0), (width_px, height_px), (0, height_px).
 
 #include <cstdint>
-#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -70,10 +68,10 @@ struct GrayImage {
     std::vector<std::uint8_t> pixels;
 };
 
-/// The patterns of `screens` in the same order. std::nullopt and a one-line `error` when a screen
-/// has no pixels or is too small for a 2 x 2 board of kMinPatternCell_px tags ("screen 'left': ..."),
-/// or when the wall needs more tags than tag36h11's 587 codes.
-std::optional<std::vector<ScreenPattern>> planWallPatterns(std::span<const ScreenToCalibrate> screens, std::string& error);
+/// The patterns of `screens` in the same order. Throws cw::Error naming the screen ("screen 'left':
+/// ...") when it has no pixels or is too small for a 2 x 2 board of kMinPatternCell_px tags, or
+/// when the wall needs more tags than tag36h11's 587 codes.
+std::vector<ScreenPattern> planWallPatterns(std::span<const ScreenToCalibrate> screens);
 
 /// Every tag corner of `pattern` in its screen's pixel frame.
 std::vector<PatternCorner> patternCorners(const ScreenPattern& pattern);

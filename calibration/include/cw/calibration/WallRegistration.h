@@ -4,10 +4,9 @@
 /// WallPattern.h shows on them (a handheld camera at several positions, each photo seeing one or
 /// more screens), by a bundle adjustment:
 ///
-///     std::string error;
-///     const auto photo = loadWallPhoto("IMG_0001.png", error);
-///     const auto result = registerWall(screens, camera, photos, error);
-///     if (result) for (const RegisteredScreen& s : result->screens) save(s.name, s.pa_m, s.pb_m, s.pc_m);
+///     photos.push_back(loadWallPhoto("IMG_0001.png"));        // throws cw::Error when unreadable
+///     const auto result = registerWall(screens, camera, photos);  // throws cw::Error when it cannot register
+///     for (const RegisteredScreen& s : result.screens) save(s.name, s.pa_m, s.pb_m, s.pc_m);
 ///
 /// Unknowns: per used photo the camera pose T_camera_wall (angle-axis, translation); per screen
 /// the pose T_wall_screen of its pixel frame (angle-axis, translation of its top-left corner pc)
@@ -47,9 +46,9 @@ struct WallPhoto {
     GrayImage image;
 };
 
-/// Reads an image file as 8-bit grey; std::nullopt and a one-line `error` naming the file when it
-/// cannot be read or decoded.
-std::optional<WallPhoto> loadWallPhoto(const std::filesystem::path& path, std::string& error);
+/// Reads an image file as 8-bit grey, named by its file name. Throws cw::Error naming the file
+/// ("PATH: cannot read image", "... (no such file)") when it cannot be read or decoded.
+WallPhoto loadWallPhoto(const std::filesystem::path& path);
 
 struct WallRegistrationSettings {
     /// A photo with fewer decoded pattern tags is rejected (with the reason in the report).
@@ -105,14 +104,15 @@ struct WallRegistrationResult {
 };
 
 /// Registers `screens` (their patterns as planWallPatterns() plans them) from `photos` taken with
-/// `camera`. std::nullopt and a one-line `error` when a screen's geometry is impossible (not
-/// finite, an edge under 1 mm, edges not at a right angle), no screen is measured, a photo's size
+/// `camera`. A photo that cannot be used (too few pattern tags decoded, no camera pose) is a
+/// result, not an error: it is reported in WallRegistrationResult::photos with its rejection, and
+/// the others register the wall. Throws cw::Error (one line) when the wall cannot be registered:
+/// a screen's geometry is impossible (not finite, an edge under 1 mm, edges not at a right angle)
+/// or its pattern cannot be planned (planWallPatterns()), no screen is measured, a photo's size
 /// differs from the camera's, a photo shows a tag id twice, no photo is usable, a screen appears in
 /// no usable photo or is not linked to a measured screen through photos, or the adjustment fails
 /// or ends above settings.maxRms_px.
-std::optional<WallRegistrationResult> registerWall(std::span<const ScreenToCalibrate> screens,
-                                                   const tracking::CameraIntrinsics& camera,
-                                                   std::span<const WallPhoto> photos, std::string& error,
-                                                   const WallRegistrationSettings& settings = {});
+WallRegistrationResult registerWall(std::span<const ScreenToCalibrate> screens, const tracking::CameraIntrinsics& camera,
+                                    std::span<const WallPhoto> photos, const WallRegistrationSettings& settings = {});
 
 }  // namespace cw::calibration
