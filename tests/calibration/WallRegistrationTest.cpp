@@ -371,5 +371,23 @@ TEST_F(WallRegistrationCapture, TheCommandWritesTheCalibratedWallAndTiesTheTrack
     EXPECT_FALSE(std::filesystem::exists(scratch / "other.json"));
 }
 
+// A wall whose screen cannot show a pattern: one line naming the wall file and the screen, and no
+// pattern written.
+TEST(CalibratePatternCommand, TooSmallViewportNamesTheWallFile) {
+    const std::filesystem::path scratch = test::scratchDirectory("calibrate-pattern-small");
+    nlohmann::json wall;
+    wall["window"] = {{"size", {120, 100}}};
+    wall["default_head"] = {{"position_m", {0.0, 1.2, 0.7}}};
+    wall["screens"] = {{{"name", "monitor"}, {"pa", {-0.3, 1.0, 0.0}}, {"pb", {0.3, 1.0, 0.0}}, {"pc", {-0.3, 1.5, 0.0}}}};
+    const std::string wallPath = (scratch / "wall.json").string();
+    std::ofstream(wallPath) << wall.dump(2);
+    const test::RunResult result = test::runCitywall(
+        "calibrate pattern --wall " + test::quoted(wallPath) + " --out " + test::quoted((scratch / "patterns").string()), scratch);
+    EXPECT_EQ(result.exitCode, 1);
+    EXPECT_EQ(result.output,
+              "citywall: " + wallPath + ": screen 'monitor': the 120x100 px viewport is too small for 2 x 2 tags of 64 px\n");
+    EXPECT_FALSE(std::filesystem::exists(scratch / "patterns"));
+}
+
 }  // namespace
 }  // namespace cw::calibration
