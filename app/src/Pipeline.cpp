@@ -3,6 +3,7 @@
 #include "SceneBaking.h"
 
 #include <cw/core/AtomicFile.h>
+#include <cw/core/Error.h>
 #include <cw/generalization/bake.h>
 #include <cw/generalization/export.h>
 #include <cw/scene/SceneFile.h>
@@ -53,6 +54,19 @@ bool requestedExportsExist(const PreprocessOptions& options, int loaCount) {
     if (options.reportFile && !std::filesystem::exists(*options.reportFile)) return false;
     if (options.watertightFile && !std::filesystem::exists(*options.watertightFile)) return false;
     return true;
+}
+
+// Whether options.output was baked from the same inputs and options and its exports are in place. A
+// file that does not open as a scene (an older version, a torn write) is not: it is baked again,
+// so its cw::Error is the answer "no", not a failure of the run.
+bool outputUpToDate(const PreprocessOptions& options, const std::string& inputKey) {
+    try {
+        const scene::SceneFile existing = scene::SceneFile::open(options.output);
+        return existing.inputKey() == inputKey &&
+               requestedExportsExist(options, static_cast<int>(existing.loas().size()));
+    } catch (const Error&) {
+        return false;
+    }
 }
 
 }  // namespace
@@ -112,10 +126,7 @@ PreprocessResult runPreprocess(const PreprocessOptions& options) {
     const std::string inputKey = inputKeyFor(options);
 
     if (!options.force && std::filesystem::exists(options.output)) {
-        std::string error;
-        if (auto existing = scene::SceneFile::open(options.output, error);
-            existing && existing->inputKey() == inputKey &&
-            requestedExportsExist(options, static_cast<int>(existing->loas().size()))) {
+        if (outputUpToDate(options, inputKey)) {
             if (!options.quiet) {
                 std::fprintf(stderr, "%s is up to date (same inputs and options); --force rebuilds it\n",
                              options.output.string().c_str());

@@ -101,10 +101,8 @@ render::WallConfig wallOf(const ViewOptions& options, glm::ivec2 windowSize_px) 
 
 LoadedScene loadScene(const std::filesystem::path& path) {
     const Clock::time_point start = Clock::now();
-    std::string error;
-    auto scene = scene::SceneFile::open(path, error);
-    if (!scene) throw std::runtime_error(error);
-    return {std::move(*scene), msSince(start)};
+    scene::SceneFile scene = scene::SceneFile::open(path);
+    return {std::move(scene), msSince(start)};
 }
 
 HeadlessResult runHeadless(const ViewOptions& options) {

@@ -52,7 +52,7 @@ struct LoadedScene {
     double read_ms = 0.0;
 };
 
-/// Opens a scene file. \throws std::runtime_error with a one-line message naming the file.
+/// Opens a scene file. \throws cw::Error with a one-line message naming the file.
 LoadedScene loadScene(const std::filesystem::path& path);
 
 /// Everything a headless run measured.

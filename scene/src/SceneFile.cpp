@@ -1,5 +1,7 @@
 #include <cw/scene/SceneFile.h>
 
+#include <cw/core/Error.h>
+
 #include <algorithm>
 #include <cstddef>
 #include <cstring>
@@ -79,6 +81,27 @@ std::uint32_t fileChecksum(std::span<const std::byte> bytes) {
     const std::size_t rest = checksumOffset + sizeof(zeros);
     crc = crc32_combine(crc, crc32Of(bytes.data() + rest, bytes.size() - rest), static_cast<z_off_t>(bytes.size() - rest));
     return static_cast<std::uint32_t>(crc);
+}
+
+// The header of a scene file, checked against the bytes (magic, major version, size, checksum).
+SceneFileHeader checkedHeader(std::span<const std::byte> bytes, std::string_view source) {
+    if (bytes.size() < sizeof(SceneFileHeader)) throw Error(source, "not a citywall scene file (too short)");
+    SceneFileHeader header;
+    std::memcpy(&header, bytes.data(), sizeof(header));
+    if (header.magic != kSceneMagic) throw Error(source, "not a citywall scene file (bad magic)");
+    if (header.versionMajor != kSceneVersionMajor) {
+        throw Error(source, "scene file version " + std::to_string(header.versionMajor) +
+                                " is not supported (expected " + std::to_string(kSceneVersionMajor) +
+                                "); bake it again with citywall preprocess");
+    }
+    if (header.fileSize != bytes.size()) {
+        throw Error(source, "truncated scene file (" + std::to_string(bytes.size()) + " of " +
+                                std::to_string(header.fileSize) + " bytes)");
+    }
+    if (fileChecksum(bytes) != header.checksum) {
+        throw Error(source, "scene file checksum mismatch (corrupted)");
+    }
+    return header;
 }
 
 class StringTable {
@@ -192,63 +215,42 @@ std::vector<std::byte> encodeScene(const SceneData& data) {
     return bytes;
 }
 
-std::optional<SceneFile> SceneFile::open(const std::filesystem::path& path, std::string& error) {
+SceneFile SceneFile::open(const std::filesystem::path& path) {
     const int descriptor = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (descriptor < 0) {
-        error = path.string() + ": cannot open the scene file (" + std::strerror(errno) + ")";
-        return std::nullopt;
+        throw Error(path.string(), std::string("cannot open the scene file (") + std::strerror(errno) + ")");
     }
     struct stat status {};
     if (::fstat(descriptor, &status) != 0 || !S_ISREG(status.st_mode)) {
         ::close(descriptor);
-        error = path.string() + ": not a regular file";
-        return std::nullopt;
+        throw Error(path.string(), "not a regular file");
     }
     const auto size = static_cast<std::size_t>(status.st_size);
     if (size == 0) {
         ::close(descriptor);
-        error = path.string() + ": not a citywall scene file (empty)";
-        return std::nullopt;
+        throw Error(path.string(), "not a citywall scene file (empty)");
     }
     void* mapping = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, descriptor, 0);
+    const int mapError = errno;
     ::close(descriptor);  // the mapping keeps the file open
     if (mapping == MAP_FAILED) {
-        error = path.string() + ": cannot map the scene file (" + std::strerror(errno) + ")";
-        return std::nullopt;
+        throw Error(path.string(), std::string("cannot map the scene file (") + std::strerror(mapError) + ")");
     }
     std::shared_ptr<const void> storage(mapping, [size](const void* address) { ::munmap(const_cast<void*>(address), size); });
-    return fromStorage(std::span(static_cast<const std::byte*>(mapping), size), std::move(storage), path.string(), error);
+    return fromStorage(std::span(static_cast<const std::byte*>(mapping), size), std::move(storage), path.string());
 }
 
-std::optional<SceneFile> SceneFile::fromBytes(std::vector<std::byte> bytes, std::string_view source, std::string& error) {
+SceneFile SceneFile::fromBytes(std::vector<std::byte> bytes, std::string_view source) {
     auto owned = std::make_shared<const std::vector<std::byte>>(std::move(bytes));
     const std::span<const std::byte> view(*owned);
-    return fromStorage(view, std::move(owned), source, error);
+    return fromStorage(view, std::move(owned), source);
 }
 
-std::optional<SceneFile> SceneFile::fromStorage(std::span<const std::byte> bytes, std::shared_ptr<const void> storage,
-                                                std::string_view source, std::string& error) {
-    const auto fail = [&](const std::string& what) -> std::optional<SceneFile> {
-        error = std::string(source) + ": " + what;
-        return std::nullopt;
-    };
-    if (bytes.size() < sizeof(SceneFileHeader)) return fail("not a citywall scene file (too short)");
-    SceneFileHeader header;
-    std::memcpy(&header, bytes.data(), sizeof(header));
-    if (header.magic != kSceneMagic) return fail("not a citywall scene file (bad magic)");
-    if (header.versionMajor != kSceneVersionMajor) {
-        return fail("scene file version " + std::to_string(header.versionMajor) + " is not supported (expected " +
-                    std::to_string(kSceneVersionMajor) + "); bake it again with citywall preprocess");
-    }
-    if (header.fileSize != bytes.size()) {
-        return fail("truncated scene file (" + std::to_string(bytes.size()) + " of " + std::to_string(header.fileSize) +
-                    " bytes)");
-    }
-    if (fileChecksum(bytes) != header.checksum) {
-        return fail("scene file checksum mismatch (corrupted)");
-    }
+SceneFile SceneFile::fromStorage(std::span<const std::byte> bytes, std::shared_ptr<const void> storage,
+                                 std::string_view source) {
+    const SceneFileHeader header = checkedHeader(bytes, source);
     const std::size_t tableEnd = sizeof(header) + std::size_t{header.sectionCount} * sizeof(SectionEntry);
-    if (header.sectionCount > 1024 || tableEnd > bytes.size()) return fail("corrupted section table");
+    if (header.sectionCount > 1024 || tableEnd > bytes.size()) throw Error(source, "corrupted section table");
 
     auto sections = std::make_unique<Sections>();
     sections->origin = {header.origin[0], header.origin[1]};
@@ -256,7 +258,8 @@ std::optional<SceneFile> SceneFile::fromStorage(std::span<const std::byte> bytes
         SectionEntry entry;
         std::memcpy(&entry, bytes.data() + sizeof(header) + i * sizeof(SectionEntry), sizeof(entry));
         if (entry.offset % kAlignment != 0 || entry.offset > bytes.size() || entry.size > bytes.size() - entry.offset) {
-            return fail("section " + std::to_string(static_cast<std::uint32_t>(entry.id)) + " runs past the end of the file");
+            throw Error(source, "section " + std::to_string(static_cast<std::uint32_t>(entry.id)) +
+                                    " runs past the end of the file");
         }
         const std::byte* begin = bytes.data() + entry.offset;
         const auto bind = [&]<typename T>(std::span<const T>& target) -> bool {
@@ -277,7 +280,10 @@ std::optional<SceneFile> SceneFile::fromStorage(std::span<const std::byte> bytes
             case SectionId::Strings: ok = bind(sections->strings); break;
             default: break;  // a newer minor version's section: ignored
         }
-        if (!ok) return fail("section " + std::to_string(static_cast<std::uint32_t>(entry.id)) + " has a bad element size");
+        if (!ok) {
+            throw Error(source,
+                        "section " + std::to_string(static_cast<std::uint32_t>(entry.id)) + " has a bad element size");
+        }
     }
 
     const auto stringAt = [&](std::uint32_t offset, std::string_view& target) -> bool {
@@ -289,33 +295,33 @@ std::optional<SceneFile> SceneFile::fromStorage(std::span<const std::byte> bytes
         return true;
     };
     if (!stringAt(header.crsOffset, sections->crs) || !stringAt(header.inputKeyOffset, sections->inputKey)) {
-        return fail("corrupted string table");
+        throw Error(source, "corrupted string table");
     }
     // Cross-references, so a reader can trust every range it is handed.
     for (const SceneMesh& mesh : sections->meshes) {
         if (std::uint64_t{mesh.firstIndex} + mesh.indexCount > sections->indices.size()) {
-            return fail("mesh of feature " + std::to_string(mesh.featureId) + " indexes past the index buffer");
+            throw Error(source, "mesh of feature " + std::to_string(mesh.featureId) + " indexes past the index buffer");
         }
         if (static_cast<std::uint32_t>(mesh.kind) > static_cast<std::uint32_t>(kLastSceneKind)) {
-            return fail("mesh of feature " + std::to_string(mesh.featureId) + " has unknown kind " +
-                        std::to_string(static_cast<std::uint32_t>(mesh.kind)));
+            throw Error(source, "mesh of feature " + std::to_string(mesh.featureId) + " has unknown kind " +
+                                    std::to_string(static_cast<std::uint32_t>(mesh.kind)));
         }
         if (static_cast<std::uint32_t>(mesh.groundClass) > static_cast<std::uint32_t>(kLastSceneGroundClass)) {
-            return fail("mesh of feature " + std::to_string(mesh.featureId) + " has unknown ground class " +
-                        std::to_string(static_cast<std::uint32_t>(mesh.groundClass)));
+            throw Error(source, "mesh of feature " + std::to_string(mesh.featureId) + " has unknown ground class " +
+                                    std::to_string(static_cast<std::uint32_t>(mesh.groundClass)));
         }
         if (mesh.cadModel >= 0 && static_cast<std::size_t>(mesh.cadModel) >= sections->cadModels.size()) {
-            return fail("mesh of feature " + std::to_string(mesh.featureId) + " names a missing CAD model");
+            throw Error(source, "mesh of feature " + std::to_string(mesh.featureId) + " names a missing CAD model");
         }
     }
     const std::size_t vertexCount = sections->vertices.size();
     if (std::any_of(sections->indices.begin(), sections->indices.end(),
                     [&](std::uint32_t index) { return index >= vertexCount; })) {
-        return fail("an index points past the vertex buffer");
+        throw Error(source, "an index points past the vertex buffer");
     }
     for (const SceneCadModel& model : sections->cadModels) {
         std::string_view ignored;
-        if (!stringAt(model.pathOffset, ignored)) return fail("corrupted CAD model path");
+        if (!stringAt(model.pathOffset, ignored)) throw Error(source, "corrupted CAD model path");
     }
 
     SceneFile file;

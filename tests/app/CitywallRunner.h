@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -42,12 +41,7 @@ inline nlohmann::json readJson(const fs::path& path) {
     return nlohmann::json::parse(stream);
 }
 
-inline cw::scene::SceneFile openScene(const fs::path& path) {
-    std::string error;
-    auto scene = cw::scene::SceneFile::open(path, error);
-    if (!scene) throw std::runtime_error(error);
-    return std::move(*scene);
-}
+inline cw::scene::SceneFile openScene(const fs::path& path) { return cw::scene::SceneFile::open(path); }
 
 // Nothing but the expected outputs: no temporaries or half-written files left behind.
 inline std::vector<std::string> leftoverTemporaries(const fs::path& directory) {

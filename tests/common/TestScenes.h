@@ -4,8 +4,6 @@
 
 #include <array>
 #include <cstdint>
-#include <stdexcept>
-#include <string>
 
 #include <cw/scene/SceneFile.h>
 
@@ -33,12 +31,9 @@ inline void addBox(scene::SceneData& data, std::uint32_t featureId, scene::Scene
                            -1, {x0, y0, z0}, {x1, y1, z1}, scene::SceneGroundClass::Open});
 }
 
-/// The SceneFile of `data`. \throws std::runtime_error when it does not validate.
+/// The SceneFile of `data`. \throws cw::Error when it does not validate.
 inline scene::SceneFile sceneFileOf(const scene::SceneData& data) {
-    std::string error;
-    auto file = scene::SceneFile::fromBytes(scene::encodeScene(data), "test scene", error);
-    if (!file) throw std::runtime_error(error);
-    return std::move(*file);
+    return scene::SceneFile::fromBytes(scene::encodeScene(data), "test scene");
 }
 
 }  // namespace cw::test

@@ -1,9 +1,10 @@
 // libFuzzer target for SceneFile::fromBytes(): any bytes give either a scene every span and
-// string of which can be walked without reading outside the buffer, or a one-line error that
-// starts with the source name. Each input is tried twice: as it is, and with the header's file
-// size and CRC-32 patched to match, so that the section table and the cross-reference checks
-// behind the checksum are reached too.
+// string of which can be walked without reading outside the buffer, or a cw::Error with a one-line
+// message that starts with the source name (anything else escaping is a bug). Each input is tried
+// twice: as it is, and with the header's file size and CRC-32 patched to match, so that the section
+// table and the cross-reference checks behind the checksum are reached too.
 
+#include <cw/core/Error.h>
 #include <cw/scene/SceneFile.h>
 
 #include <cstddef>
@@ -60,13 +61,11 @@ void walk(const cw::scene::SceneFile& scene) {
 }
 
 void parse(std::vector<std::byte> bytes) {
-    std::string error;
-    const std::optional<cw::scene::SceneFile> scene = cw::scene::SceneFile::fromBytes(std::move(bytes), kSource, error);
-    if (!scene) {
-        requireOneLineError(error, kSource);
-        return;
+    try {
+        walk(cw::scene::SceneFile::fromBytes(std::move(bytes), kSource));
+    } catch (const cw::Error& error) {
+        requireOneLineError(error.what(), kSource);
     }
-    walk(*scene);
 }
 
 }  // namespace

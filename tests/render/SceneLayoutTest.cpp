@@ -69,10 +69,7 @@ scene::SceneData gridScene() {
 }
 
 scene::SceneFile sceneFile(const scene::SceneData& data) {
-    std::string error;
-    auto file = scene::SceneFile::fromBytes(scene::encodeScene(data), "memory", error);
-    EXPECT_TRUE(file) << error;
-    return std::move(*file);
+    return scene::SceneFile::fromBytes(scene::encodeScene(data), "memory");
 }
 
 SceneTables tablesOf(const scene::SceneData& data) {

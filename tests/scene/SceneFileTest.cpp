@@ -6,9 +6,12 @@
 #include <gtest/gtest.h>
 
 #include "TestData.h"
+#include "ThrownError.h"
 
 namespace cw::scene {
 namespace {
+
+using cw::test::thrownMessage;
 
 scene::SceneData smallScene() {
     scene::SceneData data;
@@ -40,46 +43,40 @@ void writeSceneFile(const std::filesystem::path& path, const scene::SceneData& d
 
 TEST(SceneFile, RoundTripKeepsEverySection) {
     const scene::SceneData data = smallScene();
-    std::string error;
-    auto file = scene::SceneFile::fromBytes(scene::encodeScene(data), "memory", error);
-    ASSERT_TRUE(file) << error;
-    EXPECT_EQ(file->crs(), "EPSG:32633");
-    EXPECT_EQ(file->origin()[0], 391000.0);
-    EXPECT_EQ(file->inputKey(), data.inputKey);
-    ASSERT_EQ(file->vertices().size(), 4u);
-    EXPECT_EQ(scene::vertexFlags(file->vertices()[0].normalAndFlags), scene::kVertexLandmark);
-    EXPECT_EQ(scene::vertexFlags(file->vertices()[1].normalAndFlags), 0u);
-    EXPECT_EQ(file->vertices()[0].featureId, 7u);
-    EXPECT_EQ(file->vertices()[3].position_m[0], 3.0f);
-    ASSERT_EQ(file->indices().size(), 6u);
-    EXPECT_EQ(file->indices()[5], 3u);
-    ASSERT_EQ(file->meshes().size(), 1u);
-    EXPECT_EQ(file->meshes()[0].loaMask, 0b11u);
-    ASSERT_EQ(file->features().size(), 1u);
-    EXPECT_EQ(file->features()[0].height_m, 42.0f);
-    ASSERT_EQ(file->loas().size(), 1u);
-    EXPECT_EQ(file->loas()[0].streets, 10u);
-    ASSERT_EQ(file->dynamicLandmarks().size(), 1u);
-    EXPECT_EQ(file->dynamicLandmarks()[0].dEnd_m, 6000.0f);
-    ASSERT_EQ(file->hierarchy().size(), 1u);
-    ASSERT_EQ(file->cadModels().size(), 1u);
-    EXPECT_EQ(file->cadModelPath(file->cadModels()[0]), "/data/models/castle.obj");
+    const auto file = scene::SceneFile::fromBytes(scene::encodeScene(data), "memory");
+    EXPECT_EQ(file.crs(), "EPSG:32633");
+    EXPECT_EQ(file.origin()[0], 391000.0);
+    EXPECT_EQ(file.inputKey(), data.inputKey);
+    ASSERT_EQ(file.vertices().size(), 4u);
+    EXPECT_EQ(scene::vertexFlags(file.vertices()[0].normalAndFlags), scene::kVertexLandmark);
+    EXPECT_EQ(scene::vertexFlags(file.vertices()[1].normalAndFlags), 0u);
+    EXPECT_EQ(file.vertices()[0].featureId, 7u);
+    EXPECT_EQ(file.vertices()[3].position_m[0], 3.0f);
+    ASSERT_EQ(file.indices().size(), 6u);
+    EXPECT_EQ(file.indices()[5], 3u);
+    ASSERT_EQ(file.meshes().size(), 1u);
+    EXPECT_EQ(file.meshes()[0].loaMask, 0b11u);
+    ASSERT_EQ(file.features().size(), 1u);
+    EXPECT_EQ(file.features()[0].height_m, 42.0f);
+    ASSERT_EQ(file.loas().size(), 1u);
+    EXPECT_EQ(file.loas()[0].streets, 10u);
+    ASSERT_EQ(file.dynamicLandmarks().size(), 1u);
+    EXPECT_EQ(file.dynamicLandmarks()[0].dEnd_m, 6000.0f);
+    ASSERT_EQ(file.hierarchy().size(), 1u);
+    ASSERT_EQ(file.cadModels().size(), 1u);
+    EXPECT_EQ(file.cadModelPath(file.cadModels()[0]), "/data/models/castle.obj");
 }
 
 TEST(SceneFile, SectionsAreAlignedForDirectUse) {
-    std::string error;
-    auto file = scene::SceneFile::fromBytes(scene::encodeScene(smallScene()), "memory", error);
-    ASSERT_TRUE(file) << error;
-    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(file->vertices().data()) % 16, 0u);
-    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(file->meshes().data()) % 16, 0u);
+    const auto file = scene::SceneFile::fromBytes(scene::encodeScene(smallScene()), "memory");
+    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(file.vertices().data()) % 16, 0u);
+    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(file.meshes().data()) % 16, 0u);
 }
 
 TEST(SceneFile, MoveKeepsSpansValid) {
-    std::string error;
-    auto file = scene::SceneFile::fromBytes(scene::encodeScene(smallScene()), "memory", error);
-    ASSERT_TRUE(file);
-    const scene::SceneVertex* before = file->vertices().data();
-    scene::SceneFile moved = std::move(*file);
+    auto file = scene::SceneFile::fromBytes(scene::encodeScene(smallScene()), "memory");
+    const scene::SceneVertex* before = file.vertices().data();
+    scene::SceneFile moved = std::move(file);
     EXPECT_EQ(moved.vertices().data(), before);
     EXPECT_EQ(moved.crs(), "EPSG:32633");
 }
@@ -89,8 +86,8 @@ TEST(SceneFile, RejectsEveryFlippedByte) {
     for (std::size_t i = 0; i < good.size(); ++i) {
         std::vector<std::byte> bad = good;
         bad[i] ^= std::byte{0x5a};
-        std::string error;
-        EXPECT_FALSE(scene::SceneFile::fromBytes(bad, "bad.cwscene", error)) << "byte " << i;
+        SCOPED_TRACE("byte " + std::to_string(i));
+        const std::string error = thrownMessage([&] { scene::SceneFile::fromBytes(bad, "bad.cwscene"); });
         EXPECT_NE(error.find("bad.cwscene"), std::string::npos);
     }
 }
@@ -98,23 +95,21 @@ TEST(SceneFile, RejectsEveryFlippedByte) {
 TEST(SceneFile, RejectsTruncatedAndForeignFiles) {
     std::vector<std::byte> bytes = scene::encodeScene(smallScene());
     bytes.resize(bytes.size() - 16);
-    std::string error;
-    EXPECT_FALSE(scene::SceneFile::fromBytes(bytes, "short.cwscene", error));
+    std::string error = thrownMessage([&] { scene::SceneFile::fromBytes(bytes, "short.cwscene"); });
     EXPECT_NE(error.find("truncated"), std::string::npos) << error;
 
     std::vector<std::byte> text(100, std::byte{'x'});
-    EXPECT_FALSE(scene::SceneFile::fromBytes(text, "text.cwscene", error));
+    error = thrownMessage([&] { scene::SceneFile::fromBytes(text, "text.cwscene"); });
     EXPECT_NE(error.find("not a citywall scene file"), std::string::npos) << error;
 
-    EXPECT_FALSE(scene::SceneFile::fromBytes({}, "empty.cwscene", error));
+    thrownMessage([&] { scene::SceneFile::fromBytes({}, "empty.cwscene"); });
 }
 
 TEST(SceneFile, RejectsOtherMajorVersion) {
     std::vector<std::byte> bytes = scene::encodeScene(smallScene());
     const std::uint32_t version = scene::kSceneVersionMajor + 1;
     std::memcpy(bytes.data() + 8, &version, sizeof(version));
-    std::string error;
-    EXPECT_FALSE(scene::SceneFile::fromBytes(bytes, "future.cwscene", error));
+    const std::string error = thrownMessage([&] { scene::SceneFile::fromBytes(bytes, "future.cwscene"); });
     EXPECT_NE(error.find("version"), std::string::npos) << error;
 }
 
@@ -122,16 +117,13 @@ TEST(SceneFile, OpenReadsFromDiskAndNamesMissingFiles) {
     const auto directory = cw::test::scratchDirectory("scene::SceneFile.Open");
     const auto path = directory / "scene.cwscene";
     writeSceneFile(path, smallScene());
-    std::string error;
-    auto file = scene::SceneFile::open(path, error);
-    ASSERT_TRUE(file) << error;
-    EXPECT_EQ(file->meshes().size(), 1u);
-    EXPECT_FALSE(scene::SceneFile::open(directory / "missing.cwscene", error));
-    EXPECT_NE(error.find("missing.cwscene"), std::string::npos);
-    EXPECT_FALSE(scene::SceneFile::open(directory, error)) << "a directory";
-    EXPECT_NE(error.find("regular file"), std::string::npos) << error;
+    EXPECT_EQ(scene::SceneFile::open(path).meshes().size(), 1u);
+    std::string error = thrownMessage([&] { scene::SceneFile::open(directory / "missing.cwscene"); });
+    EXPECT_NE(error.find("missing.cwscene"), std::string::npos) << error;
+    error = thrownMessage([&] { scene::SceneFile::open(directory); });
+    EXPECT_NE(error.find("regular file"), std::string::npos) << "a directory: " << error;
     std::ofstream(directory / "empty.cwscene").flush();
-    EXPECT_FALSE(scene::SceneFile::open(directory / "empty.cwscene", error));
+    error = thrownMessage([&] { scene::SceneFile::open(directory / "empty.cwscene"); });
     EXPECT_NE(error.find("empty.cwscene"), std::string::npos) << error;
 }
 
@@ -140,13 +132,11 @@ TEST(SceneFile, AnOpenSceneSurvivesItsFileBeingReplaced) {
     const auto directory = cw::test::scratchDirectory("scene::SceneFile.Replace");
     const auto path = directory / "scene.cwscene";
     writeSceneFile(path, smallScene());
-    std::string error;
-    auto file = scene::SceneFile::open(path, error);
-    ASSERT_TRUE(file) << error;
+    const auto file = scene::SceneFile::open(path);
     std::ofstream(directory / "new.cwscene", std::ios::binary) << "replacement";
     std::filesystem::rename(directory / "new.cwscene", path);
-    EXPECT_EQ(file->vertices()[3].position_m[0], 3.0f);
-    EXPECT_EQ(file->crs(), "EPSG:32633");
+    EXPECT_EQ(file.vertices()[3].position_m[0], 3.0f);
+    EXPECT_EQ(file.crs(), "EPSG:32633");
 }
 
 TEST(SceneFile, NormalsAndFlagsPackIntoOneWord) {
@@ -178,11 +168,9 @@ TEST(SceneFile, StreamedEncodingEqualsTheBuffer) {
 
 TEST(SceneFile, EmptySceneRoundTrips) {
     scene::SceneData empty;
-    std::string error;
-    auto file = scene::SceneFile::fromBytes(scene::encodeScene(empty), "empty", error);
-    ASSERT_TRUE(file) << error;
-    EXPECT_TRUE(file->vertices().empty());
-    EXPECT_TRUE(file->loas().empty());
+    const auto file = scene::SceneFile::fromBytes(scene::encodeScene(empty), "empty");
+    EXPECT_TRUE(file.vertices().empty());
+    EXPECT_TRUE(file.loas().empty());
 }
 
 }  // namespace
@@ -197,28 +185,24 @@ TEST(SceneFile, TerrainMeshesKeepKindAndGroundClass) {
     for (std::uint32_t i : {0u, 1u, 2u}) data.indices.push_back(i);
     data.meshes.push_back({scene::kSceneNoFeature, scene::SceneKind::Terrain, 0b11u, first, 3u, -1, {0, 0, 0}, {2, 1, 0},
                            scene::SceneGroundClass::Street});
-    std::string error;
-    auto file = scene::SceneFile::fromBytes(scene::encodeScene(data), "memory", error);
-    ASSERT_TRUE(file) << error;
-    ASSERT_EQ(file->meshes().size(), 2u);
-    EXPECT_EQ(file->meshes()[1].kind, scene::SceneKind::Terrain);
-    EXPECT_EQ(file->meshes()[1].groundClass, scene::SceneGroundClass::Street);
-    EXPECT_EQ(file->meshes()[1].featureId, scene::kSceneNoFeature);
-    EXPECT_EQ(file->meshes()[0].groundClass, scene::SceneGroundClass::Open);
+    const auto file = scene::SceneFile::fromBytes(scene::encodeScene(data), "memory");
+    ASSERT_EQ(file.meshes().size(), 2u);
+    EXPECT_EQ(file.meshes()[1].kind, scene::SceneKind::Terrain);
+    EXPECT_EQ(file.meshes()[1].groundClass, scene::SceneGroundClass::Street);
+    EXPECT_EQ(file.meshes()[1].featureId, scene::kSceneNoFeature);
+    EXPECT_EQ(file.meshes()[0].groundClass, scene::SceneGroundClass::Open);
 }
 
 TEST(SceneFile, RejectsUnknownKindsAndGroundClasses) {
     scene::SceneData data = smallScene();
     data.meshes[0].kind = static_cast<scene::SceneKind>(static_cast<std::uint32_t>(scene::kLastSceneKind) + 1);
-    std::string error;
-    EXPECT_FALSE(scene::SceneFile::fromBytes(scene::encodeScene(data), "bad.cwscene", error));
+    std::string error = thrownMessage([&] { scene::SceneFile::fromBytes(scene::encodeScene(data), "bad.cwscene"); });
     EXPECT_NE(error.find("unknown kind"), std::string::npos) << error;
 
     data = smallScene();
     data.meshes[0].kind = scene::SceneKind::Terrain;
     data.meshes[0].groundClass = static_cast<scene::SceneGroundClass>(4u);
-    error.clear();
-    EXPECT_FALSE(scene::SceneFile::fromBytes(scene::encodeScene(data), "bad.cwscene", error));
+    error = thrownMessage([&] { scene::SceneFile::fromBytes(scene::encodeScene(data), "bad.cwscene"); });
     EXPECT_NE(error.find("unknown ground class"), std::string::npos) << error;
 }
 
@@ -228,8 +212,7 @@ TEST(SceneFile, RejectsVersionTwoFilesWithAVersionError) {
     std::vector<std::byte> bytes = scene::encodeScene(smallScene());
     const std::uint32_t version = 2;
     std::memcpy(bytes.data() + 8, &version, sizeof(version));
-    std::string error;
-    EXPECT_FALSE(scene::SceneFile::fromBytes(std::move(bytes), "old.cwscene", error));
+    const std::string error = thrownMessage([&] { scene::SceneFile::fromBytes(std::move(bytes), "old.cwscene"); });
     EXPECT_NE(error.find("old.cwscene: scene file version 2 is not supported (expected 3)"), std::string::npos) << error;
     EXPECT_EQ(error.find('\n'), std::string::npos);
 }

@@ -10,10 +10,8 @@
 /// that runs past the end or has a size that is not a multiple of its element size, and meshes of
 /// unknown kinds or ground classes.
 ///
-///     std::string error;
-///     auto scene = SceneFile::open("city.cwscene", error);
-///     if (!scene) fail(error);
-///     upload(scene->vertices(), scene->indices());
+///     const SceneFile scene = SceneFile::open("city.cwscene");  // throws cw::Error naming the file
+///     upload(scene.vertices(), scene.indices());
 
 #include <array>
 #include <cstddef>
@@ -21,7 +19,6 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
-#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -208,15 +205,15 @@ public:
     SceneFile(SceneFile&&) noexcept;
     SceneFile& operator=(SceneFile&&) noexcept;
 
-    /// Maps (read-only) and validates a file; on failure returns empty and sets error to one line
-    /// naming the file. Mapping instead of reading hands out the page cache's own pages: a large
+    /// Maps (read-only) and validates a file; throws cw::Error naming the file ("path: what") when it
+    /// cannot be opened or mapped or is not a valid scene file. Mapping instead of reading hands out the page cache's own pages: a large
     /// city's file is not copied into fresh memory before it is uploaded, which costs as much as
     /// the upload. A file replaced after open() (preprocess renames a new one into place) leaves
     /// this mapping intact.
-    static std::optional<SceneFile> open(const std::filesystem::path& path, std::string& error);
-    /// Validates bytes already in memory (takes ownership); source names them in errors.
-    static std::optional<SceneFile> fromBytes(std::vector<std::byte> bytes, std::string_view source,
-                                              std::string& error);
+    static SceneFile open(const std::filesystem::path& path);
+    /// Validates bytes already in memory (takes ownership); throws cw::Error naming `source` ("source:
+    /// what") when they are not a valid scene file.
+    static SceneFile fromBytes(std::vector<std::byte> bytes, std::string_view source);
 
     std::string_view crs() const;
     std::array<double, 2> origin() const;
@@ -235,8 +232,8 @@ public:
 private:
     struct Sections;
     SceneFile() = default;
-    static std::optional<SceneFile> fromStorage(std::span<const std::byte> bytes, std::shared_ptr<const void> storage,
-                                                std::string_view source, std::string& error);
+    static SceneFile fromStorage(std::span<const std::byte> bytes, std::shared_ptr<const void> storage,
+                                 std::string_view source);
     std::shared_ptr<const void> m_storage;  // owns the bytes the spans point into: a vector or a mapping
     std::unique_ptr<const Sections> m_sections;
 };
