@@ -6,6 +6,7 @@
 // nothing is written.
 
 #include "Commands.h"
+#include "ErrorContext.h"
 
 #include <algorithm>
 #include <cmath>
@@ -40,12 +41,7 @@ std::vector<calibration::ScreenToCalibrate> screensToCalibrate(const render::Wal
     return screens;
 }
 
-render::WallConfig loadWall(const std::string& path) {
-    std::string error;
-    std::optional<render::WallConfig> wall = render::loadWallConfig(path, error);
-    if (!wall) throw std::runtime_error(error);
-    return std::move(*wall);
-}
+render::WallConfig loadWall(const std::string& path) { return render::loadWallConfig(path); }
 
 /// Micrometres are far below what registration resolves; rounding keeps the file readable.
 double rounded(double value_m) { return std::round(value_m * 1e6) / 1e6; }
@@ -126,9 +122,13 @@ int showPatterns(const render::WallConfig& wall, const std::vector<calibration::
     options.height_px = wall.windowHeight_px;
     options.title = "citywall - calibration pattern - " + wall.name;
     options.coverDesktop = wall.fullscreen;
-    std::string error;
-    auto window = render::GlWindow::create(options, error);
-    if (!window) throw std::runtime_error("calibrate pattern: " + error + " (give --out DIR to write the patterns instead)");
+    std::unique_ptr<render::GlWindow> window;
+    try {
+        window = render::GlWindow::create(options);
+    } catch (const Error& failure) {
+        throw Error("calibrate pattern",
+                    std::string(failure.what()) + " (give --out DIR to write the patterns instead)");
+    }
     std::vector<render::Viewport> viewports;
     for (const render::WallScreen& screen : wall.screens) viewports.push_back(screen.viewport.toViewport(wall.windowHeight_px));
     const render::ImageWall shown(images, viewports);
@@ -165,7 +165,7 @@ int runPattern(const std::string& wallPath, const std::string& outDirectory) {
     for (std::size_t i = 0; i < patterns->size(); ++i) {
         const calibration::ScreenPattern& pattern = (*patterns)[i];
         const std::filesystem::path path = std::filesystem::path(outDirectory) / (pattern.screenName + ".png");
-        if (!render::writeImage(path, images[i], error)) throw std::runtime_error(error);
+        render::writeImage(path, images[i]);
         std::printf("%s: %dx%d px, tags %d to %d (%s)\n", path.string().c_str(), pattern.width_px, pattern.height_px,
                     pattern.board.firstId, pattern.board.firstId + pattern.board.tagCount() - 1, pattern.board.text.c_str());
     }
@@ -219,8 +219,8 @@ int runWall(const WallOptions& options) {
     const std::string calibrated = render::formatWallConfig(calibratedWall(wall, *result, tied));
     // What is written must load again: a registration that broke the wall's own checks (a
     // default head now behind a screen, say) is reported instead of written.
-    if (!render::parseWallConfig(calibrated, options.output, error))
-        throw std::runtime_error("the calibrated wall does not pass the wall file's checks: " + error);
+    withContext("the calibrated wall does not pass the wall file's checks",
+                [&] { render::parseWallConfig(calibrated, options.output); });
     // The report and the calibrated wall together, the wall last: it is the file a user waits for.
     const std::string report = options.report.empty() ? std::string() : reportJson(wall, *result).dump(2) + "\n";
     std::vector<FileContent> files;

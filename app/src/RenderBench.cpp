@@ -2,6 +2,7 @@
 // osgviewer drawing the same triangles (exported as OBJ) at the same size and stereo split.
 
 #include "Commands.h"
+#include "ErrorContext.h"
 #include "ObjExport.h"
 #include "Pipeline.h"
 #include "Viewer.h"
@@ -88,10 +89,7 @@ int runRenderBench(const RenderBenchOptions& bench) {
     view.frames = bench.frames;
     view.quiet = true;
     view.view.stereo = render::StereoMode::SideBySide;
-    std::string error;
-    const auto effects = render::parseEffects(bench.effects, error);
-    if (!effects) throw std::runtime_error("--effects: " + error);
-    view.effects = *effects;
+    view.effects = withContext("--effects", [&] { return render::parseEffects(bench.effects); });
     int width = 0;
     int height = 0;
     if (std::sscanf(bench.size.c_str(), "%dx%d", &width, &height) != 2 || width <= 0 || height <= 0)

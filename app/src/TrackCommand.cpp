@@ -89,10 +89,8 @@ CommandRunner addTrackCommand(CLI::App& parent) {
     return [raw] {
         tracking::TrackerOptions options;
         if (!raw->wall.empty()) {
-            std::string error;
-            const auto wall = render::loadWallConfig(raw->wall, error);
-            if (!wall) throw std::runtime_error(error);
-            for (const render::WallTracker& tracker : wall->trackers)
+            const render::WallConfig wall = render::loadWallConfig(raw->wall);
+            for (const render::WallTracker& tracker : wall.trackers)
                 if (tracker.spec == raw->spec) options.T_wall_device = {tracker.rotation, tracker.translation_m};
         }
         // The device thread queues, this thread prints: a slow terminal must not stall the device.

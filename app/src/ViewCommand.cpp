@@ -1,5 +1,6 @@
 #include "Commands.h"
 #include "DesktopControls.h"
+#include "ErrorContext.h"
 #include "Viewer.h"
 
 #include <cstdio>
@@ -96,25 +97,16 @@ CommandRunner addViewCommand(CLI::App& parent) {
         }
         ViewOptions options = raw->options;
         if (options.scene.empty()) throw std::runtime_error("view: no scene file given (citywall view SCENE.cwscene)");
-        std::string error;
         options.view.fixedLoa = parseLoa(raw->loa);
-        const auto stereo = render::parseStereoMode(raw->stereo, error);
-        if (!stereo) throw std::runtime_error("--stereo: " + error);
-        options.view.stereo = *stereo;
-        const auto mode = render::parseNavigationMode(raw->mode, error);
-        if (!mode) throw std::runtime_error("--mode: " + error);
-        options.view.mode = *mode;
+        options.view.stereo = withContext("--stereo", [&] { return render::parseStereoMode(raw->stereo); });
+        options.view.mode = withContext("--mode", [&] { return render::parseNavigationMode(raw->mode); });
         if (!raw->camera.empty()) {
-            options.camera = render::parseCameraPose(raw->camera, error);
-            if (!options.camera) throw std::runtime_error("--camera: " + error);
+            options.camera = withContext("--camera", [&] { return render::parseCameraPose(raw->camera); });
         }
-        const auto effects = render::parseEffects(raw->effects, error);
-        if (!effects) throw std::runtime_error("--effects: " + error);
-        options.effects = *effects;
+        options.effects = withContext("--effects", [&] { return render::parseEffects(raw->effects); });
         options.size_px = parseSize(raw->size);
         if (!raw->wall.empty()) {
-            options.wall = render::loadWallConfig(raw->wall, error);
-            if (!options.wall) throw std::runtime_error(error);
+            options.wall = render::loadWallConfig(raw->wall);
             if (view->count("--size") > 0)
                 throw std::runtime_error("--size: the wall file " + raw->wall + " sets the window size (window.size)");
             options.size_px = {options.wall->windowWidth_px, options.wall->windowHeight_px};

@@ -14,6 +14,7 @@
 #include <cw/render/ImageFile.h>
 
 #include "DesktopControls.h"
+#include "ErrorContext.h"
 #include "WallTracking.h"
 
 namespace cw::app {
@@ -34,10 +35,7 @@ std::unique_ptr<render::GlWindow> openWindow(const ViewOptions& options, bool vi
     window.quadBufferStereo = options.view.stereo == render::StereoMode::QuadBuffer;
     window.coverDesktop = visible && options.wall && options.wall->fullscreen;
     window.title = "citywall - " + options.scene.filename().string();
-    std::string error;
-    auto opened = render::GlWindow::create(window, error);
-    if (!opened) throw std::runtime_error(error);
-    return opened;
+    return render::GlWindow::create(window);
 }
 
 std::unique_ptr<render::Renderer> createRenderer(const scene::SceneFile& scene, const ViewOptions& options) {
@@ -46,10 +44,7 @@ std::unique_ptr<render::Renderer> createRenderer(const scene::SceneFile& scene, 
     settings.width_px = options.size_px.x;
     settings.height_px = options.size_px.y;
     settings.effects = options.effects;
-    std::string error;
-    auto renderer = render::Renderer::create(scene, settings, error);
-    if (!renderer) throw std::runtime_error(options.scene.string() + ": " + error);
-    return renderer;
+    return withContext(options.scene.string(), [&] { return render::Renderer::create(scene, settings); });
 }
 
 render::CameraPose startPose(const ViewOptions& options, const render::Renderer& renderer) {
@@ -107,11 +102,7 @@ LoadedScene loadScene(const std::filesystem::path& path) {
 
 HeadlessResult runHeadless(const ViewOptions& options) {
     std::optional<render::CameraPath> path;
-    if (options.cameraPath) {
-        std::string error;
-        path = render::loadCameraPath(*options.cameraPath, error);
-        if (!path) throw std::runtime_error(error);
-    }
+    if (options.cameraPath) path = render::loadCameraPath(*options.cameraPath);
     int frames = options.frames;
     if (frames <= 0) frames = path ? static_cast<int>(std::ceil(path->duration_s() * options.fps)) + 1 : 1;
     HeadlessResult result;
@@ -155,10 +146,7 @@ HeadlessResult runHeadless(const ViewOptions& options) {
             glFinish();
             result.statistics.add(msSince(start), stats);
             if (options.outDirectory) {
-                std::string error;
-                if (!render::writeImage(*options.outDirectory / frameName(frame, wall, screen),
-                                        renderer->readComposed(), error))
-                    throw std::runtime_error(error);
+                render::writeImage(*options.outDirectory / frameName(frame, wall, screen), renderer->readComposed());
             }
         }
     }

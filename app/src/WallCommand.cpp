@@ -90,17 +90,15 @@ CommandRunner addWallCommand(CLI::App& parent) {
                       "Print {\"screens\": [{\"name\", \"eyes\": [{\"eye\", \"position\", \"projection\", \"view\"}]}]} "
                       "(column-major 4x4, OpenGL clip conventions, near 0.05 m, far 1000 m)");
     return [raw] {
-        std::string error;
-        const auto wall = render::loadWallConfig(raw->config, error);
-        if (!wall) throw std::runtime_error(error);
-        const render::HeadPose head = raw->head.empty() ? wall->defaultHead : parseHead(raw->head);
+        const render::WallConfig wall = render::loadWallConfig(raw->config);
+        const render::HeadPose head = raw->head.empty() ? wall.defaultHead : parseHead(raw->head);
         if (!raw->printProjection) {
             std::printf("%s: %zu screen(s), eye separation %.3f m, stereo %s, %zu tracker(s); valid\n", raw->config.c_str(),
-                        wall->screens.size(), wall->eyeSeparation_m, std::string(render::toString(wall->stereo)).c_str(),
-                        wall->trackers.size());
+                        wall.screens.size(), wall.eyeSeparation_m, std::string(render::toString(wall.stereo)).c_str(),
+                        wall.trackers.size());
             return 0;
         }
-        std::printf("%s\n", wallProjectionJson(*wall, head).dump(2).c_str());
+        std::printf("%s\n", wallProjectionJson(wall, head).dump(2).c_str());
         return 0;
     };
 }

@@ -4,11 +4,13 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <span>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include <cw/core/Angles.h>
+#include <cw/core/Error.h>
 
 namespace cw::render {
 
@@ -46,33 +48,20 @@ T hermite(const T& p0, const T& m0, const T& p1, const T& m1, double h_s, double
     return h00 * p0 + (h10 * h_s) * m0 + h01 * p1 + (h11 * h_s) * m1;
 }
 
-// A finite number field of a key object; appends a message to `error` and returns nullopt if not.
-std::optional<double> numberField(const nlohmann::json& key, const char* name, const std::string& label,
-                                  std::string& error) {
+// A finite number field of a key object; throws cw::Error "source: keys[i]: ..." if there is none.
+double numberField(const nlohmann::json& key, const char* name, std::string_view source, const std::string& label) {
     const auto it = key.find(name);
-    if (it == key.end()) {
-        error = label + ": missing \"" + name + "\"";
-        return std::nullopt;
-    }
-    if (!it->is_number()) {
-        error = label + ": \"" + name + "\" is not a number";
-        return std::nullopt;
-    }
+    if (it == key.end()) throw Error(source, label + ": missing \"" + name + "\"");
+    if (!it->is_number()) throw Error(source, label + ": \"" + name + "\" is not a number");
     const double value = it->get<double>();
-    if (!std::isfinite(value)) {
-        error = label + ": \"" + name + "\" is not finite";
-        return std::nullopt;
-    }
+    if (!std::isfinite(value)) throw Error(source, label + ": \"" + name + "\" is not finite");
     return value;
 }
 
-}  // namespace
-
-std::optional<CameraPath> CameraPath::create(std::vector<CameraKey> keys, std::string& error) {
-    if (keys.empty()) {
-        error = "camera path has no keys";
-        return std::nullopt;
-    }
+// What CameraPath::create() requires of its keys; throws cw::Error naming `source` (may be empty),
+// the key index and the field otherwise.
+void checkKeys(std::span<const CameraKey> keys, std::string_view source) {
+    if (keys.empty()) throw Error(source, "camera path has no keys");
     for (std::size_t i = 0; i < keys.size(); ++i) {
         const CameraKey& key = keys[i];
         const char* field = !std::isfinite(key.t_s)                 ? "t"
@@ -80,24 +69,24 @@ std::optional<CameraPath> CameraPath::create(std::vector<CameraKey> keys, std::s
                             : !std::isfinite(key.pose.yaw_rad)    ? "yaw"
                             : !std::isfinite(key.pose.pitch_rad)  ? "pitch"
                                                                   : nullptr;
-        if (field) {
-            error = keyLabel(i) + ": " + field + " is not finite";
-            return std::nullopt;
-        }
+        if (field) throw Error(source, keyLabel(i) + ": " + field + " is not finite");
         const glm::dvec3& p = key.pose.position_city_m;
         if (std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)}) > kMaxCoordinate_m) {
-            error = keyLabel(i) + ": position is farther than 1e9 m from the city origin";
-            return std::nullopt;
+            throw Error(source, keyLabel(i) + ": position is farther than 1e9 m from the city origin");
         }
         if (i > 0 && !(key.t_s - keys[i - 1].t_s >= kMinKeyStep_s)) {
             char buffer[160];
             std::snprintf(buffer, sizeof buffer, ": t = %.9g s is not after %s's t = %.9g s (t must increase by 1 us or more)",
                           key.t_s, keyLabel(i - 1).c_str(), keys[i - 1].t_s);
-            error = keyLabel(i) + buffer;
-            return std::nullopt;
+            throw Error(source, keyLabel(i) + buffer);
         }
     }
+}
 
+}  // namespace
+
+CameraPath CameraPath::create(std::vector<CameraKey> keys) {
+    checkKeys(keys, {});
     CameraPath path;
     const std::size_t n = keys.size();
     std::vector<double> t_s(n);
@@ -146,91 +135,50 @@ CameraPose CameraPath::at(double t_s) const noexcept {
     return pose;
 }
 
-std::optional<CameraPath> loadCameraPath(const std::filesystem::path& file, std::string& error) {
+CameraPath loadCameraPath(const std::filesystem::path& file) {
     std::ifstream stream(file, std::ios::binary);
-    if (!stream) {
-        error = file.string() + ": cannot open camera path file";
-        return std::nullopt;
-    }
+    if (!stream) throw Error(file.string(), "cannot open camera path file");
     std::ostringstream text;
     text << stream.rdbuf();
-    return parseCameraPath(text.str(), file.string(), error);
+    return parseCameraPath(text.str(), file.string());
 }
 
-std::optional<CameraPath> parseCameraPath(std::string_view text, std::string_view sourceName, std::string& error) {
-    const std::string name(sourceName);
+CameraPath parseCameraPath(std::string_view text, std::string_view sourceName) {
     nlohmann::json document;
     try {
         document = nlohmann::json::parse(text);
     } catch (const nlohmann::json::exception& e) {
         // e.what() is one line: "[json.exception.parse_error.101] parse error at line 3, column 5: ...".
-        error = name + ": not valid JSON: " + e.what();
-        return std::nullopt;
+        throw Error(sourceName, std::string("not valid JSON: ") + e.what());
     }
-    if (!document.is_object()) {
-        error = name + ": expected a JSON object with a \"keys\" array";
-        return std::nullopt;
-    }
+    if (!document.is_object()) throw Error(sourceName, "expected a JSON object with a \"keys\" array");
     const auto keysIt = document.find("keys");
-    if (keysIt == document.end() || !keysIt->is_array()) {
-        error = name + ": missing \"keys\" array";
-        return std::nullopt;
-    }
-    if (keysIt->empty()) {
-        error = name + ": \"keys\" is empty";
-        return std::nullopt;
-    }
+    if (keysIt == document.end() || !keysIt->is_array()) throw Error(sourceName, "missing \"keys\" array");
+    if (keysIt->empty()) throw Error(sourceName, "\"keys\" is empty");
 
     std::vector<CameraKey> keys;
     keys.reserve(keysIt->size());
-    std::string fieldError;
     for (std::size_t i = 0; i < keysIt->size(); ++i) {
         const nlohmann::json& entry = (*keysIt)[i];
         const std::string label = keyLabel(i);
-        if (!entry.is_object()) {
-            error = name + ": " + label + " is not an object";
-            return std::nullopt;
-        }
-        const std::optional<double> t_s = numberField(entry, "t", label, fieldError);
-        if (!t_s) {
-            error = name + ": " + fieldError;
-            return std::nullopt;
-        }
+        if (!entry.is_object()) throw Error(sourceName, label + " is not an object");
+        CameraKey key;
+        key.t_s = numberField(entry, "t", sourceName, label);
         const auto positionIt = entry.find("position");
-        if (positionIt == entry.end()) {
-            error = name + ": " + label + ": missing \"position\"";
-            return std::nullopt;
-        }
+        if (positionIt == entry.end()) throw Error(sourceName, label + ": missing \"position\"");
         if (!positionIt->is_array() || positionIt->size() != 3 ||
             !std::all_of(positionIt->begin(), positionIt->end(), [](const nlohmann::json& v) { return v.is_number(); })) {
-            error = name + ": " + label + ": \"position\" is not an array of three numbers [x, y, z]";
-            return std::nullopt;
+            throw Error(sourceName, label + ": \"position\" is not an array of three numbers [x, y, z]");
         }
-        CameraKey key;
-        key.t_s = *t_s;
         key.pose.position_city_m = {(*positionIt)[0].get<double>(), (*positionIt)[1].get<double>(),
                                     (*positionIt)[2].get<double>()};
-        if (!isFinite(key.pose.position_city_m)) {
-            error = name + ": " + label + ": \"position\" is not finite";
-            return std::nullopt;
-        }
-        const std::optional<double> yaw_deg = numberField(entry, "yaw_deg", label, fieldError);
-        if (!yaw_deg) {
-            error = name + ": " + fieldError;
-            return std::nullopt;
-        }
-        const std::optional<double> pitch_deg = numberField(entry, "pitch_deg", label, fieldError);
-        if (!pitch_deg) {
-            error = name + ": " + fieldError;
-            return std::nullopt;
-        }
-        key.pose.yaw_rad = *yaw_deg * kDegToRad;
-        key.pose.pitch_rad = *pitch_deg * kDegToRad;
+        if (!isFinite(key.pose.position_city_m)) throw Error(sourceName, label + ": \"position\" is not finite");
+        key.pose.yaw_rad = numberField(entry, "yaw_deg", sourceName, label) * kDegToRad;
+        key.pose.pitch_rad = numberField(entry, "pitch_deg", sourceName, label) * kDegToRad;
         keys.push_back(key);
     }
-    std::optional<CameraPath> path = CameraPath::create(std::move(keys), fieldError);
-    if (!path) error = name + ": " + fieldError;
-    return path;
+    checkKeys(keys, sourceName);  // so that a rejected key is named with the file
+    return CameraPath::create(std::move(keys));
 }
 
 }  // namespace cw::render

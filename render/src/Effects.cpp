@@ -3,6 +3,8 @@
 #include <array>
 #include <utility>
 
+#include <cw/core/Error.h>
+
 namespace cw::render {
 namespace {
 
@@ -43,7 +45,7 @@ std::vector<std::string_view> splitWords(std::string_view text) {
 
 }  // namespace
 
-std::optional<Effects> parseEffects(std::string_view text, std::string& error) {
+Effects parseEffects(std::string_view text) {
     const std::vector<std::string_view> words = splitWords(text);
     // A list of removals alone starts from everything; any plain name starts from nothing, so
     // "ssao,fog" means exactly those two.
@@ -66,10 +68,10 @@ std::optional<Effects> parseEffects(std::string_view text, std::string& error) {
             known = true;
         }
         if (!known) {
-            error = "effects '" + std::string(text) + "': unknown effect '" + std::string(words[i]) +
-                    "' (expected all, none or a comma list of shadows, ssao, sky, fog, tonemap, fxaa, legend, "
-                    "each optionally prefixed with -)";
-            return std::nullopt;
+            throw Error("effects '" + std::string(text) + "'",
+                        "unknown effect '" + std::string(words[i]) +
+                            "' (expected all, none or a comma list of shadows, ssao, sky, fog, tonemap, fxaa, legend, "
+                            "each optionally prefixed with -)");
         }
     }
     return effects;

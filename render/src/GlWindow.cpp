@@ -7,6 +7,8 @@
 #include <epoxy/gl.h>
 #include <GLFW/glfw3.h>
 
+#include <cw/core/Error.h>
+
 namespace cw::render {
 namespace {
 
@@ -56,20 +58,15 @@ bool InputState::pressed(int key) const noexcept {
     return std::find(keysPressed.begin(), keysPressed.end(), key) != keysPressed.end();
 }
 
-std::unique_ptr<GlWindow> GlWindow::create(const WindowOptions& options, std::string& error) {
+std::unique_ptr<GlWindow> GlWindow::create(const WindowOptions& options) {
     if (options.width_px <= 0 || options.height_px <= 0) {
-        error = "window size " + std::to_string(options.width_px) + "x" + std::to_string(options.height_px) +
-                " is not positive";
-        return nullptr;
+        throw Error("window size " + std::to_string(options.width_px) + "x" + std::to_string(options.height_px) +
+                    " is not positive");
     }
-    if (g_windowOpen.exchange(true)) {
-        error = "a GL window is already open in this process";
-        return nullptr;
-    }
+    if (g_windowOpen.exchange(true)) throw Error("a GL window is already open in this process");
     if (glfwInit() != GLFW_TRUE) {
-        error = "cannot initialise GLFW (no display? set DISPLAY or run under xvfb-run): " + glfwErrorText();
         g_windowOpen = false;
-        return nullptr;
+        throw Error("cannot initialise GLFW (no display? set DISPLAY or run under xvfb-run): " + glfwErrorText());
     }
     glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
@@ -92,10 +89,10 @@ std::unique_ptr<GlWindow> GlWindow::create(const WindowOptions& options, std::st
         window = glfwCreateWindow(options.width_px, options.height_px, options.title.c_str(), nullptr, nullptr);
     }
     if (!window) {
-        error = "cannot create an OpenGL 4.5 core window: " + glfwErrorText();
+        std::string message = "cannot create an OpenGL 4.5 core window: " + glfwErrorText();
         glfwTerminate();
         g_windowOpen = false;
-        return nullptr;
+        throw Error(message);
     }
     if (options.coverDesktop) glfwSetWindowPos(window, 0, 0);
     std::unique_ptr<GlWindow> self(new GlWindow());

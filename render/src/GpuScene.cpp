@@ -6,6 +6,7 @@
 #include <cstring>
 #include <limits>
 
+#include <cw/core/Error.h>
 #include <cw/render/Renderer.h>
 
 namespace cw::render::detail {
@@ -54,11 +55,10 @@ gl::VertexArray sceneVertexArray(GLuint vertexBuffer, GLuint indexBuffer, GLuint
 
 }  // namespace
 
-std::optional<GpuScene> GpuScene::create(const scene::SceneFile& scene, std::string& error) {
+GpuScene GpuScene::create(const scene::SceneFile& scene) {
     const std::span<const scene::SceneVertex> vertices = scene.vertices();
     if (vertices.size() > std::numeric_limits<std::uint32_t>::max()) {
-        error = "scene has " + std::to_string(vertices.size()) + " vertices, more than 32-bit indices reach";
-        return std::nullopt;
+        throw Error("scene has " + std::to_string(vertices.size()) + " vertices, more than 32-bit indices reach");
     }
     GpuScene gpu;
     gpu.m_layout = buildSceneLayout(scene);

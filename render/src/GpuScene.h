@@ -6,7 +6,6 @@
 /// command buffer every geometry pass draws from.
 
 #include <cstdint>
-#include <optional>
 #include <span>
 #include <string>
 #include <utility>
@@ -53,9 +52,9 @@ struct DrawRange {
 
 class GpuScene {
 public:
-    /// Builds the layout and uploads everything; std::nullopt and a one-line error when the
-    /// scene does not fit (more vertices than 32-bit indices reach).
-    static std::optional<GpuScene> create(const scene::SceneFile& scene, std::string& error);
+    /// Builds the layout and uploads everything; throws cw::Error when the scene does not fit (more
+    /// vertices than 32-bit indices reach).
+    static GpuScene create(const scene::SceneFile& scene);
 
     const SceneLayout& layout() const noexcept { return m_layout; }
     /// The scene's baked bounds (city frame); empty for a scene with nothing to draw.

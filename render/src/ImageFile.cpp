@@ -11,33 +11,24 @@
 
 namespace cw::render {
 
-bool writeImage(const std::filesystem::path& path, const Image& image, std::string& error) {
+void writeImage(const std::filesystem::path& path, const Image& image) {
     if (image.width <= 0 || image.height <= 0 || image.channels < 1 || image.channels > 4 ||
         image.pixels.size() != image.rowBytes() * static_cast<std::size_t>(image.height)) {
-        error = path.string() + ": image to write is empty or inconsistent";
-        return false;
+        throw Error(path.string(), "image to write is empty or inconsistent");
     }
     auto output = OIIO::ImageOutput::create(path.string());
-    if (!output) {
-        error = path.string() + ": no image writer for this extension (" + OIIO::geterror() + ")";
-        return false;
-    }
+    if (!output) throw Error(path.string(), "no image writer for this extension (" + OIIO::geterror() + ")");
     const OIIO::ImageSpec spec(image.width, image.height, image.channels, OIIO::TypeDesc::UINT8);
-    return reportErrorInto(error, [&] {
-        writeFileAtomically(path, [&](const std::filesystem::path& temporary) {
-            if (!output->open(temporary.string(), spec) ||
-                !output->write_image(OIIO::TypeDesc::UINT8, image.pixels.data()) || !output->close())
-                throw Error(path.string(), "cannot write image: " + output->geterror());
-        });
+    writeFileAtomically(path, [&](const std::filesystem::path& temporary) {
+        if (!output->open(temporary.string(), spec) ||
+            !output->write_image(OIIO::TypeDesc::UINT8, image.pixels.data()) || !output->close())
+            throw Error(path.string(), "cannot write image: " + output->geterror());
     });
 }
 
-std::optional<Image> readImage(const std::filesystem::path& path, std::string& error) {
+Image readImage(const std::filesystem::path& path) {
     auto input = OIIO::ImageInput::open(path.string());
-    if (!input) {
-        error = path.string() + ": cannot read image: " + OIIO::geterror();
-        return std::nullopt;
-    }
+    if (!input) throw Error(path.string(), "cannot read image: " + OIIO::geterror());
     const OIIO::ImageSpec& spec = input->spec();
     Image image;
     image.width = spec.width;
@@ -45,8 +36,7 @@ std::optional<Image> readImage(const std::filesystem::path& path, std::string& e
     image.channels = std::min(spec.nchannels, 4);
     image.pixels.resize(image.rowBytes() * static_cast<std::size_t>(image.height));
     if (!input->read_image(0, 0, 0, image.channels, OIIO::TypeDesc::UINT8, image.pixels.data())) {
-        error = path.string() + ": cannot decode image: " + input->geterror();
-        return std::nullopt;
+        throw Error(path.string(), "cannot decode image: " + input->geterror());
     }
     return image;
 }

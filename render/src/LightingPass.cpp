@@ -38,7 +38,7 @@ gl::VertexArray emptyVertexArray() {
 
 }  // namespace
 
-std::optional<LightingPass> LightingPass::create(const Effects& effects, int cascades, std::string& error) {
+LightingPass LightingPass::create(const Effects& effects, int cascades) {
     std::vector<std::string> defines;
     if (effects.shadows) {
         defines.emplace_back("CW_SHADOWS");
@@ -47,10 +47,8 @@ std::optional<LightingPass> LightingPass::create(const Effects& effects, int cas
     if (effects.ssao) defines.emplace_back("CW_SSAO");
     if (effects.sky) defines.emplace_back("CW_SKY");
     if (effects.fog) defines.emplace_back("CW_FOG");
-    auto program = gl::buildProgram("fullscreen.vert.glsl", "lighting.frag.glsl", defines, error);
-    if (!program) return std::nullopt;
     LightingPass pass;
-    pass.m_program = std::move(*program);
+    pass.m_program = gl::buildProgram("fullscreen.vert.glsl", "lighting.frag.glsl", defines);
     pass.m_emptyVertexArray = emptyVertexArray();
     pass.m_effects = effects;
     pass.m_cascades = cascades;
@@ -87,13 +85,11 @@ void LightingPass::run(const GBuffer& gbuffer, const LightingInputs& inputs) con
     glDrawArrays(GL_TRIANGLES, 0, 3);
 }
 
-std::optional<TonemapPass> TonemapPass::create(bool tonemap, std::string& error) {
+TonemapPass TonemapPass::create(bool tonemap) {
     std::vector<std::string> defines;
     if (tonemap) defines.emplace_back("CW_TONEMAP");
-    auto program = gl::buildProgram("fullscreen.vert.glsl", "tonemap.frag.glsl", defines, error);
-    if (!program) return std::nullopt;
     TonemapPass pass;
-    pass.m_program = std::move(*program);
+    pass.m_program = gl::buildProgram("fullscreen.vert.glsl", "tonemap.frag.glsl", defines);
     pass.m_emptyVertexArray = emptyVertexArray();
     glProgramUniform1f(pass.m_program.id(), 1, 1.0f);
     return pass;

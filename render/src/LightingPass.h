@@ -4,7 +4,6 @@
 /// One program, compiled for the effects chosen at creation.
 
 #include <array>
-#include <optional>
 #include <string>
 
 #include <glm/glm.hpp>
@@ -42,7 +41,8 @@ struct LightingInputs {
 class LightingPass {
 public:
     /// `effects` picks the variant (shadows, ssao, sky, fog); `cascades` is the shadow layers.
-    static std::optional<LightingPass> create(const Effects& effects, int cascades, std::string& error);
+    /// Throws cw::Error when the program does not build (gl::buildProgram()).
+    static LightingPass create(const Effects& effects, int cascades);
 
     /// Lights `gbuffer` into its HDR target.
     void run(const GBuffer& gbuffer, const LightingInputs& inputs) const noexcept;
@@ -59,7 +59,8 @@ private:
 /// framebuffer's viewport, one texel per pixel.
 class TonemapPass {
 public:
-    static std::optional<TonemapPass> create(bool tonemap, std::string& error);
+    /// Throws cw::Error when the program does not build (gl::buildProgram()).
+    static TonemapPass create(bool tonemap);
 
     /// Draws `hdrTexture` over the current viewport, whose lower-left corner is origin_px.
     void run(GLuint hdrTexture, glm::ivec2 origin_px) const noexcept;

@@ -3,10 +3,11 @@
 /// Enums named on the command line and in files (stereo modes, navigation modes): one table per
 /// enum, one parser and one printer for all of them.
 
-#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
+
+#include <cw/core/Error.h>
 
 namespace cw::render::detail {
 
@@ -16,24 +17,24 @@ struct EnumName {
     std::string_view name;
 };
 
-/// The value named `text`, or std::nullopt and "unknown <what> 'text' (expected one of a b c)".
+/// The value named `text`; throws cw::Error "unknown <what> 'text' (expected one of a b c)" when no
+/// entry has that name.
 template <typename Enum>
-std::optional<Enum> parseEnumName(std::span<const EnumName<Enum>> names, std::string_view text, std::string_view what,
-                                  std::string& error) {
+Enum parseEnumName(std::span<const EnumName<Enum>> names, std::string_view text, std::string_view what) {
     for (const EnumName<Enum>& entry : names)
         if (entry.name == text) return entry.value;
     // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string.
-    error.assign("unknown ");
-    error.append(what);
-    error.append(" '");
-    error.append(text);
-    error.append("' (expected one of");
+    std::string message("unknown ");
+    message.append(what);
+    message.append(" '");
+    message.append(text);
+    message.append("' (expected one of");
     for (const EnumName<Enum>& entry : names) {
-        error.push_back(' ');
-        error.append(entry.name);
+        message.push_back(' ');
+        message.append(entry.name);
     }
-    error.push_back(')');
-    return std::nullopt;
+    message.push_back(')');
+    throw Error(message);
 }
 
 template <typename Enum>

@@ -9,6 +9,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <cw/core/Angles.h>
+#include <cw/core/Error.h>
 
 #include "NamedEnum.h"
 
@@ -44,6 +45,15 @@ void sanitizeNonNegative(double& value, double fallback) noexcept {
     if (!std::isfinite(value) || value < 0.0) value = fallback;
 }
 
+// "camera pose '<text><detail>": detail starts with the closing quote. Appended piecewise: GCC 12
+// warns falsely (-Wrestrict) on "literal" + std::string.
+[[noreturn]] void throwPoseError(std::string_view text, std::string_view detail) {
+    std::string message("camera pose '");
+    message.append(text);
+    message.append(detail);
+    throw Error(message);
+}
+
 // The camera's axes in the city frame, from the pose's yaw and pitch.
 struct CameraAxes {
     glm::dvec3 right;
@@ -66,7 +76,7 @@ glm::dvec3 viewDirection_city(double yaw_rad, double pitch_rad) noexcept {
     return {std::sin(yaw_rad) * cosPitch, std::cos(yaw_rad) * cosPitch, std::sin(pitch_rad)};
 }
 
-std::optional<CameraPose> parseCameraPose(std::string_view text, std::string& error) {
+CameraPose parseCameraPose(std::string_view text) {
     static constexpr std::array<std::string_view, 5> kNames{"x", "y", "z", "yaw", "pitch"};
     std::array<double, 5> values{};
     std::size_t count = 0;
@@ -75,43 +85,33 @@ std::optional<CameraPose> parseCameraPose(std::string_view text, std::string& er
         const std::size_t comma = rest.find(',');
         const std::string_view item = trim(rest.substr(0, comma));
         if (count == values.size()) {
-            error.assign("camera pose '");
-            error.append(text);
-            error.append("': more than five values (expected x,y,z,yaw,pitch: metres, degrees)");
-            return std::nullopt;
+            throwPoseError(text, "': more than five values (expected x,y,z,yaw,pitch: metres, degrees)");
         }
         const std::string_view name = kNames[count];
         double value = 0.0;
         const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), value);
         if (item.empty() || ec != std::errc() || end != item.data() + item.size() || !std::isfinite(value)) {
-            error.assign("camera pose '");
-            error.append(text);
-            error.append("': ");
-            error.append(name);
-            error.append(" '");
-            error.append(item);
-            error.append("' is not a finite number (expected x,y,z,yaw,pitch: metres, degrees)");
-            return std::nullopt;
+            std::string detail("': ");
+            detail.append(name);
+            detail.append(" '");
+            detail.append(item);
+            detail.append("' is not a finite number (expected x,y,z,yaw,pitch: metres, degrees)");
+            throwPoseError(text, detail);
         }
         values[count++] = value;
         if (comma == std::string_view::npos) break;
         rest.remove_prefix(comma + 1);
     }
     if (count != values.size()) {
-        error.assign("camera pose '");
-        error.append(text);
-        error.append("': ");
-        error.append(std::to_string(count));
-        error.append(" values, expected five: x,y,z,yaw,pitch (metres, degrees)");
-        return std::nullopt;
+        std::string detail("': ");
+        detail.append(std::to_string(count));
+        detail.append(" values, expected five: x,y,z,yaw,pitch (metres, degrees)");
+        throwPoseError(text, detail);
     }
     if (std::abs(values[4]) > 89.0) {
         char buffer[96];
         std::snprintf(buffer, sizeof buffer, "': pitch %g degrees is outside [-89, 89]", values[4]);
-        error.assign("camera pose '");
-        error.append(text);
-        error.append(buffer);
-        return std::nullopt;
+        throwPoseError(text, buffer);
     }
     CameraPose pose;
     pose.position_city_m = {values[0], values[1], values[2]};
@@ -120,8 +120,8 @@ std::optional<CameraPose> parseCameraPose(std::string_view text, std::string& er
     return pose;
 }
 
-std::optional<NavigationMode> parseNavigationMode(std::string_view text, std::string& error) {
-    return detail::parseEnumName<NavigationMode>(kModeNames, text, "navigation mode", error);
+NavigationMode parseNavigationMode(std::string_view text) {
+    return detail::parseEnumName<NavigationMode>(kModeNames, text, "navigation mode");
 }
 
 std::string_view toString(NavigationMode mode) noexcept { return detail::enumName<NavigationMode>(kModeNames, mode); }

@@ -9,6 +9,7 @@
 #include <epoxy/gl.h>
 #include <glm/gtc/type_ptr.hpp>
 
+#include <cw/core/Error.h>
 #include <cw/render/FrustumCulling.h>
 
 #include "GBuffer.h"
@@ -85,6 +86,29 @@ struct EyeFrame {
 
 glm::mat3 rotationOf(const glm::dmat4& T, double scale) { return glm::mat3(glm::dmat3(T) / scale); }
 
+// `settings` checked (throws cw::Error naming what is wrong), with the cascades clamped to 2..max.
+RendererSettings checkedSettings(RendererSettings settings) {
+    if (settings.width_px <= 0 || settings.height_px <= 0) {
+        throw Error("renderer", "output size " + std::to_string(settings.width_px) + "x" +
+                                    std::to_string(settings.height_px) + " is not positive");
+    }
+    if ((settings.stereo == StereoMode::SideBySide && settings.width_px < 2) ||
+        (settings.stereo == StereoMode::TopBottom && settings.height_px < 2)) {
+        throw Error("renderer", "output size " + std::to_string(settings.width_px) + "x" +
+                                    std::to_string(settings.height_px) + " is too small to split between two eyes");
+    }
+    if (settings.shadowMapSize_px < 256 || settings.shadowMapSize_px > 8192) {
+        throw Error("renderer",
+                    "shadow map size " + std::to_string(settings.shadowMapSize_px) + " is outside 256 to 8192");
+    }
+    const glm::dvec3 sun = settings.sunDirection_city;
+    if (!(glm::length(sun) > 0.0) || !std::isfinite(sun.x + sun.y + sun.z)) {
+        throw Error("renderer", "the sun direction is zero or not finite");
+    }
+    settings.shadowCascades = std::clamp(settings.shadowCascades, 2, detail::kMaxShadowCascades);
+    return settings;
+}
+
 }  // namespace
 
 struct Renderer::Impl {
@@ -134,7 +158,7 @@ struct Renderer::Impl {
     detail::StereoComposer& composer() noexcept { return surface().composer; }
     const detail::StereoComposer& composer() const noexcept { return surface().composer; }
 
-    bool allocateTargets(std::string& error);
+    void allocateTargets();
     double prepareShadows(const FrameView& view, const glm::dvec3& head_city, std::uint32_t level);
     EyeTargets& targetsFor(const Viewport& viewport);
     void drawGeometry(const EyeFrame& eye, FrameStats& stats);
@@ -142,7 +166,8 @@ struct Renderer::Impl {
                    double shadowFar_m, const FrameView& view);
 };
 
-bool Renderer::Impl::allocateTargets(std::string& error) {
+// Throws cw::Error when the SSAO programs do not build.
+void Renderer::Impl::allocateTargets() {
     std::vector<Viewport> sizes;
     for (const Eye eye : eyesOf(settings.stereo)) {
         const Viewport viewport = eyeViewport(settings.stereo, eye, settings.width_px, settings.height_px);
@@ -157,13 +182,11 @@ bool Renderer::Impl::allocateTargets(std::string& error) {
         auto eyeTargets =
             std::make_unique<EyeTargets>(EyeTargets{GBuffer(size.width_px, size.height_px), std::nullopt});
         if (settings.effects.ssao) {
-            eyeTargets->ssao = passes::SsaoPass::create(error);
-            if (!eyeTargets->ssao) return false;
+            eyeTargets->ssao = passes::SsaoPass::create();
             eyeTargets->ssao->resize(size.width_px, size.height_px);
         }
         targets.push_back(std::move(eyeTargets));
     }
-    return true;
 }
 
 EyeTargets& Renderer::Impl::targetsFor(const Viewport& viewport) {
@@ -175,66 +198,29 @@ EyeTargets& Renderer::Impl::targetsFor(const Viewport& viewport) {
     return *targets.front();  // unreachable: allocateTargets() made one per eye size
 }
 
-std::unique_ptr<Renderer> Renderer::create(const scene::SceneFile& scene, const RendererSettings& settingsIn,
-                                           std::string& error) {
-    RendererSettings settings = settingsIn;
-    if (settings.width_px <= 0 || settings.height_px <= 0) {
-        error = "renderer: output size " + std::to_string(settings.width_px) + "x" +
-                std::to_string(settings.height_px) + " is not positive";
-        return nullptr;
-    }
-    if ((settings.stereo == StereoMode::SideBySide && settings.width_px < 2) ||
-        (settings.stereo == StereoMode::TopBottom && settings.height_px < 2)) {
-        error = "renderer: output size " + std::to_string(settings.width_px) + "x" +
-                std::to_string(settings.height_px) + " is too small to split between two eyes";
-        return nullptr;
-    }
-    if (settings.shadowMapSize_px < 256 || settings.shadowMapSize_px > 8192) {
-        error = "renderer: shadow map size " + std::to_string(settings.shadowMapSize_px) + " is outside 256 to 8192";
-        return nullptr;
-    }
-    const glm::dvec3 sun = settings.sunDirection_city;
-    if (!(glm::length(sun) > 0.0) || !std::isfinite(sun.x + sun.y + sun.z)) {
-        error = "renderer: the sun direction is zero or not finite";
-        return nullptr;
-    }
-    settings.shadowCascades = std::clamp(settings.shadowCascades, 2, detail::kMaxShadowCascades);
+std::unique_ptr<Renderer> Renderer::create(const scene::SceneFile& scene, const RendererSettings& settingsIn) {
+    const RendererSettings settings = checkedSettings(settingsIn);
+    GpuScene gpuScene = GpuScene::create(scene);
+    detail::LightingPass lighting = detail::LightingPass::create(settings.effects, settings.shadowCascades);
+    detail::TonemapPass tonemap = detail::TonemapPass::create(settings.effects.tonemap);
+    detail::StereoComposer composer =
+        detail::StereoComposer::create(settings.stereo, settings.width_px, settings.height_px);
+    auto impl = std::make_unique<Impl>(settings, std::move(gpuScene), std::move(lighting), std::move(tonemap),
+                                       std::move(composer));
 
-    auto gpuScene = GpuScene::create(scene, error);
-    if (!gpuScene) return nullptr;
-    auto lighting = detail::LightingPass::create(settings.effects, settings.shadowCascades, error);
-    if (!lighting) return nullptr;
-    auto tonemap = detail::TonemapPass::create(settings.effects.tonemap, error);
-    if (!tonemap) return nullptr;
-    auto composer = detail::StereoComposer::create(settings.stereo, settings.width_px, settings.height_px, error);
-    if (!composer) return nullptr;
-    auto impl = std::make_unique<Impl>(settings, std::move(*gpuScene), std::move(*lighting), std::move(*tonemap),
-                                       std::move(*composer));
-
-    auto gbuffer = gl::buildProgram("gbuffer.vert.glsl", "gbuffer.frag.glsl", {}, error);
-    if (!gbuffer) return nullptr;
+    impl->gbufferProgram = gl::buildProgram("gbuffer.vert.glsl", "gbuffer.frag.glsl", {});
     const std::string discardDefines[] = {"CW_DISCARD"};
-    auto gbufferDiscard = gl::buildProgram("gbuffer.vert.glsl", "gbuffer.frag.glsl", discardDefines, error);
-    if (!gbufferDiscard) return nullptr;
-    impl->gbufferProgram = std::move(*gbuffer);
-    impl->gbufferDiscardProgram = std::move(*gbufferDiscard);
+    impl->gbufferDiscardProgram = gl::buildProgram("gbuffer.vert.glsl", "gbuffer.frag.glsl", discardDefines);
 
     if (settings.effects.shadows) {
-        impl->shadowMaps = detail::ShadowMaps::create(settings.shadowMapSize_px, settings.shadowCascades, error);
-        if (!impl->shadowMaps) return nullptr;
+        impl->shadowMaps = detail::ShadowMaps::create(settings.shadowMapSize_px, settings.shadowCascades);
     }
-    if (settings.effects.fxaa) {
-        impl->fxaa = passes::FxaaPass::create(error);
-        if (!impl->fxaa) return nullptr;
-    }
-    if (settings.effects.legend) {
-        impl->legend = passes::LegendOverlay::create(error);
-        if (!impl->legend) return nullptr;
-    }
-    if (!impl->allocateTargets(error)) return nullptr;
+    if (settings.effects.fxaa) impl->fxaa = passes::FxaaPass::create();
+    if (settings.effects.legend) impl->legend = passes::LegendOverlay::create();
+    impl->allocateTargets();
 
     impl->terrain = detail::TerrainHeights::build(scene);
-    impl->sun_city = glm::normalize(sun);
+    impl->sun_city = glm::normalize(settings.sunDirection_city);
     std::unique_ptr<Renderer> renderer(new Renderer(std::move(impl)));
     renderer->m_impl->fogDensity_perCity_m = kFogOpticalDepthPerRadius / std::max(200.0, renderer->sceneRadius_m());
     return renderer;
@@ -272,10 +258,14 @@ void Renderer::resize(int width_px, int height_px) {
         std::rotate(d.surfaces.begin(), cached, cached + 1);  // make it current, keep the others' order
         return;
     }
-    std::string error;
     std::optional<detail::StereoComposer> composer;
-    if (d.surfaces.size() < kMaxOutputSurfaces)
-        composer = detail::StereoComposer::create(d.settings.stereo, width_px, height_px, error);
+    if (d.surfaces.size() < kMaxOutputSurfaces) {
+        try {
+            composer = detail::StereoComposer::create(d.settings.stereo, width_px, height_px);
+        } catch (const Error&) {
+            // The anaglyph program compiled at create(); should it fail now, reuse a surface below.
+        }
+    }
     if (composer) {
         d.surfaces.insert(d.surfaces.begin(), std::make_unique<OutputSurface>(OutputSurface{std::move(*composer), {}}));
     } else {
@@ -283,12 +273,13 @@ void Renderer::resize(int width_px, int height_px) {
         std::rotate(d.surfaces.begin(), d.surfaces.end() - 1, d.surfaces.end());
         d.composer().resize(width_px, height_px);
     }
-    if (!d.allocateTargets(error)) {
+    try {
+        d.allocateTargets();
+    } catch (const Error& failure) {
         // The SSAO programs compiled at create(); should they fail now, draw without occlusion.
-        std::fprintf(stderr, "citywall: renderer: %s; SSAO off\n", error.c_str());
+        std::fprintf(stderr, "citywall: renderer: %s; SSAO off\n", failure.what());
         d.settings.effects.ssao = false;
-        std::string retry;
-        d.allocateTargets(retry);
+        d.allocateTargets();  // builds no program without SSAO, so it does not throw
     }
 }
 
@@ -533,10 +524,13 @@ FrameStats Renderer::render(const FrameView& view) noexcept {
 
     if (!view.statusText.empty()) {
         if (!d.status && !d.statusFailed) {
-            std::string error;
-            d.status = passes::LegendOverlay::create(error, passes::LegendOverlay::PanelStyle::StatusLine);
-            d.statusFailed = !d.status;
-            if (!d.status) std::fprintf(stderr, "citywall: renderer: status overlay: %s\n", error.c_str());
+            // render() is noexcept: without the overlay the frame is still drawn, and the failure said once.
+            try {
+                d.status = passes::LegendOverlay::create(passes::LegendOverlay::PanelStyle::StatusLine);
+            } catch (const Error& failure) {
+                d.statusFailed = true;
+                std::fprintf(stderr, "citywall: renderer: status overlay: %s\n", failure.what());
+            }
         }
         if (d.status) d.status->setText(std::string(view.statusText));
     }

@@ -8,17 +8,13 @@
 
 namespace cw::render::detail {
 
-std::optional<ShadowMaps> ShadowMaps::create(int size_px, int cascades, std::string& error) {
+ShadowMaps ShadowMaps::create(int size_px, int cascades) {
     ShadowMaps maps;
     maps.m_size_px = size_px;
     maps.m_cascades = cascades;
-    auto program = gl::buildProgram("shadow.vert.glsl", "shadow.frag.glsl", {}, error);
+    maps.m_program = gl::buildProgram("shadow.vert.glsl", "shadow.frag.glsl", {});
     const std::string clipDefines[] = {"CW_CLIP"};
-    auto clipProgram = program ? gl::buildProgram("shadow.vert.glsl", "shadow.frag.glsl", clipDefines, error)
-                               : std::nullopt;
-    if (!program || !clipProgram) return std::nullopt;
-    maps.m_program = std::move(*program);
-    maps.m_clipProgram = std::move(*clipProgram);
+    maps.m_clipProgram = gl::buildProgram("shadow.vert.glsl", "shadow.frag.glsl", clipDefines);
 
     maps.m_texture = gl::createTexture2D(GL_DEPTH_COMPONENT32F, size_px, size_px, GL_LINEAR, cascades);
     glTextureParameteri(maps.m_texture.id(), GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);

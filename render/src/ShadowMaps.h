@@ -5,7 +5,6 @@
 /// and the depth-only pass that fills it from the scene's indirect draws. The cascade fitting is
 /// ShadowCascades.h.
 
-#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -19,8 +18,9 @@ namespace cw::render::detail {
 
 class ShadowMaps {
 public:
-    /// Maps of size_px x size_px, `cascades` layers; compiles the shadow programs.
-    static std::optional<ShadowMaps> create(int size_px, int cascades, std::string& error);
+    /// Maps of size_px x size_px, `cascades` layers; compiles the shadow programs (throws
+    /// cw::Error when one does not build, gl::buildProgram()).
+    static ShadowMaps create(int size_px, int cascades);
 
     /// Draws each cascade c with its light clip matrix (`clip_city[c]`, zero-to-one depth): its
     /// `plain[c]` range depth only, its `clipped[c]` range (clusters reaching into a landmark clip

@@ -8,16 +8,13 @@
 
 namespace cw::render::detail {
 
-std::optional<StereoComposer> StereoComposer::create(StereoMode mode, int width_px, int height_px,
-                                                     std::string& error) {
+StereoComposer StereoComposer::create(StereoMode mode, int width_px, int height_px) {
     StereoComposer composer;
     composer.m_mode = mode;
     composer.m_width_px = width_px;
     composer.m_height_px = height_px;
     if (mode == StereoMode::Anaglyph) {
-        auto program = gl::buildProgram("fullscreen.vert.glsl", "compose.frag.glsl", {}, error);
-        if (!program) return std::nullopt;
-        composer.m_anaglyphProgram = std::move(*program);
+        composer.m_anaglyphProgram = gl::buildProgram("fullscreen.vert.glsl", "compose.frag.glsl", {});
         const glm::mat3 left = duboisLeftMatrix();
         const glm::mat3 right = duboisRightMatrix();
         glProgramUniformMatrix3fv(composer.m_anaglyphProgram.id(), 0, 1, GL_FALSE, glm::value_ptr(left));

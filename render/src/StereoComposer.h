@@ -5,7 +5,6 @@
 /// them (both for the anaglyph, the right eye for quad-buffer stereo), the Dubois anaglyph pass,
 /// the blit to the default framebuffer and the read-back.
 
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,7 +23,9 @@ struct EyeDestination {
 
 class StereoComposer {
 public:
-    static std::optional<StereoComposer> create(StereoMode mode, int width_px, int height_px, std::string& error);
+    /// Allocates the targets and, for Anaglyph, builds the compose program (throws cw::Error when it
+    /// does not build, gl::buildProgram()).
+    static StereoComposer create(StereoMode mode, int width_px, int height_px);
 
     /// Reallocates the targets for a new output size (> 0).
     void resize(int width_px, int height_px);

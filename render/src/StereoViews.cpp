@@ -156,8 +156,8 @@ glm::dvec3 eyePosition(const HeadPose& head, Eye eye, double ipd_m) noexcept {
     return head.position_wall_m;
 }
 
-std::optional<StereoMode> parseStereoMode(std::string_view text, std::string& error) {
-    return detail::parseEnumName<StereoMode>(kModeNames, text, "stereo mode", error);
+StereoMode parseStereoMode(std::string_view text) {
+    return detail::parseEnumName<StereoMode>(kModeNames, text, "stereo mode");
 }
 
 std::string_view toString(StereoMode mode) noexcept { return detail::enumName<StereoMode>(kModeNames, mode); }

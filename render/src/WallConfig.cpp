@@ -17,17 +17,13 @@ namespace {
 
 using nlohmann::json;
 
-/// A parse failure: the message is already "SOURCE: KEY: what".
-struct WallError {
-    std::string message;
-};
-
 class Reader {
 public:
     explicit Reader(std::string_view source) : m_source(source) {}
 
+    /// Throws cw::Error "SOURCE: KEY: what".
     [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-        throw WallError{oneLine(m_source + ": " + key + ": " + what)};
+        throw Error(m_source, key + ": " + what);
     }
 
     void onlyKeys(const json& object, const std::string& where, std::initializer_list<std::string_view> allowed) const {
@@ -201,10 +197,12 @@ WallConfig readWall(const Reader& r, const json& root, std::string_view source) 
         if (wall.eyeSeparation_m > 0.2) r.fail("eye_separation_m", "is above 0.2 m (metres, not millimetres?)");
     }
     if (root.contains("stereo")) {
-        std::string error;
-        const auto mode = parseStereoMode(r.string(root["stereo"], "stereo"), error);
-        if (!mode) r.fail("stereo", error);
-        wall.stereo = *mode;
+        const std::string mode = r.string(root["stereo"], "stereo");
+        try {
+            wall.stereo = parseStereoMode(mode);
+        } catch (const Error& unknown) {
+            r.fail("stereo", unknown.what());  // the same message, named with the file and key
+        }
     }
     if (!root.contains("screens") || !root["screens"].is_array() || root["screens"].empty())
         r.fail("screens", "is missing or not a non-empty array");
@@ -262,37 +260,29 @@ WallConfig readWall(const Reader& r, const json& root, std::string_view source) 
 
 }  // namespace
 
-std::optional<WallConfig> parseWallConfig(std::string_view text, std::string_view source, std::string& error) {
+WallConfig parseWallConfig(std::string_view text, std::string_view source) {
     json root;
     try {
         root = json::parse(text);
     } catch (const json::parse_error& e) {
-        error = std::string(source) + ": not valid JSON (byte " + std::to_string(e.byte) + ")";
-        return std::nullopt;
+        throw Error(source, "not valid JSON (byte " + std::to_string(e.byte) + ")");
     } catch (const json::exception& e) {  // a number too large for a double: out_of_range
-        error = std::string(source) + ": not valid JSON (" + e.what() + ")";
-        return std::nullopt;
+        throw Error(source, std::string("not valid JSON (") + e.what() + ")");
     }
     const Reader reader(source);
     try {
         return readWall(reader, root, source);
-    } catch (const WallError& e) {
-        error = e.message;
     } catch (const json::exception& e) {
-        error = std::string(source) + ": " + e.what();
+        throw Error(source, e.what());
     }
-    return std::nullopt;
 }
 
-std::optional<WallConfig> loadWallConfig(const std::filesystem::path& path, std::string& error) {
+WallConfig loadWallConfig(const std::filesystem::path& path) {
     std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        error = path.string() + ": cannot open the wall file";
-        return std::nullopt;
-    }
+    if (!in) throw Error(path.string(), "cannot open the wall file");
     std::ostringstream text;
     text << in.rdbuf();
-    return parseWallConfig(text.str(), path.string(), error);
+    return parseWallConfig(text.str(), path.string());
 }
 
 WallConfig desktopWall(int windowWidth_px, int windowHeight_px) {

@@ -140,10 +140,7 @@ protected:
         CW_REQUIRE_GL();
         port = tracking::freeLoopbackUdpPort();
         ASSERT_GT(port, 0);
-        std::string error;
-        auto parsed = render::parseWallConfig(caveJson(port, recover_s()), "simulated cave", error);
-        ASSERT_TRUE(parsed) << error;
-        wall = *parsed;
+        wall = render::parseWallConfig(caveJson(port, recover_s()), "simulated cave");
         T_wall_device = {wall.trackers[0].rotation, wall.trackers[0].translation_m};
         base = baseScene();
         baseFile.emplace(test::sceneFileOf(base));
@@ -162,9 +159,8 @@ protected:
         rendererSettings.stereo = wall.stereo;
         rendererSettings.width_px = kScreenWidth_px;
         rendererSettings.height_px = kScreenHeight_px;
-        rendererSettings.effects = *render::parseEffects("none", error);
-        plain = render::Renderer::create(*baseFile, rendererSettings, error);
-        ASSERT_TRUE(plain) << error;
+        rendererSettings.effects = render::parseEffects("none");
+        plain = render::Renderer::create(*baseFile, rendererSettings);
         tracking.emplace(wall, std::span<const std::string>{}, std::nullopt, clock);
         sender.emplace(port);
         this->rendererSettings = rendererSettings;
@@ -176,10 +172,7 @@ protected:
         std::uint32_t id = 1;
         for (const auto& [centre, half] : boxes) addWallBox(data, id++, T_city_wall, centre, half);
         markedScene.emplace(test::sceneFileOf(data));
-        std::string error;
-        auto renderer = render::Renderer::create(*markedScene, rendererSettings, error);
-        EXPECT_TRUE(renderer) << error;
-        return renderer;
+        return render::Renderer::create(*markedScene, rendererSettings);
     }
 
     /// Streams `head` as DTrack frame `frame`, one 60 Hz frame period after the last one on the

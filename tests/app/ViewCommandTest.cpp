@@ -54,12 +54,7 @@ int lineCount(const std::string& text) {
     return lines;
 }
 
-cw::render::Image readPng(const fs::path& path) {
-    std::string error;
-    auto image = cw::render::readImage(path, error);
-    if (!image) throw std::runtime_error(error);
-    return std::move(*image);
-}
+cw::render::Image readPng(const fs::path& path) { return cw::render::readImage(path); }
 
 TEST(ViewCommand, HelpAndKeyMap) {
     const fs::path scratch = scratchDirectory("ViewCommand.Help");
@@ -187,11 +182,9 @@ TEST(ViewCommand, HeadlessWallWithATrackerWritesEveryScreenAndRecords) {
                                          scratch);
     ASSERT_EQ(result.exitCode, 0) << result.output;
     for (const char* name : {"000000_left.png", "000000_front.png", "000000_right.png", "000001_front.png"}) {
-        std::string error;
-        const auto image = cw::render::readImage(frames / name, error);
-        ASSERT_TRUE(image) << error;
-        EXPECT_EQ(image->width, 96);
-        EXPECT_EQ(image->height, 64);
+        const cw::render::Image image = cw::render::readImage(frames / name);
+        EXPECT_EQ(image.width, 96) << name;
+        EXPECT_EQ(image.height, 64) << name;
     }
     EXPECT_EQ(readJson(scratch / "stats.json").at("frames"), 6) << "two frames of three screens";
     EXPECT_TRUE(fs::exists(scratch / "recorded.csv"));
@@ -222,10 +215,9 @@ void expectGolden(const std::string& name, const std::string& arguments) {
     const auto difference = cw::render::compareImages(actual, golden, 32);
     ASSERT_TRUE(difference) << "size differs: " << actual.width << "x" << actual.height << " vs " << golden.width << "x"
                             << golden.height;
-    std::string error;
     const fs::path diffPath = scratch / (name + ".diff.png");
     const bool close = difference->fractionAbove < 0.01 && difference->meanAbsolute < 2.0;
-    if (!close) cw::render::writeImage(diffPath, difference->diff, error);
+    if (!close) EXPECT_NO_THROW(cw::render::writeImage(diffPath, difference->diff)) << "the diff image";
     EXPECT_TRUE(close) << name << ": " << difference->fractionAbove * 100 << " % of pixels differ by more than 32, mean "
                        << difference->meanAbsolute << "; actual " << actualPath << ", diff " << diffPath;
 }

@@ -37,14 +37,12 @@ TEST(WallCommand, PrintsKooimaProjectionsForEveryScreenAndEye) {
                                          scratch);
     ASSERT_EQ(result.exitCode, 0) << result.output;
     const nlohmann::json printed = nlohmann::json::parse(result.output);
-    std::string error;
-    const auto wall = render::loadWallConfig(kCave, error);
-    ASSERT_TRUE(wall) << error;
+    const render::WallConfig wall = render::loadWallConfig(kCave);
     ASSERT_EQ(printed.at("screens").size(), 3u);
     const glm::dquat turned(0.9659258262890683, 0.0, 0.25881904510252074, 0.0);
     for (std::size_t s = 0; s < 3; ++s) {
         const nlohmann::json& screen = printed["screens"][s];
-        const render::Screen& truth = wall->screens[s].screen;
+        const render::Screen& truth = wall.screens[s].screen;
         EXPECT_EQ(screen.at("name"), truth.name);
         ASSERT_EQ(screen.at("eyes").size(), 2u);
         for (const nlohmann::json& eye : screen["eyes"]) {

@@ -7,23 +7,30 @@
 
 #include <gtest/gtest.h>
 
+#include <cw/core/Error.h>
 #include <cw/render/GlWindow.h>
 
 #include "TestData.h"
 
 namespace cw::test {
 
-/// The shared hidden window, or nullptr with the reason in `error`.
+/// The shared hidden window, or nullptr with the reason in `error` (no display: CW_REQUIRE_GL
+/// skips the test, so the cw::Error of GlWindow::create() is kept as a reason, not thrown).
 inline cw::render::GlWindow* glTestWindow(std::string& error) {
     static std::string creationError;
-    static std::unique_ptr<cw::render::GlWindow> window = [] {
+    static std::unique_ptr<cw::render::GlWindow> window = []() -> std::unique_ptr<cw::render::GlWindow> {
         cw::render::WindowOptions options;
         options.width_px = 64;
         options.height_px = 64;
         options.visible = false;
         options.vsync = false;
         options.debugContext = true;
-        return cw::render::GlWindow::create(options, creationError);
+        try {
+            return cw::render::GlWindow::create(options);
+        } catch (const cw::Error& failure) {
+            creationError = failure.what();
+            return nullptr;
+        }
     }();
     error = creationError;
     return window.get();

@@ -1,7 +1,8 @@
 // libFuzzer target for parseCameraPath(): any bytes give either a path whose poses are finite
-// with yaw in [-pi, pi] and pitch within kMaxPitch_rad wherever it is sampled, or a one-line
-// error that starts with the file name.
+// with yaw in [-pi, pi] and pitch within kMaxPitch_rad wherever it is sampled, or a cw::Error
+// whose one-line message starts with the file name (anything else escaping is a bug).
 
+#include <cw/core/Error.h>
 #include <cw/render/CameraPath.h>
 
 #include <cmath>
@@ -26,24 +27,26 @@ void checkPose(const cw::render::CameraPose& pose) {
     require(std::abs(pose.pitch_rad) <= cw::render::kMaxPitch_rad);
 }
 
+void checkPath(const cw::render::CameraPath& path) {
+    const auto& keys = path.keys();
+    require(!keys.empty());
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+        checkPose(path.at(keys[i].t_s));
+        if (i + 1 < keys.size()) checkPose(path.at(keys[i].t_s + 0.5 * (keys[i + 1].t_s - keys[i].t_s)));
+    }
+    checkPose(path.at(path.startTime_s() - 1.0));
+    checkPose(path.at(path.endTime_s() + 1.0));
+    require(!(path.duration_s() < 0.0));
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     const std::string_view text(reinterpret_cast<const char*>(data), size);
-    std::string error;
-    const std::optional<cw::render::CameraPath> path = cw::render::parseCameraPath(text, kSource, error);
-    if (!path) {
-        requireOneLineError(error, kSource);
-        return 0;
+    try {
+        checkPath(cw::render::parseCameraPath(text, kSource));
+    } catch (const cw::Error& error) {
+        requireOneLineError(error.what(), kSource);
     }
-    const auto& keys = path->keys();
-    require(!keys.empty());
-    for (std::size_t i = 0; i < keys.size(); ++i) {
-        checkPose(path->at(keys[i].t_s));
-        if (i + 1 < keys.size()) checkPose(path->at(keys[i].t_s + 0.5 * (keys[i + 1].t_s - keys[i].t_s)));
-    }
-    checkPose(path->at(path->startTime_s() - 1.0));
-    checkPose(path->at(path->endTime_s() + 1.0));
-    require(!(path->duration_s() < 0.0));
     return 0;
 }

@@ -10,10 +10,12 @@
 #include <gtest/gtest.h>
 
 #include "TestData.h"
+#include "ThrownError.h"
 
 namespace {
 
 using namespace cw::render;
+using cw::test::thrownMessage;
 namespace fs = std::filesystem;
 
 constexpr double kPi = std::numbers::pi;
@@ -28,12 +30,7 @@ CameraKey key(double t_s, const glm::dvec3& position_city_m, double yaw_deg = 0.
     return k;
 }
 
-CameraPath makePath(std::vector<CameraKey> keys) {
-    std::string error;
-    std::optional<CameraPath> path = CameraPath::create(std::move(keys), error);
-    EXPECT_TRUE(path) << error;
-    return *path;
-}
+CameraPath makePath(std::vector<CameraKey> keys) { return CameraPath::create(std::move(keys)); }
 
 // The difference of two angles, wrapped into (-pi, pi].
 double angleDifference(double a_rad, double b_rad) { return std::remainder(a_rad - b_rad, 2.0 * kPi); }
@@ -126,29 +123,29 @@ TEST(CameraPath, YawTakesTheShorterWayRound) {
 }
 
 TEST(CameraPath, CreateRejectsBadKeys) {
-    std::string error;
-    EXPECT_FALSE(CameraPath::create({}, error));
+    std::string error = thrownMessage([] { CameraPath::create({}); });
     EXPECT_NE(error.find("no keys"), std::string::npos) << error;
 
-    EXPECT_FALSE(CameraPath::create({key(0.0, glm::dvec3(0.0)), key(1.0, glm::dvec3(0.0)), key(1.0, glm::dvec3(0.0))},
-                                    error));
+    error = thrownMessage([] {
+        CameraPath::create({key(0.0, glm::dvec3(0.0)), key(1.0, glm::dvec3(0.0)), key(1.0, glm::dvec3(0.0))});
+    });
     EXPECT_NE(error.find("keys[2]"), std::string::npos) << error;
     EXPECT_NE(error.find("keys[1]"), std::string::npos) << error;
     EXPECT_NE(error.find("increase"), std::string::npos) << error;
 
-    EXPECT_FALSE(CameraPath::create({key(0.0, glm::dvec3(0.0)), key(1.0, {0.0, std::nan(""), 0.0})}, error));
+    error = thrownMessage([] { CameraPath::create({key(0.0, glm::dvec3(0.0)), key(1.0, {0.0, std::nan(""), 0.0})}); });
     EXPECT_NE(error.find("keys[1]: position"), std::string::npos) << error;
 
     std::vector<CameraKey> keys{key(0.0, glm::dvec3(0.0))};
     keys[0].pose.yaw_rad = std::numeric_limits<double>::infinity();
-    EXPECT_FALSE(CameraPath::create(keys, error));
+    error = thrownMessage([&] { CameraPath::create(keys); });
     EXPECT_NE(error.find("keys[0]: yaw"), std::string::npos) << error;
 
     // Found fuzzing: keys 1e308 m apart made the Hermite tangent infinite and at() non-finite; so
     // did any jump over a time step near zero.
-    EXPECT_FALSE(CameraPath::create({key(0.0, {1e308, 0.0, 0.0}), key(1.0, {-1e308, 0.0, 0.0})}, error));
+    error = thrownMessage([] { CameraPath::create({key(0.0, {1e308, 0.0, 0.0}), key(1.0, {-1e308, 0.0, 0.0})}); });
     EXPECT_NE(error.find("keys[0]: position is farther than 1e9 m"), std::string::npos) << error;
-    EXPECT_FALSE(CameraPath::create({key(0.0, glm::dvec3(0.0)), key(1e-300, {1e9, 0.0, 0.0})}, error));
+    error = thrownMessage([] { CameraPath::create({key(0.0, glm::dvec3(0.0)), key(1e-300, {1e9, 0.0, 0.0})}); });
     EXPECT_NE(error.find("keys[1]: t = 1e-300 s is not after keys[0]"), std::string::npos) << error;
     const CameraPath far = makePath({key(0.0, {1e9, 0.0, 0.0}), key(1e-6, {-1e9, 0.0, 0.0}), key(1.0, glm::dvec3(1e9))});
     for (const double t_s : {0.25e-6, 0.5e-6, 0.5, 0.75}) {
@@ -178,8 +175,8 @@ protected:
     // Loading fails, and the one-line message names the file and contains `expected`.
     void expectError(const std::string& text, const std::string& expected) const {
         const fs::path file = write("bad.json", text);
-        std::string error;
-        EXPECT_FALSE(loadCameraPath(file, error)) << text;
+        SCOPED_TRACE(text);
+        const std::string error = thrownMessage([&] { loadCameraPath(file); });
         EXPECT_EQ(error.rfind(file.string(), 0), 0u) << error;
         EXPECT_NE(error.find(expected), std::string::npos) << text << " -> " << error;
         EXPECT_EQ(error.find('\n'), std::string::npos) << error;
@@ -196,24 +193,21 @@ TEST_F(CameraPathFile, LoadsKeysInDegrees) {
         {"t": 8, "position": [400.5, 0, 120], "yaw_deg": 90, "pitch_deg": -95, "note": "clamped"}
       ]
     })");
-    std::string error;
-    const std::optional<CameraPath> path = loadCameraPath(file, error);
-    ASSERT_TRUE(path) << error;
-    ASSERT_EQ(path->keys().size(), 2u);
-    EXPECT_EQ(path->startTime_s(), 0.5);
-    EXPECT_EQ(path->duration_s(), 7.5);
-    expectNear(path->at(0.5).position_city_m, {0.0, -800.0, 300.0}, 0.0);
-    EXPECT_NEAR(path->at(0.5).yaw_rad, -10.0 * kDeg, 1e-12);
-    EXPECT_NEAR(path->at(0.5).pitch_rad, -20.0 * kDeg, 1e-12);
-    expectNear(path->at(8.0).position_city_m, {400.5, 0.0, 120.0}, 0.0);
-    EXPECT_NEAR(path->at(8.0).yaw_rad, kPi / 2.0, 1e-12);
-    EXPECT_NEAR(path->at(8.0).pitch_rad, -kMaxPitch_rad, 1e-12);
+    const CameraPath path = loadCameraPath(file);
+    ASSERT_EQ(path.keys().size(), 2u);
+    EXPECT_EQ(path.startTime_s(), 0.5);
+    EXPECT_EQ(path.duration_s(), 7.5);
+    expectNear(path.at(0.5).position_city_m, {0.0, -800.0, 300.0}, 0.0);
+    EXPECT_NEAR(path.at(0.5).yaw_rad, -10.0 * kDeg, 1e-12);
+    EXPECT_NEAR(path.at(0.5).pitch_rad, -20.0 * kDeg, 1e-12);
+    expectNear(path.at(8.0).position_city_m, {400.5, 0.0, 120.0}, 0.0);
+    EXPECT_NEAR(path.at(8.0).yaw_rad, kPi / 2.0, 1e-12);
+    EXPECT_NEAR(path.at(8.0).pitch_rad, -kMaxPitch_rad, 1e-12);
 }
 
 TEST_F(CameraPathFile, ReportsErrorsWithFileKeyAndField) {
-    std::string error;
     const fs::path missing = m_directory / "missing.json";
-    EXPECT_FALSE(loadCameraPath(missing, error));
+    const std::string error = thrownMessage([&] { loadCameraPath(missing); });
     EXPECT_NE(error.find(missing.string()), std::string::npos) << error;
     EXPECT_NE(error.find("cannot open"), std::string::npos) << error;
 

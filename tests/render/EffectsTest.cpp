@@ -2,63 +2,53 @@
 
 #include <gtest/gtest.h>
 
+#include "ThrownError.h"
+
 namespace cw::render {
 namespace {
 
+using cw::test::thrownMessage;
+
 TEST(Effects, AllAndNone) {
-    std::string error;
-    const auto all = parseEffects("all", error);
-    ASSERT_TRUE(all) << error;
-    EXPECT_EQ(*all, Effects{});
-    const auto none = parseEffects("none", error);
-    ASSERT_TRUE(none) << error;
-    EXPECT_FALSE(none->shadows || none->ssao || none->sky || none->fog || none->tonemap || none->fxaa || none->legend);
-    EXPECT_EQ(toString(*all), "all");
-    EXPECT_EQ(toString(*none), "none");
+    const Effects all = parseEffects("all");
+    EXPECT_EQ(all, Effects{});
+    const Effects none = parseEffects("none");
+    EXPECT_FALSE(none.shadows || none.ssao || none.sky || none.fog || none.tonemap || none.fxaa || none.legend);
+    EXPECT_EQ(toString(all), "all");
+    EXPECT_EQ(toString(none), "none");
 }
 
 TEST(Effects, PlainNamesSwitchOnJustThose) {
-    std::string error;
-    const auto effects = parseEffects("sky, fog", error);
-    ASSERT_TRUE(effects) << error;
-    EXPECT_TRUE(effects->sky);
-    EXPECT_TRUE(effects->fog);
-    EXPECT_FALSE(effects->shadows || effects->ssao || effects->tonemap || effects->fxaa || effects->legend);
-    EXPECT_EQ(toString(*effects), "sky,fog");
+    const Effects effects = parseEffects("sky, fog");
+    EXPECT_TRUE(effects.sky);
+    EXPECT_TRUE(effects.fog);
+    EXPECT_FALSE(effects.shadows || effects.ssao || effects.tonemap || effects.fxaa || effects.legend);
+    EXPECT_EQ(toString(effects), "sky,fog");
 }
 
 TEST(Effects, RemovalsStartFromAll) {
-    std::string error;
-    const auto effects = parseEffects("-fxaa,-legend", error);
-    ASSERT_TRUE(effects) << error;
-    EXPECT_FALSE(effects->fxaa);
-    EXPECT_FALSE(effects->legend);
-    EXPECT_TRUE(effects->shadows && effects->ssao && effects->sky && effects->fog && effects->tonemap);
-    const auto fromNone = parseEffects("none,shadows", error);
-    ASSERT_TRUE(fromNone) << error;
-    EXPECT_EQ(toString(*fromNone), "shadows");
-    const auto fromAll = parseEffects("all,-ssao", error);
-    ASSERT_TRUE(fromAll) << error;
-    EXPECT_EQ(toString(*fromAll), "shadows,sky,fog,tonemap,fxaa,legend");
+    const Effects effects = parseEffects("-fxaa,-legend");
+    EXPECT_FALSE(effects.fxaa);
+    EXPECT_FALSE(effects.legend);
+    EXPECT_TRUE(effects.shadows && effects.ssao && effects.sky && effects.fog && effects.tonemap);
+    EXPECT_EQ(toString(parseEffects("none,shadows")), "shadows");
+    EXPECT_EQ(toString(parseEffects("all,-ssao")), "shadows,sky,fog,tonemap,fxaa,legend");
 }
 
 TEST(Effects, ToStringReadsBack) {
     Effects effects;
     effects.ssao = false;
     effects.legend = false;
-    std::string error;
-    const auto back = parseEffects(toString(effects), error);
-    ASSERT_TRUE(back) << error;
-    EXPECT_EQ(*back, effects);
+    EXPECT_EQ(parseEffects(toString(effects)), effects);
 }
 
 TEST(Effects, UnknownWordIsNamed) {
-    std::string error;
-    EXPECT_FALSE(parseEffects("shadows,bloom", error));
+    const std::string error = thrownMessage([] { parseEffects("shadows,bloom"); });
     EXPECT_NE(error.find("'bloom'"), std::string::npos) << error;
-    EXPECT_FALSE(parseEffects("", error));
-    EXPECT_FALSE(parseEffects("shadows,,fog", error));
-    EXPECT_FALSE(parseEffects("sky,all", error)) << "all only starts a list";
+    thrownMessage([] { parseEffects(""); });
+    thrownMessage([] { parseEffects("shadows,,fog"); });
+    SCOPED_TRACE("all only starts a list");
+    thrownMessage([] { parseEffects("sky,all"); });
 }
 
 }  // namespace

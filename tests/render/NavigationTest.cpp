@@ -10,9 +10,12 @@
 
 #include <cw/render/StereoViews.h>
 
+#include "ThrownError.h"
+
 namespace {
 
 using namespace cw::render;
+using cw::test::thrownMessage;
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180.0;
@@ -361,18 +364,15 @@ TEST(Navigator, NonFiniteInputIsIgnored) {
 }
 
 TEST(ParseCameraPose, ReadsDegreesIntoRadians) {
-    std::string error;
-    const std::optional<CameraPose> pose = parseCameraPose("10,-20.5,30,90,-15", error);
-    ASSERT_TRUE(pose) << error;
-    expectNear(pose->position_city_m, {10.0, -20.5, 30.0}, 0.0);
-    EXPECT_NEAR(pose->yaw_rad, kPi / 2.0, 1e-15);
-    EXPECT_NEAR(pose->pitch_rad, -15.0 * kDeg, 1e-15);
+    const CameraPose pose = parseCameraPose("10,-20.5,30,90,-15");
+    expectNear(pose.position_city_m, {10.0, -20.5, 30.0}, 0.0);
+    EXPECT_NEAR(pose.yaw_rad, kPi / 2.0, 1e-15);
+    EXPECT_NEAR(pose.pitch_rad, -15.0 * kDeg, 1e-15);
 
-    const std::optional<CameraPose> spaced = parseCameraPose(" 1 , 2,3e2 ,270, 89", error);
-    ASSERT_TRUE(spaced) << error;
-    expectNear(spaced->position_city_m, {1.0, 2.0, 300.0}, 0.0);
-    EXPECT_NEAR(spaced->yaw_rad, -kPi / 2.0, 1e-12);  // 270 = -90 degrees
-    EXPECT_NEAR(spaced->pitch_rad, kMaxPitch_rad, 1e-15);
+    const CameraPose spaced = parseCameraPose(" 1 , 2,3e2 ,270, 89");
+    expectNear(spaced.position_city_m, {1.0, 2.0, 300.0}, 0.0);
+    EXPECT_NEAR(spaced.yaw_rad, -kPi / 2.0, 1e-12);  // 270 = -90 degrees
+    EXPECT_NEAR(spaced.pitch_rad, kMaxPitch_rad, 1e-15);
 }
 
 TEST(ParseCameraPose, RejectsBadInputNamingTheValue) {
@@ -391,22 +391,19 @@ TEST(ParseCameraPose, RejectsBadInputNamingTheValue) {
         {"1,2,3,4,95", "pitch 95"},
     };
     for (const Case& c : cases) {
-        std::string error;
-        EXPECT_FALSE(parseCameraPose(c.text, error)) << c.text;
+        SCOPED_TRACE(c.text);
+        const std::string error = thrownMessage([&] { parseCameraPose(c.text); });
         EXPECT_NE(error.find(c.expected), std::string::npos) << c.text << " -> " << error;
         EXPECT_EQ(error.find('\n'), std::string::npos);
     }
 }
 
 TEST(NavigationMode, ParsesAndPrintsNames) {
-    std::string error;
     for (const NavigationMode mode : {NavigationMode::Fly, NavigationMode::Walk, NavigationMode::Giant}) {
-        const std::optional<NavigationMode> parsed = parseNavigationMode(toString(mode), error);
-        ASSERT_TRUE(parsed) << error;
-        EXPECT_EQ(*parsed, mode);
+        EXPECT_EQ(parseNavigationMode(toString(mode)), mode);
     }
     EXPECT_EQ(toString(NavigationMode::Giant), "giant");
-    EXPECT_FALSE(parseNavigationMode("swim", error));
+    const std::string error = thrownMessage([] { parseNavigationMode("swim"); });
     EXPECT_NE(error.find("'swim'"), std::string::npos) << error;
     EXPECT_NE(error.find("fly walk giant"), std::string::npos) << error;
 }

@@ -7,9 +7,12 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
+#include "ThrownError.h"
+
 namespace {
 
 using namespace cw::render;
+using cw::test::thrownMessage;
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kIpd_m = 0.064;
@@ -213,11 +216,7 @@ TEST(StereoViews, ViewportsPerMode) {
 TEST(StereoViews, ModeNamesRoundTrip) {
     for (const StereoMode mode : {StereoMode::Mono, StereoMode::SideBySide, StereoMode::TopBottom,
                                   StereoMode::Anaglyph, StereoMode::QuadBuffer}) {
-        std::string error;
-        const auto parsed = parseStereoMode(toString(mode), error);
-        ASSERT_TRUE(parsed.has_value()) << error;
-        EXPECT_EQ(*parsed, mode);
-        EXPECT_TRUE(error.empty());
+        EXPECT_EQ(parseStereoMode(toString(mode)), mode);
     }
     EXPECT_EQ(toString(StereoMode::SideBySide), "side-by-side");
     EXPECT_EQ(toString(StereoMode::QuadBuffer), "quad-buffer");
@@ -225,11 +224,11 @@ TEST(StereoViews, ModeNamesRoundTrip) {
 }
 
 TEST(StereoViews, UnknownModeIsAnErrorNamingIt) {
-    std::string error;
-    EXPECT_FALSE(parseStereoMode("interlaced", error).has_value());
+    const std::string error = thrownMessage([] { parseStereoMode("interlaced"); });
     EXPECT_NE(error.find("'interlaced'"), std::string::npos) << error;
     EXPECT_NE(error.find("side-by-side"), std::string::npos) << error;
-    EXPECT_FALSE(parseStereoMode("Mono", error).has_value());  // names are exact
+    const std::string exact = thrownMessage([] { parseStereoMode("Mono"); });  // names are exact
+    EXPECT_NE(exact.find("'Mono'"), std::string::npos) << exact;
 }
 
 TEST(StereoViews, DegenerateScreenErrorNamesTheScreen) {

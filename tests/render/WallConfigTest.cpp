@@ -3,12 +3,14 @@
 #include <glm/gtc/quaternion.hpp>
 #include <gtest/gtest.h>
 
+#include "ThrownError.h"
+
 namespace cw::render {
 namespace {
 
-std::optional<WallConfig> parse(const std::string& text, std::string& error) {
-    return parseWallConfig(text, "wall.json", error);
-}
+using cw::test::thrownMessage;
+
+WallConfig parse(const std::string& text) { return parseWallConfig(text, "wall.json"); }
 
 constexpr const char* kOneScreen = R"({
   "screens": [{"name": "wall", "pa": [-1.5, 0.5, 0], "pb": [1.5, 0.5, 0], "pc": [-1.5, 2.2, 0]}],
@@ -17,31 +19,26 @@ constexpr const char* kOneScreen = R"({
 
 TEST(WallConfig, ExamplesLoad) {
     for (const char* name : {"desktop.json", "powerwall.json", "cave.json"}) {
-        std::string error;
-        const auto wall = loadWallConfig(std::filesystem::path(CW_SOURCE_DIR) / "app" / "walls" / name, error);
-        EXPECT_TRUE(wall) << name << ": " << error;
+        EXPECT_NO_THROW(loadWallConfig(std::filesystem::path(CW_SOURCE_DIR) / "app" / "walls" / name)) << name;
     }
-    std::string error;
-    const auto cave = loadWallConfig(std::filesystem::path(CW_SOURCE_DIR) / "app/walls/cave.json", error);
-    ASSERT_TRUE(cave) << error;
-    ASSERT_EQ(cave->screens.size(), 3u);
-    EXPECT_EQ(cave->screens[1].screen.name, "front");
-    EXPECT_EQ(cave->screens[2].viewport, (WindowRect{2560, 0, 1280, 1024}));
-    EXPECT_EQ(cave->trackers.size(), 2u);
-    EXPECT_EQ(cave->headTarget, "body0");
-    EXPECT_EQ(cave->handTarget, "spacemouse");
-    EXPECT_EQ(cave->stereo, StereoMode::SideBySide);
+    const WallConfig cave = loadWallConfig(std::filesystem::path(CW_SOURCE_DIR) / "app/walls/cave.json");
+    ASSERT_EQ(cave.screens.size(), 3u);
+    EXPECT_EQ(cave.screens[1].screen.name, "front");
+    EXPECT_EQ(cave.screens[2].viewport, (WindowRect{2560, 0, 1280, 1024}));
+    EXPECT_EQ(cave.trackers.size(), 2u);
+    EXPECT_EQ(cave.headTarget, "body0");
+    EXPECT_EQ(cave.handTarget, "spacemouse");
+    EXPECT_EQ(cave.stereo, StereoMode::SideBySide);
 }
 
 TEST(WallConfig, DefaultsFillTheWindowAndSitInFrontOfTheScreen) {
-    std::string error;
-    auto wall = parse(R"({"screens": [{"name": "m", "pa": [-0.3, 1, 0], "pb": [0.3, 1, 0], "pc": [-0.3, 1.4, 0]}]})", error);
-    ASSERT_TRUE(wall) << error;
-    EXPECT_EQ(wall->name, "wall");
-    EXPECT_EQ(wall->screens[0].viewport, (WindowRect{0, 0, 1280, 720}));
-    EXPECT_NEAR(glm::distance(wall->defaultHead.position_wall_m, glm::dvec3(0.0, 1.2, kDesktopViewDistance_m)), 0.0, 1e-12);
-    EXPECT_DOUBLE_EQ(wall->eyeSeparation_m, kDefaultIpd_m);
-    EXPECT_TRUE(wall->trackers.empty());
+    const WallConfig wall =
+        parse(R"({"screens": [{"name": "m", "pa": [-0.3, 1, 0], "pb": [0.3, 1, 0], "pc": [-0.3, 1.4, 0]}]})");
+    EXPECT_EQ(wall.name, "wall");
+    EXPECT_EQ(wall.screens[0].viewport, (WindowRect{0, 0, 1280, 720}));
+    EXPECT_NEAR(glm::distance(wall.defaultHead.position_wall_m, glm::dvec3(0.0, 1.2, kDesktopViewDistance_m)), 0.0, 1e-12);
+    EXPECT_DOUBLE_EQ(wall.eyeSeparation_m, kDefaultIpd_m);
+    EXPECT_TRUE(wall.trackers.empty());
 }
 
 TEST(WallConfig, ViewportsBecomeGlViewports) {
@@ -50,23 +47,21 @@ TEST(WallConfig, ViewportsBecomeGlViewports) {
 }
 
 TEST(WallConfig, ReadsTrackersTargetsAndFiltering) {
-    std::string error;
-    auto wall = parse(R"({
+    const WallConfig wall = parse(R"({
       "screens": [{"name": "wall", "pa": [-1.5, 0.5, 0], "pb": [1.5, 0.5, 0], "pc": [-1.5, 2.2, 0]}],
       "default_head": {"position_m": [0, 1.7, 2], "orientation_wxyz": [1, 0, 0, 0]},
       "trackers": [{"spec": "dtrack:udp://:5000", "rotation_wxyz": [0.70710678, -0.70710678, 0, 0], "translation_m": [0, 0, 1]}],
       "head_target": "body0", "hand_target": "flystick0",
       "filtering": {"filter": false, "predict_ms": 12.5, "timeout_s": 0.5}
-    })", error);
-    ASSERT_TRUE(wall) << error;
-    ASSERT_EQ(wall->trackers.size(), 1u);
-    EXPECT_EQ(wall->trackers[0].spec, "dtrack:udp://:5000");
-    EXPECT_NEAR(glm::length(wall->trackers[0].rotation), 1.0, 1e-15) << "normalised";
-    EXPECT_EQ(wall->trackers[0].translation_m, glm::dvec3(0.0, 0.0, 1.0));
-    EXPECT_EQ(wall->headTarget, "body0");
-    EXPECT_FALSE(wall->filtering.filter);
-    EXPECT_DOUBLE_EQ(wall->filtering.predict_ms, 12.5);
-    EXPECT_DOUBLE_EQ(wall->filtering.timeout_s, 0.5);
+    })");
+    ASSERT_EQ(wall.trackers.size(), 1u);
+    EXPECT_EQ(wall.trackers[0].spec, "dtrack:udp://:5000");
+    EXPECT_NEAR(glm::length(wall.trackers[0].rotation), 1.0, 1e-15) << "normalised";
+    EXPECT_EQ(wall.trackers[0].translation_m, glm::dvec3(0.0, 0.0, 1.0));
+    EXPECT_EQ(wall.headTarget, "body0");
+    EXPECT_FALSE(wall.filtering.filter);
+    EXPECT_DOUBLE_EQ(wall.filtering.predict_ms, 12.5);
+    EXPECT_DOUBLE_EQ(wall.filtering.timeout_s, 0.5);
 }
 
 struct BadWall {
@@ -77,8 +72,7 @@ struct BadWall {
 class WallConfigErrors : public ::testing::TestWithParam<BadWall> {};
 
 TEST_P(WallConfigErrors, NameTheKey) {
-    std::string error;
-    EXPECT_FALSE(parse(GetParam().json, error));
+    const std::string error = thrownMessage([] { parse(GetParam().json); });
     EXPECT_NE(error.find(GetParam().message), std::string::npos) << error;
     EXPECT_EQ(error.find('\n'), std::string::npos) << "one line: " << error;
     EXPECT_EQ(error.rfind("wall.json: ", 0), 0u) << error;
@@ -173,14 +167,12 @@ void expectSameWall(const WallConfig& a, const WallConfig& b) {
 TEST(WallConfigWriter, EveryExampleWallRoundTripsExactly) {
     for (const char* name : {"desktop.json", "powerwall.json", "cave.json"}) {
         SCOPED_TRACE(name);
-        std::string error;
-        const auto wall = loadWallConfig(std::filesystem::path(CW_SOURCE_DIR) / "app" / "walls" / name, error);
-        ASSERT_TRUE(wall) << error;
-        const std::string text = formatWallConfig(*wall);
-        const auto again = parseWallConfig(text, "formatted", error);
-        ASSERT_TRUE(again) << error << "\n" << text;
-        expectSameWall(*wall, *again);
-        EXPECT_EQ(formatWallConfig(*again), text) << "formatting is stable";
+        const WallConfig wall = loadWallConfig(std::filesystem::path(CW_SOURCE_DIR) / "app" / "walls" / name);
+        const std::string text = formatWallConfig(wall);
+        SCOPED_TRACE(text);
+        const WallConfig again = parseWallConfig(text, "formatted");
+        expectSameWall(wall, again);
+        EXPECT_EQ(formatWallConfig(again), text) << "formatting is stable";
     }
 }
 
@@ -199,10 +191,7 @@ TEST(WallConfigWriter, AWallBuiltInCodeRoundTripsWithItsAwkwardNumbers) {
     wall.filtering.filter = false;
     wall.filtering.predict_ms = 0.0;
     wall.filtering.recover_s = 1.0 / 3.0;
-    std::string error;
-    const auto again = parseWallConfig(formatWallConfig(wall), "formatted", error);
-    ASSERT_TRUE(again) << error;
-    expectSameWall(wall, *again);
+    expectSameWall(wall, parseWallConfig(formatWallConfig(wall), "formatted"));
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "GlTestContext.h"
+#include "ThrownError.h"
 
 TEST(GlContext, IsOpenGl45Core) {
     CW_REQUIRE_GL();
@@ -21,16 +22,15 @@ TEST(ImageFile, WritesAtomicallyAndReadsBack) {
     image.height = 2;
     image.channels = 3;
     for (int i = 0; i < 18; ++i) image.pixels.push_back(static_cast<std::uint8_t>(i * 14));
-    std::string error;
-    ASSERT_TRUE(cw::render::writeImage(dir / "a.png", image, error)) << error;
-    const auto back = cw::render::readImage(dir / "a.png", error);
-    ASSERT_TRUE(back) << error;
-    EXPECT_EQ(back->pixels, image.pixels);
+    cw::render::writeImage(dir / "a.png", image);
+    EXPECT_EQ(cw::render::readImage(dir / "a.png").pixels, image.pixels);
     EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()), 1)
         << "no temporary file left behind";
-    EXPECT_FALSE(cw::render::writeImage(dir / "missing-dir" / "b.png", image, error));
+    const std::string error =
+        cw::test::thrownMessage([&] { cw::render::writeImage(dir / "missing-dir" / "b.png", image); });
     EXPECT_NE(error.find("b.png"), std::string::npos) << error;
-    EXPECT_FALSE(cw::render::readImage(dir / "none.png", error));
+    const std::string unreadable = cw::test::thrownMessage([&] { cw::render::readImage(dir / "none.png"); });
+    EXPECT_NE(unreadable.find("none.png"), std::string::npos) << unreadable;
 }
 
 TEST(ImageFile, ComparesAndCountsPixelsAboveTheThreshold) {

@@ -58,17 +58,14 @@ TEST(LandmarkDepiction, DepictedHeightFollowsScaleOverDistanceAlongACameraPath) 
     RendererSettings settings;
     settings.width_px = kWidth_px;
     settings.height_px = kHeight_px;
-    std::string error;
-    settings.effects = *parseEffects("none", error);
-    auto renderer = Renderer::create(scene, settings, error);
-    ASSERT_TRUE(renderer) << error;
+    settings.effects = parseEffects("none");
+    auto renderer = Renderer::create(scene, settings);
 
     // Walking backwards from 60 m (below d_start) to 450 m (beyond d_end), looking level at the tower.
     std::vector<CameraKey> keys(2);
     keys[0] = {0.0, {{0.0, -60.0, kEyeHeight_m}, 0.0, 0.0}};
     keys[1] = {1.0, {{0.0, -450.0, kEyeHeight_m}, 0.0, 0.0}};
-    const auto path = CameraPath::create(keys, error);
-    ASSERT_TRUE(path) << error;
+    const CameraPath path = CameraPath::create(keys);
 
     const Screen screen = desktopScreen(kWidth_px, kHeight_px);
     // The desktop screen is 0.6 m wide at 0.7 m: the focal length in pixels.
@@ -77,7 +74,7 @@ TEST(LandmarkDepiction, DepictedHeightFollowsScaleOverDistanceAlongACameraPath) 
     Navigator navigator;
     int checked = 0;
     for (int frame = 0; frame <= 12; ++frame) {
-        const CameraPose pose = path->at(frame / 12.0);
+        const CameraPose pose = path.at(frame / 12.0);
         navigator.setPose(pose);
         const double distance_m = std::hypot(pose.position_city_m.y, pose.position_city_m.z);
         layout.settle(pose.position_city_m);

@@ -178,21 +178,19 @@ struct AoStats {
 
 TEST(SsaoPass, DarkensTheCornerOfWallAndFloorButNotOpenSurfacesOrTheSky) {
     CW_REQUIRE_GL();
-    std::string error;
-    auto ssao = passes::SsaoPass::create(error);
-    ASSERT_TRUE(ssao) << error;
+    auto ssao = passes::SsaoPass::create();
     const GBuffer g = rayCast(offAxis(), lookingDown(), kWidth_px, kHeight_px, floorAndWall());
     const GBufferTextures textures = upload(g);
-    ssao->resize(kWidth_px, kHeight_px);
-    ASSERT_EQ(ssao->aoWidth_px(), kWidth_px / 2);
-    ASSERT_EQ(ssao->aoHeight_px(), kHeight_px / 2);
-    const GLuint aoTexture = ssao->run(textures.depth.id(), textures.normal.id(), g.projection, kRadius_m);
+    ssao.resize(kWidth_px, kHeight_px);
+    ASSERT_EQ(ssao.aoWidth_px(), kWidth_px / 2);
+    ASSERT_EQ(ssao.aoHeight_px(), kHeight_px / 2);
+    const GLuint aoTexture = ssao.run(textures.depth.id(), textures.normal.id(), g.projection, kRadius_m);
     ASSERT_NE(aoTexture, 0u);
     GLint format = 0;
     glGetTextureLevelParameteriv(aoTexture, 0, GL_TEXTURE_INTERNAL_FORMAT, &format);
     EXPECT_EQ(format, GL_R8);
-    const int w = ssao->aoWidth_px();
-    const int h = ssao->aoHeight_px();
+    const int w = ssao.aoWidth_px();
+    const int h = ssao.aoHeight_px();
     const std::vector<float> ao = readRed(aoTexture, w, h);
 
     // Classify each half-resolution pixel by what its full-resolution texel (2x, 2y) hit.
@@ -228,7 +226,7 @@ TEST(SsaoPass, DarkensTheCornerOfWallAndFloorButNotOpenSurfacesOrTheSky) {
     glTextureParameteri(textures.depth.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     glTextureParameteri(textures.depth.id(), GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
     glTextureParameteri(textures.normal.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    const std::vector<float> again = readRed(ssao->run(textures.depth.id(), textures.normal.id(), g.projection, kRadius_m), w, h);
+    const std::vector<float> again = readRed(ssao.run(textures.depth.id(), textures.normal.id(), g.projection, kRadius_m), w, h);
     EXPECT_EQ(again, ao);
     for (GLuint unit : {0u, 1u}) {
         GLint sampler = -1;
@@ -240,9 +238,7 @@ TEST(SsaoPass, DarkensTheCornerOfWallAndFloorButNotOpenSurfacesOrTheSky) {
 
 TEST(SsaoPass, LeavesNoHaloBehindAForegroundSilhouette) {
     CW_REQUIRE_GL();
-    std::string error;
-    auto ssao = passes::SsaoPass::create(error);
-    ASSERT_TRUE(ssao) << error;
+    auto ssao = passes::SsaoPass::create();
     // A 1 m panel 3 m ahead in front of a facade 30 m ahead: facade pixels beside the panel's
     // silhouette sample the panel, 27 m closer, which the radius must ignore.
     Frustum symmetric;
@@ -257,10 +253,10 @@ TEST(SsaoPass, LeavesNoHaloBehindAForegroundSilhouette) {
     };
     const GBuffer g = rayCast(symmetric, glm::mat4(1.0f), kWidth_px, kHeight_px, scene);
     const GBufferTextures textures = upload(g);
-    ssao->resize(kWidth_px, kHeight_px);
-    const GLuint aoTexture = ssao->run(textures.depth.id(), textures.normal.id(), g.projection, 2.0f);
-    const int w = ssao->aoWidth_px();
-    const int h = ssao->aoHeight_px();
+    ssao.resize(kWidth_px, kHeight_px);
+    const GLuint aoTexture = ssao.run(textures.depth.id(), textures.normal.id(), g.projection, 2.0f);
+    const int w = ssao.aoWidth_px();
+    const int h = ssao.aoHeight_px();
     const std::vector<float> ao = readRed(aoTexture, w, h);
     AoStats facade, panel;
     for (int y = 0; y < h; ++y)
@@ -274,13 +270,11 @@ TEST(SsaoPass, LeavesNoHaloBehindAForegroundSilhouette) {
 
 TEST(SsaoPass, ResizeFollowsTheEyeImageRoundingUp) {
     CW_REQUIRE_GL();
-    std::string error;
-    auto ssao = passes::SsaoPass::create(error);
-    ASSERT_TRUE(ssao) << error;
-    ssao->resize(31, 17);
-    EXPECT_EQ(ssao->aoWidth_px(), 16);
-    EXPECT_EQ(ssao->aoHeight_px(), 9);
-    passes::SsaoPass moved = std::move(*ssao);
+    auto ssao = passes::SsaoPass::create();
+    ssao.resize(31, 17);
+    EXPECT_EQ(ssao.aoWidth_px(), 16);
+    EXPECT_EQ(ssao.aoHeight_px(), 9);
+    passes::SsaoPass moved = std::move(ssao);
     EXPECT_EQ(moved.aoWidth_px(), 16);
     EXPECT_EQ(glGetError(), static_cast<GLenum>(GL_NO_ERROR));
 }
@@ -334,9 +328,7 @@ float whiteCoverage(int x, int y) {
 
 TEST(FxaaPass, SmoothsAHardEdgeAndLeavesFlatRegionsExact) {
     CW_REQUIRE_GL();
-    std::string error;
-    auto fxaa = passes::FxaaPass::create(error);
-    ASSERT_TRUE(fxaa) << error;
+    auto fxaa = passes::FxaaPass::create();
     std::vector<std::uint8_t> input;
     for (int y = 0; y < kFxaaSize_px; ++y)
         for (int x = 0; x < kFxaaSize_px; ++x)
@@ -350,13 +342,13 @@ TEST(FxaaPass, SmoothsAHardEdgeAndLeavesFlatRegionsExact) {
     const Target single = makeTarget(kFxaaSize_px, kFxaaSize_px);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, single.framebuffer.id());
     glViewport(0, 0, kFxaaSize_px, kFxaaSize_px);
-    fxaa->run(ldr.id(), kFxaaSize_px, kFxaaSize_px);
+    fxaa.run(ldr.id(), kFxaaSize_px, kFxaaSize_px);
     const Target sideBySide = makeTarget(2 * kFxaaSize_px, kFxaaSize_px);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, sideBySide.framebuffer.id());
     glClearColor(0.5f, 0.5f, 0.5f, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
     glViewport(kFxaaSize_px, 0, kFxaaSize_px, kFxaaSize_px);
-    fxaa->run(ldr.id(), kFxaaSize_px, kFxaaSize_px);
+    fxaa.run(ldr.id(), kFxaaSize_px, kFxaaSize_px);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
     GLint sampler = -1;
     glGetIntegeri_v(GL_SAMPLER_BINDING, 0, &sampler);
@@ -452,20 +444,18 @@ Box drawLegend(passes::LegendOverlay& legend, const Target& t, int x, int y, int
 
 TEST(LegendOverlay, DrawsAPanelInTheLowerLeftThatGrowsWithTheText) {
     CW_REQUIRE_GL();
-    std::string error;
-    auto legend = passes::LegendOverlay::create(error);
-    ASSERT_TRUE(legend) << error;
+    auto legend = passes::LegendOverlay::create();
     const Target target = makeTarget(640, 360);
 
-    const Box empty = drawLegend(*legend, target, 0, 0, 640, 360);
+    const Box empty = drawLegend(legend, target, 0, 0, 640, 360);
     EXPECT_EQ(empty.changed, 0) << "no text, no panel";
 
-    legend->setText("Landmarks x1.6");
+    legend.setText("Landmarks x1.6");
     std::vector<std::uint8_t> first;
-    const Box shortText = drawLegend(*legend, target, 0, 0, 640, 360, &first);
+    const Box shortText = drawLegend(legend, target, 0, 0, 640, 360, &first);
     ASSERT_GT(shortText.changed, 500);
-    EXPECT_EQ(legend->panelWidth_px(), shortText.width());
-    EXPECT_EQ(legend->panelHeight_px(), shortText.height());
+    EXPECT_EQ(legend.panelWidth_px(), shortText.width());
+    EXPECT_EQ(legend.panelHeight_px(), shortText.height());
     EXPECT_GE(shortText.minX, 4);
     EXPECT_GE(shortText.minY, 4);
     EXPECT_LT(shortText.maxX, 640 / 2);
@@ -473,11 +463,11 @@ TEST(LegendOverlay, DrawsAPanelInTheLowerLeftThatGrowsWithTheText) {
     EXPECT_GT(shortText.brightest, 220) << "light text on the dark panel";
 
     std::vector<std::uint8_t> again;
-    drawLegend(*legend, target, 0, 0, 640, 360, &again);
+    drawLegend(legend, target, 0, 0, 640, 360, &again);
     EXPECT_EQ(again, first) << "deterministic";
 
-    legend->setText("Landmarks enlarged with distance (up to 1.6\u00d7)");
-    const Box longText = drawLegend(*legend, target, 0, 0, 640, 360);
+    legend.setText("Landmarks enlarged with distance (up to 1.6\u00d7)");
+    const Box longText = drawLegend(legend, target, 0, 0, 640, 360);
     EXPECT_GT(longText.width(), shortText.width() + 100);
     EXPECT_EQ(longText.minX, shortText.minX);
     EXPECT_EQ(longText.minY, shortText.minY);
@@ -485,12 +475,12 @@ TEST(LegendOverlay, DrawsAPanelInTheLowerLeftThatGrowsWithTheText) {
 
     // The right eye of a side-by-side target, twice as tall: its own corner, larger, clipped to it.
     const Target tall = makeTarget(1280, 720);
-    const Box rightEye = drawLegend(*legend, tall, 640, 0, 640, 720);
+    const Box rightEye = drawLegend(legend, tall, 640, 0, 640, 720);
     EXPECT_GE(rightEye.minX, 640 + 4);
     EXPECT_GT(rightEye.height(), longText.height() * 3 / 2);
     EXPECT_LT(rightEye.maxY, 720 / 6);
-    legend->setText(std::string(400, 'W'));
-    const Box clipped = drawLegend(*legend, tall, 0, 0, 640, 720);
+    legend.setText(std::string(400, 'W'));
+    const Box clipped = drawLegend(legend, tall, 0, 0, 640, 720);
     EXPECT_EQ(clipped.maxX, 639) << "a panel wider than the viewport stops at its edge";
 
     GLboolean blend = GL_TRUE;

@@ -22,6 +22,7 @@
 
 #include "GlTestContext.h"
 #include "TestScenes.h"
+#include "ThrownError.h"
 
 namespace {
 
@@ -53,12 +54,7 @@ bool isGold(const Rgb& c) { return c.r > c.g && c.g > c.b && 3 * c.g > 2 * c.r &
 bool isBrick(const Rgb& c) { return 5 * c.r > 8 * c.g && 5 * c.r > 8 * c.b && c.r > 60; }
 bool isSky(const Rgb& c) { return c.b > c.r + 15 && c.b > 150; }
 
-Effects effects(const char* text) {
-    std::string error;
-    const auto parsed = parseEffects(text, error);
-    EXPECT_TRUE(parsed) << error;
-    return parsed.value_or(Effects{});
-}
+Effects effects(const char* text) { return parseEffects(text); }
 
 /// City to wall for an eye at eye_city looking north, level: city x -> wall x, city z -> wall y,
 /// city y -> wall -z, with eye_city at the desktop head.
@@ -102,18 +98,14 @@ std::unique_ptr<Renderer> makeRenderer(const scene::SceneFile& scene, StereoMode
     settings.height_px = height_px;
     settings.effects = fx;
     settings.shadowMapSize_px = 512;
-    std::string error;
-    auto renderer = Renderer::create(scene, settings, error);
-    EXPECT_TRUE(renderer) << error;
-    return renderer;
+    return Renderer::create(scene, settings);
 }
 
 /// With CW_RENDERER_TEST_DUMP set, writes `image` as <that directory>/<name>.png for a human to look at.
 void dump(const char* name, const Image& image) {
     const char* directory = std::getenv("CW_RENDERER_TEST_DUMP");
     if (!directory || !*directory) return;
-    std::string error;
-    EXPECT_TRUE(writeImage(std::filesystem::path(directory) / (std::string(name) + ".png"), image, error)) << error;
+    writeImage(std::filesystem::path(directory) / (std::string(name) + ".png"), image);
 }
 
 void expectNoGlError() {
@@ -525,12 +517,12 @@ TEST(Renderer, RejectsBadSettingsWithOneLine) {
     const scene::SceneFile scene = cw::test::sceneFileOf(streetScene());
     RendererSettings settings;
     settings.width_px = 0;
-    std::string error;
-    EXPECT_FALSE(Renderer::create(scene, settings, error));
+    std::string error = cw::test::thrownMessage([&] { Renderer::create(scene, settings); });
     EXPECT_NE(error.find("0x720"), std::string::npos) << error;
     settings.width_px = 64;
     settings.shadowMapSize_px = 7;
-    EXPECT_FALSE(Renderer::create(scene, settings, error));
+    error = cw::test::thrownMessage([&] { Renderer::create(scene, settings); });
+    EXPECT_NE(error.find("shadow map size 7"), std::string::npos) << error;
     EXPECT_EQ(error.find('\n'), std::string::npos);
 }
 

@@ -32,10 +32,8 @@ TEST(RendererSurfaces, ScreensOfDifferentSizesEachKeepTheirOwnOutput) {
     settings.stereo = StereoMode::SideBySide;
     settings.width_px = 160;
     settings.height_px = 90;
-    std::string error;
-    settings.effects = *parseEffects("none", error);
-    auto renderer = Renderer::create(scene, settings, error);
-    ASSERT_TRUE(renderer) << error;
+    settings.effects = parseEffects("none");
+    auto renderer = Renderer::create(scene, settings);
 
     const auto draw = [&](int w, int h) {
         renderer->resize(w, h);

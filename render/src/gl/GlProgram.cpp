@@ -3,6 +3,7 @@
 #include <array>
 #include <vector>
 
+#include <cw/core/Error.h>
 #include <cw/shaders/ShaderLibrary.h>
 
 namespace cw::render::gl {
@@ -35,19 +36,29 @@ std::string programName(std::span<const std::string_view> stageFiles) {
     return name;
 }
 
+// A driver's log is several lines; a cw::Error message is one, so its lines are joined by "; ".
+std::string joinedLines(std::string_view log) {
+    std::string joined;
+    while (!log.empty()) {
+        const std::size_t end = log.find('\n');
+        std::string_view line = log.substr(0, end);
+        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+        if (!line.empty()) joined.append(joined.empty() ? "" : "; ").append(line);
+        if (end == std::string_view::npos) break;
+        log.remove_prefix(end + 1);
+    }
+    return joined;
+}
+
 }  // namespace
 
-std::optional<Program> buildProgram(std::span<const std::string_view> stageFiles, std::span<const std::string> defines,
-                                    std::string& error) {
+Program buildProgram(std::span<const std::string_view> stageFiles, std::span<const std::string> defines) {
     Program program(glCreateProgram());
     std::vector<Shader> stages;
     for (const std::string_view file : stageFiles) {
         std::string expandError;
         const auto expanded = shaders::expandShader(file, defines, expandError);
-        if (!expanded) {
-            error = "shader program " + programName(stageFiles) + ": " + expandError;
-            return std::nullopt;
-        }
+        if (!expanded) throw Error("shader program " + programName(stageFiles), expandError);
         Shader& shader = stages.emplace_back(glCreateShader(glStage(*shaders::stageOf(file))));
         const char* source = expanded->source.c_str();
         glShaderSource(shader.id(), 1, &source, nullptr);
@@ -55,9 +66,8 @@ std::optional<Program> buildProgram(std::span<const std::string_view> stageFiles
         GLint compiled = GL_FALSE;
         glGetShaderiv(shader.id(), GL_COMPILE_STATUS, &compiled);
         if (compiled != GL_TRUE) {
-            error = std::string(file) + ": shader compile failed\n" +
-                    shaders::annotateShaderLog(infoLog(shader.id(), false), *expanded);
-            return std::nullopt;
+            throw Error(file, "shader compile failed: " +
+                                  joinedLines(shaders::annotateShaderLog(infoLog(shader.id(), false), *expanded)));
         }
         glAttachShader(program.id(), shader.id());
     }
@@ -66,16 +76,15 @@ std::optional<Program> buildProgram(std::span<const std::string_view> stageFiles
     GLint linked = GL_FALSE;
     glGetProgramiv(program.id(), GL_LINK_STATUS, &linked);
     if (linked != GL_TRUE) {
-        error = "shader program " + programName(stageFiles) + ": link failed\n" + infoLog(program.id(), true);
-        return std::nullopt;
+        throw Error("shader program " + programName(stageFiles),
+                    "link failed: " + joinedLines(infoLog(program.id(), true)));
     }
     return program;
 }
 
-std::optional<Program> buildProgram(std::string_view vertexFile, std::string_view fragmentFile,
-                                    std::span<const std::string> defines, std::string& error) {
+Program buildProgram(std::string_view vertexFile, std::string_view fragmentFile, std::span<const std::string> defines) {
     const std::array<std::string_view, 2> files{vertexFile, fragmentFile};
-    return buildProgram(files, defines, error);
+    return buildProgram(files, defines);
 }
 
 }  // namespace cw::render::gl

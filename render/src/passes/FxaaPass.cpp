@@ -27,13 +27,12 @@ FxaaPass::FxaaPass(gl::Program program, gl::VertexArray emptyVao, gl::Sampler ne
       m_nearestSampler(std::move(nearest)),
       m_bilinearSampler(std::move(bilinear)) {}
 
-std::optional<FxaaPass> FxaaPass::create(std::string& error) {
-    auto program = gl::buildProgram("fullscreen.vert.glsl", "fxaa.frag.glsl", {}, error);
-    if (!program) return std::nullopt;
-    glObjectLabel(GL_PROGRAM, program->id(), -1, "FxaaPass");
+FxaaPass FxaaPass::create() {
+    gl::Program program = gl::buildProgram("fullscreen.vert.glsl", "fxaa.frag.glsl", {});
+    glObjectLabel(GL_PROGRAM, program.id(), -1, "FxaaPass");
     // The 3x3 neighbourhood goes through the nearest sampler (exact, and cheap on llvmpipe); the
     // taps along the edge need bilinear filtering between texels.
-    return FxaaPass(std::move(*program), gl::createVertexArray(), clampedSampler(GL_NEAREST), clampedSampler(GL_LINEAR));
+    return FxaaPass(std::move(program), gl::createVertexArray(), clampedSampler(GL_NEAREST), clampedSampler(GL_LINEAR));
 }
 
 void FxaaPass::run(GLuint ldrTexture, int width_px, int height_px) noexcept {

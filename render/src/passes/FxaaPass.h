@@ -4,7 +4,6 @@
 
 #include <epoxy/gl.h>
 
-#include <optional>
 #include <string>
 
 #include "gl/GlObjects.h"
@@ -18,14 +17,15 @@ namespace cw::render::passes {
 /// bilinear clamp-to-edge sampler), so it needs the context that created it to be current from
 /// create() until it is destroyed.
 ///
-///     auto fxaa = passes::FxaaPass::create(error);
+///     auto fxaa = passes::FxaaPass::create();
 ///     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
 ///     glViewport(eyeX_px, 0, eyeWidth_px, eyeHeight_px);
-///     fxaa->run(ldrTexture, eyeWidth_px, eyeHeight_px);
+///     fxaa.run(ldrTexture, eyeWidth_px, eyeHeight_px);
 class FxaaPass {
 public:
-    /// Compiles its program; std::nullopt with the log (file:line) in `error` on failure.
-    static std::optional<FxaaPass> create(std::string& error);
+    /// Compiles its program; throws cw::Error with the log (file:line) when it does not build
+    /// (gl::buildProgram()).
+    static FxaaPass create();
 
     /// Draws the anti-aliased `ldrTexture` (GL_TEXTURE_2D, GL_RGBA8 holding sRGB-encoded colour,
     /// not GL_SRGB8_ALPHA8, of width_px x height_px > 0) over the whole current viewport of the

@@ -113,11 +113,10 @@ void drawIcon(cairo_t* cr, double x, double top, double w, double h) {
 LegendOverlay::LegendOverlay(gl::Program program, gl::VertexArray emptyVao, PanelStyle style) noexcept
     : m_program(std::move(program)), m_emptyVao(std::move(emptyVao)), m_style(style) {}
 
-std::optional<LegendOverlay> LegendOverlay::create(std::string& error, PanelStyle style) {
-    auto program = gl::buildProgram("fullscreen.vert.glsl", "legend.frag.glsl", {}, error);
-    if (!program) return std::nullopt;
-    glObjectLabel(GL_PROGRAM, program->id(), -1, "LegendOverlay");
-    return LegendOverlay(std::move(*program), gl::createVertexArray(), style);
+LegendOverlay LegendOverlay::create(PanelStyle style) {
+    gl::Program program = gl::buildProgram("fullscreen.vert.glsl", "legend.frag.glsl", {});
+    glObjectLabel(GL_PROGRAM, program.id(), -1, "LegendOverlay");
+    return LegendOverlay(std::move(program), gl::createVertexArray(), style);
 }
 
 void LegendOverlay::setText(const std::string& text) {

@@ -5,7 +5,6 @@
 
 #include <epoxy/gl.h>
 
-#include <optional>
 #include <string>
 
 #include "gl/GlObjects.h"
@@ -20,10 +19,10 @@ namespace cw::render::passes {
 /// into the 8-bit output (no GL_FRAMEBUFFER_SRGB). Move-only; owns its GL objects, so it needs
 /// the context that created it to be current from create() until it is destroyed.
 ///
-///     auto legend = passes::LegendOverlay::create(error);
-///     legend->setText("Landmarks enlarged with distance (up to 1.6\u00d7)");
+///     auto legend = passes::LegendOverlay::create();
+///     legend.setText("Landmarks enlarged with distance (up to 1.6\u00d7)");
 ///     for (const Viewport& eye : eyes)  // after FXAA, into the same framebuffer
-///         legend->draw(eye.x_px, eye.y_px, eye.width_px, eye.height_px);
+///         legend.draw(eye.x_px, eye.y_px, eye.width_px, eye.height_px);
 class LegendOverlay {
 public:
     enum class PanelStyle {
@@ -31,8 +30,9 @@ public:
         StatusLine,      ///< text only, in the upper-left corner (tracking faults)
     };
 
-    /// Compiles its program; std::nullopt with the log (file:line) in `error` on failure.
-    static std::optional<LegendOverlay> create(std::string& error, PanelStyle style = PanelStyle::LandmarkLegend);
+    /// Compiles its program; throws cw::Error with the log (file:line) when it does not build
+    /// (gl::buildProgram()).
+    static LegendOverlay create(PanelStyle style = PanelStyle::LandmarkLegend);
 
     /// The line to show (UTF-8); empty shows nothing. The panel is rasterised again at the next
     /// draw() only when the text (or the viewport height, hence the text size) has changed, so

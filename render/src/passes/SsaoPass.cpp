@@ -49,18 +49,15 @@ SsaoPass::SsaoPass(gl::Program ssao, gl::Program blurX, gl::Program blurY, gl::V
       m_emptyVao(std::move(emptyVao)),
       m_nearestSampler(std::move(nearest)) {}
 
-std::optional<SsaoPass> SsaoPass::create(std::string& error) {
-    auto ssao = gl::buildProgram("fullscreen.vert.glsl", "ssao.frag.glsl", {}, error);
-    if (!ssao) return std::nullopt;
-    auto blurX = gl::buildProgram("fullscreen.vert.glsl", "ssao_blur.frag.glsl", {}, error);
-    if (!blurX) return std::nullopt;
+SsaoPass SsaoPass::create() {
+    gl::Program ssao = gl::buildProgram("fullscreen.vert.glsl", "ssao.frag.glsl", {});
+    gl::Program blurX = gl::buildProgram("fullscreen.vert.glsl", "ssao_blur.frag.glsl", {});
     const std::array<std::string, 1> vertical{"SSAO_BLUR_VERTICAL"};
-    auto blurY = gl::buildProgram("fullscreen.vert.glsl", "ssao_blur.frag.glsl", vertical, error);
-    if (!blurY) return std::nullopt;
-    glObjectLabel(GL_PROGRAM, ssao->id(), -1, "SsaoPass ssao");
-    glObjectLabel(GL_PROGRAM, blurX->id(), -1, "SsaoPass blur x");
-    glObjectLabel(GL_PROGRAM, blurY->id(), -1, "SsaoPass blur y");
-    glProgramUniform1i(ssao->id(), kSsaoSampleCount, kSampleCount);
+    gl::Program blurY = gl::buildProgram("fullscreen.vert.glsl", "ssao_blur.frag.glsl", vertical);
+    glObjectLabel(GL_PROGRAM, ssao.id(), -1, "SsaoPass ssao");
+    glObjectLabel(GL_PROGRAM, blurX.id(), -1, "SsaoPass blur x");
+    glObjectLabel(GL_PROGRAM, blurY.id(), -1, "SsaoPass blur y");
+    glProgramUniform1i(ssao.id(), kSsaoSampleCount, kSampleCount);
 
     gl::Sampler nearest = gl::createSampler();
     glSamplerParameteri(nearest.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
@@ -68,7 +65,7 @@ std::optional<SsaoPass> SsaoPass::create(std::string& error) {
     glSamplerParameteri(nearest.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     glSamplerParameteri(nearest.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
     glSamplerParameteri(nearest.id(), GL_TEXTURE_COMPARE_MODE, GL_NONE);
-    return SsaoPass(std::move(*ssao), std::move(*blurX), std::move(*blurY), gl::createVertexArray(), std::move(nearest));
+    return SsaoPass(std::move(ssao), std::move(blurX), std::move(blurY), gl::createVertexArray(), std::move(nearest));
 }
 
 void SsaoPass::resize(int eyeWidth_px, int eyeHeight_px) {

@@ -7,7 +7,6 @@
 
 #include <glm/mat4x4.hpp>
 
-#include <optional>
 #include <string>
 
 #include "gl/GlObjects.h"
@@ -23,17 +22,15 @@ namespace cw::render::passes {
 /// objects, so it needs the context that created it to be current from create() until it is
 /// destroyed.
 ///
-///     std::string error;
-///     auto ssao = passes::SsaoPass::create(error);        // once, context current
-///     if (!ssao) fail(error);
-///     ssao->resize(eyeWidth_px, eyeHeight_px);            // after every size change
-///     GLuint ao = ssao->run(gbufferDepth, gbufferNormal, eye.projection, 1.5f * worldScale);
+///     auto ssao = passes::SsaoPass::create();             // once, context current
+///     ssao.resize(eyeWidth_px, eyeHeight_px);             // after every size change
+///     GLuint ao = ssao.run(gbufferDepth, gbufferNormal, eye.projection, 1.5f * worldScale);
 ///     // rebind your framebuffer, viewport, program and VAO; sample `ao` in the lighting pass
 class SsaoPass {
 public:
-    /// Compiles its programs. std::nullopt with the compiler's log (file:line) in `error` when
-    /// a shader fails. Needs a current GL 4.5 context.
-    static std::optional<SsaoPass> create(std::string& error);
+    /// Compiles its programs; throws cw::Error with the compiler's log (file:line) when a shader
+    /// fails (gl::buildProgram()). Needs a current GL 4.5 context.
+    static SsaoPass create();
 
     /// Allocates the half-resolution targets for an eye image of eyeWidth_px x eyeHeight_px
     /// (both > 0): ceil(width / 2) x ceil(height / 2). Does nothing when the size is unchanged.

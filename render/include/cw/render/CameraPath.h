@@ -25,13 +25,10 @@
 /// constant velocity. Yaw is unwrapped key to key along the shorter way round (350 -> 10 degrees
 /// passes through 0, not 180). Before the first and after the last key the pose is clamped.
 ///
-///     std::string error;
-///     const std::optional<CameraPath> path = loadCameraPath("flight.json", error);
-///     if (!path) { log(error); return; }
-///     navigator.setPose(path->at(path->startTime_s() + elapsed_s));
+///     const CameraPath path = loadCameraPath("flight.json");  // throws cw::Error naming the file
+///     navigator.setPose(path.at(path.startTime_s() + elapsed_s));
 
 #include <filesystem>
-#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -53,10 +50,10 @@ struct CameraKey {
 /// value, safe to share between threads for reading.
 class CameraPath {
 public:
-    /// A path through `keys`: std::nullopt and a one-line message naming the key index and the
-    /// field in `error` when there are no keys, a value is not finite, a position is more than
-    /// 1e9 m out or t does not increase by at least 1 us. Pitches are clamped to kMaxPitch_rad.
-    static std::optional<CameraPath> create(std::vector<CameraKey> keys, std::string& error);
+    /// A path through `keys`; throws cw::Error with a one-line message naming the key index and the
+    /// field when there are no keys, a value is not finite, a position is more than 1e9 m out or t
+    /// does not increase by at least 1 us. Pitches are clamped to kMaxPitch_rad.
+    static CameraPath create(std::vector<CameraKey> keys);
 
     /// The interpolated pose at t_s (the path's clock, seconds), clamped to the first / last key
     /// outside [startTime_s(), endTime_s()]. yaw_rad in (-pi, pi], pitch_rad in [-kMaxPitch_rad,
@@ -82,14 +79,14 @@ private:
     std::vector<double> m_pitchTangent_radps;
 };
 
-/// Reads a camera path file (format in the file comment). std::nullopt and a one-line message in
-/// `error` that starts with the file name and names the key index and field where there is one
-/// (cannot open, not JSON, no "keys" array, missing or wrongly typed field, non-finite value, t not
+/// Reads a camera path file (format in the file comment). Throws cw::Error with a one-line message
+/// that starts with the file name and names the key index and field where there is one (cannot
+/// open, not JSON, no "keys" array, missing or wrongly typed field, non-finite value, t not
 /// increasing).
-std::optional<CameraPath> loadCameraPath(const std::filesystem::path& file, std::string& error);
+CameraPath loadCameraPath(const std::filesystem::path& file);
 
 /// The same, for the file's contents `text` already in memory; `sourceName` (a path or "<stdin>")
 /// starts every message.
-std::optional<CameraPath> parseCameraPath(std::string_view text, std::string_view sourceName, std::string& error);
+CameraPath parseCameraPath(std::string_view text, std::string_view sourceName);
 
 }  // namespace cw::render

@@ -4,9 +4,7 @@
 /// rendering (under Xvfb, Mesa's llvmpipe gives the same 4.5 core context), with the input of
 /// each frame collected for the app's navigation.
 ///
-///     std::string error;
-///     auto window = GlWindow::create({.width_px = 1280, .height_px = 720}, error);
-///     if (!window) fail(error);
+///     auto window = GlWindow::create({.width_px = 1280, .height_px = 720});  // throws cw::Error
 ///     while (!window->shouldClose()) {
 ///         window->pollEvents();
 ///         const InputState input = window->takeInput();
@@ -57,9 +55,9 @@ struct InputState {
 
 class GlWindow {
 public:
-    /// Opens the window and makes its context current on the calling thread; std::nullopt-like
-    /// nullptr and a one-line error (no display, no GL 4.5 core, a second window) on failure.
-    static std::unique_ptr<GlWindow> create(const WindowOptions& options, std::string& error);
+    /// Opens the window and makes its context current on the calling thread; never null: throws
+    /// cw::Error with a one-line message (no display, no GL 4.5 core, a second window) on failure.
+    static std::unique_ptr<GlWindow> create(const WindowOptions& options);
     ~GlWindow();
     GlWindow(const GlWindow&) = delete;
     GlWindow& operator=(const GlWindow&) = delete;

@@ -24,12 +24,13 @@ struct Image {
 };
 
 /// Writes `image` atomically (a temporary file in the same directory, then rename): a failed or
-/// interrupted write leaves no partial file. The format follows the extension. false and a
-/// one-line error naming the file on failure.
-bool writeImage(const std::filesystem::path& path, const Image& image, std::string& error);
+/// interrupted write leaves no partial file. The format follows the extension. Throws cw::Error
+/// naming the file when the image is empty or inconsistent, no writer takes the extension, or the
+/// write fails.
+void writeImage(const std::filesystem::path& path, const Image& image);
 
-/// Reads an image as 8-bit; std::nullopt and a one-line error naming the file on failure.
-std::optional<Image> readImage(const std::filesystem::path& path, std::string& error);
+/// Reads an image as 8-bit; throws cw::Error naming the file when it cannot be opened or decoded.
+Image readImage(const std::filesystem::path& path);
 
 struct ImageDifference {
     double meanAbsolute = 0.0;        ///< mean over all channels of |a - b|, in 0..255

@@ -26,7 +26,6 @@
 
 #include <functional>
 #include <numbers>
-#include <optional>
 #include <string>
 #include <string_view>
 
@@ -61,10 +60,10 @@ glm::dvec3 viewDirection_city(double yaw_rad, double pitch_rad) noexcept;
 
 /// Parses the `--camera` text "x,y,z,yaw,pitch": position in city metres, yaw and pitch in
 /// DEGREES (converted to radians; yaw wrapped to (-180, 180]). Spaces around values are allowed.
-/// std::nullopt and a one-line message in `error` naming the offending value (e.g. "yaw 'abc' is
-/// not a number") when there are not exactly five values, one is not a finite number, or |pitch|
-/// exceeds 89 degrees.
-std::optional<CameraPose> parseCameraPose(std::string_view text, std::string& error);
+/// Throws cw::Error with a one-line message naming the offending value (e.g. "camera pose '...': yaw
+/// 'abc' is not a finite number ...") when there are not exactly five values, one is not a finite
+/// number, or |pitch| exceeds 89 degrees.
+CameraPose parseCameraPose(std::string_view text);
 
 /// How input moves the user.
 enum class NavigationMode {
@@ -73,9 +72,8 @@ enum class NavigationMode {
     Giant,  ///< the user enlarged G times over a table-top city (T_wall_city scaled by 1 / G)
 };
 
-/// "fly", "walk", "giant"; std::nullopt and a message naming the value and the accepted ones in
-/// `error` otherwise.
-std::optional<NavigationMode> parseNavigationMode(std::string_view text, std::string& error);
+/// "fly", "walk", "giant"; throws cw::Error naming the value and the accepted ones otherwise.
+NavigationMode parseNavigationMode(std::string_view text);
 
 /// The name parseNavigationMode() reads back.
 std::string_view toString(NavigationMode mode) noexcept;

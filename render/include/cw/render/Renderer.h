@@ -7,10 +7,8 @@
 /// composed for the stereo mode. Dynamic landmarks are scaled and displaced in the vertex shaders
 /// and the blocks around them clipped (seed 000 §5).
 ///
-///     std::string error;
-///     auto renderer = Renderer::create(*scene, {.stereo = StereoMode::SideBySide, .width_px = 1920,
-///                                               .height_px = 1080}, error);
-///     if (!renderer) fail(error);
+///     auto renderer = Renderer::create(scene, {.stereo = StereoMode::SideBySide, .width_px = 1920,
+///                                              .height_px = 1080});  // throws cw::Error
 ///     FrameView view{.eyes = stereoViews(screen, head, ipd_m, StereoMode::SideBySide, 0.05, 1e4),
 ///                    .T_wall_city = navigator.T_wall_city(head), .landmarks = layout.instances()};
 ///     const FrameStats stats = renderer->render(view);
@@ -21,7 +19,6 @@
 
 #include <cstdint>
 #include <memory>
-#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -53,9 +50,9 @@ struct Effects {
 /// "all", "none", or a comma list of names ("shadows,ssao,sky,fog,tonemap,fxaa,legend"). A list of
 /// plain names switches on just those; a list whose words all start with "-" switches those off
 /// from "all" ("-fxaa,-legend"); "all" or "none" may start a list that then adds or removes names
-/// ("none,sky,fog", "all,-ssao"). Spaces around words are ignored. std::nullopt and a one-line
-/// `error` naming the bad word and the accepted ones otherwise.
-std::optional<Effects> parseEffects(std::string_view text, std::string& error);
+/// ("none,sky,fog", "all,-ssao"). Spaces around words are ignored. Throws cw::Error naming the bad
+/// word and the accepted ones otherwise.
+Effects parseEffects(std::string_view text);
 
 /// The canonical text of `effects` that parseEffects() reads back: "all", "none", or the comma
 /// list of the names switched on, in the order of the struct.
@@ -116,11 +113,10 @@ class Renderer {
 public:
     /// Builds the scene's draw layout, uploads it (the scene::SceneFile may be destroyed afterwards),
     /// compiles the programs of settings.effects and allocates the targets. Needs a current GL 4.5
-    /// core context. nullptr and `error` on failure: one line for bad settings or a scene too large
-    /// for 32-bit indices; for a shader that does not compile, a first line naming it followed by
-    /// the compiler's log (file:line).
-    static std::unique_ptr<Renderer> create(const scene::SceneFile& scene, const RendererSettings& settings,
-                                            std::string& error);
+    /// core context. Never null: throws cw::Error for bad settings ("renderer: ..."), a scene too
+    /// large for 32-bit indices, or a shader that does not compile (naming the file, then the
+    /// compiler's log with file:line, its lines joined by "; ").
+    static std::unique_ptr<Renderer> create(const scene::SceneFile& scene, const RendererSettings& settings);
     ~Renderer();
     Renderer(const Renderer&) = delete;
     Renderer& operator=(const Renderer&) = delete;

@@ -155,9 +155,9 @@ enum class StereoMode {
     QuadBuffer,  ///< both eyes full size into GL_BACK_LEFT / GL_BACK_RIGHT (GL_STEREO)
 };
 
-/// "mono", "side-by-side", "top-bottom", "anaglyph", "quad-buffer"; std::nullopt and a message
-/// naming the value and the accepted ones in `error` otherwise.
-std::optional<StereoMode> parseStereoMode(std::string_view text, std::string& error);
+/// "mono", "side-by-side", "top-bottom", "anaglyph", "quad-buffer"; throws cw::Error naming the value
+/// and the accepted ones otherwise.
+StereoMode parseStereoMode(std::string_view text);
 
 /// The name parseStereoMode() reads back.
 std::string_view toString(StereoMode mode) noexcept;

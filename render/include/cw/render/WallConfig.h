@@ -14,7 +14,6 @@
 /// a wall that is silently wrong shears every frame.
 
 #include <filesystem>
-#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -86,14 +85,15 @@ struct WallConfig {
     WallFiltering filtering;
 };
 
-/// Parses a wall file's text; `source` names it in messages. std::nullopt and a one-line `error`
-/// ("SOURCE: KEY: what is wrong") on any problem: malformed JSON, unknown keys, wrong types, a
-/// screen that fails validateScreen(), a default head behind a screen, viewports outside the
-/// window or overlapping, duplicate screen names, an eye separation outside [0, 0.2] m.
-std::optional<WallConfig> parseWallConfig(std::string_view text, std::string_view source, std::string& error);
+/// Parses a wall file's text; `source` names it in messages. Throws cw::Error with a one-line
+/// message ("SOURCE: KEY: what is wrong") on any problem: malformed JSON, unknown keys, wrong
+/// types, a screen that fails validateScreen(), a default head behind a screen, viewports outside
+/// the window or overlapping, duplicate screen names, an eye separation outside [0, 0.2] m.
+WallConfig parseWallConfig(std::string_view text, std::string_view source);
 
-/// Reads and parses a wall file.
-std::optional<WallConfig> loadWallConfig(const std::filesystem::path& path, std::string& error);
+/// Reads and parses a wall file; throws cw::Error naming the file when it cannot be opened or
+/// parseWallConfig() refuses it.
+WallConfig loadWallConfig(const std::filesystem::path& path);
 
 /// The wall file of `wall`: every key, in the documented order, so that parseWallConfig() of it
 /// gives `wall` back (numbers round-trip exactly). The one writer of wall files.
