@@ -3,6 +3,7 @@
 cw_add_test_executable(cw_render_gl_tests
   SOURCES
     GlContextGLTest.cpp
+    GlProgramGLTest.cpp
     PassesGLTest.cpp
     LandmarkDepictionGLTest.cpp
     RendererGLTest.cpp
