@@ -13,4 +13,5 @@ cw_add_module(shaders
   SOURCES
     src/ShaderLibrary.cpp
     ${cw_embedded_shaders}
+  PUBLIC_DEPS cw::core
 )

@@ -1,5 +1,7 @@
 #include <cw/shaders/ShaderLibrary.h>
 
+#include <cw/core/Error.h>
+
 #include <algorithm>
 #include <regex>
 #include <sstream>
@@ -19,10 +21,10 @@ std::string_view trimmed(std::string_view text) {
 
 class Expander {
 public:
-    Expander(ExpandedShader& out, std::string& error) : m_out(out), m_error(error) {}
+    explicit Expander(ExpandedShader& out) : m_out(out) {}
 
     /// Appends `file` (number `fileNumber`) with its includes; the caller wrote the #line before it.
-    bool append(const ShaderFile& file, int fileNumber, std::span<const std::string> defines) {
+    void append(const ShaderFile& file, int fileNumber, std::span<const std::string> defines) {
         std::string_view rest = file.source;
         int lineNumber = 0;
         while (!rest.empty()) {
@@ -32,7 +34,7 @@ public:
             ++lineNumber;
             const std::string_view directive = trimmed(line);
             if (fileNumber == 0 && lineNumber == 1) {
-                if (!directive.starts_with("#version")) return fail(file.name, lineNumber, "the stage file must start with #version");
+                if (!directive.starts_with("#version")) fail(file.name, lineNumber, "the stage file must start with #version");
                 m_out.source.append(line).push_back('\n');
                 for (const std::string& define : defines) m_out.source.append("#define ").append(define).push_back('\n');
                 m_out.source.append("#line 2 0\n");
@@ -44,30 +46,27 @@ public:
             }
             const std::string_view argument = trimmed(directive.substr(8));
             if (argument.size() < 3 || argument.front() != '"' || argument.back() != '"')
-                return fail(file.name, lineNumber, "#include wants a quoted file name");
+                fail(file.name, lineNumber, "#include wants a quoted file name");
             const std::string_view includedName = argument.substr(1, argument.size() - 2);
             const ShaderFile* included = findShaderFile(includedName);
-            if (!included) return fail(file.name, lineNumber, "no shader file \"" + std::string(includedName) + "\"");
+            if (!included) fail(file.name, lineNumber, "no shader file \"" + std::string(includedName) + "\"");
             if (std::find(m_out.files.begin(), m_out.files.end(), includedName) == m_out.files.end()) {
                 const int includedNumber = static_cast<int>(m_out.files.size());
                 m_out.files.emplace_back(includedName);
                 m_out.source.append("#line 1 ").append(std::to_string(includedNumber)).push_back('\n');
-                if (!append(*included, includedNumber, {})) return false;
+                append(*included, includedNumber, {});
             }
             m_out.source.append("#line ").append(std::to_string(lineNumber + 1)).push_back(' ');
             m_out.source.append(std::to_string(fileNumber)).push_back('\n');
         }
-        return true;
     }
 
 private:
-    bool fail(std::string_view file, int line, const std::string& what) {
-        m_error = std::string(file) + ":" + std::to_string(line) + ": " + what;
-        return false;
+    [[noreturn]] static void fail(std::string_view file, int line, const std::string& what) {
+        throw Error(std::string(file) + ":" + std::to_string(line), what);
     }
 
     ExpandedShader& m_out;
-    std::string& m_error;
 };
 
 }  // namespace
@@ -97,21 +96,13 @@ std::string_view glslangStageName(ShaderStage stage) noexcept {
     return "vert";
 }
 
-std::optional<ExpandedShader> expandShader(std::string_view name, std::span<const std::string> defines,
-                                           std::string& error) {
+ExpandedShader expandShader(std::string_view name, std::span<const std::string> defines) {
     const ShaderFile* file = findShaderFile(name);
-    if (!file) {
-        error = "no shader file \"" + std::string(name) + "\" is embedded";
-        return std::nullopt;
-    }
-    if (!stageOf(name)) {
-        error = std::string(name) + ": not a stage file (<program>.<vert|frag|comp|geom>.glsl)";
-        return std::nullopt;
-    }
+    if (!file) throw Error("no shader file \"" + std::string(name) + "\" is embedded");
+    if (!stageOf(name)) throw Error(name, "not a stage file (<program>.<vert|frag|comp|geom>.glsl)");
     ExpandedShader out;
     out.files.emplace_back(name);
-    Expander expander(out, error);
-    if (!expander.append(*file, 0, defines)) return std::nullopt;
+    Expander(out).append(*file, 0, defines);
     return out;
 }
 

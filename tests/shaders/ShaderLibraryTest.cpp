@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "TestData.h"
+#include "ThrownError.h"
 
 using namespace cw::shaders;
 
@@ -37,31 +38,27 @@ TEST(ShaderLibrary, TellsStagesByName) {
 }
 
 TEST(ShaderLibrary, ExpandsDefinesAfterVersionAndKeepsLineNumbers) {
-    std::string error;
     const std::string defines[] = {"SHADOWS 1", "FOG"};
-    const auto expanded = expandShader("fullscreen.vert.glsl", defines, error);
-    ASSERT_TRUE(expanded) << error;
-    EXPECT_TRUE(expanded->source.starts_with("#version 450 core\n#define SHADOWS 1\n#define FOG\n#line 2 0\n"));
-    EXPECT_EQ(expanded->files, std::vector<std::string>{"fullscreen.vert.glsl"});
+    const ExpandedShader expanded = expandShader("fullscreen.vert.glsl", defines);
+    EXPECT_TRUE(expanded.source.starts_with("#version 450 core\n#define SHADOWS 1\n#define FOG\n#line 2 0\n"));
+    EXPECT_EQ(expanded.files, std::vector<std::string>{"fullscreen.vert.glsl"});
 }
 
 TEST(ShaderLibrary, ExpandsEveryIncludeOnceWithLineDirectives) {
     for (const ShaderFile& file : shaderFiles()) {
         if (!stageOf(file.name)) continue;
-        std::string error;
-        const auto expanded = expandShader(file.name, {}, error);
-        ASSERT_TRUE(expanded) << error;
-        EXPECT_EQ(countOf(expanded->source, "#include"), 0) << file.name;
+        const ExpandedShader expanded = expandShader(file.name, {});
+        EXPECT_EQ(countOf(expanded.source, "#include"), 0) << file.name;
         // One "#line 1 n" per included file, each file once.
-        EXPECT_EQ(countOf(expanded->source, "#line 1 "), static_cast<int>(expanded->files.size()) - 1) << file.name;
+        EXPECT_EQ(countOf(expanded.source, "#line 1 "), static_cast<int>(expanded.files.size()) - 1) << file.name;
     }
 }
 
 TEST(ShaderLibrary, RefusesUnknownFilesAndIncludeFiles) {
-    std::string error;
-    EXPECT_FALSE(expandShader("missing.frag.glsl", {}, error));
-    EXPECT_NE(error.find("missing.frag.glsl"), std::string::npos);
-    EXPECT_FALSE(expandShader("common.glsl", {}, error));
+    EXPECT_EQ(cw::test::thrownMessage([] { expandShader("missing.frag.glsl", {}); }),
+              "no shader file \"missing.frag.glsl\" is embedded");
+    EXPECT_EQ(cw::test::thrownMessage([] { expandShader("common.glsl", {}); }),
+              "common.glsl: not a stage file (<program>.<vert|frag|comp|geom>.glsl)");
 }
 
 TEST(ShaderLibrary, AnnotatesMesaNvidiaAndGlslangLocations) {
@@ -83,11 +80,9 @@ TEST(ShaderLibrary, GlslangAcceptsEveryStage) {
     for (const ShaderFile& file : shaderFiles()) {
         const auto stage = stageOf(file.name);
         if (!stage) continue;
-        std::string error;
-        const auto expanded = expandShader(file.name, {}, error);
-        ASSERT_TRUE(expanded) << error;
+        const ExpandedShader expanded = expandShader(file.name, {});
         const std::filesystem::path source = dir / file.name;
-        std::ofstream(source) << expanded->source;
+        std::ofstream(source) << expanded.source;
         const std::string command = validator + " -S " + std::string(glslangStageName(*stage)) + " " + source.string() + " 2>&1";
         FILE* pipe = ::popen(command.c_str(), "r");
         ASSERT_NE(pipe, nullptr);
@@ -95,6 +90,6 @@ TEST(ShaderLibrary, GlslangAcceptsEveryStage) {
         char buffer[512];
         while (std::fgets(buffer, sizeof buffer, pipe)) log += buffer;
         const int status = ::pclose(pipe);
-        EXPECT_EQ(status, 0) << annotateShaderLog(log, *expanded);
+        EXPECT_EQ(status, 0) << annotateShaderLog(log, expanded);
     }
 }

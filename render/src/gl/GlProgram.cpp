@@ -56,18 +56,21 @@ Program buildProgram(std::span<const std::string_view> stageFiles, std::span<con
     Program program(glCreateProgram());
     std::vector<Shader> stages;
     for (const std::string_view file : stageFiles) {
-        std::string expandError;
-        const auto expanded = shaders::expandShader(file, defines, expandError);
-        if (!expanded) throw Error("shader program " + programName(stageFiles), expandError);
+        shaders::ExpandedShader expanded;
+        try {
+            expanded = shaders::expandShader(file, defines);
+        } catch (const Error& failure) {
+            throw Error("shader program " + programName(stageFiles), failure.what());
+        }
         Shader& shader = stages.emplace_back(glCreateShader(glStage(*shaders::stageOf(file))));
-        const char* source = expanded->source.c_str();
+        const char* source = expanded.source.c_str();
         glShaderSource(shader.id(), 1, &source, nullptr);
         glCompileShader(shader.id());
         GLint compiled = GL_FALSE;
         glGetShaderiv(shader.id(), GL_COMPILE_STATUS, &compiled);
         if (compiled != GL_TRUE) {
             throw Error(file, "shader compile failed: " +
-                                  joinedLines(shaders::annotateShaderLog(infoLog(shader.id(), false), *expanded)));
+                                  joinedLines(shaders::annotateShaderLog(infoLog(shader.id(), false), expanded)));
         }
         glAttachShader(program.id(), shader.id());
     }

@@ -9,10 +9,8 @@
 /// GLSL `#line <line> <file number>` directives, so a driver's or glslang's log can be mapped back
 /// to file:line by annotateShaderLog().
 ///
-///     std::string error;
-///     auto expanded = expandShader("gbuffer.frag.glsl", {"SHADOWS 1"}, error);
-///     if (!expanded) fail(error);
-///     if (!compile(expanded->source, log)) fail(annotateShaderLog(log, *expanded));
+///     const ExpandedShader expanded = expandShader("gbuffer.frag.glsl", {"SHADOWS 1"});  // throws cw::Error
+///     if (!compile(expanded.source, log)) fail(annotateShaderLog(log, expanded));
 
 #include <optional>
 #include <span>
@@ -47,10 +45,9 @@ struct ExpandedShader {
 };
 
 /// The stage file `name` with its includes expanded and `defines` ("NAME" or "NAME VALUE") added
-/// after #version. std::nullopt and a one-line error naming the file and line when a file is
-/// missing, an include is malformed or the stage file has no #version first.
-std::optional<ExpandedShader> expandShader(std::string_view name, std::span<const std::string> defines,
-                                           std::string& error);
+/// after #version. Throws cw::Error naming the file and line when a file is missing, an include
+/// is malformed or the stage file has no #version first.
+ExpandedShader expandShader(std::string_view name, std::span<const std::string> defines);
 
 /// A compiler log with every location it recognises ("0:12(5):" from Mesa, "0(12) :" from NVIDIA,
 /// "ERROR: 0:12:" from glslang) rewritten to "file.glsl:12:".
