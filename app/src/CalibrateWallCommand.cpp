@@ -184,9 +184,8 @@ struct WallOptions {
 
 int runWall(const WallOptions& options) {
     const render::WallConfig wall = loadWall(options.wall);
+    const tracking::CameraIntrinsics camera = tracking::readCameraJson(options.camera);
     std::string error;
-    const std::optional<tracking::CameraIntrinsics> camera = tracking::readCameraJson(options.camera, error);
-    if (!camera) throw std::runtime_error(error);
     std::vector<std::string> imagePaths = options.images;
     std::optional<std::size_t> trackerIndex;
     if (!options.trackingCamera.empty()) {
@@ -203,7 +202,7 @@ int runWall(const WallOptions& options) {
         photo->name = path;
         photos.push_back(std::move(*photo));
     }
-    const auto result = calibration::registerWall(screensToCalibrate(wall), *camera, photos, error);
+    const auto result = calibration::registerWall(screensToCalibrate(wall), camera, photos, error);
     if (!result) throw std::runtime_error(error);
 
     std::optional<std::pair<std::size_t, tracking::RigidTransform>> tied;

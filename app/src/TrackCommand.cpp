@@ -106,9 +106,7 @@ CommandRunner addTrackCommand(CLI::App& parent) {
             }
             arrived.notify_one();
         };
-        std::string error;
-        auto tracker = tracking::Tracker::open(raw->spec, options, error);
-        if (!tracker) throw std::runtime_error(error);
+        auto tracker = tracking::Tracker::open(raw->spec, options);
         const double start_s = steadyClock().now_s();
         long long printed = 0;
         std::string lastError;

@@ -21,6 +21,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cw/core/Clock.h>
+#include <cw/core/Error.h>
 #include <cw/tracking/AprilTagBody.h>
 #include <cw/tracking/AprilTagTracker.h>
 #include <cw/tracking/CameraModel.h>
@@ -54,6 +55,16 @@ struct Latency {
     std::size_t sent = 0;
 };
 
+/// What `step()` returns; a cw::Error it throws is said as the bench's ("bench tracking: ...").
+template <typename Step>
+auto asBenchStep(Step&& step) {
+    try {
+        return step();
+    } catch (const Error& failure) {
+        throw Error("bench tracking", failure.what());
+    }
+}
+
 Latency summarise(std::vector<double> samples, std::size_t sent) {
     Latency latency;
     latency.sent = sent;
@@ -75,9 +86,8 @@ Latency measure(const std::string& scheme, const std::string& target, const Trac
                 MakePacket packet) {
     const int port = tracking::freeLoopbackUdpPort();
     if (port == 0) throw std::runtime_error("bench tracking: no free loopback UDP port");
-    std::string error;
-    auto tracker = tracking::Tracker::open(scheme + ":udp://127.0.0.1:" + std::to_string(port), {}, error);
-    if (!tracker) throw std::runtime_error("bench tracking: " + error);
+    const std::string spec = scheme + ":udp://127.0.0.1:" + std::to_string(port);
+    auto tracker = asBenchStep([&] { return tracking::Tracker::open(spec, {}); });
     for (int i = 0; i < 200 && !tracker->connected(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
     if (!tracker->connected()) throw std::runtime_error("bench tracking: " + scheme + " did not bind port " + std::to_string(port));
 
@@ -176,11 +186,8 @@ CommandRunner addTrackingBenchCommand(CLI::App& bench) {
                                      (listError ? " (" + listError.message() + ")" : std::string()));
         std::sort(frames.begin(), frames.end());
         tracking::CameraIntrinsics intrinsics;
-        std::string error;
         if (!options->camera.empty()) {
-            const auto read = tracking::readCameraJson(options->camera, error);
-            if (!read) throw std::runtime_error("bench tracking: " + error);
-            intrinsics = *read;
+            intrinsics = asBenchStep([&] { return tracking::readCameraJson(options->camera); });
         } else {
             intrinsics.width = 640;
             intrinsics.height = 480;
@@ -193,15 +200,15 @@ CommandRunner addTrackingBenchCommand(CLI::App& bench) {
                                                                     options->tagSpacing);
         tracking::AprilTagDetectorSettings settings = tracking::headTrackerDetectorSettings();
         settings.borderCells = options->borderCells;
-        const auto rate = tracking::measureAprilTagRate(frames, intrinsics, body, settings, options->repeats, error);
-        if (!rate) throw std::runtime_error("bench tracking: " + error);
+        const tracking::AprilTagRate rate = asBenchStep(
+            [&] { return tracking::measureAprilTagRate(frames, intrinsics, body, settings, options->repeats); });
         std::printf("\n## AprilTag head tracker (tag36h11 detection + pose; %d threads, decimate %.1f, %zu-tag body)\n\n",
                     settings.threads, settings.quadDecimate, body.tags.size());
         std::printf("| frames | tags per frame | detect | pose | rate | target |\n|---|---|---|---|---|---|\n");
-        std::printf("| %zu from %s | %.1f | %.2f ms | %.3f ms | %.0f Hz | >= %.0f Hz |\n", rate->frames, images.c_str(),
-                    static_cast<double>(rate->detections) / static_cast<double>(std::max<std::size_t>(rate->frames, 1)),
-                    rate->detect_ms, rate->pose_ms, rate->rate_hz, kTargetAprilTag_hz);
-        met = met && rate->rate_hz >= kTargetAprilTag_hz;
+        std::printf("| %zu from %s | %.1f | %.2f ms | %.3f ms | %.0f Hz | >= %.0f Hz |\n", rate.frames, images.c_str(),
+                    static_cast<double>(rate.detections) / static_cast<double>(std::max<std::size_t>(rate.frames, 1)),
+                    rate.detect_ms, rate.pose_ms, rate.rate_hz, kTargetAprilTag_hz);
+        met = met && rate.rate_hz >= kTargetAprilTag_hz;
         std::printf("\ntargets %s\n", met ? "met" : "NOT met");
         return met ? 0 : 1;
     };

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include <cw/core/Error.h>
 #include <cw/tracking/SpaceMouse.h>
 
 namespace cw::app {
@@ -40,9 +41,11 @@ WallTracking::WallTracking(const render::WallConfig& wall, std::span<const std::
         throw std::runtime_error("wall '" + wall.name + "': hand_target '" + m_handTarget +
                                  "' is neither a flystick<id> nor spacemouse");
     if (recordPath) {
-        std::string error;
-        m_recorder = tracking::ReplayWriter::create(*recordPath, error);
-        if (!m_recorder) throw std::runtime_error("--record: " + error);
+        try {
+            m_recorder = tracking::ReplayWriter::create(*recordPath);
+        } catch (const Error& failure) {
+            throw Error("--record", failure.what());  // the file's message, with the option that named it
+        }
     }
     std::vector<render::WallTracker> all = wall.trackers;
     for (const std::string& spec : extraSpecs) {
@@ -58,10 +61,7 @@ WallTracking::WallTracking(const render::WallConfig& wall, std::span<const std::
                 const std::lock_guard lock(m_recordMutex);
                 m_recorder->write(target, sample, sample.time_s);
             };
-        std::string error;
-        auto tracker = tracking::Tracker::open(wallTracker.spec, std::move(options), error);
-        if (!tracker) throw std::runtime_error(error);
-        m_trackers.push_back(std::move(tracker));
+        m_trackers.push_back(tracking::Tracker::open(wallTracker.spec, std::move(options)));
     }
 }
 
@@ -121,8 +121,11 @@ TrackedFrame WallTracking::update() {
 void WallTracking::finishRecording() {
     if (!m_recorder) return;
     m_trackers.clear();
-    std::string error;
-    if (!m_recorder->commit(error)) throw std::runtime_error("--record: " + error);
+    try {
+        m_recorder->commit();
+    } catch (const Error& failure) {
+        throw Error("--record", failure.what());
+    }
     m_recorder.reset();
 }
 

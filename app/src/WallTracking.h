@@ -43,7 +43,8 @@ public:
     /// Starts every tracker of `wall` plus `extraSpecs` (from --tracker; identity T_wall_device
     /// unless the wall lists the same spec). With `recordPath`, every sample of every tracker is
     /// recorded there (replay CSV, wall frame), committed by finishRecording().
-    /// \throws std::runtime_error with a one-line message for a bad spec or an unwritable record file.
+    /// \throws cw::Error (a std::runtime_error) with a one-line message for a bad spec or an
+    /// unwritable record file ("--record: ...").
     /// `clock` stamps every sample and times the head's hold and ease (tests drive a ManualClock);
     /// it must outlive this object.
     WallTracking(const render::WallConfig& wall, std::span<const std::string> extraSpecs,
@@ -59,7 +60,7 @@ public:
     std::span<const std::unique_ptr<tracking::Tracker>> trackers() const noexcept { return m_trackers; }
     bool tracksHead() const noexcept { return !m_headTarget.empty(); }
 
-    /// Renames the recording into place. \throws std::runtime_error when it cannot.
+    /// Renames the recording into place. \throws cw::Error ("--record: ...") when it cannot.
     void finishRecording();
 
 private:

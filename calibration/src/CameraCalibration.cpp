@@ -388,7 +388,13 @@ bool writeCameraCalibration(const CameraCalibrationResult& result, const std::fi
     }
     const std::map<std::string, double, std::less<>> extras{{"rms_px", result.rms_px}};
     // The camera file first: it is what the next command needs; the report only describes it.
-    if (!tracking::writeCameraJson(cameraJsonPath, c, error, extras)) return false;
+    // Bridged to this function's bool + `error` until calibration's own APIs throw too.
+    try {
+        tracking::writeCameraJson(cameraJsonPath, c, extras);
+    } catch (const Error& failure) {
+        error = failure.what();
+        return false;
+    }
     if (!reportPath.empty()) {
         try {
             writeFileAtomically(reportPath, reportText);

@@ -22,11 +22,9 @@ TEST(CalibrateCameraCommand, WritesCameraAndReportFromAprilGridPhotos) {
                                       scratch);
     ASSERT_EQ(run.exitCode, 0) << run.output;
     EXPECT_NE(run.output.find("RMS "), std::string::npos) << run.output;
-    std::string error;
-    const auto camera = tracking::readCameraJson(scratch / "camera.json", error);
-    ASSERT_TRUE(camera) << error;
-    EXPECT_EQ(camera->width, 640);
-    EXPECT_NEAR(camera->fx, 607.0, 0.02 * 607.0);
+    const tracking::CameraIntrinsics camera = tracking::readCameraJson(scratch / "camera.json");
+    EXPECT_EQ(camera.width, 640);
+    EXPECT_NEAR(camera.fx, 607.0, 0.02 * 607.0);
     const nlohmann::json report = readJson(scratch / "report.json");
     EXPECT_LT(report.at("rms_px").get<double>(), 1.0);
     EXPECT_EQ(report.at("images_used").get<int>() + report.at("images_rejected").get<int>(), 30);

@@ -305,10 +305,9 @@ TEST_F(SyntheticCaptures, ReportAndCameraFileHoldTheResult) {
     EXPECT_EQ(result->imagesUsed(), 8);
     EXPECT_EQ(result->images.back().rejection, "board not found");
     ASSERT_TRUE(writeCameraCalibration(*result, directory / "camera.json", directory / "report.json", error)) << error;
-    const auto camera = cw::tracking::readCameraJson(directory / "camera.json", error);
-    ASSERT_TRUE(camera) << error;
-    EXPECT_DOUBLE_EQ(camera->fx, result->intrinsics.fx);
-    EXPECT_EQ(camera->width, 640);
+    const cw::tracking::CameraIntrinsics camera = cw::tracking::readCameraJson(directory / "camera.json");
+    EXPECT_DOUBLE_EQ(camera.fx, result->intrinsics.fx);
+    EXPECT_EQ(camera.width, 640);
     std::ifstream in(directory / "report.json");
     std::stringstream text;
     text << in.rdbuf();

@@ -334,8 +334,7 @@ TEST_F(WallRegistrationCapture, TheCommandWritesTheCalibratedWallAndTiesTheTrack
         ASSERT_TRUE(cv::imwrite(path.string(), image));
         if (photo.name != "photo3.png") arguments += " " + test::quoted(path.string());
     }
-    std::string error;
-    ASSERT_TRUE(tracking::writeCameraJson(scratch / "camera.json", testCamera(), error)) << error;
+    tracking::writeCameraJson(scratch / "camera.json", testCamera());
     nlohmann::json wall;
     wall["window"] = {{"size", {3840, 1024}}};
     wall["default_head"] = {{"position_m", {0.0, 1.7, 0.0}}};

@@ -1,13 +1,16 @@
 // libFuzzer target for ReplayReader::parse(): any bytes give either records that keep the
 // promises of Replay.h (finite times, a named target, finite positions, unit quaternions, at most
-// kMaxAxes axes in [-1, 1]) or a one-line error that starts with the file name.
+// kMaxAxes axes in [-1, 1]) or a cw::Error (the expected rejection) whose one-line message starts
+// with the file name. Anything else thrown escapes, and libFuzzer reports it.
 
+#include <cw/core/Error.h>
 #include <cw/tracking/Replay.h>
 
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
+#include <optional>
 #include <string_view>
 
 #include "FuzzSupport.h"
@@ -23,10 +26,11 @@ constexpr std::string_view kSource = "fuzz.csv";
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     const std::string_view text(reinterpret_cast<const char*>(data), size);
-    std::string error;
-    const std::optional<cw::tracking::ReplayReader> reader = cw::tracking::ReplayReader::parse(text, kSource, error);
-    if (!reader) {
-        requireOneLineError(error, kSource);
+    std::optional<cw::tracking::ReplayReader> reader;
+    try {
+        reader.emplace(cw::tracking::ReplayReader::parse(text, kSource));
+    } catch (const cw::Error& error) {
+        requireOneLineError(error.what(), kSource);
         return 0;
     }
     for (const cw::tracking::ReplayRecord& record : reader->records()) {

@@ -17,8 +17,11 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "TestData.h"
+#include "ThrownError.h"
 
 namespace {
+
+using cw::test::thrownMessage;
 
 using namespace cw::tracking;
 
@@ -184,17 +187,15 @@ TEST(AprilTagTracker, RateMeasurementOnRealFrames) {
     camera.fx = camera.fy = 615.0, camera.cx = 320.0, camera.cy = 240.0;
     AprilTagDetectorSettings settings = headTrackerDetectorSettings();
     settings.borderCells = 2;
-    std::string error;
-    const auto rate = measureAprilTagRate(images, camera, aprilGridBody(6, 6, 0.088, 0.3), settings, 2, error);
-    ASSERT_TRUE(rate) << error;
-    EXPECT_EQ(rate->frames, 60u);
-    EXPECT_GT(rate->detections, 60u * 25u);  // most of the 36 grid tags in every frame
-    EXPECT_EQ(rate->poses, 60u);
-    std::printf("detect %.2f ms + pose %.3f ms per 640x480 frame: %.0f Hz (%.1f tags per frame)\n", rate->detect_ms,
-                rate->pose_ms, rate->rate_hz, static_cast<double>(rate->detections) / static_cast<double>(rate->frames));
+    const AprilTagRate rate = measureAprilTagRate(images, camera, aprilGridBody(6, 6, 0.088, 0.3), settings, 2);
+    EXPECT_EQ(rate.frames, 60u);
+    EXPECT_GT(rate.detections, 60u * 25u);  // most of the 36 grid tags in every frame
+    EXPECT_EQ(rate.poses, 60u);
+    std::printf("detect %.2f ms + pose %.3f ms per 640x480 frame: %.0f Hz (%.1f tags per frame)\n", rate.detect_ms,
+                rate.pose_ms, rate.rate_hz, static_cast<double>(rate.detections) / static_cast<double>(rate.frames));
     const std::vector<std::filesystem::path> missing{directory / "absent.jpg"};
-    EXPECT_FALSE(measureAprilTagRate(missing, camera, aprilGridBody(6, 6, 0.088, 0.3), settings, 1, error));
-    EXPECT_NE(error.find("absent.jpg"), std::string::npos);
+    EXPECT_EQ(thrownMessage([&] { measureAprilTagRate(missing, camera, aprilGridBody(6, 6, 0.088, 0.3), settings, 1); }),
+              (directory / "absent.jpg").string() + ": image not found");
 }
 
 }  // namespace

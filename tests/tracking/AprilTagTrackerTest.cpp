@@ -20,8 +20,11 @@
 #include "SyntheticTagImage.h"
 #include "RecordingSink.h"
 #include "TestData.h"
+#include "ThrownError.h"
 
 namespace {
+
+using cw::test::thrownMessage;
 
 using namespace cw::tracking;
 using cw::test::PlacedTag;
@@ -47,10 +50,8 @@ double angleBetween_deg(const glm::dquat& a, const glm::dquat& b) {
     return glm::degrees(2.0 * std::acos(std::min(1.0, std::abs(glm::dot(a, b)))));
 }
 
-std::unique_ptr<TrackerDevice> makeDevice(const std::string& text, std::string& error) {
-    const auto spec = parseTrackerSpec(text, error);
-    if (!spec) return nullptr;
-    return makeAprilTagDevice(*spec, error);
+std::unique_ptr<TrackerDevice> makeDevice(const std::string& text) {
+    return makeAprilTagDevice(parseTrackerSpec(text));
 }
 
 // Polls `device` until it finishes (or a bound is hit), returning the last status.
@@ -63,8 +64,7 @@ PollStatus runToEnd(TrackerDevice& device, RecordingSink& sink, int maxPolls = 1
 std::filesystem::path writeTestCamera(const std::filesystem::path& directory,
                                       const CameraIntrinsics& intrinsics = testCamera()) {
     const auto path = directory / "camera.json";
-    std::string error;
-    EXPECT_TRUE(writeCameraJson(path, intrinsics, error)) << error;
+    EXPECT_NO_THROW(writeCameraJson(path, intrinsics));
     return path;
 }
 
@@ -184,11 +184,10 @@ TEST(AprilTagTracker, SingleTagPosesAreRecoveredOverTheWorkingRange) {
             ++frame;
         }
     }
-    std::string error;
     auto device = makeDevice("apriltag:" + (directory / "%03d.png").string() + "?tag_size=0.06&camera=" +
-                                 cameraPath.string(), error);
-    ASSERT_TRUE(device) << error;
-    ASSERT_TRUE(device->open(error)) << error;
+                             cameraPath.string());
+    ASSERT_TRUE(device);
+    device->open();
     RecordingSink sink;
     EXPECT_EQ(runToEnd(*device, sink), PollStatus::Finished);
     EXPECT_EQ(sink.packets, static_cast<int>(frame));
@@ -249,12 +248,11 @@ TEST(AprilTagTracker, ThreeTagBodyPosesAreRecovered) {
                     renderTags(testCamera(), placed, 2.0, 200 + frame));
         truths.push_back({frame++, T_camera_body});
     }
-    std::string error;
     // A tag_size does not override the body's sizes, and a stray tag id 5 is not part of the body.
     auto device = makeDevice("apriltag:" + (directory / "%03d.png").string() + "?tag_size=0.5&camera=" +
-                                 cameraPath.string() + "&body=" + bodyPath.string(), error);
-    ASSERT_TRUE(device) << error;
-    ASSERT_TRUE(device->open(error)) << error;
+                             cameraPath.string() + "&body=" + bodyPath.string());
+    ASSERT_TRUE(device);
+    device->open();
     RecordingSink sink;
     EXPECT_EQ(runToEnd(*device, sink), PollStatus::Finished);
     const Errors errors = compare(truths, sink);
@@ -272,11 +270,10 @@ TEST(AprilTagTracker, FramesOfAnotherSizeAreMalformedAndPublishNothing) {
     const auto cameraPath = writeTestCamera(directory, small);
     const PlacedTag tag{0, 0.06, {glm::dquat(1, 0, 0, 0), glm::dvec3(0, 0, 1)}};
     cv::imwrite((directory / "frame_1.png").string(), renderTags(testCamera(), std::span(&tag, 1), 2.0, 5));
-    std::string error;
     auto device = makeDevice("apriltag:" + (directory / "frame_%d.png").string() + "?tag_size=0.06&camera=" +
-                                 cameraPath.string(), error);
-    ASSERT_TRUE(device) << error;
-    ASSERT_TRUE(device->open(error)) << error;
+                             cameraPath.string());
+    ASSERT_TRUE(device);
+    device->open();
     RecordingSink sink;
     EXPECT_EQ(runToEnd(*device, sink), PollStatus::Finished);
     EXPECT_EQ(sink.packets, 1);
@@ -290,10 +287,9 @@ TEST(AprilTagTracker, RunsInsideATracker) {
     const PlacedTag tag{4, 0.06, {rotationFromYawPitchRoll(20, 0, 0), glm::dvec3(0.1, 0, 1.0)}};
     for (int i = 0; i < 3; ++i)
         cv::imwrite((directory / cv::format("%02d.png", i)).string(), renderTags(testCamera(), std::span(&tag, 1), 2.0, i));
-    std::string error;
-    auto tracker = Tracker::open("apriltag:" + (directory / "%02d.png").string() + "?tag_size=0.06&tags=4&camera=" +
-                                     cameraPath.string(), {}, error);
-    ASSERT_TRUE(tracker) << error;
+    auto tracker = Tracker::open(
+        "apriltag:" + (directory / "%02d.png").string() + "?tag_size=0.06&tags=4&camera=" + cameraPath.string(), {});
+    ASSERT_TRUE(tracker);
     // Awaited by condition; the deadline only bounds a failing test.
     tracker->waitUntil([&] { return tracker->stats().finished; }, std::chrono::seconds(60));
     EXPECT_TRUE(tracker->stats().finished);
@@ -339,8 +335,7 @@ TEST(AprilTagTracker, BadSpecsFailWithOneLineNamingTheProblem) {
         {"apriltag:0?camera=" + camera + "&body=" + body + "&tags=9", "none of tags=9"},
     };
     for (const Case& c : cases) {
-        std::string error;
-        EXPECT_FALSE(makeDevice(c.spec, error)) << c.spec;
+        const std::string error = thrownMessage([&] { makeDevice(c.spec); });
         EXPECT_NE(error.find(c.expected), std::string::npos) << c.spec << "\n gave: " << error;
         EXPECT_EQ(error.find('\n'), std::string::npos) << error;
     }
@@ -351,10 +346,9 @@ TEST(AprilTagTracker, AbsentCameraOrSequenceFailsToOpenNamingIt) {
     const std::string camera = writeTestCamera(directory).string();
     for (const std::string& location : {std::string("/dev/video97"), std::string("97"),
                                        (directory / "none_%03d.png").string(), (directory / "none.mp4").string()}) {
-        std::string error;
-        auto device = makeDevice("apriltag:" + location + "?tag_size=0.04&camera=" + camera, error);
-        ASSERT_TRUE(device) << error;
-        EXPECT_FALSE(device->open(error));
+        auto device = makeDevice("apriltag:" + location + "?tag_size=0.04&camera=" + camera);
+        ASSERT_TRUE(device);
+        const std::string error = thrownMessage([&] { device->open(); });
         EXPECT_NE(error.find(location.starts_with("97") ? "/dev/video97" : location), std::string::npos) << error;
         RecordingSink sink;
         EXPECT_NE(device->poll(kPollTimeout, sink), PollStatus::Ok);

@@ -10,8 +10,11 @@
 #include <gtest/gtest.h>
 
 #include "TestData.h"
+#include "ThrownError.h"
 
 namespace {
+
+using cw::test::thrownMessage;
 
 using cw::tracking::CameraIntrinsics;
 using cw::tracking::readCameraJson;
@@ -39,8 +42,12 @@ std::filesystem::path writeText(const std::filesystem::path& directory, const st
 std::string readError(const std::string& scratchName, const std::string& text) {
     const auto path = writeText(cw::test::scratchDirectory(scratchName), text);
     std::string error;
-    const auto intrinsics = readCameraJson(path, error);
-    if (intrinsics) return {};
+    try {
+        readCameraJson(path);
+        return {};
+    } catch (const cw::Error& failure) {
+        error = failure.what();
+    }
     EXPECT_NE(error.find(path.string()), std::string::npos) << error;
     EXPECT_EQ(error.find('\n'), std::string::npos) << "one line: " << error;
     return error;
@@ -52,18 +59,16 @@ const std::string kValid =
 TEST(CameraModel, RoundTripKeepsEveryNumberExactly) {
     const auto directory = cw::test::scratchDirectory("CameraModel.RoundTrip");
     const auto path = directory / "camera.json";
-    std::string error;
-    ASSERT_TRUE(writeCameraJson(path, sampleIntrinsics(), error, {{"rms_px", 0.21}})) << error;
-    const auto read = readCameraJson(path, error);
-    ASSERT_TRUE(read) << error;
+    writeCameraJson(path, sampleIntrinsics(), {{"rms_px", 0.21}});
+    const CameraIntrinsics read = readCameraJson(path);
     const CameraIntrinsics expected = sampleIntrinsics();
-    EXPECT_EQ(read->width, expected.width);
-    EXPECT_EQ(read->height, expected.height);
-    EXPECT_EQ(read->fx, expected.fx);
-    EXPECT_EQ(read->fy, expected.fy);
-    EXPECT_EQ(read->cx, expected.cx);
-    EXPECT_EQ(read->cy, expected.cy);
-    EXPECT_EQ(read->distortion, expected.distortion);
+    EXPECT_EQ(read.width, expected.width);
+    EXPECT_EQ(read.height, expected.height);
+    EXPECT_EQ(read.fx, expected.fx);
+    EXPECT_EQ(read.fy, expected.fy);
+    EXPECT_EQ(read.cx, expected.cx);
+    EXPECT_EQ(read.cy, expected.cy);
+    EXPECT_EQ(read.distortion, expected.distortion);
     // The write is atomic: nothing but the file itself is left beside it.
     EXPECT_EQ(std::distance(std::filesystem::directory_iterator(directory), std::filesystem::directory_iterator()), 1);
 }
@@ -71,9 +76,8 @@ TEST(CameraModel, RoundTripKeepsEveryNumberExactly) {
 TEST(CameraModel, OverwritesAnExistingFile) {
     const auto directory = cw::test::scratchDirectory("CameraModel.Overwrite");
     const auto path = writeText(directory, "old");
-    std::string error;
-    ASSERT_TRUE(writeCameraJson(path, sampleIntrinsics(), error)) << error;
-    EXPECT_TRUE(readCameraJson(path, error)) << error;
+    writeCameraJson(path, sampleIntrinsics());
+    EXPECT_NO_THROW(readCameraJson(path));
 }
 
 TEST(CameraModel, AcceptsUnknownExtraKeys) {
@@ -82,9 +86,7 @@ TEST(CameraModel, AcceptsUnknownExtraKeys) {
 
 TEST(CameraModel, MissingFileNamesIt) {
     const auto path = cw::test::scratchDirectory("CameraModel.Missing") / "camera.json";
-    std::string error;
-    EXPECT_FALSE(readCameraJson(path, error));
-    EXPECT_NE(error.find(path.string()), std::string::npos) << error;
+    EXPECT_EQ(thrownMessage([&] { readCameraJson(path); }), path.string() + ": cannot open camera file");
 }
 
 TEST(CameraModel, InvalidJsonIsAnError) {
@@ -135,20 +137,18 @@ TEST(CameraModel, BadValuesAreNamed) {
 
 TEST(CameraModel, WriteRefusesWhatReadWouldReject) {
     const auto path = cw::test::scratchDirectory("CameraModel.WriteInvalid") / "camera.json";
-    std::string error;
     CameraIntrinsics intrinsics = sampleIntrinsics();
     intrinsics.fx = -1.0;
-    EXPECT_FALSE(writeCameraJson(path, intrinsics, error));
-    EXPECT_NE(error.find("\"fx\""), std::string::npos) << error;
-    EXPECT_FALSE(writeCameraJson(path, sampleIntrinsics(), error, {{"fx", 1.0}}));
-    EXPECT_NE(error.find("extra key \"fx\""), std::string::npos) << error;
+    EXPECT_EQ(thrownMessage([&] { writeCameraJson(path, intrinsics); }),
+              path.string() + ": not written: \"fx\" must be a positive finite number");
+    EXPECT_EQ(thrownMessage([&] { writeCameraJson(path, sampleIntrinsics(), {{"fx", 1.0}}); }),
+              path.string() + ": not written: extra key \"fx\" is a standard key");
     EXPECT_FALSE(std::filesystem::exists(path));
 }
 
 TEST(CameraModel, WriteIntoMissingDirectoryFailsNamingThePath) {
     const auto path = cw::test::scratchDirectory("CameraModel.WriteMissingDir") / "absent" / "camera.json";
-    std::string error;
-    EXPECT_FALSE(writeCameraJson(path, sampleIntrinsics(), error));
+    const std::string error = thrownMessage([&] { writeCameraJson(path, sampleIntrinsics()); });
     EXPECT_NE(error.find(path.string()), std::string::npos) << error;
 }
 

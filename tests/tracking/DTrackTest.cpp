@@ -18,9 +18,12 @@
 #include <cw/tracking/DTrackWriter.h>
 
 #include "RecordingSink.h"
+#include "ThrownError.h"
 
 namespace cw::tracking {
 namespace {
+
+using cw::test::thrownMessage;
 
 using namespace std::chrono_literals;
 
@@ -337,8 +340,7 @@ std::string packetWithFrame(std::uint32_t frame) {
 
 TEST(DTrackDevice, PublishesEveryTargetOverLoopback) {
     DTrackDevice device({.host = "127.0.0.1", .port = 0});
-    std::string error;
-    ASSERT_TRUE(device.open(error)) << error;
+    device.open();
     ASSERT_GT(device.boundPort(), 0);
 
     DTrackPacketRecord record;
@@ -391,8 +393,7 @@ TEST(DTrackDevice, PublishesEveryTargetOverLoopback) {
 
 TEST(DTrackDevice, SkipsReorderedPacketsAndFollowsARestart) {
     DTrackDevice device({.host = "127.0.0.1", .port = 0});
-    std::string error;
-    ASSERT_TRUE(device.open(error)) << error;
+    device.open();
     UdpSender sender(device.boundPort());
     // 9999 arrives late and 10001 twice; then DTrack restarts from 3, far behind: a new sequence.
     const std::vector<std::uint32_t> sent{10000, 10001, 9999, 10001, 3, 4};
@@ -409,8 +410,7 @@ TEST(DTrackDevice, SkipsReorderedPacketsAndFollowsARestart) {
 
 TEST(DTrackDevice, CountsGarbageAndCutPacketsAndKeepsGoing) {
     DTrackDevice device({.host = "127.0.0.1", .port = 0});
-    std::string error;
-    ASSERT_TRUE(device.open(error)) << error;
+    device.open();
     UdpSender sender(device.boundPort());
     const std::string good = packetWithFrame(50);
     ASSERT_TRUE(sender.send("\x01\x02garbage\xff"));
@@ -437,48 +437,41 @@ TEST(DTrackDevice, ClosedDeviceReportsLostAndReopens) {
     RecordingSink sink;
     EXPECT_EQ(device.poll(1ms, sink), PollStatus::Lost);
     EXPECT_EQ(device.boundPort(), 0);
-    std::string error;
-    ASSERT_TRUE(device.open(error)) << error;
+    device.open();
     EXPECT_EQ(device.poll(1ms, sink), PollStatus::Ok);  // nothing arrived: still fine
     device.close();
     EXPECT_EQ(device.boundPort(), 0);
     EXPECT_EQ(device.poll(1ms, sink), PollStatus::Lost);
-    ASSERT_TRUE(device.open(error)) << error;
+    device.open();
     EXPECT_GT(device.boundPort(), 0);
 }
 
 TEST(DTrackDevice, BusyPortFailsWithOneLineNamingIt) {
     DTrackDevice first({.host = "127.0.0.1", .port = 0});
-    std::string error;
-    ASSERT_TRUE(first.open(error)) << error;
+    first.open();
     DTrackDevice second({.host = "127.0.0.1", .port = first.boundPort()});
-    EXPECT_FALSE(second.open(error));
-    EXPECT_NE(error.find("udp://127.0.0.1:" + std::to_string(first.boundPort())), std::string::npos) << error;
-    EXPECT_NE(error.find("bind"), std::string::npos) << error;
+    std::string error = thrownMessage([&] { second.open(); });
+    const std::string endpoint = "udp://127.0.0.1:" + std::to_string(first.boundPort());
+    EXPECT_TRUE(error.starts_with("dtrack " + endpoint + ": bind: ")) << error;
     EXPECT_EQ(error.find('\n'), std::string::npos);
 
     DTrackDevice nowhere({.host = "not-an-address", .port = 0});
-    EXPECT_FALSE(nowhere.open(error));
-    EXPECT_NE(error.find("not-an-address"), std::string::npos) << error;
+    EXPECT_EQ(thrownMessage([&] { nowhere.open(); }),
+              "dtrack udp://not-an-address:0: 'not-an-address' is not an IPv4 address");
 }
 
 TEST(DTrackDevice, MadeFromASpec) {
-    std::string error;
-    std::optional<TrackerSpec> spec = parseTrackerSpec("dtrack:udp://127.0.0.1:0", error);
-    ASSERT_TRUE(spec) << error;
-    std::unique_ptr<TrackerDevice> device = makeDTrackDevice(*spec, error);
-    ASSERT_TRUE(device) << error;
-    EXPECT_TRUE(device->open(error)) << error;
+    std::unique_ptr<TrackerDevice> device = makeDTrackDevice(parseTrackerSpec("dtrack:udp://127.0.0.1:0"));
+    ASSERT_TRUE(device);
+    EXPECT_NO_THROW(device->open());
 
-    spec = parseTrackerSpec("dtrack:udp://:5000?rate=60", error);
-    ASSERT_TRUE(spec) << error;
-    EXPECT_FALSE(makeDTrackDevice(*spec, error));
-    EXPECT_NE(error.find("rate"), std::string::npos) << error;
+    const TrackerSpec withOption = parseTrackerSpec("dtrack:udp://:5000?rate=60");
+    EXPECT_EQ(thrownMessage([&] { makeDTrackDevice(withOption); }),
+              "dtrack:udp://:5000?rate=60: dtrack takes no options, got 'rate'");
 
-    spec = parseTrackerSpec("dtrack:tcp://:5000", error);
-    ASSERT_TRUE(spec) << error;
-    EXPECT_FALSE(makeDTrackDevice(*spec, error));
-    EXPECT_NE(error.find("dtrack:tcp://:5000"), std::string::npos) << error;
+    const TrackerSpec tcp = parseTrackerSpec("dtrack:tcp://:5000");
+    EXPECT_EQ(thrownMessage([&] { makeDTrackDevice(tcp); }),
+              "dtrack:tcp://:5000: 'tcp://:5000' is not udp://[HOST]:PORT");
 }
 
 }  // namespace

@@ -21,9 +21,12 @@
 #include <cw/tracking/DTrackWriter.h>
 
 #include "RecordingSink.h"  // UdpSender
+#include "ThrownError.h"
 
 namespace cw::tracking {
 namespace {
+
+using cw::test::thrownMessage;
 
 using namespace std::chrono_literals;
 using Datagram = std::array<std::byte, kOpenTrackPacketBytes>;
@@ -166,8 +169,7 @@ using cw::test::pollFor;
 
 TEST(OpenTrackDevice, PublishesTheHeadAndCountsBadDatagrams) {
     OpenTrackDevice device({.host = "127.0.0.1", .port = 0});
-    std::string error;
-    ASSERT_TRUE(device.open(error)) << error;
+    device.open();
     ASSERT_GT(device.boundPort(), 0);
     UdpSender sender(device.boundPort());
 
@@ -199,8 +201,7 @@ TEST(OpenTrackDevice, ClosedDeviceReportsLost) {
     OpenTrackDevice device({.host = "127.0.0.1", .port = 0});
     RecordingSink sink;
     EXPECT_EQ(device.poll(1ms, sink), PollStatus::Lost);
-    std::string error;
-    ASSERT_TRUE(device.open(error)) << error;
+    device.open();
     EXPECT_EQ(device.poll(1ms, sink), PollStatus::Ok);
     device.close();
     EXPECT_EQ(device.poll(1ms, sink), PollStatus::Lost);
@@ -208,17 +209,13 @@ TEST(OpenTrackDevice, ClosedDeviceReportsLost) {
 }
 
 TEST(OpenTrackDevice, MadeFromASpec) {
-    std::string error;
-    std::optional<TrackerSpec> spec = parseTrackerSpec("opentrack:udp://127.0.0.1:0", error);
-    ASSERT_TRUE(spec) << error;
-    std::unique_ptr<TrackerDevice> device = makeOpenTrackDevice(*spec, error);
-    ASSERT_TRUE(device) << error;
-    EXPECT_TRUE(device->open(error)) << error;
+    std::unique_ptr<TrackerDevice> device = makeOpenTrackDevice(parseTrackerSpec("opentrack:udp://127.0.0.1:0"));
+    ASSERT_TRUE(device);
+    EXPECT_NO_THROW(device->open());
 
-    spec = parseTrackerSpec("opentrack:udp://:4242?smooth=1", error);
-    ASSERT_TRUE(spec) << error;
-    EXPECT_FALSE(makeOpenTrackDevice(*spec, error));
-    EXPECT_NE(error.find("smooth"), std::string::npos) << error;
+    const TrackerSpec withOption = parseTrackerSpec("opentrack:udp://:4242?smooth=1");
+    EXPECT_EQ(thrownMessage([&] { makeOpenTrackDevice(withOption); }),
+              "opentrack:udp://:4242?smooth=1: opentrack takes no options, got 'smooth'");
 }
 
 }  // namespace

@@ -21,8 +21,11 @@
 
 #include "RecordingSink.h"
 #include "TestData.h"
+#include "ThrownError.h"
 
 namespace {
+
+using cw::test::thrownMessage;
 
 using namespace cw::tracking;
 using namespace std::chrono_literals;
@@ -57,10 +60,8 @@ TrackerSample posed(glm::dvec3 position_m, glm::dquat orientation) {
     return sample;
 }
 
-std::unique_ptr<TrackerDevice> makeDevice(const std::string& specText, std::string& error) {
-    const std::optional<TrackerSpec> spec = parseTrackerSpec(specText, error);
-    if (!spec) return nullptr;
-    return makeReplayDevice(*spec, error);
+std::unique_ptr<TrackerDevice> makeDevice(const std::string& specText) {
+    return makeReplayDevice(parseTrackerSpec(specText));
 }
 
 PollStatus pollToEnd(TrackerDevice& device, SampleSink& sink, std::chrono::milliseconds timeout = 50ms) {
@@ -100,20 +101,18 @@ TEST(ReplayWriter, RoundTripIsBitExact) {
     written.emplace_back("empty", TrackerSample{});
     const double times_s[] = {0.0, 1e-9, 12345.678901234567, 1606153863.3622961, -4.5};
 
-    std::string error;
-    std::optional<ReplayWriter> writer = ReplayWriter::create(path, error);
-    ASSERT_TRUE(writer) << error;
-    for (std::size_t i = 0; i < written.size(); ++i) ASSERT_TRUE(writer->write(written[i].first, written[i].second, times_s[i]));
-    EXPECT_EQ(writer->rowsWritten(), written.size());
-    ASSERT_TRUE(writer->commit(error)) << error;
+    ReplayWriter writer = ReplayWriter::create(path);
+    for (std::size_t i = 0; i < written.size(); ++i)
+        ASSERT_TRUE(writer.write(written[i].first, written[i].second, times_s[i]));
+    EXPECT_EQ(writer.rowsWritten(), written.size());
+    writer.commit();
 
-    const std::optional<ReplayReader> reader = ReplayReader::read(path, error);
-    ASSERT_TRUE(reader) << error;
-    EXPECT_EQ(reader->format(), ReplayFormat::Citywall);
-    ASSERT_EQ(reader->records().size(), written.size());
+    const ReplayReader reader = ReplayReader::read(path);
+    EXPECT_EQ(reader.format(), ReplayFormat::Citywall);
+    ASSERT_EQ(reader.records().size(), written.size());
     for (std::size_t i = 0; i < written.size(); ++i) {
         SCOPED_TRACE(written[i].first);
-        const ReplayRecord& record = reader->records()[i];
+        const ReplayRecord& record = reader.records()[i];
         const TrackerSample& in = written[i].second;
         EXPECT_EQ(record.target, written[i].first);
         EXPECT_TRUE(sameBits(record.sample.deviceTime_s, times_s[i]));
@@ -139,11 +138,9 @@ TEST(ReplayWriter, RoundTripIsBitExact) {
 TEST(ReplayWriter, AnAbortedRecordingLeavesNothingBehind) {
     const std::filesystem::path directory = cw::test::scratchDirectory("ReplayWriter.Abort");
     const std::filesystem::path path = directory / "session.csv";
-    std::string error;
     {
-        std::optional<ReplayWriter> writer = ReplayWriter::create(path, error);
-        ASSERT_TRUE(writer) << error;
-        ASSERT_TRUE(writer->write("head", posed({1, 2, 3}, glm::dquat(1, 0, 0, 0)), 1.0));
+        ReplayWriter writer = ReplayWriter::create(path);
+        ASSERT_TRUE(writer.write("head", posed({1, 2, 3}, glm::dquat(1, 0, 0, 0)), 1.0));
         EXPECT_EQ(entries(directory).size(), 1u) << "the temporary file, beside the destination";
         EXPECT_FALSE(std::filesystem::exists(path));
     }  // destroyed without commit()
@@ -151,42 +148,37 @@ TEST(ReplayWriter, AnAbortedRecordingLeavesNothingBehind) {
 
     // An existing destination survives an aborted run untouched.
     writeText(path, "the previous session\n");
-    std::optional<ReplayWriter> writer = ReplayWriter::create(path, error);
-    ASSERT_TRUE(writer) << error;
-    ASSERT_TRUE(writer->write("head", posed({1, 2, 3}, glm::dquat(1, 0, 0, 0)), 1.0));
-    writer->abort();
-    writer->abort();
+    ReplayWriter writer = ReplayWriter::create(path);
+    ASSERT_TRUE(writer.write("head", posed({1, 2, 3}, glm::dquat(1, 0, 0, 0)), 1.0));
+    writer.abort();
+    writer.abort();
     EXPECT_EQ(readText(path), "the previous session\n");
     EXPECT_EQ(entries(directory), std::vector<std::string>{"session.csv"});
-    EXPECT_FALSE(writer->commit(error));
-    EXPECT_EQ(error, "cannot write " + path.string() + ": the recording was already committed or aborted");
+    EXPECT_EQ(thrownMessage([&] { writer.commit(); }),
+              "cannot write " + path.string() + ": the recording was already committed or aborted");
 }
 
 TEST(ReplayWriter, ACommitReplacesTheDestinationWhole) {
     const std::filesystem::path directory = cw::test::scratchDirectory("ReplayWriter.Commit");
     const std::filesystem::path path = directory / "session.csv";
     writeText(path, "the previous session\n");
-    std::string error;
-    std::optional<ReplayWriter> writer = ReplayWriter::create(path, error);
-    ASSERT_TRUE(writer) << error;
-    ASSERT_TRUE(writer->write("head", posed({1, 2, 3}, glm::dquat(1, 0, 0, 0)), 2.0));
-    ASSERT_TRUE(writer->commit(error)) << error;
+    ReplayWriter writer = ReplayWriter::create(path);
+    ASSERT_TRUE(writer.write("head", posed({1, 2, 3}, glm::dquat(1, 0, 0, 0)), 2.0));
+    writer.commit();
     EXPECT_EQ(readText(path), std::string(kReplayCsvHeader) + "\n2,head,1,2,3,1,0,0,0,0,\n");
     EXPECT_EQ(entries(directory), std::vector<std::string>{"session.csv"});
 }
 
 TEST(ReplayWriter, FlushesWhileRecording) {
     const std::filesystem::path directory = cw::test::scratchDirectory("ReplayWriter.Flush");
-    std::string error;
     ManualClock clock;
-    std::optional<ReplayWriter> writer = ReplayWriter::create(directory / "session.csv", error, clock);
-    ASSERT_TRUE(writer) << error;
-    ASSERT_TRUE(writer->write("head", posed({1, 2, 3}, glm::dquat(1, 0, 0, 0)), 1.0));
+    ReplayWriter writer = ReplayWriter::create(directory / "session.csv", clock);
+    ASSERT_TRUE(writer.write("head", posed({1, 2, 3}, glm::dquat(1, 0, 0, 0)), 1.0));
     const std::vector<std::string> before = entries(directory);
     ASSERT_EQ(before.size(), 1u);
     EXPECT_EQ(readText(directory / before[0]), "") << "a fresh row stays buffered";
     clock.advance(1.1);
-    ASSERT_TRUE(writer->write("head", posed({1, 2, 3}, glm::dquat(1, 0, 0, 0)), 2.0));
+    ASSERT_TRUE(writer.write("head", posed({1, 2, 3}, glm::dquat(1, 0, 0, 0)), 2.0));
     const std::vector<std::string> names = entries(directory);
     ASSERT_EQ(names.size(), 1u);
     EXPECT_EQ(readText(directory / names[0]),
@@ -196,21 +188,18 @@ TEST(ReplayWriter, FlushesWhileRecording) {
 TEST(ReplayWriter, BadRowsFailTheRecordingAndLeaveNothing) {
     const std::filesystem::path directory = cw::test::scratchDirectory("ReplayWriter.BadRows");
     const std::filesystem::path path = directory / "session.csv";
-    std::string error;
     for (const auto& [target, time_s, message] :
          {std::tuple{std::string("a,b"), 1.0, "target 'a,b' is empty or holds a comma or line break"},
           std::tuple{std::string(""), 1.0, "target '' is empty or holds a comma or line break"},
           std::tuple{std::string("head"), std::nan(""), "row 0 has a non-finite time"}}) {
-        std::optional<ReplayWriter> writer = ReplayWriter::create(path, error);
-        ASSERT_TRUE(writer) << error;
-        EXPECT_FALSE(writer->write(target, TrackerSample{}, time_s));
-        EXPECT_FALSE(writer->write("head", TrackerSample{}, 1.0)) << "a failed writer stays failed";
-        EXPECT_FALSE(writer->commit(error));
-        EXPECT_EQ(error, "cannot write " + path.string() + ": " + message);
+        ReplayWriter writer = ReplayWriter::create(path);
+        EXPECT_FALSE(writer.write(target, TrackerSample{}, time_s));
+        EXPECT_FALSE(writer.write("head", TrackerSample{}, 1.0)) << "a failed writer stays failed";
+        EXPECT_EQ(thrownMessage([&] { writer.commit(); }), "cannot write " + path.string() + ": " + message);
         EXPECT_TRUE(entries(directory).empty());
     }
-    EXPECT_FALSE(ReplayWriter::create("/no/such/dir/session.csv", error));
-    EXPECT_EQ(error, "cannot write /no/such/dir/session.csv: open: No such file or directory");
+    EXPECT_EQ(thrownMessage([] { ReplayWriter::create("/no/such/dir/session.csv"); }),
+              "cannot write /no/such/dir/session.csv: open: No such file or directory");
 }
 
 TEST(ReplayReader, MalformedFilesAreRefusedNamingFileLineAndColumn) {
@@ -241,24 +230,19 @@ TEST(ReplayReader, MalformedFilesAreRefusedNamingFileLineAndColumn) {
     for (const auto& [text, message] : cases) {
         const std::filesystem::path path = directory / ("case" + std::to_string(index++) + ".csv");
         writeText(path, text);
-        std::string error;
-        EXPECT_FALSE(ReplayReader::read(path, error)) << message;
-        EXPECT_EQ(error, path.string() + message);
+        EXPECT_EQ(thrownMessage([&] { ReplayReader::read(path); }), path.string() + message);
     }
-    std::string error;
-    EXPECT_FALSE(ReplayReader::read(directory / "missing.csv", error));
-    EXPECT_EQ(error, (directory / "missing.csv").string() + ": cannot read: No such file or directory");
+    EXPECT_EQ(thrownMessage([&] { ReplayReader::read(directory / "missing.csv"); }),
+              (directory / "missing.csv").string() + ": cannot read: No such file or directory");
 }
 
 TEST(ReplayReader, NearlyUnitQuaternionsAreNormalised) {
     const std::filesystem::path path = cw::test::scratchDirectory("ReplayReader.Normalise") / "session.csv";
     writeText(path, std::string(kReplayCsvHeader) + "\n1,head,0,0,0,0.9995,0,0,0,0,\n2,head,0,0,0,0,0.6,0.8001,0,0,\n");
-    std::string error;
-    const std::optional<ReplayReader> reader = ReplayReader::read(path, error);
-    ASSERT_TRUE(reader) << error;
-    ASSERT_EQ(reader->records().size(), 2u);
-    EXPECT_DOUBLE_EQ(reader->records()[0].sample.pose.orientation.w, 1.0);
-    const glm::dquat q = reader->records()[1].sample.pose.orientation;
+    const ReplayReader reader = ReplayReader::read(path);
+    ASSERT_EQ(reader.records().size(), 2u);
+    EXPECT_DOUBLE_EQ(reader.records()[0].sample.pose.orientation.w, 1.0);
+    const glm::dquat q = reader.records()[1].sample.pose.orientation;
     EXPECT_NEAR(glm::length(q), 1.0, 1e-15);
     EXPECT_NEAR(q.x, 0.6 / std::hypot(0.6, 0.8001), 1e-15);
 }
@@ -266,24 +250,20 @@ TEST(ReplayReader, NearlyUnitQuaternionsAreNormalised) {
 TEST(ReplayReader, AcceptsCrLfBlankLinesAndAByteOrderMark) {
     const std::filesystem::path path = cw::test::scratchDirectory("ReplayReader.Lenient") / "session.csv";
     writeText(path, "\xEF\xBB\xBF" + std::string(kReplayCsvHeader) + "\r\n1,head,0,0,0,1,0,0,0,,\r\n\r\n2,wand,,,,,,,,2,0.5\r\n");
-    std::string error;
-    const std::optional<ReplayReader> reader = ReplayReader::read(path, error);
-    ASSERT_TRUE(reader) << error;
-    ASSERT_EQ(reader->records().size(), 2u);
-    EXPECT_EQ(reader->records()[0].sample.buttons, 0u);
-    EXPECT_EQ(reader->records()[1].target, "wand");
-    EXPECT_EQ(reader->records()[1].sample.frame, 1u);
-    EXPECT_EQ(reader->records()[1].sample.axisCount, 1);
-    EXPECT_EQ(reader->records()[1].sample.axes[0], 0.5f);
+    const ReplayReader reader = ReplayReader::read(path);
+    ASSERT_EQ(reader.records().size(), 2u);
+    EXPECT_EQ(reader.records()[0].sample.buttons, 0u);
+    EXPECT_EQ(reader.records()[1].target, "wand");
+    EXPECT_EQ(reader.records()[1].sample.frame, 1u);
+    EXPECT_EQ(reader.records()[1].sample.axisCount, 1);
+    EXPECT_EQ(reader.records()[1].sample.axes[0], 0.5f);
 }
 
 TEST(ReplayReader, ReadsTheRealMotionCaptureFile) {
     CW_REQUIRE_TEST_DATA(path, "tracking/yac_mocap_d435i/body0_camera_rig_poses.csv");
-    std::string error;
-    const std::optional<ReplayReader> reader = ReplayReader::read(path, error);
-    ASSERT_TRUE(reader) << error;
-    EXPECT_EQ(reader->format(), ReplayFormat::Mocap);
-    const std::vector<ReplayRecord>& records = reader->records();
+    const ReplayReader reader = ReplayReader::read(path);
+    EXPECT_EQ(reader.format(), ReplayFormat::Mocap);
+    const std::vector<ReplayRecord>& records = reader.records();
     ASSERT_EQ(records.size(), 6128u);
     EXPECT_NEAR(records.back().sample.deviceTime_s - records.front().sample.deviceTime_s, 307.0, 0.1);
 
@@ -312,9 +292,8 @@ TEST(ReplayReader, ReadsTheRealMotionCaptureFile) {
     }
     EXPECT_GT(stepsNear20Hz, records.size() / 2) << "the file is about 20 Hz";
 
-    const std::optional<ReplayReader> named = ReplayReader::read(path, error, "rig");
-    ASSERT_TRUE(named) << error;
-    EXPECT_EQ(named->records().front().target, "rig");
+    const ReplayReader named = ReplayReader::read(path, "rig");
+    EXPECT_EQ(named.records().front().target, "rig");
 }
 
 // ---- the device ------------------------------------------------------------------------------
@@ -326,10 +305,9 @@ TEST(ReplayDevice, PlaysEveryRowInOrderAsFastAsPossible) {
         text += std::to_string(100.0 + i * 0.5) + (i % 2 ? ",wand,,,,,,,,3,0.25 -0.5\n" : ",head,0.5,1.5,2.5,1,0,0,0,0,\n");
     }
     writeText(path, text);
-    std::string error;
-    auto device = makeDevice("replay:" + path.string() + "?speed=max", error);
-    ASSERT_TRUE(device) << error;
-    ASSERT_TRUE(device->open(error)) << error;
+    auto device = makeDevice("replay:" + path.string() + "?speed=max");
+    ASSERT_TRUE(device);
+    device->open();
     ManualClock clock;  // stands still: every row must come out without time passing
     CollectingSink sink;
     sink.timeSource = &clock;
@@ -354,10 +332,9 @@ TEST(ReplayDevice, PlaysEveryRowInOrderAsFastAsPossible) {
 
 TEST(ReplayDevice, PlaysTheRealMotionCaptureFile) {
     CW_REQUIRE_TEST_DATA(path, "tracking/yac_mocap_d435i/body0_camera_rig_poses.csv");
-    std::string error;
-    auto device = makeDevice("replay:" + path.string() + "?speed=max&target=body0", error);
-    ASSERT_TRUE(device) << error;
-    ASSERT_TRUE(device->open(error)) << error;
+    auto device = makeDevice("replay:" + path.string() + "?speed=max&target=body0");
+    ASSERT_TRUE(device);
+    device->open();
     CollectingSink sink;
     EXPECT_EQ(pollToEnd(*device, sink), PollStatus::Finished);
     ASSERT_EQ(sink.published.size(), 6128u);
@@ -382,10 +359,9 @@ TEST(ReplayDevice, KeepsTheFilesPaceAtTheGivenSpeed) {
     writeText(path, headRows(21, 50.0, 0.01));  // 0.2 s of rows
     constexpr double kStep_s = 0.001;
     for (const auto& [speed, factor] : {std::pair{"1", 1.0}, std::pair{"2.5", 2.5}}) {
-        std::string error;
-        auto device = makeDevice("replay:" + path.string() + "?speed=" + speed, error);
-        ASSERT_TRUE(device) << error;
-        ASSERT_TRUE(device->open(error)) << error;
+        auto device = makeDevice("replay:" + path.string() + "?speed=" + speed);
+        ASSERT_TRUE(device);
+        device->open();
         ManualClock clock;
         CollectingSink sink;
         sink.timeSource = &clock;
@@ -404,10 +380,9 @@ TEST(ReplayDevice, KeepsTheFilesPaceAtTheGivenSpeed) {
 TEST(ReplayDevice, PollReturnsWithinItsTimeoutWhenTheNextRowIsFarAhead) {
     const std::filesystem::path path = cw::test::scratchDirectory("ReplayDevice.FarAhead") / "session.csv";
     writeText(path, headRows(2, 0.0, 3600.0));
-    std::string error;
-    auto device = makeDevice("replay:" + path.string(), error);
-    ASSERT_TRUE(device) << error;
-    ASSERT_TRUE(device->open(error)) << error;
+    auto device = makeDevice("replay:" + path.string());
+    ASSERT_TRUE(device);
+    device->open();
     ManualClock clock;
     CollectingSink sink;
     sink.timeSource = &clock;
@@ -428,10 +403,9 @@ TEST(ReplayDevice, PollReturnsWithinItsTimeoutWhenTheNextRowIsFarAhead) {
 TEST(ReplayDevice, LoopsWithFramesCountingOn) {
     const std::filesystem::path path = cw::test::scratchDirectory("ReplayDevice.Loop") / "session.csv";
     writeText(path, headRows(3, 0.0, 0.001));
-    std::string error;
-    auto device = makeDevice("replay:" + path.string() + "?speed=max&loop=1", error);
-    ASSERT_TRUE(device) << error;
-    ASSERT_TRUE(device->open(error)) << error;
+    auto device = makeDevice("replay:" + path.string() + "?speed=max&loop=1");
+    ASSERT_TRUE(device);
+    device->open();
     CollectingSink sink;
     for (int i = 0; i < 20 && sink.published.size() < 10; ++i) ASSERT_EQ(device->poll(5ms, sink), PollStatus::Ok);
     ASSERT_GE(sink.published.size(), 10u);
@@ -444,18 +418,17 @@ TEST(ReplayDevice, LoopsWithFramesCountingOn) {
 TEST(ReplayDevice, TargetKeepsOnlyThatTargetsRowsOfOurFormat) {
     const std::filesystem::path path = cw::test::scratchDirectory("ReplayDevice.Target") / "session.csv";
     writeText(path, std::string(kReplayCsvHeader) + "\n0,head,,,,,,,,0,\n0.1,wand,,,,,,,,1,\n0.2,head,,,,,,,,0,\n0.3,wand,,,,,,,,2,\n");
-    std::string error;
-    auto device = makeDevice("replay:" + path.string() + "?speed=max&target=wand", error);
-    ASSERT_TRUE(device) << error;
-    ASSERT_TRUE(device->open(error)) << error;
+    auto device = makeDevice("replay:" + path.string() + "?speed=max&target=wand");
+    ASSERT_TRUE(device);
+    device->open();
     CollectingSink sink;
     EXPECT_EQ(pollToEnd(*device, sink), PollStatus::Finished);
     ASSERT_EQ(sink.published.size(), 2u);
     EXPECT_EQ(sink.published[0].sample.frame, 1u);  // the row index in the file
     EXPECT_EQ(sink.published[1].sample.buttons, 2u);
 
-    EXPECT_FALSE(makeDevice("replay:" + path.string() + "?target=body", error));
-    EXPECT_EQ(error, path.string() + " has no rows of target 'body' (it has head, wand)");
+    EXPECT_EQ(thrownMessage([&] { makeDevice("replay:" + path.string() + "?target=body"); }),
+              path.string() + " has no rows of target 'body' (it has head, wand)");
 }
 
 TEST(ReplayDevice, TrackerMapsTheReplayedPosesIntoTheWallFrame) {
@@ -463,9 +436,8 @@ TEST(ReplayDevice, TrackerMapsTheReplayedPosesIntoTheWallFrame) {
     writeText(path, headRows(5, 0.0, 0.01));
     TrackerOptions options;
     options.T_wall_device.translation_m = {10.0, 0.0, 0.0};
-    std::string error;
-    auto tracker = Tracker::open("replay:" + path.string() + "?speed=max", std::move(options), error);
-    ASSERT_TRUE(tracker) << error;
+    auto tracker = Tracker::open("replay:" + path.string() + "?speed=max", std::move(options));
+    ASSERT_TRUE(tracker);
     // Awaited by condition; the deadline only bounds a failing test.
     tracker->waitUntil([&] { return tracker->stats().finished; }, std::chrono::seconds(60));
     EXPECT_TRUE(tracker->stats().finished);
@@ -494,11 +466,7 @@ TEST(ReplayDevice, BadSpecsAreRefusedWithOneLine) {
         {"replay:" + headerOnly.string(), headerOnly.string() + " has no rows"},
         {"replay:" + broken.string(), broken.string() + ":2: 2 columns, expected 11"},
     };
-    for (const auto& [spec, message] : cases) {
-        std::string error;
-        EXPECT_FALSE(makeDevice(spec, error)) << spec;
-        EXPECT_EQ(error, message) << spec;
-    }
+    for (const auto& [spec, message] : cases) EXPECT_EQ(thrownMessage([&] { makeDevice(spec); }), message) << spec;
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 // condition, with a deadline far above what the outcome needs; no sleep decides anything.
 
 #include <cw/core/Clock.h>
+#include <cw/core/Error.h>
 #include <cw/tracking/SpaceMouse.h>
 #include <cw/tracking/Tracker.h>
 
@@ -79,19 +80,15 @@ public:
     std::atomic<int> unreadyScans{0};
 
     detail::HidSourceFactory factory() {
-        return [this](std::string& error) -> std::unique_ptr<detail::HidReportSource> {
+        return [this]() -> std::unique_ptr<detail::HidReportSource> {
             {
                 const std::lock_guard lock(m_mutex);
                 m_scanTimes.push_back(std::chrono::steady_clock::now());
             }
-            if (!plugged.load()) {
-                error = "no SpaceMouse found (simulated)";
-                return nullptr;
-            }
+            if (!plugged.load()) throw cw::Error("no SpaceMouse found (simulated)");
             if (unreadyScans.load() > 0) {
                 unreadyScans.fetch_sub(1);
-                error = "no SpaceMouse found (simulated, node not ready)";
-                return nullptr;
+                throw cw::Error("no SpaceMouse found (simulated, node not ready)");
             }
             return std::make_unique<PluggedSource>(m_records, kLocation);
         };
@@ -116,9 +113,9 @@ class CountingDevice final : public TrackerDevice {
 public:
     CountingDevice(std::unique_ptr<TrackerDevice> inner, std::atomic<int>& opens)
         : m_inner(std::move(inner)), m_opens(opens) {}
-    bool open(std::string& error) override {
+    void open() override {
         m_opens.fetch_add(1);
-        return m_inner->open(error);
+        m_inner->open();
     }
     PollStatus poll(std::chrono::milliseconds timeout, SampleSink& sink) override { return m_inner->poll(timeout, sink); }
     void close() noexcept override { m_inner->close(); }
@@ -257,8 +254,7 @@ TEST(SpaceMouseHotplug, OnlyTheOpenDevicesOwnDepartureClosesIt) {
     auto arrivals = std::make_shared<detail::DeviceArrivals>();
     auto device = detail::makeSpaceMouseDriver(mouse.factory(), newsFrom(arrivals), std::nullopt);
     arrivals->notifyLeft(SimulatedSpaceMouse::kLocation);  // an earlier plugging of it, before open
-    std::string error;
-    ASSERT_TRUE(device->open(error)) << error;
+    device->open();
     cw::test::RecordingSink sink;
     EXPECT_EQ(device->poll(20ms, sink), PollStatus::Ok);
     ASSERT_EQ(sink.published.size(), 1u);

@@ -23,8 +23,11 @@
 
 #include "RecordingSink.h"
 #include "TestData.h"
+#include "ThrownError.h"
 
 namespace {
+
+using cw::test::thrownMessage;
 
 using namespace cw::tracking;
 using namespace std::chrono_literals;
@@ -46,10 +49,8 @@ std::vector<std::uint8_t> axisReport(std::uint8_t id, std::initializer_list<std:
 
 float scaled(double raw) { return static_cast<float>(raw / kSpaceMouseFullScale); }
 
-std::unique_ptr<TrackerDevice> makeDevice(const std::string& specText, std::string& error) {
-    const std::optional<TrackerSpec> spec = parseTrackerSpec(specText, error);
-    if (!spec) return nullptr;
-    return makeSpaceMouseDevice(*spec, error);
+std::unique_ptr<TrackerDevice> makeDevice(const std::string& specText) {
+    return makeSpaceMouseDevice(parseTrackerSpec(specText));
 }
 
 /// Polls until the device finishes (or `limit` passes); the statuses seen before the end are Ok.
@@ -243,10 +244,9 @@ const std::vector<Expected> kSessionSamples = {
 };
 
 TEST(SpaceMouseDevice, PlaysTheRecordedSessionInOrderThroughTheDecoder) {
-    std::string error;
-    auto device = makeDevice("spacemouse:" + kSession.string() + "?speed=max", error);
-    ASSERT_TRUE(device) << error;
-    ASSERT_TRUE(device->open(error)) << error;
+    auto device = makeDevice("spacemouse:" + kSession.string() + "?speed=max");
+    ASSERT_TRUE(device);
+    device->open();
     CollectingSink sink;
     const double before_s = sink.clock().now_s();
     EXPECT_EQ(pollToEnd(*device, sink), PollStatus::Finished);
@@ -279,12 +279,11 @@ TEST(SpaceMouseDevice, PlaysTheRecordedSessionInOrderThroughTheDecoder) {
 }
 
 TEST(SpaceMouseDevice, ReopeningPlaysTheRecordingAgainWithRunningFrames) {
-    std::string error;
-    auto device = makeDevice("spacemouse:" + kSession.string() + "?speed=max", error);
-    ASSERT_TRUE(device) << error;
+    auto device = makeDevice("spacemouse:" + kSession.string() + "?speed=max");
+    ASSERT_TRUE(device);
     CollectingSink sink;
     for (int pass = 0; pass < 2; ++pass) {
-        ASSERT_TRUE(device->open(error)) << error;
+        device->open();
         EXPECT_EQ(pollToEnd(*device, sink), PollStatus::Finished);
         device->close();
     }
@@ -293,12 +292,11 @@ TEST(SpaceMouseDevice, ReopeningPlaysTheRecordingAgainWithRunningFrames) {
 }
 
 TEST(SpaceMouseDevice, PlaybackKeepsTheRecordedPace) {
-    std::string error;
     constexpr double kStep_s = 0.001;
     for (const auto& [speed, factor] : {std::pair{"1", 1.0}, std::pair{"2", 2.0}}) {
-        auto device = makeDevice("spacemouse:" + kSession.string() + "?speed=" + speed, error);
-        ASSERT_TRUE(device) << error;
-        ASSERT_TRUE(device->open(error)) << error;
+        auto device = makeDevice("spacemouse:" + kSession.string() + "?speed=" + speed);
+        ASSERT_TRUE(device);
+        device->open();
         cw::ManualClock clock;
         CollectingSink sink;
         sink.timeSource = &clock;
@@ -325,10 +323,9 @@ TEST(SpaceMouseDevice, PlaybackKeepsTheRecordedPace) {
 TEST(SpaceMouseDevice, PollReturnsWithinItsTimeoutWhenTheNextReportIsFarAhead) {
     const std::filesystem::path path = cw::test::scratchDirectory("SpaceMouseDevice.FarAhead") / "late.cwhid";
     writeBytes(path, recording({{0, axisReport(1, {1, 2, 3})}, {60'000'000, axisReport(1, {4, 5, 6})}}));
-    std::string error;
-    auto device = makeDevice("spacemouse:" + path.string(), error);
-    ASSERT_TRUE(device) << error;
-    ASSERT_TRUE(device->open(error)) << error;
+    auto device = makeDevice("spacemouse:" + path.string());
+    ASSERT_TRUE(device);
+    device->open();
     cw::ManualClock clock;  // stands still: a poll that waited for the next report would hang
     CollectingSink sink;
     sink.timeSource = &clock;
@@ -343,10 +340,9 @@ TEST(SpaceMouseDevice, PollReturnsWithinItsTimeoutWhenTheNextReportIsFarAhead) {
 
 TEST(SpaceMouseDevice, RecordingAPlaybackReproducesItsBytes) {
     const std::filesystem::path copy = cw::test::scratchDirectory("SpaceMouseDevice.Record") / "copy.cwhid";
-    std::string error;
-    auto device = makeDevice("spacemouse:" + kSession.string() + "?speed=max&record=" + copy.string(), error);
-    ASSERT_TRUE(device) << error;
-    ASSERT_TRUE(device->open(error)) << error;
+    auto device = makeDevice("spacemouse:" + kSession.string() + "?speed=max&record=" + copy.string());
+    ASSERT_TRUE(device);
+    device->open();
     CollectingSink sink;
     EXPECT_EQ(pollToEnd(*device, sink), PollStatus::Finished);
     device.reset();  // closes the recording
@@ -354,9 +350,8 @@ TEST(SpaceMouseDevice, RecordingAPlaybackReproducesItsBytes) {
 }
 
 TEST(SpaceMouseDevice, TrackerRunsTheRecordedSessionToTheEnd) {
-    std::string error;
-    auto tracker = Tracker::open("spacemouse:" + kSession.string() + "?speed=max", {}, error);
-    ASSERT_TRUE(tracker) << error;
+    auto tracker = Tracker::open("spacemouse:" + kSession.string() + "?speed=max", {});
+    ASSERT_TRUE(tracker);
     // Awaited by condition; the deadline only bounds a failing test.
     tracker->waitUntil([&] { return tracker->stats().finished; }, std::chrono::seconds(60));
     const TrackerStats stats = tracker->stats();
@@ -374,10 +369,15 @@ TEST(SpaceMouseDevice, TrackerRunsTheRecordedSessionToTheEnd) {
 // ---- no device, bad specs, bad files ------------------------------------------------------
 
 TEST(SpaceMouseDevice, OpenWithoutADeviceFailsWithOneLineNamingTheKnownIdsAndWhatFollows) {
+    auto device = makeDevice("spacemouse");  // an absent device is no spec error
+    ASSERT_TRUE(device);
     std::string error;
-    auto device = makeDevice("spacemouse", error);
-    ASSERT_TRUE(device) << "an absent device is no spec error: " << error;
-    if (device->open(error)) {
+    try {
+        device->open();
+    } catch (const cw::Error& failure) {
+        error = failure.what();
+    }
+    if (error.empty()) {
         device->close();
         GTEST_SKIP() << "a SpaceMouse is plugged into this machine";
     }
@@ -394,15 +394,14 @@ TEST(SpaceMouseDevice, OpenWithoutADeviceFailsWithOneLineNamingTheKnownIdsAndWha
 }
 
 TEST(SpaceMouseDevice, OpenWithAnAbsentSerialOrPathFailsCleanly) {
-    std::string error;
-    auto bySerial = makeDevice("spacemouse?serial=NO-SUCH-SERIAL", error);
-    ASSERT_TRUE(bySerial) << error;
-    ASSERT_FALSE(bySerial->open(error));
+    auto bySerial = makeDevice("spacemouse?serial=NO-SUCH-SERIAL");
+    ASSERT_TRUE(bySerial);
+    std::string error = thrownMessage([&] { bySerial->open(); });
     EXPECT_EQ(error.rfind("no SpaceMouse with serial NO-SUCH-SERIAL found (known ids: ", 0), 0u) << error;
 
-    auto byPath = makeDevice("spacemouse?path=/dev/no-such-hidraw", error);
-    ASSERT_TRUE(byPath) << error;
-    ASSERT_FALSE(byPath->open(error));
+    auto byPath = makeDevice("spacemouse?path=/dev/no-such-hidraw");
+    ASSERT_TRUE(byPath);
+    error = thrownMessage([&] { byPath->open(); });
     EXPECT_EQ(error.rfind("cannot open SpaceMouse /dev/no-such-hidraw", 0), 0u) << error;
     EXPECT_EQ(error.find('\n'), std::string::npos) << error;
 }
@@ -417,11 +416,7 @@ TEST(SpaceMouseDevice, BadSpecsAreRefusedWithOneLine) {
         {"spacemouse:/no/such/file.cwhid", "/no/such/file.cwhid: cannot read: No such file or directory"},
         {"spacemouse?record=/no/such/dir/out.cwhid", "cannot write /no/such/dir/out.cwhid: open: No such file or directory"},
     };
-    for (const auto& [spec, message] : cases) {
-        std::string error;
-        EXPECT_FALSE(makeDevice(spec, error)) << spec;
-        EXPECT_EQ(error, message) << spec;
-    }
+    for (const auto& [spec, message] : cases) EXPECT_EQ(thrownMessage([&] { makeDevice(spec); }), message) << spec;
 }
 
 TEST(SpaceMouseDevice, MalformedRecordingsAreRefusedWithFileRecordAndOffset) {
@@ -449,9 +444,7 @@ TEST(SpaceMouseDevice, MalformedRecordingsAreRefusedWithFileRecordAndOffset) {
     for (const auto& [bytes, message] : cases) {
         const std::filesystem::path path = directory / ("case" + std::to_string(index++) + ".cwhid");
         writeBytes(path, bytes);
-        std::string error;
-        EXPECT_FALSE(makeDevice("spacemouse:" + path.string(), error)) << message;
-        EXPECT_EQ(error, path.string() + message);
+        EXPECT_EQ(thrownMessage([&] { makeDevice("spacemouse:" + path.string()); }), path.string() + message);
     }
 
     // The good one, and one without records (plays nothing and finishes), are accepted.
@@ -460,10 +453,9 @@ TEST(SpaceMouseDevice, MalformedRecordingsAreRefusedWithFileRecordAndOffset) {
     const std::filesystem::path emptyPath = directory / "empty.cwhid";
     writeBytes(emptyPath, recording({}));
     for (const auto& path : {goodPath, emptyPath}) {
-        std::string error;
-        auto device = makeDevice("spacemouse:" + path.string() + "?speed=max", error);
-        ASSERT_TRUE(device) << error;
-        ASSERT_TRUE(device->open(error)) << error;
+        auto device = makeDevice("spacemouse:" + path.string() + "?speed=max");
+        ASSERT_TRUE(device);
+        device->open();
         CollectingSink sink;
         EXPECT_EQ(pollToEnd(*device, sink), PollStatus::Finished);
         EXPECT_EQ(sink.published.size(), path == goodPath ? 2u : 0u);

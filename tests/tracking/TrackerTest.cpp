@@ -2,6 +2,7 @@
 // the Tracker is the code under test). The real drivers have their own byte-level tests.
 #include <cw/tracking/Tracker.h>
 
+#include <atomic>
 #include <chrono>
 #include <deque>
 #include <functional>
@@ -11,11 +12,15 @@
 #include <gtest/gtest.h>
 
 #include <cw/core/Clock.h>
+#include <cw/core/Error.h>
+
+#include "ThrownError.h"
 
 namespace cw::tracking {
 namespace {
 
 using namespace std::chrono_literals;
+using cw::test::thrownMessage;
 
 /// One step of a scripted device: what poll() does when it is reached.
 enum class Step { Sample, Garbage, Lost, Throw, Finish };
@@ -23,12 +28,8 @@ enum class Step { Sample, Garbage, Lost, Throw, Finish };
 class ScriptedDevice final : public TrackerDevice {
 public:
     ScriptedDevice(int failedOpens, std::deque<Step> script) : m_failedOpens(failedOpens), m_script(std::move(script)) {}
-    bool open(std::string& error) override {
-        if (m_failedOpens-- > 0) {
-            error = "scripted device: not plugged in";
-            return false;
-        }
-        return true;
+    void open() override {
+        if (m_failedOpens-- > 0) throw Error("scripted device", "not plugged in");
     }
     PollStatus poll(std::chrono::milliseconds timeout, SampleSink& sink) override {
         if (m_script.empty()) {  // a device with nothing to say blocks for (part of) its timeout
@@ -136,12 +137,42 @@ TEST(Tracker, StopsWhileTheDeviceIsAbsentEvenIfTimeStandsStill) {
     SUCCEED();
 }
 
+/// A device whose open() fails with something other than cw::Error, and whose wait between
+/// attempts throws once the test says so: the thread's edges, not the device, decide what happens.
+class FaultyDevice final : public TrackerDevice {
+public:
+    void open() override { throw std::runtime_error("faulty device: driver bug"); }
+    PollStatus poll(std::chrono::milliseconds, SampleSink&) override { return PollStatus::Ok; }
+    void close() noexcept override {}
+    bool waitForArrival(std::chrono::milliseconds) override {
+        if (breakWaiting.load()) throw std::logic_error("faulty device: waiting broke");
+        return false;
+    }
+
+    std::atomic<bool> breakWaiting{false};
+};
+
+TEST(Tracker, DeviceThreadKeepsWhatADeviceThrowsAndNeverLetsItEscape) {
+    auto device = std::make_unique<FaultyDevice>();
+    FaultyDevice& faulty = *device;
+    auto tracker = Tracker::run(std::move(device), "faulty", {});
+    // An open that throws anything is kept as it was said, and retried.
+    ASSERT_TRUE(waitFor(*tracker, [&] { return !tracker->stats().lastError.empty(); }));
+    EXPECT_EQ(tracker->stats().lastError, "faulty device: driver bug");
+    // What escapes the loop ends the thread with that said, instead of terminating the process.
+    faulty.breakWaiting.store(true);
+    ASSERT_TRUE(waitFor(*tracker, [&] { return tracker->stats().lastError.starts_with("device thread stopped"); }));
+    EXPECT_EQ(tracker->stats().lastError, "device thread stopped: faulty device: waiting broke");
+    EXPECT_FALSE(tracker->connected());
+}
+
 TEST(Tracker, OpenNamesABadSpec) {
-    std::string error;
-    EXPECT_FALSE(Tracker::open("vicon:udp://:800", {}, error));
-    EXPECT_NE(error.find("unknown scheme 'vicon'"), std::string::npos) << error;
-    EXPECT_FALSE(Tracker::open("dtrack:tcp://:5000", {}, error));
-    EXPECT_NE(error.find("dtrack:tcp://:5000"), std::string::npos) << error;
+    EXPECT_EQ(thrownMessage([] { Tracker::open("vicon:udp://:800", {}); }),
+              "tracker 'vicon:udp://:800': unknown scheme 'vicon' (dtrack, opentrack, spacemouse, apriltag, replay)");
+    EXPECT_EQ(thrownMessage([] { Tracker::open("dtrack:tcp://:5000", {}); }),
+              "tracker 'dtrack:tcp://:5000': dtrack:tcp://:5000: 'tcp://:5000' is not udp://[HOST]:PORT");
+    EXPECT_EQ(thrownMessage([] { Tracker::open("", {}); }),
+              "tracker '': no scheme (dtrack:, opentrack:, spacemouse, apriltag:, replay:)");
 }
 
 }  // namespace

@@ -6,6 +6,8 @@
 #include <map>
 
 #include <nlohmann/json.hpp>
+
+#include <cw/core/Error.h>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 
@@ -70,58 +72,42 @@ std::array<glm::dvec3, 4> tagCorners_tag(double size_m) {
 
 // --- body files --------------------------------------------------------------------------------
 
-bool readVector(const Json& entry, const char* key, std::size_t size, std::vector<double>& values, std::string& problem) {
+// Each throws cw::Error "WHERE: what", `where` naming the file and the entry ("body.json: tags[2]").
+
+/// The array `key` of `size` finite numbers into `values`; left alone when `key` is absent.
+void readVector(const Json& entry, const char* key, std::size_t size, std::vector<double>& values,
+                const std::string& where) {
     const auto found = entry.find(key);
-    if (found == entry.end()) return true;
+    if (found == entry.end()) return;
     if (!found->is_array() || found->size() != size ||
-        !std::all_of(found->begin(), found->end(), [](const Json& v) { return v.is_number(); })) {
-        problem = std::string("\"") + key + "\" must be an array of " + std::to_string(size) + " numbers";
-        return false;
-    }
+        !std::all_of(found->begin(), found->end(), [](const Json& v) { return v.is_number(); }))
+        throw Error(where, std::string("\"") + key + "\" must be an array of " + std::to_string(size) + " numbers");
     values = found->get<std::vector<double>>();
-    if (!std::all_of(values.begin(), values.end(), [](double v) { return std::isfinite(v); })) {
-        problem = std::string("\"") + key + "\" must be finite";
-        return false;
-    }
-    return true;
+    if (!std::all_of(values.begin(), values.end(), [](double v) { return std::isfinite(v); }))
+        throw Error(where, std::string("\"") + key + "\" must be finite");
 }
 
-std::optional<AprilTagOnBody> readBodyTag(const Json& entry, double defaultSize_m, std::string& problem) {
-    if (!entry.is_object()) {
-        problem = "must be an object";
-        return std::nullopt;
-    }
+AprilTagOnBody readBodyTag(const Json& entry, double defaultSize_m, const std::string& where) {
+    if (!entry.is_object()) throw Error(where, "must be an object");
     AprilTagOnBody tag;
     const auto id = entry.find("id");
-    if (id == entry.end()) {
-        problem = "\"id\" is missing";
-        return std::nullopt;
-    }
-    if (!id->is_number_integer() || id->get<std::int64_t>() < 0 || id->get<std::int64_t>() > kLargestTag36h11Id) {
-        problem = "\"id\" must be a tag36h11 id 0.." + std::to_string(kLargestTag36h11Id);
-        return std::nullopt;
-    }
+    if (id == entry.end()) throw Error(where, "\"id\" is missing");
+    if (!id->is_number_integer() || id->get<std::int64_t>() < 0 || id->get<std::int64_t>() > kLargestTag36h11Id)
+        throw Error(where, "\"id\" must be a tag36h11 id 0.." + std::to_string(kLargestTag36h11Id));
     tag.id = id->get<int>();
     tag.size_m = defaultSize_m;
     if (const auto size = entry.find("size_m"); size != entry.end()) {
         tag.size_m = size->is_number() ? size->get<double>() : 0.0;
-        if (!std::isfinite(tag.size_m) || tag.size_m <= 0.0) {
-            problem = "\"size_m\" must be a positive number of metres";
-            return std::nullopt;
-        }
+        if (!std::isfinite(tag.size_m) || tag.size_m <= 0.0)
+            throw Error(where, "\"size_m\" must be a positive number of metres");
     } else if (defaultSize_m <= 0.0) {
-        problem = "\"size_m\" is missing (and no tag_size given)";
-        return std::nullopt;
+        throw Error(where, "\"size_m\" is missing (and no tag_size given)");
     }
     std::vector<double> position{0.0, 0.0, 0.0}, orientation{1.0, 0.0, 0.0, 0.0};
-    if (!readVector(entry, "position_m", 3, position, problem) ||
-        !readVector(entry, "orientation_wxyz", 4, orientation, problem))
-        return std::nullopt;
+    readVector(entry, "position_m", 3, position, where);
+    readVector(entry, "orientation_wxyz", 4, orientation, where);
     const glm::dquat rotation(orientation[0], orientation[1], orientation[2], orientation[3]);
-    if (glm::length(rotation) < 1e-6) {
-        problem = "\"orientation_wxyz\" must be a non-zero quaternion";
-        return std::nullopt;
-    }
+    if (glm::length(rotation) < 1e-6) throw Error(where, "\"orientation_wxyz\" must be a non-zero quaternion");
     tag.T_body_tag = {glm::normalize(rotation), glm::dvec3(position[0], position[1], position[2])};
     return tag;
 }
@@ -145,39 +131,25 @@ AprilTagBody aprilGridBody(int rows, int cols, double tagSize_m, double spacingR
     return grid;
 }
 
-std::optional<AprilTagBody> readAprilTagBodyJson(const std::filesystem::path& path, double defaultSize_m,
-                                                 std::string& error) {
-    const std::string where = path.string() + ": ";
+AprilTagBody readAprilTagBodyJson(const std::filesystem::path& path, double defaultSize_m) {
+    const std::string file = path.string();
     std::ifstream in(path);
-    if (!in) {
-        error = where + "cannot open body file";
-        return std::nullopt;
-    }
+    if (!in) throw Error(file, "cannot open body file");
     Json root;
     try {
         root = Json::parse(in);
     } catch (const Json::exception& failure) {
-        error = where + "not valid JSON (" + failure.what() + ")";
-        return std::nullopt;
+        throw Error(file, std::string("not valid JSON (") + failure.what() + ")");
     }
     const auto tags = root.is_object() ? root.find("tags") : root.end();
-    if (!root.is_object() || tags == root.end() || !tags->is_array() || tags->empty()) {
-        error = where + "expected {\"tags\": [ ... ]} with at least one tag";
-        return std::nullopt;
-    }
+    if (!root.is_object() || tags == root.end() || !tags->is_array() || tags->empty())
+        throw Error(file, "expected {\"tags\": [ ... ]} with at least one tag");
     AprilTagBody body;
     for (std::size_t i = 0; i < tags->size(); ++i) {
-        std::string problem;
-        auto tag = readBodyTag((*tags)[i], defaultSize_m, problem);
-        if (!tag) {
-            error = where + "tags[" + std::to_string(i) + "]: " + problem;
-            return std::nullopt;
-        }
-        if (body.find(tag->id)) {
-            error = where + "tags[" + std::to_string(i) + "]: id " + std::to_string(tag->id) + " is listed twice";
-            return std::nullopt;
-        }
-        body.tags.push_back(*tag);
+        const std::string where = file + ": tags[" + std::to_string(i) + "]";
+        const AprilTagOnBody tag = readBodyTag((*tags)[i], defaultSize_m, where);
+        if (body.find(tag.id)) throw Error(where, "id " + std::to_string(tag.id) + " is listed twice");
+        body.tags.push_back(tag);
     }
     return body;
 }

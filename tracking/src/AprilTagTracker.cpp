@@ -6,11 +6,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <type_traits>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+
+#include <cw/core/Error.h>
 
 namespace cw::tracking {
 namespace {
@@ -94,7 +97,7 @@ public:
     explicit AprilTagDevice(DeviceConfig config)
         : m_config(std::move(config)), m_detector(m_config.detectorSettings) {}
 
-    bool open(std::string& error) override;
+    void open() override;
     PollStatus poll(std::chrono::milliseconds timeout, SampleSink& sink) override;
     void close() noexcept override;
 
@@ -103,7 +106,8 @@ private:
         return m_config.source == Source::CameraIndex || m_config.source == Source::CameraPath;
     }
     std::string cameraIndexPath() const { return "/dev/video" + std::to_string(m_config.cameraIndex); }
-    std::string prefix() const { return "tracker '" + m_config.specText + "': "; }
+    /// "tracker 'SPEC'": where every message of the device says it is.
+    std::string where() const { return "tracker '" + m_config.specText + "'"; }
 
     DeviceConfig m_config;
     AprilTagDetector m_detector;
@@ -115,7 +119,7 @@ private:
     std::optional<RigidTransform> m_lastPose;
 };
 
-bool AprilTagDevice::open(std::string& error) {
+void AprilTagDevice::open() {
     close();
     const std::string& location = m_config.location;
     // Checking for the file first keeps OpenCV from logging a warning on every reopen attempt
@@ -132,9 +136,9 @@ bool AprilTagDevice::open(std::string& error) {
     }
     if (!exists) {
         const std::string shown = m_config.source == Source::CameraIndex ? cameraIndexPath() : location;
-        error = prefix() + "\"" + shown + "\" not found";
-        return false;
+        throw Error(where(), "\"" + shown + "\" not found");
     }
+    std::string failure;  // what went wrong once the capture was opening; thrown after it is released
     try {
         switch (m_config.source) {
         case Source::CameraIndex: m_capture.open(m_config.cameraIndex, cv::CAP_V4L2); break;
@@ -142,32 +146,27 @@ bool AprilTagDevice::open(std::string& error) {
         case Source::VideoFile: m_capture.open(location, cv::CAP_ANY); break;
         case Source::ImageSequence: m_capture.open(location, cv::CAP_IMAGES); break;
         }
-        if (!m_capture.isOpened()) {
-            error = prefix() + "cannot open \"" + location + "\"";
-            return false;
-        }
+        if (!m_capture.isOpened()) throw Error(where(), "cannot open \"" + location + "\"");
         if (isCamera()) {
             // The calibration holds only at its own image size (640x480 for the head tracker).
             m_capture.set(cv::CAP_PROP_FRAME_WIDTH, m_config.intrinsics.width);
             m_capture.set(cv::CAP_PROP_FRAME_HEIGHT, m_config.intrinsics.height);
             const int width = static_cast<int>(m_capture.get(cv::CAP_PROP_FRAME_WIDTH));
             const int height = static_cast<int>(m_capture.get(cv::CAP_PROP_FRAME_HEIGHT));
-            if (width != m_config.intrinsics.width || height != m_config.intrinsics.height) {
-                error = prefix() + "camera gives " + std::to_string(width) + "x" + std::to_string(height) +
-                        " but camera.json is calibrated for " + std::to_string(m_config.intrinsics.width) + "x" +
-                        std::to_string(m_config.intrinsics.height);
-                m_capture.release();
-                return false;
-            }
+            if (width != m_config.intrinsics.width || height != m_config.intrinsics.height)
+                failure = "camera gives " + std::to_string(width) + "x" + std::to_string(height) +
+                          " but camera.json is calibrated for " + std::to_string(m_config.intrinsics.width) + "x" +
+                          std::to_string(m_config.intrinsics.height);
         }
-    } catch (const cv::Exception& failure) {
-        error = prefix() + "cannot open \"" + location + "\" (" + failure.what() + ")";
-        m_capture.release();
-        return false;
+    } catch (const cv::Exception& exception) {
+        failure = "cannot open \"" + location + "\" (" + exception.what() + ")";
+    }
+    if (!failure.empty()) {
+        close();
+        throw Error(where(), failure);
     }
     m_frameIndex = 0;
     m_lastPose.reset();
-    return true;
 }
 
 PollStatus AprilTagDevice::poll(std::chrono::milliseconds /*timeout*/, SampleSink& sink) {
@@ -192,14 +191,14 @@ PollStatus AprilTagDevice::poll(std::chrono::milliseconds /*timeout*/, SampleSin
 
     const CameraIntrinsics& intrinsics = m_config.intrinsics;
     if (m_frame.cols != intrinsics.width || m_frame.rows != intrinsics.height) {
-        sink.countMalformed(prefix() + "frame is " + std::to_string(m_frame.cols) + "x" + std::to_string(m_frame.rows) +
+        sink.countMalformed(where() + ": frame is " + std::to_string(m_frame.cols) + "x" + std::to_string(m_frame.rows) +
                             ", camera.json is " + std::to_string(intrinsics.width) + "x" +
                             std::to_string(intrinsics.height));
         return PollStatus::Ok;
     }
     const int channels = m_frame.channels();
     if (m_frame.depth() != CV_8U || (channels != 1 && channels != 3 && channels != 4)) {
-        sink.countMalformed(prefix() + "frame is not 8-bit grey or colour");
+        sink.countMalformed(where() + ": frame is not 8-bit grey or colour");
         return PollStatus::Ok;
     }
     const cv::Mat* gray = &m_frame;
@@ -235,136 +234,108 @@ void AprilTagDevice::close() noexcept {
     m_lastPose.reset();
 }
 
-// Everything of the spec except the location; a one-line `error` naming the option on failure.
-std::optional<DeviceConfig> configFromSpec(const TrackerSpec& spec, std::string& error) {
-    const std::string prefix = "tracker '" + spec.text + "': ";
-    static constexpr std::array<std::string_view, 8> kKnownOptions{
-        "tag_size", "camera", "tags", "body", "threads", "decimate", "min_margin", "max_rms_px"};
-    for (const auto& [key, value] : spec.options) {
-        if (std::find(kKnownOptions.begin(), kKnownOptions.end(), key) == kKnownOptions.end()) {
-            error = prefix + "unknown option \"" + key + "\"";
-            return std::nullopt;
-        }
-    }
+// configFromSpec() and its parts read everything of an `apriltag:` spec; each throws cw::Error
+// "tracker 'SPEC': ..." (`where`) naming the bad option.
 
-    DeviceConfig config;
-    config.specText = spec.text;
+/// What kind of source the spec's location is.
+void readLocation(const TrackerSpec& spec, const std::string& where, DeviceConfig& config) {
     config.location = spec.location;
-    if (config.location.empty()) {
-        error = prefix + "needs a camera, video file or image sequence after \"apriltag:\"";
-        return std::nullopt;
-    }
+    if (config.location.empty()) throw Error(where, "needs a camera, video file or image sequence after \"apriltag:\"");
     bool wellFormedPattern = false;
     if (isAllDigits(config.location)) {
         const auto index = parseInt(config.location);
-        if (!index) {
-            error = prefix + "camera number " + config.location + " is out of range";
-            return std::nullopt;
-        }
+        if (!index) throw Error(where, "camera number " + config.location + " is out of range");
         config.source = Source::CameraIndex;
         config.cameraIndex = *index;
     } else if (config.location.starts_with("/dev/")) {
         config.source = Source::CameraPath;
     } else if (isSequencePattern(config.location, wellFormedPattern)) {
-        if (!wellFormedPattern) {
-            error = prefix + "image sequence \"" + config.location + "\" needs exactly one %d, %Nd or %0Nd";
-            return std::nullopt;
-        }
+        if (!wellFormedPattern)
+            throw Error(where, "image sequence \"" + config.location + "\" needs exactly one %d, %Nd or %0Nd");
         config.source = Source::ImageSequence;
     }
+}
 
-    double tagSize_m = 0.0;
-    if (const auto text = spec.option("tag_size")) {
-        const auto value = parseDouble(*text);
-        if (!value || *value <= 0.0) {
-            error = prefix + "tag_size must be a positive number of metres (got \"" + *text + "\")";
-            return std::nullopt;
-        }
-        tagSize_m = *value;
-    }
-    const auto cameraPath = spec.option("camera");
-    if (!cameraPath) {
-        error = prefix + "needs camera=camera.json (the calibrated intrinsics)";
-        return std::nullopt;
-    }
-    std::string problem;
-    const auto intrinsics = readCameraJson(*cameraPath, problem);
-    if (!intrinsics) {
-        error = prefix + problem;
-        return std::nullopt;
-    }
-    config.intrinsics = *intrinsics;
-
+/// The tags to track: `body` (narrowed to `tags`) or the single tag of `tags` and `tag_size`.
+AprilTagBody readBody(const TrackerSpec& spec, const std::string& where, double tagSize_m) {
     std::optional<std::vector<int>> ids;
     if (const auto text = spec.option("tags")) {
         ids = parseIdList(*text);
-        if (!ids) {
-            error = prefix + "tags must be comma-separated tag36h11 ids 0.." + std::to_string(kLargestTag36h11Id) +
-                    " (got \"" + *text + "\")";
-            return std::nullopt;
-        }
+        if (!ids)
+            throw Error(where, "tags must be comma-separated tag36h11 ids 0.." + std::to_string(kLargestTag36h11Id) +
+                                   " (got \"" + *text + "\")");
     }
     if (const auto bodyPath = spec.option("body")) {
-        auto body = readAprilTagBodyJson(*bodyPath, tagSize_m, problem);
-        if (!body) {
-            error = prefix + problem;
-            return std::nullopt;
+        AprilTagBody body;
+        try {
+            body = readAprilTagBodyJson(*bodyPath, tagSize_m);
+        } catch (const Error& failure) {
+            throw Error(where, failure.what());  // the file's message, with the spec that names it
         }
         if (ids) {
-            std::erase_if(body->tags, [&](const AprilTagOnBody& tag) {
+            std::erase_if(body.tags, [&](const AprilTagOnBody& tag) {
                 return std::find(ids->begin(), ids->end(), tag.id) == ids->end();
             });
-            if (body->tags.empty()) {
-                error = prefix + "none of tags=" + *spec.option("tags") + " is in " + *bodyPath;
-                return std::nullopt;
-            }
+            if (body.tags.empty()) throw Error(where, "none of tags=" + *spec.option("tags") + " is in " + *bodyPath);
         }
-        config.body = std::move(*body);
-    } else {
-        if (tagSize_m <= 0.0) {
-            error = prefix + "needs tag_size=METRES (the black border's edge) or body=body.json";
-            return std::nullopt;
-        }
-        if (ids && ids->size() != 1) {
-            error = prefix + "tags=" + *spec.option("tags") + " names several tags: place them with body=body.json";
-            return std::nullopt;
-        }
-        config.body = singleTagBody(ids ? ids->front() : 0, tagSize_m);
+        return body;
     }
+    if (tagSize_m <= 0.0) throw Error(where, "needs tag_size=METRES (the black border's edge) or body=body.json");
+    if (ids && ids->size() != 1)
+        throw Error(where, "tags=" + *spec.option("tags") + " names several tags: place them with body=body.json");
+    return singleTagBody(ids ? ids->front() : 0, tagSize_m);
+}
 
-    config.detectorSettings = headTrackerDetectorSettings();
-    if (const auto text = spec.option("threads")) {
-        const auto value = parseInt(*text);
-        if (!value || *value < 1 || *value > 64) {
-            error = prefix + "threads must be an integer 1..64 (got \"" + *text + "\")";
-            return std::nullopt;
-        }
-        config.detectorSettings.threads = *value;
+/// The option `key` as a number that `accept` takes, or `fallback` when absent; `what` says what
+/// it must be ("an integer 1..64").
+template <typename Number, typename Accept>
+Number readNumberOption(const TrackerSpec& spec, const std::string& where, const char* key, Number fallback,
+                        const char* what, Accept accept) {
+    const auto text = spec.option(key);
+    if (!text) return fallback;
+    const std::optional<Number> value = [&]() -> std::optional<Number> {
+        if constexpr (std::is_integral_v<Number>) return parseInt(*text);
+        else return parseDouble(*text);
+    }();
+    if (!value || !accept(*value))
+        throw Error(where, std::string(key) + " must be " + what + " (got \"" + *text + "\")");
+    return *value;
+}
+
+DeviceConfig configFromSpec(const TrackerSpec& spec) {
+    const std::string where = "tracker '" + spec.text + "'";
+    static constexpr std::array<std::string_view, 8> kKnownOptions{
+        "tag_size", "camera", "tags", "body", "threads", "decimate", "min_margin", "max_rms_px"};
+    for (const auto& [key, value] : spec.options)
+        if (std::find(kKnownOptions.begin(), kKnownOptions.end(), key) == kKnownOptions.end())
+            throw Error(where, "unknown option \"" + key + "\"");
+
+    DeviceConfig config;
+    config.specText = spec.text;
+    readLocation(spec, where, config);
+    const double tagSize_m = readNumberOption(spec, where, "tag_size", 0.0, "a positive number of metres",
+                                              [](double v) { return v > 0.0; });
+    const auto cameraPath = spec.option("camera");
+    if (!cameraPath) throw Error(where, "needs camera=camera.json (the calibrated intrinsics)");
+    try {
+        config.intrinsics = readCameraJson(*cameraPath);
+    } catch (const Error& failure) {
+        throw Error(where, failure.what());  // the file's message, with the spec that names it
     }
-    if (const auto text = spec.option("decimate")) {
-        const auto value = parseDouble(*text);
-        if (!value || *value < 1.0 || *value > 8.0) {
-            error = prefix + "decimate must be a number 1..8 (got \"" + *text + "\")";
-            return std::nullopt;
-        }
-        config.detectorSettings.quadDecimate = static_cast<float>(*value);
-    }
-    if (const auto text = spec.option("min_margin")) {
-        const auto value = parseDouble(*text);
-        if (!value || *value < 0.0) {
-            error = prefix + "min_margin must be a number >= 0 (got \"" + *text + "\")";
-            return std::nullopt;
-        }
-        config.detectorSettings.minDecisionMargin = static_cast<float>(*value);
-    }
-    if (const auto text = spec.option("max_rms_px")) {
-        const auto value = parseDouble(*text);
-        if (!value || *value <= 0.0) {
-            error = prefix + "max_rms_px must be a positive number of pixels (got \"" + *text + "\")";
-            return std::nullopt;
-        }
-        config.maxRms_px = *value;
-    }
+    config.body = readBody(spec, where, tagSize_m);
+
+    AprilTagDetectorSettings& detector = config.detectorSettings;
+    detector = headTrackerDetectorSettings();
+    detector.threads = readNumberOption(spec, where, "threads", detector.threads, "an integer 1..64",
+                                        [](int v) { return v >= 1 && v <= 64; });
+    const double decimate = readNumberOption(spec, where, "decimate", double{detector.quadDecimate}, "a number 1..8",
+                                             [](double v) { return v >= 1.0 && v <= 8.0; });
+    const double minMargin = readNumberOption(spec, where, "min_margin", double{detector.minDecisionMargin},
+                                              "a number >= 0", [](double v) { return v >= 0.0; });
+    detector.quadDecimate = static_cast<float>(decimate);
+    detector.minDecisionMargin = static_cast<float>(minMargin);
+    config.maxRms_px = readNumberOption(spec, where, "max_rms_px", kDefaultMaxRms_px, "a positive number of pixels",
+                                        [](double v) { return v > 0.0; });
     return config;
 }
 
@@ -386,31 +357,18 @@ AprilTagDetectorSettings headTrackerDetectorSettings() noexcept {
     return settings;
 }
 
-std::unique_ptr<TrackerDevice> makeAprilTagDevice(const TrackerSpec& spec, std::string& error) {
-    auto config = configFromSpec(spec, error);
-    if (!config) return nullptr;
-    return std::make_unique<AprilTagDevice>(std::move(*config));
+std::unique_ptr<TrackerDevice> makeAprilTagDevice(const TrackerSpec& spec) {
+    return std::make_unique<AprilTagDevice>(configFromSpec(spec));
 }
 
-std::optional<AprilTagRate> measureAprilTagRate(std::span<const std::filesystem::path> images,
-                                                const CameraIntrinsics& intrinsics, const AprilTagBody& body,
-                                                const AprilTagDetectorSettings& settings, int repeats,
-                                                std::string& error) {
-    if (images.empty()) {
-        error = "measureAprilTagRate: no images";
-        return std::nullopt;
-    }
+AprilTagRate measureAprilTagRate(std::span<const std::filesystem::path> images, const CameraIntrinsics& intrinsics,
+                                 const AprilTagBody& body, const AprilTagDetectorSettings& settings, int repeats) {
+    if (images.empty()) throw Error("measureAprilTagRate: no images");
     std::vector<cv::Mat> grays;
     for (const std::filesystem::path& path : images) {
-        if (!std::filesystem::exists(path)) {
-            error = path.string() + ": image not found";
-            return std::nullopt;
-        }
+        if (!std::filesystem::exists(path)) throw Error(path.string(), "image not found");
         cv::Mat gray = cv::imread(path.string(), cv::IMREAD_GRAYSCALE);
-        if (gray.empty()) {
-            error = path.string() + ": cannot read image";
-            return std::nullopt;
-        }
+        if (gray.empty()) throw Error(path.string(), "cannot read image");
         grays.push_back(std::move(gray));
     }
     AprilTagDetector detector(settings);

@@ -16,9 +16,6 @@ using Json = nlohmann::json;
 
 constexpr std::array<const char*, 5> kDistortionNames{"k1", "k2", "p1", "p2", "k3"};
 
-std::string where(const std::filesystem::path& path) { return path.string() + ": "; }
-std::string where(std::string_view source) { return std::string(source) + ": "; }
-
 // The checks shared by reading and writing, so that a file we write is always one we can read.
 // Empty when `intrinsics` is valid, else what is wrong (without the file name).
 std::string checkIntrinsics(const CameraIntrinsics& intrinsics) {
@@ -34,104 +31,69 @@ std::string checkIntrinsics(const CameraIntrinsics& intrinsics) {
     return {};
 }
 
-bool readInteger(const Json& root, const char* key, int& value, std::string& problem) {
+// Each throws cw::Error "SOURCE: \"KEY\" ..." for a missing or mistyped key.
+int readInteger(const Json& root, const char* key, std::string_view sourceName) {
     const auto found = root.find(key);
-    if (found == root.end()) {
-        problem = std::string("\"") + key + "\" is missing";
-        return false;
-    }
-    if (!found->is_number_integer()) {
-        problem = std::string("\"") + key + "\" must be a positive integer";
-        return false;
-    }
-    const auto wide = found->get<std::int64_t>();
-    if (wide <= 0 || wide > 1'000'000) {
-        problem = std::string("\"") + key + "\" must be a positive integer";
-        return false;
-    }
-    value = static_cast<int>(wide);
-    return true;
+    if (found == root.end()) throw Error(sourceName, std::string("\"") + key + "\" is missing");
+    const bool positive = found->is_number_integer() && found->get<std::int64_t>() > 0 &&
+                          found->get<std::int64_t>() <= 1'000'000;
+    if (!positive) throw Error(sourceName, std::string("\"") + key + "\" must be a positive integer");
+    return static_cast<int>(found->get<std::int64_t>());
 }
 
-bool readNumber(const Json& root, const char* key, double& value, std::string& problem) {
+double readNumber(const Json& root, const char* key, std::string_view sourceName) {
     const auto found = root.find(key);
-    if (found == root.end()) {
-        problem = std::string("\"") + key + "\" is missing";
-        return false;
-    }
+    if (found == root.end()) throw Error(sourceName, std::string("\"") + key + "\" is missing");
     // nlohmann::json refuses numbers that overflow a double while parsing, so a number here is
     // finite; ranges are checked by checkIntrinsics().
-    if (!found->is_number()) {
-        problem = std::string("\"") + key + "\" must be a number";
-        return false;
-    }
-    value = found->get<double>();
-    return true;
+    if (!found->is_number()) throw Error(sourceName, std::string("\"") + key + "\" must be a number");
+    return found->get<double>();
 }
 
 }  // namespace
 
-std::optional<CameraIntrinsics> readCameraJson(const std::filesystem::path& path, std::string& error) {
+CameraIntrinsics readCameraJson(const std::filesystem::path& path) {
     std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        error = where(path) + "cannot open camera file";
-        return std::nullopt;
-    }
+    if (!in) throw Error(path.string(), "cannot open camera file");
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    return parseCameraJson(text, path.string(), error);
+    return parseCameraJson(text, path.string());
 }
 
-std::optional<CameraIntrinsics> parseCameraJson(std::string_view text, std::string_view sourceName, std::string& error) {
+CameraIntrinsics parseCameraJson(std::string_view text, std::string_view sourceName) {
     Json root;
     try {
         root = Json::parse(text);
     } catch (const Json::exception& failure) {
-        error = where(sourceName) + "not valid JSON (" + failure.what() + ")";
-        return std::nullopt;
+        throw Error(sourceName, std::string("not valid JSON (") + failure.what() + ")");
     }
-    if (!root.is_object()) {
-        error = where(sourceName) + "expected a JSON object";
-        return std::nullopt;
-    }
+    if (!root.is_object()) throw Error(sourceName, "expected a JSON object");
 
     CameraIntrinsics intrinsics;
-    std::string problem;
-    if (!readInteger(root, "width", intrinsics.width, problem) || !readInteger(root, "height", intrinsics.height, problem) ||
-        !readNumber(root, "fx", intrinsics.fx, problem) || !readNumber(root, "fy", intrinsics.fy, problem) ||
-        !readNumber(root, "cx", intrinsics.cx, problem) || !readNumber(root, "cy", intrinsics.cy, problem)) {
-        error = where(sourceName) + problem;
-        return std::nullopt;
-    }
+    intrinsics.width = readInteger(root, "width", sourceName);
+    intrinsics.height = readInteger(root, "height", sourceName);
+    intrinsics.fx = readNumber(root, "fx", sourceName);
+    intrinsics.fy = readNumber(root, "fy", sourceName);
+    intrinsics.cx = readNumber(root, "cx", sourceName);
+    intrinsics.cy = readNumber(root, "cy", sourceName);
     const auto distortion = root.find("distortion");
-    if (distortion == root.end()) {
-        error = where(sourceName) + "\"distortion\" is missing";
-        return std::nullopt;
-    }
-    if (!distortion->is_array() || distortion->size() != intrinsics.distortion.size()) {
-        error = where(sourceName) + "\"distortion\" must be an array of 5 numbers [k1, k2, p1, p2, k3]";
-        return std::nullopt;
-    }
+    if (distortion == root.end()) throw Error(sourceName, "\"distortion\" is missing");
+    if (!distortion->is_array() || distortion->size() != intrinsics.distortion.size())
+        throw Error(sourceName, "\"distortion\" must be an array of 5 numbers [k1, k2, p1, p2, k3]");
     for (std::size_t i = 0; i < intrinsics.distortion.size(); ++i) {
         const Json& coefficient = (*distortion)[i];
-        if (!coefficient.is_number()) {
-            error = where(sourceName) + "\"distortion\" " + kDistortionNames[i] + " must be a number";
-            return std::nullopt;
-        }
+        if (!coefficient.is_number())
+            throw Error(sourceName, std::string("\"distortion\" ") + kDistortionNames[i] + " must be a number");
         intrinsics.distortion[i] = coefficient.get<double>();
     }
-    if (problem = checkIntrinsics(intrinsics); !problem.empty()) {
-        error = where(sourceName) + problem;
-        return std::nullopt;
-    }
+    if (const std::string problem = checkIntrinsics(intrinsics); !problem.empty()) throw Error(sourceName, problem);
     return intrinsics;
 }
 
-bool writeCameraJson(const std::filesystem::path& path, const CameraIntrinsics& intrinsics, std::string& error,
+void writeCameraJson(const std::filesystem::path& path, const CameraIntrinsics& intrinsics,
                      const std::map<std::string, double, std::less<>>& extraNumbers) {
-    if (const std::string problem = checkIntrinsics(intrinsics); !problem.empty()) {
-        error = where(path) + "not written: " + problem;
-        return false;
-    }
+    const std::string where = path.string();
+    if (const std::string problem = checkIntrinsics(intrinsics); !problem.empty())
+        throw Error(where, "not written: " + problem);
     // nlohmann::ordered_json keeps the documented key order, which makes the file easy to read.
     nlohmann::ordered_json root;
     root["width"] = intrinsics.width;
@@ -142,18 +104,11 @@ bool writeCameraJson(const std::filesystem::path& path, const CameraIntrinsics& 
     root["cy"] = intrinsics.cy;
     root["distortion"] = intrinsics.distortion;
     for (const auto& [key, value] : extraNumbers) {
-        if (root.contains(key)) {
-            error = where(path) + "not written: extra key \"" + key + "\" is a standard key";
-            return false;
-        }
-        if (!std::isfinite(value)) {
-            error = where(path) + "not written: extra key \"" + key + "\" must be a finite number";
-            return false;
-        }
+        if (root.contains(key)) throw Error(where, "not written: extra key \"" + key + "\" is a standard key");
+        if (!std::isfinite(value)) throw Error(where, "not written: extra key \"" + key + "\" must be a finite number");
         root[key] = value;
     }
-
-    return reportErrorInto(error, [&] { writeFileAtomically(path, root.dump(2) + "\n"); });
+    writeFileAtomically(path, root.dump(2) + "\n");
 }
 
 std::optional<glm::dvec2> projectToPixel(const CameraIntrinsics& intrinsics, const glm::dvec3& p_camera) noexcept {

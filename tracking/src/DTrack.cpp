@@ -114,10 +114,8 @@ void DTrackDevice::handle(std::span<const std::byte> datagram, bool truncated, d
     publishFrame(*frame, arrival_s, sink);
 }
 
-std::unique_ptr<TrackerDevice> makeDTrackDevice(const TrackerSpec& spec, std::string& error) {
-    std::optional<UdpEndpoint> endpoint = detail::udpEndpointOf(spec, "dtrack", error);
-    if (!endpoint) return nullptr;
-    return std::make_unique<DTrackDevice>(std::move(*endpoint));
+std::unique_ptr<TrackerDevice> makeDTrackDevice(const TrackerSpec& spec) {
+    return std::make_unique<DTrackDevice>(detail::udpEndpointOf(spec, "dtrack"));
 }
 
 }  // namespace cw::tracking

@@ -4,6 +4,8 @@
 
 #include <hidapi.h>
 
+#include <cw/core/Error.h>
+
 namespace cw::tracking::detail {
 namespace {
 
@@ -20,13 +22,11 @@ SessionCount& sessionCount() {
 
 }  // namespace
 
-std::optional<HidApiSession> HidApiSession::acquire(std::string& error) {
+HidApiSession HidApiSession::acquire() {
     SessionCount& count = sessionCount();
     const std::lock_guard lock(count.mutex);
-    if (count.holds == 0 && hid_init() != 0) {
-        error = "hidapi: hid_init failed: " + narrowHidString(hid_error(nullptr));
-        return std::nullopt;
-    }
+    if (count.holds == 0 && hid_init() != 0)
+        throw Error("hidapi: hid_init failed: " + narrowHidString(hid_error(nullptr)));
     ++count.holds;
     HidApiSession session;
     session.m_held = true;

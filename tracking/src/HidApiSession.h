@@ -1,7 +1,6 @@
 #pragma once
 // hidapi's library-wide initialisation, shared by every open HID device.
 
-#include <optional>
 #include <string>
 
 namespace cw::tracking::detail {
@@ -15,8 +14,8 @@ namespace cw::tracking::detail {
 /// this module.
 class HidApiSession {
 public:
-    /// A hold; std::nullopt and a one-line `error` when hid_init() fails.
-    static std::optional<HidApiSession> acquire(std::string& error);
+    /// A hold; throws cw::Error ("hidapi: hid_init failed: ...") when hid_init() fails.
+    static HidApiSession acquire();
 
     HidApiSession(HidApiSession&& other) noexcept : m_held(other.m_held) { other.m_held = false; }
     HidApiSession& operator=(HidApiSession&& other) noexcept;

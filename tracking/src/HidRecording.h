@@ -9,7 +9,6 @@
 
 #include <cw/core/AtomicFile.h>
 #include <memory>
-#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -27,31 +26,30 @@ struct HidRecord {
     std::vector<std::uint8_t> report;   ///< the report as hid_read() gave it (report id first)
 };
 
-/// Parses a whole recording. std::nullopt and a one-line `error` naming the file (and the record
-/// and byte offset) for a missing file, a wrong magic, a record cut off or longer than
-/// kMaxHidReportSize, or a time that goes backwards.
-std::optional<std::vector<HidRecord>> readHidRecording(const std::filesystem::path& path, std::string& error);
+/// Parses a whole recording. Throws cw::Error naming the file (and the record and byte offset)
+/// for a missing file, a wrong magic, a record cut off or longer than kMaxHidReportSize, or a
+/// time that goes backwards.
+std::vector<HidRecord> readHidRecording(const std::filesystem::path& path);
 
 /// The same for a recording's bytes already in memory; `sourceName` (a path) starts every message.
-std::optional<std::vector<HidRecord>> parseHidRecording(std::span<const std::uint8_t> bytes, std::string_view sourceName,
-                                                        std::string& error);
+std::vector<HidRecord> parseHidRecording(std::span<const std::uint8_t> bytes, std::string_view sourceName);
 
 /// Appends records to a recording as they arrive. Not atomic on purpose: a capture that is cut
 /// short (the program killed) keeps everything up to the last flush().
 class HidRecordingWriter {
 public:
-    /// Starts a recording of `path` (written atomically: the file appears, whole, at commit());
-    /// std::nullopt and a one-line `error`.
-    static std::optional<HidRecordingWriter> create(const std::filesystem::path& path, std::string& error);
+    /// Starts a recording of `path` (written atomically: the file appears, whole, at commit()).
+    /// Throws cw::Error naming the file when it cannot be created.
+    static HidRecordingWriter create(const std::filesystem::path& path);
 
-    /// Appends one record (a report longer than kMaxHidReportSize is cut to it). false and a
-    /// one-line `error` when the write fails.
-    bool append(std::uint64_t time_us, std::span<const std::uint8_t> report, std::string& error);
-    /// Hands what was appended to the operating system.
-    bool flush(std::string& error);
-    /// Puts the recording into place. false and a one-line `error` when it cannot; a writer
-    /// destroyed without commit() leaves no file.
-    bool commit(std::string& error);
+    /// Appends one record (a report longer than kMaxHidReportSize is cut to it). Throws cw::Error
+    /// naming the file when the write fails.
+    void append(std::uint64_t time_us, std::span<const std::uint8_t> report);
+    /// Hands what was appended to the operating system; throws cw::Error when it cannot.
+    void flush();
+    /// Puts the recording into place; throws cw::Error when it cannot. A writer destroyed without
+    /// commit() leaves no file.
+    void commit();
 
     const std::filesystem::path& path() const noexcept { return m_file.path(); }
 

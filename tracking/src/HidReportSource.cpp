@@ -9,6 +9,8 @@
 
 #include <hidapi.h>
 
+#include <cw/core/Error.h>
+
 namespace cw::tracking::detail {
 namespace {
 
@@ -81,27 +83,22 @@ std::optional<UsbLocation> usbLocationOfHidraw(const std::filesystem::path& devi
     return UsbLocation{static_cast<std::uint8_t>(*bus), static_cast<std::uint8_t>(*address)};
 }
 
-std::unique_ptr<LiveHidSource> LiveHidSource::open(const HidSelector& selector, std::string& error) {
-    std::optional<HidApiSession> session = HidApiSession::acquire(error);
-    if (!session) return nullptr;
+std::unique_ptr<LiveHidSource> LiveHidSource::open(const HidSelector& selector) {
+    HidApiSession session = HidApiSession::acquire();
     std::string path;
     if (selector.path) {
         path = *selector.path;
     } else {
         path = findDevicePath(selector);
-        if (path.empty()) {
-            error = "no " + selector.deviceKind + (selector.serial ? " with serial " + *selector.serial : "") +
-                    " found (known ids: " + knownIdList(selector) + ")";
-            return nullptr;
-        }
+        if (path.empty())
+            throw Error("no " + selector.deviceKind + (selector.serial ? " with serial " + *selector.serial : "") +
+                        " found (known ids: " + knownIdList(selector) + ")");
     }
     hid_device* const device = hid_open_path(path.c_str());
-    if (!device) {
-        error = "cannot open " + selector.deviceKind + " " + path + ": " + narrowHidString(hid_error(nullptr)) +
-                " (permissions of the hidraw node?)";
-        return nullptr;
-    }
-    return std::unique_ptr<LiveHidSource>(new LiveHidSource(std::move(*session), device, usbLocationOfHidraw(path)));
+    if (!device)
+        throw Error("cannot open " + selector.deviceKind + " " + path + ": " + narrowHidString(hid_error(nullptr)) +
+                    " (permissions of the hidraw node?)");
+    return std::unique_ptr<LiveHidSource>(new LiveHidSource(std::move(session), device, usbLocationOfHidraw(path)));
 }
 
 LiveHidSource::~LiveHidSource() { hid_close(m_device); }

@@ -63,8 +63,9 @@ struct HidSelector {
 /// A device opened through hidapi. Its hold on hidapi outlives the handle (member order).
 class LiveHidSource final : public HidReportSource {
 public:
-    /// nullptr and a one-line `error` when no matching device is there (or it cannot be opened).
-    static std::unique_ptr<LiveHidSource> open(const HidSelector& selector, std::string& error);
+    /// Never null; throws cw::Error with a one-line message when no matching device is there (or
+    /// it cannot be opened).
+    static std::unique_ptr<LiveHidSource> open(const HidSelector& selector);
     ~LiveHidSource() override;
     LiveHidSource(const LiveHidSource&) = delete;
     LiveHidSource& operator=(const LiveHidSource&) = delete;

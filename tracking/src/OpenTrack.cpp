@@ -42,10 +42,8 @@ void OpenTrackDevice::handle(std::span<const std::byte> datagram, bool truncated
     sink.publish("head", sample);
 }
 
-std::unique_ptr<TrackerDevice> makeOpenTrackDevice(const TrackerSpec& spec, std::string& error) {
-    std::optional<UdpEndpoint> endpoint = detail::udpEndpointOf(spec, "opentrack", error);
-    if (!endpoint) return nullptr;
-    return std::make_unique<OpenTrackDevice>(std::move(*endpoint));
+std::unique_ptr<TrackerDevice> makeOpenTrackDevice(const TrackerSpec& spec) {
+    return std::make_unique<OpenTrackDevice>(detail::udpEndpointOf(spec, "opentrack"));
 }
 
 }  // namespace cw::tracking

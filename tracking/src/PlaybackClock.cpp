@@ -4,34 +4,33 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <optional>
+
+#include <cw/core/Error.h>
 
 namespace cw::tracking::detail {
 
-std::optional<double> parsePlaybackSpeed(const TrackerSpec& spec, std::string& error) {
+double parsePlaybackSpeed(const TrackerSpec& spec) {
     const std::optional<std::string> text = spec.option("speed");
     if (!text) return 1.0;
     if (*text == "max") return std::numeric_limits<double>::infinity();
     double speed = 0.0;
     const char* end = text->data() + text->size();
     const auto [stop, ec] = std::from_chars(text->data(), end, speed);
-    if (ec != std::errc{} || stop != end || !std::isfinite(speed) || speed <= 0.0) {
-        error = "speed '" + *text + "' is not a positive number or 'max'";
-        return std::nullopt;
-    }
+    if (ec != std::errc{} || stop != end || !std::isfinite(speed) || speed <= 0.0)
+        throw Error("speed '" + *text + "' is not a positive number or 'max'");
     return speed;
 }
 
-std::optional<bool> parseBoolOption(const TrackerSpec& spec, const std::string& key, bool fallback,
-                                    std::string& error) {
+bool parseBoolOption(const TrackerSpec& spec, const std::string& key, bool fallback) {
     const std::optional<std::string> text = spec.option(key);
     if (!text) return fallback;
     if (*text == "1" || *text == "true") return true;
     if (*text == "0" || *text == "false") return false;
-    error = key + " '" + *text + "' is not 1, 0, true or false";
-    return std::nullopt;
+    throw Error(key + " '" + *text + "' is not 1, 0, true or false");
 }
 
-bool checkKnownOptions(const TrackerSpec& spec, std::initializer_list<std::string_view> known, std::string& error) {
+void checkKnownOptions(const TrackerSpec& spec, std::initializer_list<std::string_view> known) {
     for (const auto& [key, value] : spec.options) {
         if (std::find(known.begin(), known.end(), key) != known.end()) continue;
         std::string list;
@@ -39,10 +38,8 @@ bool checkKnownOptions(const TrackerSpec& spec, std::initializer_list<std::strin
             if (!list.empty()) list += ", ";
             list += name;
         }
-        error = "unknown option '" + key + "' (known: " + list + ")";
-        return false;
+        throw Error("unknown option '" + key + "' (known: " + list + ")");
     }
-    return true;
 }
 
 double PlaybackClock::dueAt(double file_s) const noexcept {

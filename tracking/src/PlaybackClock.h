@@ -3,7 +3,6 @@
 
 #include <chrono>
 #include <initializer_list>
-#include <optional>
 #include <string>
 #include <string_view>
 
@@ -13,17 +12,17 @@
 namespace cw::tracking::detail {
 
 /// The `speed` option of a playback spec: a positive factor ("1", "2.5") or "max" (as fast as
-/// possible, returned as +infinity). 1 when the option is absent; std::nullopt and a one-line
-/// `error` for anything else.
-std::optional<double> parsePlaybackSpeed(const TrackerSpec& spec, std::string& error);
+/// possible, returned as +infinity). 1 when the option is absent; throws cw::Error ("speed 'X'
+/// is not ...") for anything else.
+double parsePlaybackSpeed(const TrackerSpec& spec);
 
-/// A boolean option ("1", "0", "true", "false"); `fallback` when absent.
-std::optional<bool> parseBoolOption(const TrackerSpec& spec, const std::string& key, bool fallback,
-                                    std::string& error);
+/// A boolean option ("1", "0", "true", "false"); `fallback` when absent. Throws cw::Error naming
+/// the key for anything else.
+bool parseBoolOption(const TrackerSpec& spec, const std::string& key, bool fallback);
 
-/// false and a one-line `error` naming the first option of `spec` that is not in `known` (the
-/// message lists the known ones).
-bool checkKnownOptions(const TrackerSpec& spec, std::initializer_list<std::string_view> known, std::string& error);
+/// Throws cw::Error naming the first option of `spec` that is not in `known` (the message lists
+/// the known ones).
+void checkKnownOptions(const TrackerSpec& spec, std::initializer_list<std::string_view> known);
 
 /// Maps file time to the tracker's clock (cw::Clock seconds): file time `origin_s` happens at
 /// the clock time given to start(), later file times `speed` times faster. With speed +infinity

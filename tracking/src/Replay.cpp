@@ -78,46 +78,41 @@ struct RowContext {
     const std::string& file;
     std::size_t line;
     std::span<const std::string_view> columns;
-    std::string& error;
 
-    bool fail(std::size_t column, const std::string& what) const {
-        error = file + ":" + std::to_string(line) + ": column '" + std::string(columns[column]) + "': " + what;
-        return false;
+    /// Throws cw::Error "FILE:LINE: column 'NAME': what".
+    [[noreturn]] void fail(std::size_t column, const std::string& what) const {
+        throw Error(file + ":" + std::to_string(line) + ": column '" + std::string(columns[column]) + "'", what);
     }
-    bool number(std::size_t column, std::string_view text, double& value) const {
+    double number(std::size_t column, std::string_view text) const {
         const std::optional<double> parsed = parseNumber<double>(text);
-        if (!parsed) return fail(column, quoted(text) + " is not a finite number");
-        value = *parsed;
-        return true;
+        if (!parsed) fail(column, quoted(text) + " is not a finite number");
+        return *parsed;
     }
 };
 
 /// Reads a position and quaternion (w, x, y, z order of `wxyz`'s fields) into `pose`.
-bool parsePose(const RowContext& row, const std::array<std::size_t, 3>& positionColumns,
+void parsePose(const RowContext& row, const std::array<std::size_t, 3>& positionColumns,
                const std::array<std::size_t, 4>& wxyzColumns, std::span<const std::string_view> fields, Pose& pose) {
-    for (int i = 0; i < 3; ++i)
-        if (!row.number(positionColumns[i], fields[positionColumns[i]], pose.position_m[i])) return false;
+    for (int i = 0; i < 3; ++i) pose.position_m[i] = row.number(positionColumns[i], fields[positionColumns[i]]);
     double wxyz[4];
-    for (int i = 0; i < 4; ++i)
-        if (!row.number(wxyzColumns[i], fields[wxyzColumns[i]], wxyz[i])) return false;
+    for (int i = 0; i < 4; ++i) wxyz[i] = row.number(wxyzColumns[i], fields[wxyzColumns[i]]);
     const double norm2 = wxyz[0] * wxyz[0] + wxyz[1] * wxyz[1] + wxyz[2] * wxyz[2] + wxyz[3] * wxyz[3];
     const double norm = std::sqrt(norm2);
     if (!(std::abs(norm - 1.0) <= kQuaternionTolerance)) {
         std::ostringstream what;
         what << "quaternion (w x y z) " << wxyz[0] << ' ' << wxyz[1] << ' ' << wxyz[2] << ' ' << wxyz[3]
              << " has norm " << norm << ", not 1";
-        return row.fail(wxyzColumns[0], what.str());
+        row.fail(wxyzColumns[0], what.str());
     }
     const double scale = std::abs(norm2 - 1.0) <= kExactlyUnit ? 1.0 : 1.0 / norm;
     pose.orientation = glm::dquat(wxyz[0] * scale, wxyz[1] * scale, wxyz[2] * scale, wxyz[3] * scale);
-    return true;
 }
 
-bool parseCitywallRow(const RowContext& row, std::span<const std::string_view> fields, ReplayRecord& record) {
+void parseCitywallRow(const RowContext& row, std::span<const std::string_view> fields, ReplayRecord& record) {
     TrackerSample& sample = record.sample;
-    if (!row.number(0, fields[0], sample.deviceTime_s)) return false;
+    sample.deviceTime_s = row.number(0, fields[0]);
     record.target = std::string(fields[1]);
-    if (record.target.empty()) return row.fail(1, "empty target name");
+    if (record.target.empty()) row.fail(1, "empty target name");
 
     const auto poseFields = fields.subspan(2, 7);
     const auto empty = std::count_if(poseFields.begin(), poseFields.end(), [](std::string_view f) { return trimmed(f).empty(); });
@@ -125,54 +120,56 @@ bool parseCitywallRow(const RowContext& row, std::span<const std::string_view> f
         sample.hasPose = false;
     } else if (empty != 0) {
         const auto first = std::find_if(poseFields.begin(), poseFields.end(), [](std::string_view f) { return trimmed(f).empty(); });
-        return row.fail(2 + static_cast<std::size_t>(first - poseFields.begin()),
-                        "empty, but the row has other pose fields (give all seven or none)");
+        row.fail(2 + static_cast<std::size_t>(first - poseFields.begin()),
+                 "empty, but the row has other pose fields (give all seven or none)");
     } else {
-        if (!parsePose(row, {2, 3, 4}, {5, 6, 7, 8}, fields, sample.pose)) return false;
+        parsePose(row, {2, 3, 4}, {5, 6, 7, 8}, fields, sample.pose);
         sample.hasPose = true;
     }
 
     if (!trimmed(fields[9]).empty()) {
         const std::optional<std::uint32_t> buttons = parseNumber<std::uint32_t>(fields[9]);
-        if (!buttons) return row.fail(9, quoted(fields[9]) + " is not an unsigned 32-bit bitmask");
+        if (!buttons) row.fail(9, quoted(fields[9]) + " is not an unsigned 32-bit bitmask");
         sample.buttons = *buttons;
     }
 
     std::size_t count = 0;
     for (const std::string_view token : split(trimmed(fields[10]), ' ')) {
         if (token.empty()) continue;
-        if (count == kMaxAxes) return row.fail(10, "more than " + std::to_string(kMaxAxes) + " axes");
+        if (count == kMaxAxes) row.fail(10, "more than " + std::to_string(kMaxAxes) + " axes");
         const std::optional<float> axis = parseNumber<float>(token);
-        if (!axis) return row.fail(10, quoted(token) + " is not a finite number");
-        if (*axis < -1.0f || *axis > 1.0f) return row.fail(10, "axis value " + std::string(token) + " is outside [-1, 1]");
+        if (!axis) row.fail(10, quoted(token) + " is not a finite number");
+        if (*axis < -1.0f || *axis > 1.0f) row.fail(10, "axis value " + std::string(token) + " is outside [-1, 1]");
         sample.axes[count++] = *axis;
     }
     sample.axisCount = static_cast<std::uint8_t>(count);
-    return true;
 }
 
-bool parseMocapRow(const RowContext& row, std::span<const std::string_view> fields, ReplayRecord& record) {
+void parseMocapRow(const RowContext& row, std::span<const std::string_view> fields, ReplayRecord& record) {
     const std::optional<std::int64_t> time_ns = parseNumber<std::int64_t>(fields[0]);
-    if (!time_ns) return row.fail(0, quoted(fields[0]) + " is not an integer number of nanoseconds");
+    if (!time_ns) row.fail(0, quoted(fields[0]) + " is not an integer number of nanoseconds");
     // Whole seconds and the rest apart: 1.6e18 ns does not fit a double's 53 bits, its seconds do.
     constexpr std::int64_t kNanosecondsPerSecond = 1'000'000'000;
     record.sample.deviceTime_s = static_cast<double>(*time_ns / kNanosecondsPerSecond) +
                                  static_cast<double>(*time_ns % kNanosecondsPerSecond) * 1e-9;
     record.sample.hasPose = true;
-    return parsePose(row, {1, 2, 3}, {7, 4, 5, 6}, fields, record.sample.pose);
+    parsePose(row, {1, 2, 3}, {7, 4, 5, 6}, fields, record.sample.pose);
 }
 
-std::optional<std::string> readWholeFile(const std::filesystem::path& path, std::string& error) {
+/// The format a header line announces; throws cw::Error "WHERE: unknown header ..." otherwise.
+ReplayFormat formatOfHeader(std::string_view header, const std::string& where) {
+    if (header == kReplayCsvHeader) return ReplayFormat::Citywall;
+    if ((header.substr(0, 1) == "#" ? trimmed(header.substr(1)) : header) == kMocapCsvHeader) return ReplayFormat::Mocap;
+    constexpr std::size_t kShown = 80;
+    throw Error(where, "unknown header '" + std::string(header.substr(0, kShown)) + (header.size() > kShown ? "...'" : "'") +
+                           " (expected '" + std::string(kReplayCsvHeader) + "' or '" + std::string(kMocapCsvHeader) + "')");
+}
+
+std::string readWholeFile(const std::filesystem::path& path) {
     std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        error = path.string() + ": cannot read: " + std::strerror(errno);
-        return std::nullopt;
-    }
+    if (!in) throw Error(path.string(), std::string("cannot read: ") + std::strerror(errno));
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (in.bad()) {
-        error = path.string() + ": cannot read: " + std::strerror(errno);
-        return std::nullopt;
-    }
+    if (in.bad()) throw Error(path.string(), std::string("cannot read: ") + std::strerror(errno));
     return text;
 }
 
@@ -191,15 +188,11 @@ void appendNumber(std::string& out, float value) {
 
 // ---- reading ---------------------------------------------------------------------------------
 
-std::optional<ReplayReader> ReplayReader::read(const std::filesystem::path& path, std::string& error,
-                                               std::string_view mocapTarget) {
-    std::optional<std::string> text = readWholeFile(path, error);
-    if (!text) return std::nullopt;
-    return parse(*text, path.string(), error, mocapTarget);
+ReplayReader ReplayReader::read(const std::filesystem::path& path, std::string_view mocapTarget) {
+    return parse(readWholeFile(path), path.string(), mocapTarget);
 }
 
-std::optional<ReplayReader> ReplayReader::parse(std::string_view text, std::string_view sourceName, std::string& error,
-                                                std::string_view mocapTarget) {
+ReplayReader ReplayReader::parse(std::string_view text, std::string_view sourceName, std::string_view mocapTarget) {
     const std::filesystem::path path(sourceName);
     const std::string file(sourceName);
     std::string_view rest = text;
@@ -217,18 +210,7 @@ std::optional<ReplayReader> ReplayReader::parse(std::string_view text, std::stri
         if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
 
         if (!haveHeader) {
-            std::string_view header = trimmed(line);
-            if (header == kReplayCsvHeader) {
-                reader.m_format = ReplayFormat::Citywall;
-            } else if ((header.substr(0, 1) == "#" ? trimmed(header.substr(1)) : header) == kMocapCsvHeader) {
-                reader.m_format = ReplayFormat::Mocap;
-            } else {
-                constexpr std::size_t kShown = 80;
-                error = file + ":" + std::to_string(lineNumber) + ": unknown header '" +
-                        std::string(header.substr(0, kShown)) + (header.size() > kShown ? "...'" : "'") +
-                        " (expected '" + std::string(kReplayCsvHeader) + "' or '" + std::string(kMocapCsvHeader) + "')";
-                return std::nullopt;
-            }
+            reader.m_format = formatOfHeader(trimmed(line), file + ":" + std::to_string(lineNumber));
             haveHeader = true;
             continue;
         }
@@ -238,39 +220,29 @@ std::optional<ReplayReader> ReplayReader::parse(std::string_view text, std::stri
         const std::span<const std::string_view> columns =
             mocap ? std::span<const std::string_view>(kMocapColumns) : std::span<const std::string_view>(kCitywallColumns);
         const std::vector<std::string_view> fields = split(line, ',');
-        if (fields.size() != columns.size()) {
-            error = file + ":" + std::to_string(lineNumber) + ": " + std::to_string(fields.size()) + " columns, expected " +
-                    std::to_string(columns.size());
-            return std::nullopt;
-        }
-        const RowContext row{file, lineNumber, columns, error};
+        if (fields.size() != columns.size())
+            throw Error(file + ":" + std::to_string(lineNumber),
+                        std::to_string(fields.size()) + " columns, expected " + std::to_string(columns.size()));
+        const RowContext row{file, lineNumber, columns};
         ReplayRecord record;
         record.sample.time_s = 0.0;
         record.sample.frame = reader.m_records.size();
-        if (!(mocap ? parseMocapRow(row, fields, record) : parseCitywallRow(row, fields, record))) return std::nullopt;
+        if (mocap) parseMocapRow(row, fields, record);
+        else parseCitywallRow(row, fields, record);
         if (mocap) record.target = mocapTarget.empty() ? path.stem().string() : std::string(mocapTarget);
         reader.m_records.push_back(std::move(record));
     }
-    if (!haveHeader) {
-        error = file + ": empty file (expected the header '" + std::string(kReplayCsvHeader) + "')";
-        return std::nullopt;
-    }
+    if (!haveHeader) throw Error(file, "empty file (expected the header '" + std::string(kReplayCsvHeader) + "')");
     return reader;
 }
 
 // ---- writing ---------------------------------------------------------------------------------
 
-std::optional<ReplayWriter> ReplayWriter::create(const std::filesystem::path& destination, std::string& error,
-                                                 const Clock& clock) {
-    try {
-        ReplayWriter writer{AtomicFileWriter(destination), clock};
-        writer.m_file.write(std::string(kReplayCsvHeader) + "\n");
-        writer.m_lastFlush_s = clock.now_s();
-        return writer;
-    } catch (const Error& failure) {
-        error = failure.what();
-        return std::nullopt;
-    }
+ReplayWriter ReplayWriter::create(const std::filesystem::path& destination, const Clock& clock) {
+    ReplayWriter writer{AtomicFileWriter(destination), clock};
+    writer.m_file.write(std::string(kReplayCsvHeader) + "\n");
+    writer.m_lastFlush_s = clock.now_s();
+    return writer;
 }
 
 void ReplayWriter::fail(std::string message) {
@@ -311,7 +283,8 @@ bool ReplayWriter::write(std::string_view target, const TrackerSample& sample, d
         appendNumber(line, sample.axes[i]);
     }
     line += '\n';
-    return reportErrorInto(m_error, [&] {
+    // Per sample, so a write error does not throw here: it fails the writer, and commit() says why.
+    try {
         m_file.write(line);
         ++m_rows;
         // Handed to the kernel about once a second, so that a crash loses little of a long session.
@@ -320,18 +293,25 @@ bool ReplayWriter::write(std::string_view target, const TrackerSample& sample, d
             m_lastFlush_s = now_s;
             m_file.flush();
         }
-    });
-}
-
-bool ReplayWriter::commit(std::string& error) {
-    if (!m_file.isOpen() && m_error.empty()) fail("the recording was already committed or aborted");
-    if (m_error.empty()) reportErrorInto(m_error, [&] { m_file.commit(); });
-    if (!m_error.empty()) {
-        error = m_error;
-        abort();
+    } catch (const Error& failure) {
+        m_error = failure.what();
         return false;
     }
     return true;
+}
+
+void ReplayWriter::commit() {
+    if (!m_file.isOpen() && m_error.empty()) fail("the recording was already committed or aborted");
+    if (m_error.empty()) {
+        try {
+            m_file.commit();
+            return;
+        } catch (const Error& failure) {
+            m_error = failure.what();
+        }
+    }
+    abort();
+    throw Error(m_error);
 }
 
 void ReplayWriter::abort() noexcept { m_file.abort(); }
@@ -345,11 +325,10 @@ public:
     ReplayDevice(std::vector<ReplayRecord> records, std::uint64_t rowsPerPass, double speed, bool loop)
         : m_records(std::move(records)), m_rowsPerPass(rowsPerPass), m_clock(speed), m_loop(loop) {}
 
-    bool open(std::string&) override {
+    void open() override {
         m_next = 0;
         m_pass = 0;
         m_clock.reset();  // started by the first poll, on the tracker's clock
-        return true;
     }
 
     PollStatus poll(std::chrono::milliseconds timeout, SampleSink& sink) override {
@@ -398,51 +377,45 @@ private:
 
 }  // namespace
 
-std::unique_ptr<TrackerDevice> makeReplayDevice(const TrackerSpec& spec, std::string& error) {
-    if (spec.location.empty()) {
-        error = "replay needs a file: replay:FILE.csv";
-        return nullptr;
-    }
-    if (!detail::checkKnownOptions(spec, {"speed", "loop", "target"}, error)) return nullptr;
-    const std::optional<double> speed = detail::parsePlaybackSpeed(spec, error);
-    if (!speed) return nullptr;
-    const std::optional<bool> loop = detail::parseBoolOption(spec, "loop", false, error);
-    if (!loop) return nullptr;
-    const std::optional<std::string> target = spec.option("target");
-    if (target && target->empty()) {
-        error = "target is empty";
-        return nullptr;
-    }
+namespace {
 
-    std::optional<ReplayReader> reader = ReplayReader::read(spec.location, error, target.value_or(""));
-    if (!reader) return nullptr;
-    std::vector<ReplayRecord> records = reader->records();
+/// The names of `records`' targets, for a message: "a, b, c".
+std::string targetList(const std::vector<ReplayRecord>& records) {
+    std::set<std::string> targets;
+    for (const ReplayRecord& record : records) targets.insert(record.target);
+    std::string list;
+    for (const std::string& name : targets) {
+        if (!list.empty()) list += ", ";
+        list += name;
+    }
+    return list;
+}
+
+}  // namespace
+
+std::unique_ptr<TrackerDevice> makeReplayDevice(const TrackerSpec& spec) {
+    if (spec.location.empty()) throw Error("replay needs a file: replay:FILE.csv");
+    detail::checkKnownOptions(spec, {"speed", "loop", "target"});
+    const double speed = detail::parsePlaybackSpeed(spec);
+    const bool loop = detail::parseBoolOption(spec, "loop", false);
+    const std::optional<std::string> target = spec.option("target");
+    if (target && target->empty()) throw Error("target is empty");
+
+    const ReplayReader reader = ReplayReader::read(spec.location, target.value_or(""));
+    std::vector<ReplayRecord> records = reader.records();
     const std::uint64_t rowsPerPass = records.size();
-    if (target && reader->format() == ReplayFormat::Citywall) {
-        std::set<std::string> targets;
-        for (const ReplayRecord& record : records) targets.insert(record.target);
+    if (target && reader.format() == ReplayFormat::Citywall) {
         std::erase_if(records, [&](const ReplayRecord& record) { return record.target != *target; });
-        if (records.empty() && !targets.empty()) {
-            std::string list;
-            for (const std::string& name : targets) {
-                if (!list.empty()) list += ", ";
-                list += name;
-            }
-            error = spec.location + " has no rows of target '" + *target + "' (it has " + list + ")";
-            return nullptr;
-        }
+        if (records.empty() && !reader.records().empty())
+            throw Error(spec.location + " has no rows of target '" + *target + "' (it has " +
+                        targetList(reader.records()) + ")");
     }
-    if (records.empty()) {
-        error = spec.location + " has no rows";
-        return nullptr;
-    }
+    if (records.empty()) throw Error(spec.location + " has no rows");
     // A pass that takes no time would replay at once, forever, and spin the device thread.
-    if (*loop && !(records.back().sample.deviceTime_s > records.front().sample.deviceTime_s)) {
-        error = spec.location + ": loop=1 needs rows that span some time (all of them are at " +
-                std::to_string(records.front().sample.deviceTime_s) + " s)";
-        return nullptr;
-    }
-    return std::make_unique<ReplayDevice>(std::move(records), rowsPerPass, *speed, *loop);
+    if (loop && !(records.back().sample.deviceTime_s > records.front().sample.deviceTime_s))
+        throw Error(spec.location, "loop=1 needs rows that span some time (all of them are at " +
+                                       std::to_string(records.front().sample.deviceTime_s) + " s)");
+    return std::make_unique<ReplayDevice>(std::move(records), rowsPerPass, speed, loop);
 }
 
 }  // namespace cw::tracking

@@ -9,6 +9,8 @@
 #include <limits>
 #include <optional>
 
+#include <cw/core/Error.h>
+
 #include "HidRecording.h"
 #include "HidReportSource.h"
 #include "PlaybackClock.h"
@@ -125,28 +127,30 @@ public:
         : m_makeSource(std::move(makeSource)), m_news(std::move(news)), m_schedule(m_news.arrivals, m_news.timing),
           m_recorder(std::move(recorder)), m_recordingStart(std::chrono::steady_clock::now()) {}
     ~SpaceMouseDevice() override {
-        std::string error;
-        if (m_recorder && !m_recorder->commit(error)) std::fprintf(stderr, "spacemouse: recording lost: %s\n", error.c_str());
+        if (!m_recorder) return;
+        try {
+            m_recorder->commit();
+        } catch (const std::exception& failure) {
+            // A destructor does not throw; there is no sink left to tell.
+            std::fprintf(stderr, "spacemouse: recording lost: %s\n", failure.what());
+        }
     }
 
-    bool open(std::string& error) override {
+    void open() override {
         const auto now = std::chrono::steady_clock::now();
-        if (!m_schedule.scanDue(now)) {
-            // Nothing arrived since the last scan found nothing: it would find nothing again.
-            error = m_lastScanError;
-            return false;
+        // Nothing arrived since the last scan found nothing: it would find nothing again.
+        if (!m_schedule.scanDue(now)) throw Error(m_lastScanError);
+        try {
+            m_source = m_makeSource();
+        } catch (const Error& failure) {
+            m_schedule.scanned(false, now);
+            m_lastScanError = failure.what() + m_news.waitingNote;
+            throw Error(m_lastScanError);
         }
-        m_source = m_makeSource(error);
-        m_schedule.scanned(m_source != nullptr, now);
-        if (!m_source) {
-            error += m_news.waitingNote;
-            m_lastScanError = error;
-            return false;
-        }
+        m_schedule.scanned(true, now);
         m_location = m_source->usbLocation();
         if (m_news.arrivals) m_news.arrivals->discardDepartures();
         m_decoder.resetState();
-        return true;
     }
 
     PollStatus poll(std::chrono::milliseconds timeout, SampleSink& sink) override {
@@ -225,18 +229,25 @@ private:
                             : static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::microseconds>(
                                                              std::chrono::steady_clock::now() - m_recordingStart)
                                                              .count());
-        std::string error;
-        if (!m_recorder->append(time_us, report, error)) stopRecording(error);
+        try {
+            m_recorder->append(time_us, report);
+        } catch (const Error& failure) {
+            stopRecording(failure);
+        }
     }
 
     void flushRecording() {
-        std::string error;
-        if (m_recorder && !m_recorder->flush(error)) stopRecording(error);
+        if (!m_recorder) return;
+        try {
+            m_recorder->flush();
+        } catch (const Error& failure) {
+            stopRecording(failure);
+        }
     }
 
-    void stopRecording(const std::string& error) {
+    void stopRecording(const Error& failure) {
         // The device goes on; only the recording stops, said once (there is no sink for it).
-        std::fprintf(stderr, "spacemouse: recording stopped: %s\n", error.c_str());
+        std::fprintf(stderr, "spacemouse: recording stopped: %s\n", failure.what());
         m_recorder.reset();
     }
 
@@ -282,23 +293,18 @@ SpaceMouseReport SpaceMouseDecoder::decode(std::span<const std::uint8_t> report)
     return kind;
 }
 
-std::unique_ptr<TrackerDevice> makeSpaceMouseDevice(const TrackerSpec& spec, std::string& error) {
+std::unique_ptr<TrackerDevice> makeSpaceMouseDevice(const TrackerSpec& spec) {
     const bool playback = !spec.location.empty();
-    if (!detail::checkKnownOptions(spec, playback ? std::initializer_list<std::string_view>{"speed", "record"}
-                                                  : std::initializer_list<std::string_view>{"serial", "path", "record"},
-                                   error))
-        return nullptr;
+    detail::checkKnownOptions(spec, playback ? std::initializer_list<std::string_view>{"speed", "record"}
+                                             : std::initializer_list<std::string_view>{"serial", "path", "record"});
 
     detail::HidSourceFactory makeSource;
     std::optional<detail::HidSelector> live;
     if (playback) {
-        const std::optional<double> speed = detail::parsePlaybackSpeed(spec, error);
-        if (!speed) return nullptr;
-        auto records = detail::readHidRecording(spec.location, error);
-        if (!records) return nullptr;
-        auto shared = std::make_shared<const std::vector<detail::HidRecord>>(std::move(*records));
-        makeSource = [shared, factor = *speed](std::string&) -> std::unique_ptr<detail::HidReportSource> {
-            return std::make_unique<detail::RecordedHidSource>(shared, factor);
+        const double speed = detail::parsePlaybackSpeed(spec);
+        auto shared = std::make_shared<const std::vector<detail::HidRecord>>(detail::readHidRecording(spec.location));
+        makeSource = [shared, speed]() -> std::unique_ptr<detail::HidReportSource> {
+            return std::make_unique<detail::RecordedHidSource>(shared, speed);
         };
     } else {
         detail::HidSelector selector;
@@ -306,21 +312,16 @@ std::unique_ptr<TrackerDevice> makeSpaceMouseDevice(const TrackerSpec& spec, std
         for (const SpaceMouseModel& model : kKnownModels) selector.knownIds.push_back({model.vendorId, model.productId});
         selector.serial = spec.option("serial");
         selector.path = spec.option("path");
-        if (selector.serial && selector.path) {
-            error = "give serial or path, not both";
-            return nullptr;
-        }
-        makeSource = [selector](std::string& openError) -> std::unique_ptr<detail::HidReportSource> {
-            return detail::LiveHidSource::open(selector, openError);
+        if (selector.serial && selector.path) throw Error("give serial or path, not both");
+        makeSource = [selector]() -> std::unique_ptr<detail::HidReportSource> {
+            return detail::LiveHidSource::open(selector);
         };
         live = std::move(selector);
     }
 
     std::optional<detail::HidRecordingWriter> recorder;
-    if (const std::optional<std::string> recordPath = spec.option("record")) {
-        recorder = detail::HidRecordingWriter::create(*recordPath, error);
-        if (!recorder) return nullptr;
-    }
+    if (const std::optional<std::string> recordPath = spec.option("record"))
+        recorder = detail::HidRecordingWriter::create(*recordPath);
     // A node given by path may hold any id, so then every USB arrival is news.
     detail::HotplugNews news;
     if (live) news = usbHotplugNews(live->path ? std::vector<detail::UsbId>{} : live->knownIds);

@@ -17,9 +17,9 @@
 
 namespace cw::tracking::detail {
 
-/// Makes a source of reports anew on every scan (so a replugged device is found again); nullptr
-/// and a one-line `error` when the device is not there.
-using HidSourceFactory = std::function<std::unique_ptr<HidReportSource>(std::string& error)>;
+/// Makes a source of reports anew on every scan (so a replugged device is found again); never
+/// null, throws cw::Error with a one-line message when the device is not there.
+using HidSourceFactory = std::function<std::unique_ptr<HidReportSource>()>;
 
 /// How the driver hears that its device arrived or left.
 struct HotplugNews {
@@ -28,7 +28,7 @@ struct HotplugNews {
     RescanTiming timing;
     /// What feeds `arrivals` in production; the driver keeps it alive. null in the tests.
     std::unique_ptr<UsbHotplugMonitor> monitor;
-    /// Appended to the error of every open() that finds no device (", waiting for USB hot-plug").
+    /// Appended to the message of every open() that finds no device (", waiting for USB hot-plug").
     std::string waitingNote;
 };
 

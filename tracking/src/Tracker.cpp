@@ -3,6 +3,8 @@
 #include <condition_variable>
 #include <mutex>
 
+#include <cw/core/Error.h>
+
 #include <cw/tracking/AprilTagTracker.h>
 #include <cw/tracking/DTrack.h>
 #include <cw/tracking/OpenTrack.h>
@@ -29,6 +31,21 @@ struct Tracker::Counters {
     void setError(std::string_view error) {
         const std::lock_guard lock(errorMutex);
         lastError = std::string(error);
+    }
+
+    // For the thread's last words, where nothing may throw: a message lost to a failing
+    // allocation or lock is better than std::terminate().
+    void setErrorNoexcept(std::string_view kind, std::string_view what) noexcept {
+        try {
+            setError(std::string(kind) + std::string(what));
+        } catch (...) {
+        }
+    }
+    void notifyChangeNoexcept() noexcept {
+        try {
+            notifyChange();
+        } catch (...) {
+        }
     }
 };
 
@@ -76,26 +93,31 @@ private:
     Tracker& m_tracker;
 };
 
-std::unique_ptr<Tracker> Tracker::open(std::string_view specText, TrackerOptions options, std::string& error) {
-    const std::optional<TrackerSpec> spec = parseTrackerSpec(specText, error);
-    if (!spec) return nullptr;
-    std::unique_ptr<TrackerDevice> device;
-    std::string deviceError;
-    if (spec->scheme == "dtrack") device = makeDTrackDevice(*spec, deviceError);
-    else if (spec->scheme == "opentrack") device = makeOpenTrackDevice(*spec, deviceError);
-    else if (spec->scheme == "spacemouse") device = makeSpaceMouseDevice(*spec, deviceError);
-    else if (spec->scheme == "apriltag") device = makeAprilTagDevice(*spec, deviceError);
-    else if (spec->scheme == "replay") device = makeReplayDevice(*spec, deviceError);
-    else {
-        error = "tracker '" + spec->text + "': unknown scheme '" + spec->scheme +
-                "' (dtrack, opentrack, spacemouse, apriltag, replay)";
-        return nullptr;
+namespace {
+
+/// The device of `spec`; throws cw::Error naming the spec.
+std::unique_ptr<TrackerDevice> makeDevice(const TrackerSpec& spec) {
+    const std::string where = "tracker '" + spec.text + "'";
+    using Factory = std::unique_ptr<TrackerDevice> (*)(const TrackerSpec&);
+    Factory make = nullptr;
+    if (spec.scheme == "dtrack") make = makeDTrackDevice;
+    else if (spec.scheme == "opentrack") make = makeOpenTrackDevice;
+    else if (spec.scheme == "spacemouse") make = makeSpaceMouseDevice;
+    else if (spec.scheme == "apriltag") make = makeAprilTagDevice;
+    else if (spec.scheme == "replay") make = makeReplayDevice;
+    else throw Error(where, "unknown scheme '" + spec.scheme + "' (dtrack, opentrack, spacemouse, apriltag, replay)");
+    try {
+        return make(spec);
+    } catch (const Error& failure) {
+        throw Error(where, failure.what());  // the factory's message, with the spec it is about
     }
-    if (!device) {
-        error = "tracker '" + spec->text + "': " + deviceError;
-        return nullptr;
-    }
-    return run(std::move(device), spec->text, std::move(options));
+}
+
+}  // namespace
+
+std::unique_ptr<Tracker> Tracker::open(std::string_view specText, TrackerOptions options) {
+    const TrackerSpec spec = parseTrackerSpec(specText);
+    return run(makeDevice(spec), spec.text, std::move(options));
 }
 
 std::unique_ptr<Tracker> Tracker::run(std::unique_ptr<TrackerDevice> device, std::string name,
@@ -114,7 +136,40 @@ Tracker::~Tracker() {
     if (m_thread.joinable()) m_thread.join();
 }
 
-void Tracker::runLoop() {
+void Tracker::runLoop() noexcept {
+    // The thread's outer edge: what escapes the loop (out of memory, a device's waitForArrival()
+    // throwing) ends the thread with its message kept, never std::terminate().
+    Counters& counters = *m_counters;
+    try {
+        pollUntilStopped();
+        return;
+    } catch (const std::exception& e) {
+        counters.setErrorNoexcept("device thread stopped: ", e.what());
+    } catch (...) {
+        counters.setErrorNoexcept("device thread stopped: ", "unknown exception");
+    }
+    m_device->close();
+    counters.connected.store(false, std::memory_order_relaxed);
+    counters.notifyChangeNoexcept();
+}
+
+bool Tracker::tryOpen() {
+    // A failed open (cw::Error: the device is not there now) or a fault (any other exception)
+    // is kept as lastError, as it was said, and retried by the caller.
+    std::string failure;
+    try {
+        m_device->open();
+        return true;
+    } catch (const std::exception& e) {
+        failure = e.what();
+    } catch (...) {
+        failure = "device fault: unknown exception in open()";
+    }
+    m_counters->setError(failure);
+    return false;
+}
+
+void Tracker::pollUntilStopped() {
     Sink sink(*this);
     Counters& counters = *m_counters;
     // Between a failed open or a lost device and the next open: in short steps, so that the
@@ -133,15 +188,7 @@ void Tracker::runLoop() {
     bool everOpened = false;
     while (!m_stop.load(std::memory_order_relaxed)) {
         if (!counters.connected.load(std::memory_order_relaxed)) {
-            std::string error;
-            bool opened = false;
-            try {
-                opened = m_device->open(error);
-            } catch (const std::exception& e) {
-                error = e.what();
-            }
-            if (!opened) {
-                counters.setError(error);
+            if (!tryOpen()) {
                 counters.notifyChange();
                 pauseBeforeReopening();
                 continue;
@@ -156,6 +203,8 @@ void Tracker::runLoop() {
             status = m_device->poll(kPollTimeout, sink);
         } catch (const std::exception& e) {
             counters.setError(std::string("device fault: ") + e.what());
+        } catch (...) {
+            counters.setError("device fault: unknown exception in poll()");
         }
         counters.notifyChange();  // faults counted during the poll
         if (status == PollStatus::Ok) continue;

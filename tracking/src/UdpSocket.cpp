@@ -13,6 +13,8 @@
 #include <limits>
 #include <utility>
 
+#include <cw/core/Error.h>
+
 namespace cw::tracking::detail {
 namespace {
 
@@ -53,39 +55,27 @@ void UdpSocket::closeFd() noexcept {
     m_fd = -1;
 }
 
-std::optional<UdpSocket> UdpSocket::bind(const std::string& host, int port, std::string& error) {
+UdpSocket UdpSocket::bind(const std::string& host, int port) {
     const std::string requested = endpointText(host, port);
-    if (port < 0 || port > 65535) {
-        error = requested + ": port must be 0..65535";
-        return std::nullopt;
-    }
+    if (port < 0 || port > 65535) throw Error(requested, "port must be 0..65535");
     sockaddr_in address{};
     address.sin_family = AF_INET;
     address.sin_port = htons(static_cast<std::uint16_t>(port));
     address.sin_addr.s_addr = htonl(INADDR_ANY);
-    if (!host.empty() && ::inet_pton(AF_INET, host.c_str(), &address.sin_addr) != 1) {
-        error = requested + ": '" + host + "' is not an IPv4 address";
-        return std::nullopt;
-    }
+    if (!host.empty() && ::inet_pton(AF_INET, host.c_str(), &address.sin_addr) != 1)
+        throw Error(requested, "'" + host + "' is not an IPv4 address");
 
     const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-    if (fd < 0) {
-        error = systemError(requested, "socket", errno);
-        return std::nullopt;
-    }
-    UdpSocket socket(fd, port, requested);  // closes fd on every early return below
+    if (fd < 0) throw Error(systemError(requested, "socket", errno));
+    UdpSocket socket(fd, port, requested);  // closes fd on every throw below
     // Best effort: the kernel caps it at net.core.rmem_max, and the default still works.
     ::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &kReceiveBufferBytes, sizeof kReceiveBufferBytes);
-    if (::bind(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) != 0) {
-        error = systemError(requested, "bind", errno);
-        return std::nullopt;
-    }
+    if (::bind(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) != 0)
+        throw Error(systemError(requested, "bind", errno));
     sockaddr_in bound{};
     socklen_t boundSize = sizeof bound;
-    if (::getsockname(fd, reinterpret_cast<sockaddr*>(&bound), &boundSize) != 0) {
-        error = systemError(requested, "getsockname", errno);
-        return std::nullopt;
-    }
+    if (::getsockname(fd, reinterpret_cast<sockaddr*>(&bound), &boundSize) != 0)
+        throw Error(systemError(requested, "getsockname", errno));
     socket.m_port = ntohs(bound.sin_port);
     socket.m_endpoint = endpointText(host, socket.m_port);
     return socket;
@@ -138,19 +128,15 @@ PollStatus pollDatagrams(UdpSocket& socket, std::span<std::byte> buffer, std::ch
     return PollStatus::Ok;
 }
 
-std::optional<UdpEndpoint> udpEndpointOf(const TrackerSpec& spec, std::string_view scheme, std::string& error) {
-    if (spec.scheme != scheme) {
-        error = spec.text + ": not a " + std::string(scheme) + " spec";
-        return std::nullopt;
+UdpEndpoint udpEndpointOf(const TrackerSpec& spec, std::string_view scheme) {
+    if (spec.scheme != scheme) throw Error(spec.text, "not a " + std::string(scheme) + " spec");
+    if (!spec.options.empty())
+        throw Error(spec.text, std::string(scheme) + " takes no options, got '" + spec.options.begin()->first + "'");
+    try {
+        return parseUdpEndpoint(spec.location);
+    } catch (const Error& failure) {
+        throw Error(spec.text, failure.what());  // the location's message, with the spec it is in
     }
-    if (!spec.options.empty()) {
-        error = spec.text + ": " + std::string(scheme) + " takes no options, got '" + spec.options.begin()->first + "'";
-        return std::nullopt;
-    }
-    std::string endpointError;
-    std::optional<UdpEndpoint> endpoint = parseUdpEndpoint(spec.location, endpointError);
-    if (!endpoint) error = spec.text + ": " + endpointError;
-    return endpoint;
 }
 
 }  // namespace cw::tracking::detail

@@ -2,15 +2,13 @@
 // A bound IPv4 UDP socket: the receiving end of the DTrack and OpenTrack drivers. Move-only; the
 // destructor closes it.
 //
-//     std::string error;
-//     auto socket = detail::UdpSocket::bind("", 5000, error);   // every address, port 5000
+//     auto socket = detail::UdpSocket::bind("", 5000);   // every address, port 5000; throws cw::Error
 //     std::array<std::byte, 2048> buffer;
-//     auto got = socket->receive(buffer, std::chrono::milliseconds(100));
+//     auto got = socket.receive(buffer, std::chrono::milliseconds(100));
 
 #include <chrono>
 #include <functional>
 #include <cstddef>
-#include <optional>
 #include <span>
 #include <string>
 
@@ -22,8 +20,8 @@ namespace cw::tracking::detail {
 class UdpSocket {
 public:
     /// Binds `host`:`port` (host empty: every address, else an IPv4 address; port 0: a free port
-    /// the kernel picks). std::nullopt and a one-line `error` naming the endpoint and the reason.
-    static std::optional<UdpSocket> bind(const std::string& host, int port, std::string& error);
+    /// the kernel picks). Throws cw::Error naming the endpoint and the reason when it cannot.
+    static UdpSocket bind(const std::string& host, int port);
 
     UdpSocket(UdpSocket&& other) noexcept;
     UdpSocket& operator=(UdpSocket&& other) noexcept;
@@ -44,7 +42,8 @@ public:
         std::string error;       ///< Status::Error: one line naming the endpoint and the reason
     };
     /// Waits at most `timeout` (zero: does not wait) for one datagram and copies it into `buffer`.
-    /// An interrupted wait reads as a timeout.
+    /// An interrupted wait reads as a timeout. Per datagram, so it does not throw: a socket error is
+    /// a Receipt with Status::Error, which the device reports as lost.
     Receipt receive(std::span<std::byte> buffer, std::chrono::milliseconds timeout);
 
 private:
@@ -64,8 +63,8 @@ inline constexpr int kMaxDatagramsPerPoll = 1000;
 PollStatus pollDatagrams(UdpSocket& socket, std::span<std::byte> buffer, std::chrono::milliseconds timeout,
                          const std::function<void(const UdpSocket::Receipt&)>& handle);
 
-/// The endpoint of a `SCHEME:udp://[HOST]:PORT` spec that takes no options; std::nullopt and a
-/// one-line `error` naming the spec otherwise.
-std::optional<UdpEndpoint> udpEndpointOf(const TrackerSpec& spec, std::string_view scheme, std::string& error);
+/// The endpoint of a `SCHEME:udp://[HOST]:PORT` spec that takes no options; throws cw::Error
+/// naming the spec otherwise.
+UdpEndpoint udpEndpointOf(const TrackerSpec& spec, std::string_view scheme);
 
 }  // namespace cw::tracking::detail

@@ -1,7 +1,10 @@
 #include <cw/tracking/UdpTrackerDevice.h>
 
+#include <optional>
 #include <utility>
 #include <vector>
+
+#include <cw/core/Error.h>
 
 #include "UdpSocket.h"
 
@@ -17,18 +20,17 @@ UdpTrackerDevice::UdpTrackerDevice(std::string protocol, UdpEndpoint endpoint, s
 
 UdpTrackerDevice::~UdpTrackerDevice() = default;
 
-bool UdpTrackerDevice::open(std::string& error) {
+void UdpTrackerDevice::open() {
     close();
-    std::string socketError;
-    std::optional<detail::UdpSocket> socket = detail::UdpSocket::bind(m_endpoint.host, m_endpoint.port, socketError);
-    if (!socket) {
-        error = m_protocol + " " + socketError;
-        return false;
+    std::optional<detail::UdpSocket> socket;
+    try {
+        socket.emplace(detail::UdpSocket::bind(m_endpoint.host, m_endpoint.port));
+    } catch (const Error& failure) {
+        throw Error(m_protocol + " " + failure.what());  // "dtrack udp://0.0.0.0:5000: bind: ..."
     }
     m_source = m_protocol + " " + socket->endpoint();
     m_socket = std::make_unique<Socket>(Socket{std::move(*socket), std::vector<std::byte>(m_maxDatagramBytes)});
     restart();
-    return true;
 }
 
 PollStatus UdpTrackerDevice::poll(std::chrono::milliseconds timeout, SampleSink& sink) {

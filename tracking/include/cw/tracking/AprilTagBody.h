@@ -50,10 +50,9 @@ AprilTagBody singleTagBody(int id, double size_m);
 AprilTagBody aprilGridBody(int rows, int cols, double tagSize_m, double spacingRatio);
 
 /// Reads a body file (format in the file comment). Tags without "size_m" get `defaultSize_m`
-/// (0: such a tag is an error). std::nullopt and a one-line `error` naming the file and the
-/// entry for a missing or bad value, a duplicate id, or no tags.
-std::optional<AprilTagBody> readAprilTagBodyJson(const std::filesystem::path& path, double defaultSize_m,
-                                                 std::string& error);
+/// (0: such a tag is an error). Throws cw::Error naming the file and the entry ("FILE: tags[2]:
+/// ...") for a missing or bad value, a duplicate id, or no tags.
+AprilTagBody readAprilTagBodyJson(const std::filesystem::path& path, double defaultSize_m);
 
 /// The pose of a body seen by a camera.
 struct AprilTagBodyPose {

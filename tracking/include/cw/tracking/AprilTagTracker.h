@@ -36,15 +36,15 @@ namespace cw::tracking {
 /// decimate, min_margin).
 AprilTagDetectorSettings headTrackerDetectorSettings() noexcept;
 
-/// Makes the device for an `apriltag:` spec; it reads camera.json and body.json now (nullptr
-/// and a one-line `error` naming the spec when they or an option are bad). Opening the camera
-/// or file waits for open(), which fails while it is not there. Requests the calibration's
+/// Makes the device for an `apriltag:` spec, never null; it reads camera.json and body.json now
+/// (throws cw::Error naming the spec when they or an option are bad). Opening the camera or file
+/// waits for open(), which throws cw::Error naming the spec while it is not there. Requests the calibration's
 /// image size (camera.json) from a V4L2 device; frames of another size are counted malformed.
 /// poll() reads one frame (a camera read blocks up to one frame period) and returns Finished
 /// when a file or sequence ends, Lost when a camera read fails. Samples: target "head", frame =
 /// index of the frame since open(), quality falls linearly from 1 at 0 px RMS reprojection error
 /// to 0 at max_rms_px (worse poses are not published).
-std::unique_ptr<TrackerDevice> makeAprilTagDevice(const TrackerSpec& spec, std::string& error);
+std::unique_ptr<TrackerDevice> makeAprilTagDevice(const TrackerSpec& spec);
 
 /// Timing of detection and pose estimation on decoded frames (`citywall bench tracking`).
 struct AprilTagRate {
@@ -56,11 +56,9 @@ struct AprilTagRate {
     double rate_hz = 0.0;          ///< frames per second of detection + pose
 };
 
-/// Loads `images` as grey (not timed), then detects and solves each `repeats` times. std::nullopt
-/// and a one-line `error` naming the image that cannot be read, or for no images.
-std::optional<AprilTagRate> measureAprilTagRate(std::span<const std::filesystem::path> images,
-                                                const CameraIntrinsics& intrinsics, const AprilTagBody& body,
-                                                const AprilTagDetectorSettings& settings, int repeats,
-                                                std::string& error);
+/// Loads `images` as grey (not timed), then detects and solves each `repeats` times. Throws
+/// cw::Error naming the image that cannot be read, or for no images.
+AprilTagRate measureAprilTagRate(std::span<const std::filesystem::path> images, const CameraIntrinsics& intrinsics,
+                                 const AprilTagBody& body, const AprilTagDetectorSettings& settings, int repeats);
 
 }  // namespace cw::tracking

@@ -32,20 +32,20 @@ struct CameraIntrinsics {
     std::array<double, 5> distortion{};
 };
 
-/// Reads `path`. std::nullopt and a one-line `error` naming the file and the key when the file
-/// is missing or unparsable, a key is missing, or a value is out of range (sizes must be positive
-/// integers, focal lengths positive and finite, the rest finite, "distortion" exactly 5 numbers).
-std::optional<CameraIntrinsics> readCameraJson(const std::filesystem::path& path, std::string& error);
+/// Reads `path`. Throws cw::Error naming the file and the key when the file is missing or
+/// unparsable, a key is missing, or a value is out of range (sizes must be positive integers,
+/// focal lengths positive and finite, the rest finite, "distortion" exactly 5 numbers).
+CameraIntrinsics readCameraJson(const std::filesystem::path& path);
 
 /// The same checks for a camera file's contents `text` already in memory; `sourceName` (a path)
 /// starts every message.
-std::optional<CameraIntrinsics> parseCameraJson(std::string_view text, std::string_view sourceName, std::string& error);
+CameraIntrinsics parseCameraJson(std::string_view text, std::string_view sourceName);
 
 /// Writes `intrinsics` (which must pass the checks readCameraJson makes) to `path` atomically:
 /// a temporary beside it, renamed over it, so a reader sees the old file or the new one.
 /// `extraNumbers` are written as further keys (calibration's "rms_px"); they may not reuse a
-/// standard key. false and a one-line `error` naming the file on failure.
-bool writeCameraJson(const std::filesystem::path& path, const CameraIntrinsics& intrinsics, std::string& error,
+/// standard key. Throws cw::Error naming the file on failure (then nothing was written).
+void writeCameraJson(const std::filesystem::path& path, const CameraIntrinsics& intrinsics,
                      const std::map<std::string, double, std::less<>>& extraNumbers = {});
 
 /// The distorted pixel where `p_camera` (camera frame, metres) is seen; std::nullopt when the

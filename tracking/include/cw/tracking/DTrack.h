@@ -88,7 +88,8 @@ struct DTrackFrame {
 /// std::nullopt and `error` for a packet without `fr`, with bytes that are not printable ASCII,
 /// a bad number, a broken block, a count that does not match its blocks, a tracked rotation that
 /// is not a rotation or a coordinate beyond 1 km (PacketFault::Malformed), or one whose last line
-/// stops mid-line (PacketFault::Truncated).
+/// stops mid-line (PacketFault::Truncated). Per datagram, so it reports a bad packet as a value
+/// and does not throw cw::Error: a bad packet is a normal outcome the device counts and goes on.
 std::optional<DTrackFrame> parseDTrackPacket(std::string_view packet, PacketError& error);
 
 /// The device behind `dtrack:udp://[HOST]:PORT`: binds the port DTrack sends to and publishes,
@@ -118,7 +119,7 @@ private:
 };
 
 /// Makes the device for `spec` (scheme `dtrack`, location `udp://[HOST]:PORT`, no options).
-/// nullptr and a one-line `error` naming the spec for a bad location or an unknown option.
-std::unique_ptr<TrackerDevice> makeDTrackDevice(const TrackerSpec& spec, std::string& error);
+/// Never null; throws cw::Error naming the spec for a bad location or an unknown option.
+std::unique_ptr<TrackerDevice> makeDTrackDevice(const TrackerSpec& spec);
 
 }  // namespace cw::tracking

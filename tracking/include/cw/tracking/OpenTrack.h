@@ -35,6 +35,8 @@ inline constexpr std::size_t kOpenTrackPacketBytes = 6 * sizeof(double);
 /// The head pose in the device frame above. std::nullopt and `error` for a datagram shorter than
 /// 48 bytes (PacketFault::Truncated), a longer one, a value that is not finite, a position beyond
 /// 1 km or an angle beyond +-360 degrees (PacketFault::Malformed). Never reads outside `datagram`.
+/// Per datagram, so it reports a bad one as a value and does not throw cw::Error: a bad datagram
+/// is a normal outcome the device counts and goes on.
 std::optional<Pose> parseOpenTrackPacket(std::span<const std::byte> datagram, PacketError& error);
 
 /// The device behind `opentrack:udp://[HOST]:PORT`: publishes target `head` for every datagram,
@@ -53,7 +55,7 @@ private:
 };
 
 /// Makes the device for `spec` (scheme `opentrack`, location `udp://[HOST]:PORT`, no options).
-/// nullptr and a one-line `error` naming the spec for a bad location or an unknown option.
-std::unique_ptr<TrackerDevice> makeOpenTrackDevice(const TrackerSpec& spec, std::string& error);
+/// Never null; throws cw::Error naming the spec for a bad location or an unknown option.
+std::unique_ptr<TrackerDevice> makeOpenTrackDevice(const TrackerSpec& spec);
 
 }  // namespace cw::tracking

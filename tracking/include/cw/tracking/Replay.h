@@ -3,11 +3,12 @@
 /// Recorded tracking sessions: reading and writing our CSV format, reading motion-capture pose
 /// files, and playing either back as a tracker device (`replay:FILE.csv`).
 ///
-///     std::string error;
-///     auto writer = ReplayWriter::create("session.csv", error);          // records a run ...
-///     writer->write("head", sample, sample.time_s);
-///     if (!writer->commit(error)) fail(error);                          // ... whole or not at all
-///     auto tracker = Tracker::open("replay:session.csv?speed=max", {}, error);   // plays it back
+///     auto writer = ReplayWriter::create("session.csv");        // records a run ...
+///     writer.write("head", sample, sample.time_s);
+///     writer.commit();                                          // ... whole or not at all
+///     auto tracker = Tracker::open("replay:session.csv?speed=max", {});   // plays it back
+///
+/// Failures throw cw::Error with a one-line message naming the file (or the spec).
 ///
 /// Our format (kReplayCsvHeader): one header line, then one row per sample:
 ///
@@ -40,7 +41,6 @@
 #include <cw/core/AtomicFile.h>
 #include <cw/core/Clock.h>
 #include <memory>
-#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -71,15 +71,13 @@ enum class ReplayFormat {
 class ReplayReader {
 public:
     /// Reads `path`. `mocapTarget` names the target of a motion-capture file (empty: the file
-    /// stem); our format names its own. std::nullopt and a one-line `error` "FILE:LINE: column
-    /// 'NAME': what" (or "FILE: what") for a missing file, an unknown header, a wrong column
-    /// count, a bad number, a partial pose, a non-unit quaternion or an axis out of range.
-    static std::optional<ReplayReader> read(const std::filesystem::path& path, std::string& error,
-                                            std::string_view mocapTarget = {});
+    /// stem); our format names its own. Throws cw::Error "FILE:LINE: column 'NAME': what" (or
+    /// "FILE: what") for a missing file, an unknown header, a wrong column count, a bad number, a
+    /// partial pose, a non-unit quaternion or an axis out of range.
+    static ReplayReader read(const std::filesystem::path& path, std::string_view mocapTarget = {});
     /// The same for a file's contents `text` already in memory; `sourceName` (a path) stands for
     /// the file in messages, in path() and, for a motion-capture file, as the default target.
-    static std::optional<ReplayReader> parse(std::string_view text, std::string_view sourceName, std::string& error,
-                                             std::string_view mocapTarget = {});
+    static ReplayReader parse(std::string_view text, std::string_view sourceName, std::string_view mocapTarget = {});
 
     ReplayFormat format() const noexcept { return m_format; }
     const std::vector<ReplayRecord>& records() const noexcept { return m_records; }
@@ -98,10 +96,10 @@ private:
 /// the destination as it was. One thread at a time (Tracker's onSample runs on the device thread).
 class ReplayWriter {
 public:
-    /// Starts a recording for `destination` (header written). std::nullopt and a one-line `error`
-    /// when the temporary file cannot be created. `clock` times the flushes (it must outlive the writer).
-    static std::optional<ReplayWriter> create(const std::filesystem::path& destination, std::string& error,
-                                              const Clock& clock = steadyClock());
+    /// Starts a recording for `destination` (header written). Throws cw::Error naming the file
+    /// when the temporary file cannot be created. `clock` times the flushes (it must outlive the
+    /// writer).
+    static ReplayWriter create(const std::filesystem::path& destination, const Clock& clock = steadyClock());
 
     ReplayWriter(ReplayWriter&& other) noexcept = default;
     ReplayWriter& operator=(ReplayWriter&& other) noexcept = default;
@@ -112,11 +110,12 @@ public:
     /// Appends a row for `target` at file time `time_s` (pass sample.time_s to record on the
     /// monotonic clock that all trackers share). false, and the writer failed (commit() says why),
     /// for a target that is empty or holds a comma or line break, a non-finite time, or a write error.
+    /// Per sample (it runs on a device thread), so it does not throw.
     bool write(std::string_view target, const TrackerSample& sample, double time_s);
 
-    /// Flushes, syncs and renames the file into place. false and a one-line `error` naming the
-    /// destination when anything failed, since create() included; the temporary is then removed.
-    bool commit(std::string& error);
+    /// Flushes, syncs and renames the file into place. Throws cw::Error naming the destination
+    /// when anything failed, since create() included; the temporary is then removed.
+    void commit();
     /// Drops the recording: removes the temporary file. Safe to call twice.
     void abort() noexcept;
 
@@ -141,8 +140,9 @@ private:
 /// frame = the row index (counting on across loops), its pose in the device frame. `loop=1` starts
 /// over at the end instead of finishing. `target` names a motion-capture file's target, and in our
 /// format keeps only that target's rows. poll() returns within its timeout however far ahead the
-/// next row is, and PollStatus::Finished once the last row is out. nullptr and a one-line `error`
-/// for a bad option or a file ReplayReader refuses, or one without (matching) rows.
-std::unique_ptr<TrackerDevice> makeReplayDevice(const TrackerSpec& spec, std::string& error);
+/// next row is, and PollStatus::Finished once the last row is out. Never null; throws cw::Error
+/// with a one-line message for a bad option or a file ReplayReader refuses, or one without
+/// (matching) rows.
+std::unique_ptr<TrackerDevice> makeReplayDevice(const TrackerSpec& spec);
 
 }  // namespace cw::tracking

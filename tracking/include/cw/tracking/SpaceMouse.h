@@ -4,8 +4,7 @@
 /// Pro / Wireless / Compact / Enterprise, ...) read through hidapi's hidraw backend, or played
 /// back from a recorded report stream through the same decoder.
 ///
-///     std::string error;
-///     auto tracker = Tracker::open("spacemouse", {}, error);   // the first known device plugged in
+///     auto tracker = Tracker::open("spacemouse", {});   // the first known device plugged in
 ///     if (auto puck = tracker->latest(kSpaceMouseTarget))
 ///         fly(puck->axes[0], puck->axes[1], puck->axes[2]);    // tx, ty, tz in [-1, 1]
 ///
@@ -108,15 +107,16 @@ private:
     Counts m_counts{};
 };
 
-/// Makes the device for a `spacemouse` spec (see the file comment). nullptr and a one-line
-/// `error` for unknown or conflicting options, a bad speed, or a recording that cannot be read
-/// (missing, bad magic, a record past the end of the file). A device that is not plugged in is no
-/// error here: its open() fails with "no SpaceMouse found (known ids: ...), waiting for one to be
-/// plugged in (USB hot-plug)" and the tracker retries when libusb reports a known id arriving (and
-/// every few seconds besides); where libusb cannot watch (no /dev/bus/usb), the message ends
+/// Makes the device for a `spacemouse` spec (see the file comment); never null. Throws cw::Error
+/// with a one-line message for unknown or conflicting options, a bad speed, or a recording that
+/// cannot be read (missing, bad magic, a record past the end of the file). A device that is not
+/// plugged in is no error here: its open() throws cw::Error "no SpaceMouse found (known ids:
+/// ...), waiting for one to be plugged in (USB hot-plug)" and the tracker retries when libusb
+/// reports a known id arriving (and every few seconds besides); where libusb cannot watch (no
+/// /dev/bus/usb), the message ends
 /// "retrying every 0.5 s (no USB hot-plug: WHY)" and the tracker retries by interval. A read error
 /// or libusb reporting the open device gone (unplugged) makes poll() publish one sample at rest,
 /// so nothing keeps moving, and return PollStatus::Lost.
-std::unique_ptr<TrackerDevice> makeSpaceMouseDevice(const TrackerSpec& spec, std::string& error);
+std::unique_ptr<TrackerDevice> makeSpaceMouseDevice(const TrackerSpec& spec);
 
 }  // namespace cw::tracking

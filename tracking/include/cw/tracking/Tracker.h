@@ -3,9 +3,9 @@
 /// A running tracker: one device on its own thread, its samples mapped into the wall frame and
 /// handed over lock-free. Made from a spec string (TrackerSpec.h):
 ///
-///     std::string error;
-///     auto tracker = Tracker::open("dtrack:udp://:5000", {.T_wall_device = calibrated}, error);
-///     if (!tracker) fail(error);                      // a bad spec; an absent device is no error
+///     auto tracker = Tracker::open("dtrack:udp://:5000", {.T_wall_device = calibrated});
+///                                                     // throws cw::Error for a bad spec; an
+///                                                     // absent device is no error
 ///     if (auto head = tracker->latest("body0")) ...   // render thread, never blocks
 ///
 /// An absent, unplugged or failing device never stalls anyone: the thread retries opening it every
@@ -62,9 +62,10 @@ struct TrackerOptions {
 
 class Tracker {
 public:
-    /// Parses `spec`, makes the device and starts its thread. nullptr and a one-line `error` for
-    /// an unknown scheme or bad options; a device that is merely absent now is retried instead.
-    static std::unique_ptr<Tracker> open(std::string_view spec, TrackerOptions options, std::string& error);
+    /// Parses `spec`, makes the device and starts its thread; never null. Throws cw::Error naming
+    /// the spec ("tracker 'SPEC': ...") for an unknown scheme or bad options; a device that is
+    /// merely absent now is retried instead.
+    static std::unique_ptr<Tracker> open(std::string_view spec, TrackerOptions options);
     /// Runs an already made device (tests, custom drivers). `name` appears in messages.
     static std::unique_ptr<Tracker> run(std::unique_ptr<TrackerDevice> device, std::string name,
                                         TrackerOptions options);
@@ -90,7 +91,11 @@ public:
 private:
     class Sink;
     Tracker(std::unique_ptr<TrackerDevice> device, std::string name, TrackerOptions options);
-    void runLoop();
+    /// The device thread: pollUntilStopped() inside the edge that catches whatever it throws.
+    void runLoop() noexcept;
+    void pollUntilStopped();
+    /// open() of the device; false, with its message as lastError, when it threw.
+    bool tryOpen();
 
     std::unique_ptr<TrackerDevice> m_device;
     std::string m_name;

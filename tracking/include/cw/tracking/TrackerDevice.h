@@ -5,7 +5,8 @@
 /// open(), then poll() in a loop; a poll that reports the device lost closes it, and open() is
 /// retried until the device is back (hot-plug). Between attempts the tracker waits through the
 /// device's waitForArrival(), so a device that hears of its own arrival (USB hot-plug) ends the
-/// wait at once. Nothing a device does can block the render thread.
+/// wait at once. Nothing a device does can block the render thread, and the device thread is the
+/// edge where a device's exceptions stop: nothing open() or poll() throws reaches another thread.
 
 #include <chrono>
 #include <cstdint>
@@ -46,9 +47,10 @@ enum class PollStatus {
 class TrackerDevice {
 public:
     virtual ~TrackerDevice() = default;
-    /// Opens the device (binds the socket, opens the HID device or camera). false and a one-line
-    /// `error` when it is not there now; the tracker retries.
-    virtual bool open(std::string& error) = 0;
+    /// Opens the device (binds the socket, opens the HID device or camera). Throws cw::Error with
+    /// a one-line message when it is not there now; the tracker's device thread catches it, keeps
+    /// the message as TrackerStats::lastError and retries.
+    virtual void open() = 0;
     /// Waits at most `timeout` for input and hands everything that arrived to `sink`.
     virtual PollStatus poll(std::chrono::milliseconds timeout, SampleSink& sink) = 0;
     /// Releases the device; open() may follow.

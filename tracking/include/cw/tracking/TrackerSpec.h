@@ -21,9 +21,9 @@ struct TrackerSpec {
     std::optional<std::string> option(std::string_view key) const;
 };
 
-/// Splits `text`; std::nullopt and a one-line `error` for an empty scheme, an option without '=',
-/// or a key given twice.
-std::optional<TrackerSpec> parseTrackerSpec(std::string_view text, std::string& error);
+/// Splits `text`. Throws cw::Error naming the spec ("tracker 'TEXT': ...") for an empty scheme, an
+/// option without '=', or a key given twice.
+TrackerSpec parseTrackerSpec(std::string_view text);
 
 /// A UDP endpoint `udp://[HOST]:PORT` (HOST empty or an IPv4 address to bind; PORT 1..65535; port
 /// 0 asks the kernel for a free one).
@@ -31,6 +31,8 @@ struct UdpEndpoint {
     std::string host;  ///< empty: any address
     int port = 0;
 };
-std::optional<UdpEndpoint> parseUdpEndpoint(std::string_view location, std::string& error);
+/// Reads `location`. Throws cw::Error quoting `location` when it is not udp://[HOST]:PORT or its
+/// port is not 0 to 65535.
+UdpEndpoint parseUdpEndpoint(std::string_view location);
 
 }  // namespace cw::tracking

@@ -21,8 +21,8 @@ public:
     UdpTrackerDevice(const UdpTrackerDevice&) = delete;
     UdpTrackerDevice& operator=(const UdpTrackerDevice&) = delete;
 
-    /// Binds the endpoint; false and "PROTOCOL udp://HOST:PORT: reason" when it cannot.
-    bool open(std::string& error) final;
+    /// Binds the endpoint; throws cw::Error "PROTOCOL udp://HOST:PORT: reason" when it cannot.
+    void open() final;
     PollStatus poll(std::chrono::milliseconds timeout, SampleSink& sink) final;
     void close() noexcept final;
 
