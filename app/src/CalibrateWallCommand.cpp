@@ -57,8 +57,8 @@ std::size_t trackerToTie(const render::WallConfig& wall, const std::string& wall
         if (spec.empty() ? wall.trackers[i].spec.rfind("apriltag:", 0) == 0 : wall.trackers[i].spec == spec)
             candidates.push_back(i);
     if (candidates.size() == 1) return candidates.front();
-    if (!spec.empty()) throw std::runtime_error("--tracker '" + spec + "': " + wallPath + " lists no such tracker");
-    throw std::runtime_error("--tracking-camera: " + wallPath + " lists " + std::to_string(candidates.size()) +
+    if (!spec.empty()) throw Error("--tracker '" + spec + "': " + wallPath + " lists no such tracker");
+    throw Error("--tracking-camera: " + wallPath + " lists " + std::to_string(candidates.size()) +
                              " apriltag trackers; name one with --tracker SPEC");
 }
 
@@ -170,8 +170,7 @@ int runPattern(const std::string& wallPath, const std::string& outDirectory) {
     if (outDirectory.empty()) return showPatterns(wall, patterns, images);
     std::error_code directoryError;
     std::filesystem::create_directories(outDirectory, directoryError);
-    if (directoryError) throw std::runtime_error(outDirectory + ": cannot create the directory: " + directoryError.message());
-    std::string error;
+    if (directoryError) throw Error(outDirectory + ": cannot create the directory: " + directoryError.message());
     for (std::size_t i = 0; i < patterns.size(); ++i) {
         const calibration::ScreenPattern& pattern = patterns[i];
         const std::filesystem::path path = std::filesystem::path(outDirectory) / (pattern.screenName + ".png");
@@ -194,9 +193,7 @@ struct WallOptions {
 
 int runWall(const WallOptions& options) {
     const render::WallConfig wall = loadWall(options.wall);
-    std::string error;
-    const std::optional<tracking::CameraIntrinsics> camera = tracking::readCameraJson(options.camera, error);
-    if (!camera) throw std::runtime_error(error);
+    const tracking::CameraIntrinsics camera = tracking::readCameraJson(options.camera);
     std::vector<std::string> imagePaths = options.images;
     std::optional<std::size_t> trackerIndex;
     if (!options.trackingCamera.empty()) {
@@ -204,7 +201,7 @@ int runWall(const WallOptions& options) {
         if (std::find(imagePaths.begin(), imagePaths.end(), options.trackingCamera) == imagePaths.end())
             imagePaths.push_back(options.trackingCamera);
     } else if (!options.tracker.empty()) {
-        throw std::runtime_error("--tracker needs --tracking-camera (the photo that ties that tracker to the screens)");
+        throw Error("--tracker needs --tracking-camera (the photo that ties that tracker to the screens)");
     }
     std::vector<calibration::WallPhoto> photos;
     for (const std::string& path : imagePaths) {
@@ -212,14 +209,14 @@ int runWall(const WallOptions& options) {
         photo.name = path;
         photos.push_back(std::move(photo));
     }
-    const calibration::WallRegistrationResult result = calibration::registerWall(screensToCalibrate(wall), *camera, photos);
+    const calibration::WallRegistrationResult result = calibration::registerWall(screensToCalibrate(wall), camera, photos);
 
     std::optional<std::pair<std::size_t, tracking::RigidTransform>> tied;
     if (trackerIndex) {
         const auto photo = std::find_if(result.photos.begin(), result.photos.end(),
                                         [&](const calibration::PhotoReport& p) { return p.name == options.trackingCamera; });
         if (photo == result.photos.end() || !photo->T_wall_camera)
-            throw std::runtime_error("--tracking-camera " + options.trackingCamera + ": the photo was not used (" +
+            throw Error("--tracking-camera " + options.trackingCamera + ": the photo was not used (" +
                                      (photo == result.photos.end() ? std::string("missing") : photo->rejection) +
                                      "), so it cannot tie the tracker to the screens");
         tied.emplace(*trackerIndex, *photo->T_wall_camera);

@@ -15,7 +15,7 @@ struct ObjExportStats {
 };
 
 /// Writes every mesh that LOA `level` shows, with per-vertex normals, in the city frame (z up),
-/// atomically. \throws std::runtime_error naming the file on failure.
+/// atomically. \throws cw::Error naming the file on failure.
 ObjExportStats writeLoaObj(const scene::SceneFile& scene, std::uint32_t level, const std::filesystem::path& path);
 
 }  // namespace cw::app

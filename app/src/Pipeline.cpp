@@ -204,7 +204,7 @@ PreprocessResult runPreprocess(const PreprocessOptions& options) {
         result.watertightChecks = generalization::checkClosedMesh(mesh);
         const auto& c = result.watertightChecks;
         if (!c.ok()) {
-            throw std::runtime_error("watertight mesh for " + options.watertightFile->string() + " fails the checks (valid " +
+            throw Error("watertight mesh for " + options.watertightFile->string() + " fails the checks (valid " +
                                      std::to_string(c.polygonMesh) + ", closed " + std::to_string(c.closed) +
                                      ", self-intersecting " + std::to_string(c.selfIntersecting) + ", outward " +
                                      std::to_string(c.outwardOriented) + ")");

@@ -83,7 +83,7 @@ struct PreprocessResult {
 std::string inputKeyFor(const PreprocessOptions& options);
 
 /// Runs the pipeline. Prints progress to stderr unless quiet.
-/// \throws generalization::InputError or std::runtime_error with a one-line message.
+/// \throws cw::Error (generalization::InputError is one) with a one-line message.
 PreprocessResult runPreprocess(const PreprocessOptions& options);
 
 /// Peak resident set size of this process so far, MiB.

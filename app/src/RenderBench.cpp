@@ -2,6 +2,8 @@
 // osgviewer drawing the same triangles (exported as OBJ) at the same size and stereo split.
 
 #include "Commands.h"
+
+#include <cw/core/Error.h>
 #include "ErrorContext.h"
 #include "ObjExport.h"
 #include "Pipeline.h"
@@ -52,7 +54,7 @@ double timeOsgviewer(const std::filesystem::path& obj, int frames, int width, in
     const auto start = std::chrono::steady_clock::now();
     const int status = std::system(command.str().c_str());
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (status != 0) throw std::runtime_error("osgviewer failed on " + obj.string() + " (exit status " + std::to_string(status) + ")");
+    if (status != 0) throw Error("osgviewer failed on " + obj.string() + " (exit status " + std::to_string(status) + ")");
     return seconds;
 }
 
@@ -72,7 +74,7 @@ OsgFigures measureOsgviewer(const std::filesystem::path& obj, const std::vector<
 
 int runRenderBench(const RenderBenchOptions& bench) {
     if (bench.osgFrames.size() != 2 || bench.osgFrames[0] < 1 || bench.osgFrames[1] <= bench.osgFrames[0])
-        throw std::runtime_error("--osg-frames wants two frame counts, the second larger, e.g. 2,42");
+        throw Error("--osg-frames wants two frame counts, the second larger, e.g. 2,42");
     std::filesystem::create_directories(bench.workDirectory);
 
     // The scene: preprocessed once and reused while inputs and options are unchanged.
@@ -93,7 +95,7 @@ int runRenderBench(const RenderBenchOptions& bench) {
     int width = 0;
     int height = 0;
     if (std::sscanf(bench.size.c_str(), "%dx%d", &width, &height) != 2 || width <= 0 || height <= 0)
-        throw std::runtime_error("--size '" + bench.size + "': expected WIDTHxHEIGHT");
+        throw Error("--size '" + bench.size + "': expected WIDTHxHEIGHT");
     view.size_px = {width, height};
 
     const bool osg = !bench.skipOsg && haveProgram("osgviewer");

@@ -1,4 +1,6 @@
 #include "Commands.h"
+
+#include <cw/core/Error.h>
 #include "DesktopControls.h"
 #include "ErrorContext.h"
 #include "Viewer.h"
@@ -19,7 +21,7 @@ glm::ivec2 parseSize(const std::string& text) {
     char rest = 0;
     if (std::sscanf(text.c_str(), "%d%c%d%c", &width, &x, &height, &rest) != 3 || (x != 'x' && x != 'X') || width <= 0 ||
         height <= 0 || width > 16384 || height > 16384)
-        throw std::runtime_error("--size '" + text + "': expected WIDTHxHEIGHT in pixels, e.g. 1920x1080");
+        throw Error("--size '" + text + "': expected WIDTHxHEIGHT in pixels, e.g. 1920x1080");
     return {width, height};
 }
 
@@ -31,7 +33,7 @@ std::optional<std::uint32_t> parseLoa(const std::string& text) {
         if (used == text.size() && level >= 1) return static_cast<std::uint32_t>(level);
     } catch (const std::exception&) {
     }
-    throw std::runtime_error("--loa '" + text + "': expected a level (1, 2, ...) or auto");
+    throw Error("--loa '" + text + "': expected a level (1, 2, ...) or auto");
 }
 
 }  // namespace
@@ -96,7 +98,7 @@ CommandRunner addViewCommand(CLI::App& parent) {
             return 0;
         }
         ViewOptions options = raw->options;
-        if (options.scene.empty()) throw std::runtime_error("view: no scene file given (citywall view SCENE.cwscene)");
+        if (options.scene.empty()) throw Error("view: no scene file given (citywall view SCENE.cwscene)");
         options.view.fixedLoa = parseLoa(raw->loa);
         options.view.stereo = withContext("--stereo", [&] { return render::parseStereoMode(raw->stereo); });
         options.view.mode = withContext("--mode", [&] { return render::parseNavigationMode(raw->mode); });
@@ -108,7 +110,7 @@ CommandRunner addViewCommand(CLI::App& parent) {
         if (!raw->wall.empty()) {
             options.wall = render::loadWallConfig(raw->wall);
             if (view->count("--size") > 0)
-                throw std::runtime_error("--size: the wall file " + raw->wall + " sets the window size (window.size)");
+                throw Error("--size: the wall file " + raw->wall + " sets the window size (window.size)");
             options.size_px = {options.wall->windowWidth_px, options.wall->windowHeight_px};
             if (view->count("--stereo") == 0) options.view.stereo = options.wall->stereo;
             if (view->count("--ipd") == 0) options.view.ipd_m = options.wall->eyeSeparation_m;
@@ -127,18 +129,18 @@ CommandRunner addViewCommand(CLI::App& parent) {
         }
         if (!raw->record.empty()) {
             if (options.trackers.empty() && (!options.wall || options.wall->trackers.empty()))
-                throw std::runtime_error("--record: no tracker to record (give --tracker or a wall with trackers)");
+                throw Error("--record: no tracker to record (give --tracker or a wall with trackers)");
             options.recordPath = raw->record;
         }
         if (!raw->outDirectory.empty()) options.outDirectory = raw->outDirectory;
         if (!raw->statsFile.empty()) options.statsFile = raw->statsFile;
         if (!raw->cameraPath.empty()) options.cameraPath = raw->cameraPath;
         if (!options.headless && (options.outDirectory || options.statsFile || options.cameraPath))
-            throw std::runtime_error("--out, --stats and --camera-path need --headless");
+            throw Error("--out, --stats and --camera-path need --headless");
         if (options.headless && options.view.stereo == render::StereoMode::QuadBuffer)
-            throw std::runtime_error("--stereo quad-buffer needs a stereo display; headless frames take side-by-side or top-bottom");
+            throw Error("--stereo quad-buffer needs a stereo display; headless frames take side-by-side or top-bottom");
         if (!(options.view.ipd_m >= 0.0 && options.view.ipd_m < 0.5))
-            throw std::runtime_error("--ipd " + std::to_string(options.view.ipd_m) + ": expected metres in [0, 0.5)");
+            throw Error("--ipd " + std::to_string(options.view.ipd_m) + ": expected metres in [0, 0.5)");
 
         if (!options.headless) return runInteractive(options);
         const HeadlessResult result = runHeadless(options);

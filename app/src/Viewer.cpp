@@ -9,6 +9,7 @@
 #include <epoxy/gl.h>
 #include <nlohmann/json.hpp>
 
+#include <cw/core/Error.h>
 #include <cw/core/AtomicFile.h>
 #include <cw/render/GlWindow.h>
 #include <cw/render/ImageFile.h>
@@ -167,7 +168,7 @@ HeadlessResult runHeadless(const ViewOptions& options) {
 int runInteractive(const ViewOptions& options) {
     auto window = openWindow(options, true);
     if (options.view.stereo == render::StereoMode::QuadBuffer && !window->hasQuadBufferStereo())
-        throw std::runtime_error("--stereo quad-buffer: this display offers no GL_STEREO visual (" + window->glRenderer() +
+        throw Error("--stereo quad-buffer: this display offers no GL_STEREO visual (" + window->glRenderer() +
                                  "); use side-by-side, top-bottom or anaglyph");
     LoadedScene loaded = loadScene(options.scene);
     auto renderer = createRenderer(loaded.scene, options);

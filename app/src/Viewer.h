@@ -65,7 +65,7 @@ struct HeadlessResult {
 
 /// Renders options.frames frames headless (a hidden window under the current DISPLAY) and writes
 /// PNG frames (one per screen and frame: DIR/000000.png for a single screen, DIR/000000_NAME.png
-/// for each screen NAME of a wall with several) and the stats file when asked. \throws std::runtime_error on any failure, leaving no
+/// for each screen NAME of a wall with several) and the stats file when asked. \throws cw::Error on any failure, leaving no
 /// partial file (frames already written stay: each is complete).
 HeadlessResult runHeadless(const ViewOptions& options);
 

@@ -14,6 +14,7 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <nlohmann/json.hpp>
 
+#include <cw/core/Error.h>
 #include <cw/render/StereoViews.h>
 #include <cw/render/WallConfig.h>
 
@@ -35,16 +36,16 @@ render::HeadPose parseHead(const std::string& text) {
             values.push_back(std::stod(item, &used));
             if (used != item.size() || !std::isfinite(values.back())) throw std::invalid_argument(item);
         } catch (const std::exception&) {
-            throw std::runtime_error("--head '" + text + "': '" + item + "' is not a number");
+            throw Error("--head '" + text + "': '" + item + "' is not a number");
         }
     }
     if (values.size() != 3 && values.size() != 7)
-        throw std::runtime_error("--head '" + text + "': expected x,y,z or x,y,z,qw,qx,qy,qz (wall metres)");
+        throw Error("--head '" + text + "': expected x,y,z or x,y,z,qw,qx,qy,qz (wall metres)");
     render::HeadPose head;
     head.position_wall_m = {values[0], values[1], values[2]};
     if (values.size() == 7) {
         const glm::dquat q(values[3], values[4], values[5], values[6]);
-        if (!(glm::length(q) > 1e-9)) throw std::runtime_error("--head '" + text + "': the quaternion is zero");
+        if (!(glm::length(q) > 1e-9)) throw Error("--head '" + text + "': the quaternion is zero");
         head.R_wall_head = glm::normalize(q);
     }
     return head;

@@ -363,8 +363,7 @@ void writeCameraCalibration(const CameraCalibrationResult& result, const std::fi
     }
     const std::map<std::string, double, std::less<>> extras{{"rms_px", result.rms_px}};
     // The camera file first: it is what the next command needs; the report only describes it.
-    std::string error;
-    if (!tracking::writeCameraJson(cameraJsonPath, c, error, extras)) throw Error(error);
+    tracking::writeCameraJson(cameraJsonPath, c, extras);
     if (reportPath.empty()) return;
     try {
         writeFileAtomically(reportPath, reportText);
