@@ -30,7 +30,13 @@ MeshChecks checkClosedMesh(const ClosedMesh& mesh) {
     if (!PMP::is_polygon_soup_a_polygon_mesh(polygons)) return checks;
     CGAL::Surface_mesh<Point> surface;
     PMP::polygon_soup_to_polygon_mesh(points, polygons, surface);
-    checks.polygonMesh = surface.is_valid(false);
+    // The checks are about the surface the triangles make: a point no triangle uses is no part of
+    // it, and CGAL's is_valid_polygon_mesh (a precondition of is_outward_oriented) refuses one.
+    for (const auto vertex : surface.vertices()) {
+        if (surface.is_isolated(vertex)) surface.remove_vertex(vertex);
+    }
+    surface.collect_garbage();
+    checks.polygonMesh = surface.is_valid(false) && CGAL::is_valid_polygon_mesh(surface);
     checks.closed = CGAL::is_closed(surface);
     try {
         checks.selfIntersecting = PMP::does_self_intersect(surface);
