@@ -19,15 +19,6 @@
 namespace cw::app {
 namespace {
 
-/// The board --board names; its cw::Error again, led by the option it came from.
-calibration::BoardSpec boardOption(const std::string& spec) {
-    try {
-        return calibration::parseBoardSpec(spec);
-    } catch (const Error& failure) {
-        throw Error("--board", failure.what());
-    }
-}
-
 }  // namespace
 
 CommandRunner addCalibrateCameraCommand(CLI::App& calibrate) {
@@ -49,7 +40,7 @@ CommandRunner addCalibrateCameraCommand(CLI::App& calibrate) {
         ->required();
     command->add_option("--report", raw->report, "Also write a JSON report: rms_px, images_used, images_rejected, per-image RMS");
     return [raw] {
-        const calibration::BoardSpec board = boardOption(raw->board);
+        const calibration::BoardSpec board = withContext("--board", [&] { return calibration::parseBoardSpec(raw->board); });
         const std::vector<std::filesystem::path> images(raw->images.begin(), raw->images.end());
         const calibration::CameraCalibrationResult result = calibration::calibrateCameraFromImages(images, board, {});
         calibration::writeCameraCalibration(result, raw->output, raw->report);

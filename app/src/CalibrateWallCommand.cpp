@@ -6,7 +6,6 @@
 // nothing is written.
 
 #include "Commands.h"
-#include "ErrorContext.h"
 
 #include <algorithm>
 #include <cmath>
@@ -114,15 +113,6 @@ json reportJson(const render::WallConfig& wall, const calibration::WallRegistrat
             {"screens", std::move(screens)}, {"images", std::move(images)}, {"tags", std::move(tags)}};
 }
 
-/// The patterns of the wall's screens; a screen that cannot show one fails with its cw::Error led
-/// by the wall file's path.
-std::vector<calibration::ScreenPattern> patternsOf(const render::WallConfig& wall, const std::string& wallPath) {
-    try {
-        return calibration::planWallPatterns(screensToCalibrate(wall));
-    } catch (const Error& failure) {
-        throw Error(wallPath, failure.what());
-    }
-}
 
 /// The patterns in the wall's window, each 1:1 in its screen's viewport, until the window is closed
 /// or Esc is pressed: what the calibration photos are taken of.
@@ -160,7 +150,9 @@ int showPatterns(const render::WallConfig& wall, const std::vector<calibration::
 
 int runPattern(const std::string& wallPath, const std::string& outDirectory) {
     const render::WallConfig wall = loadWall(wallPath);
-    const std::vector<calibration::ScreenPattern> patterns = patternsOf(wall, wallPath);
+    // A screen that cannot show a pattern fails with its message led by the wall file's path.
+    const std::vector<calibration::ScreenPattern> patterns =
+        withContext(wallPath, [&] { return calibration::planWallPatterns(screensToCalibrate(wall)); });
     // Every image is made before the first is written, so that a bad wall writes none.
     std::vector<render::Image> images;
     for (const calibration::ScreenPattern& pattern : patterns) {

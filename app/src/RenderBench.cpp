@@ -4,7 +4,6 @@
 #include "Commands.h"
 
 #include <cw/core/Error.h>
-#include "ErrorContext.h"
 #include "ObjExport.h"
 #include "Pipeline.h"
 #include "Viewer.h"

@@ -55,15 +55,6 @@ struct Latency {
     std::size_t sent = 0;
 };
 
-/// What `step()` returns; a cw::Error it throws is said as the bench's ("bench tracking: ...").
-template <typename Step>
-auto asBenchStep(Step&& step) {
-    try {
-        return step();
-    } catch (const Error& failure) {
-        throw Error("bench tracking", failure.what());
-    }
-}
 
 Latency summarise(std::vector<double> samples, std::size_t sent) {
     Latency latency;
@@ -87,7 +78,7 @@ Latency measure(const std::string& scheme, const std::string& target, const Trac
     const int port = tracking::freeLoopbackUdpPort();
     if (port == 0) throw Error("bench tracking: no free loopback UDP port");
     const std::string spec = scheme + ":udp://127.0.0.1:" + std::to_string(port);
-    auto tracker = asBenchStep([&] { return tracking::Tracker::open(spec, {}); });
+    auto tracker = withContext("bench tracking", [&] { return tracking::Tracker::open(spec, {}); });
     for (int i = 0; i < 200 && !tracker->connected(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
     if (!tracker->connected()) throw Error("bench tracking: " + scheme + " did not bind port " + std::to_string(port));
 
@@ -187,7 +178,7 @@ CommandRunner addTrackingBenchCommand(CLI::App& bench) {
         std::sort(frames.begin(), frames.end());
         tracking::CameraIntrinsics intrinsics;
         if (!options->camera.empty()) {
-            intrinsics = asBenchStep([&] { return tracking::readCameraJson(options->camera); });
+            intrinsics = withContext("bench tracking", [&] { return tracking::readCameraJson(options->camera); });
         } else {
             intrinsics.width = 640;
             intrinsics.height = 480;
@@ -200,7 +191,7 @@ CommandRunner addTrackingBenchCommand(CLI::App& bench) {
                                                                     options->tagSpacing);
         tracking::AprilTagDetectorSettings settings = tracking::headTrackerDetectorSettings();
         settings.borderCells = options->borderCells;
-        const tracking::AprilTagRate rate = asBenchStep(
+        const tracking::AprilTagRate rate = withContext("bench tracking", 
             [&] { return tracking::measureAprilTagRate(frames, intrinsics, body, settings, options->repeats); });
         std::printf("\n## AprilTag head tracker (tag36h11 detection + pose; %d threads, decimate %.1f, %zu-tag body)\n\n",
                     settings.threads, settings.quadDecimate, body.tags.size());

@@ -2,7 +2,6 @@
 
 #include <cw/core/Error.h>
 #include "DesktopControls.h"
-#include "ErrorContext.h"
 #include "Viewer.h"
 
 #include <cstdio>

@@ -15,7 +15,6 @@
 #include <cw/render/ImageFile.h>
 
 #include "DesktopControls.h"
-#include "ErrorContext.h"
 #include "WallTracking.h"
 
 namespace cw::app {

@@ -41,11 +41,8 @@ WallTracking::WallTracking(const render::WallConfig& wall, std::span<const std::
         throw Error("wall '" + wall.name + "': hand_target '" + m_handTarget +
                                  "' is neither a flystick<id> nor spacemouse");
     if (recordPath) {
-        try {
-            m_recorder = tracking::ReplayWriter::create(*recordPath);
-        } catch (const Error& failure) {
-            throw Error("--record", failure.what());  // the file's message, with the option that named it
-        }
+        // The file's message, with the option that named it.
+        m_recorder = withContext("--record", [&] { return tracking::ReplayWriter::create(*recordPath); });
     }
     std::vector<render::WallTracker> all = wall.trackers;
     for (const std::string& spec : extraSpecs) {
@@ -121,11 +118,7 @@ TrackedFrame WallTracking::update() {
 void WallTracking::finishRecording() {
     if (!m_recorder) return;
     m_trackers.clear();
-    try {
-        m_recorder->commit();
-    } catch (const Error& failure) {
-        throw Error("--record", failure.what());
-    }
+    withContext("--record", [&] { m_recorder->commit(); });
     m_recorder.reset();
 }
 

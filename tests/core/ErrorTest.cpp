@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
@@ -29,6 +30,22 @@ TEST(Error, StaysOneLineWhateverTheInputQuoted) {
     EXPECT_STREQ(error.what(), "wall.json: screens[0].name: 'a\\x0ab\\x7f' is used twice\\x0d");
     EXPECT_EQ(oneLine("plain"), "plain");
     EXPECT_STREQ(Error(std::string("x\ty")).what(), "x\\x09y");
+}
+
+TEST(Error, WithContextPutsThePlaceInFrontOfWhatTheBodyThrows) {
+    EXPECT_EQ(withContext("--stereo", [] { return 7; }), 7);
+    bool ran = false;
+    withContext("--record", [&] { ran = true; });  // a body returning nothing
+    EXPECT_TRUE(ran);
+    try {
+        withContext("--stereo", []() -> int { throw Error("", "unknown stereo mode 'wobble'"); });
+        FAIL() << "nothing thrown";
+    } catch (const Error& error) {
+        EXPECT_STREQ(error.what(), "--stereo: unknown stereo mode 'wobble'");
+        EXPECT_EQ(error.where(), "--stereo");
+    }
+    // Only cw::Error gets the place: anything else is not a message for the user and passes as it is.
+    EXPECT_THROW(withContext("--x", []() -> int { throw std::logic_error("bug"); }), std::logic_error);
 }
 
 TEST(Angles, WrapIntoMinusPiExclusiveToPiInclusive) {

@@ -266,12 +266,8 @@ AprilTagBody readBody(const TrackerSpec& spec, const std::string& where, double 
                                    " (got \"" + *text + "\")");
     }
     if (const auto bodyPath = spec.option("body")) {
-        AprilTagBody body;
-        try {
-            body = readAprilTagBodyJson(*bodyPath, tagSize_m);
-        } catch (const Error& failure) {
-            throw Error(where, failure.what());  // the file's message, with the spec that names it
-        }
+        // The file's message, with the spec that names it.
+        AprilTagBody body = withContext(where, [&] { return readAprilTagBodyJson(*bodyPath, tagSize_m); });
         if (ids) {
             std::erase_if(body.tags, [&](const AprilTagOnBody& tag) {
                 return std::find(ids->begin(), ids->end(), tag.id) == ids->end();
@@ -317,11 +313,7 @@ DeviceConfig configFromSpec(const TrackerSpec& spec) {
                                               [](double v) { return v > 0.0; });
     const auto cameraPath = spec.option("camera");
     if (!cameraPath) throw Error(where, "needs camera=camera.json (the calibrated intrinsics)");
-    try {
-        config.intrinsics = readCameraJson(*cameraPath);
-    } catch (const Error& failure) {
-        throw Error(where, failure.what());  // the file's message, with the spec that names it
-    }
+    config.intrinsics = withContext(where, [&] { return readCameraJson(*cameraPath); });
     config.body = readBody(spec, where, tagSize_m);
 
     AprilTagDetectorSettings& detector = config.detectorSettings;

@@ -106,11 +106,7 @@ std::unique_ptr<TrackerDevice> makeDevice(const TrackerSpec& spec) {
     else if (spec.scheme == "apriltag") make = makeAprilTagDevice;
     else if (spec.scheme == "replay") make = makeReplayDevice;
     else throw Error(where, "unknown scheme '" + spec.scheme + "' (dtrack, opentrack, spacemouse, apriltag, replay)");
-    try {
-        return make(spec);
-    } catch (const Error& failure) {
-        throw Error(where, failure.what());  // the factory's message, with the spec it is about
-    }
+    return withContext(where, [&] { return make(spec); });  // the factory's message, with the spec it is about
 }
 
 }  // namespace

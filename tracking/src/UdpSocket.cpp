@@ -132,11 +132,7 @@ UdpEndpoint udpEndpointOf(const TrackerSpec& spec, std::string_view scheme) {
     if (spec.scheme != scheme) throw Error(spec.text, "not a " + std::string(scheme) + " spec");
     if (!spec.options.empty())
         throw Error(spec.text, std::string(scheme) + " takes no options, got '" + spec.options.begin()->first + "'");
-    try {
-        return parseUdpEndpoint(spec.location);
-    } catch (const Error& failure) {
-        throw Error(spec.text, failure.what());  // the location's message, with the spec it is in
-    }
+    return withContext(spec.text, [&] { return parseUdpEndpoint(spec.location); });
 }
 
 }  // namespace cw::tracking::detail

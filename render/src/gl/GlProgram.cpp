@@ -56,12 +56,8 @@ Program buildProgram(std::span<const std::string_view> stageFiles, std::span<con
     Program program(glCreateProgram());
     std::vector<Shader> stages;
     for (const std::string_view file : stageFiles) {
-        shaders::ExpandedShader expanded;
-        try {
-            expanded = shaders::expandShader(file, defines);
-        } catch (const Error& failure) {
-            throw Error("shader program " + programName(stageFiles), failure.what());
-        }
+        const shaders::ExpandedShader expanded =
+            withContext("shader program " + programName(stageFiles), [&] { return shaders::expandShader(file, defines); });
         Shader& shader = stages.emplace_back(glCreateShader(glStage(*shaders::stageOf(file))));
         const char* source = expanded.source.c_str();
         glShaderSource(shader.id(), 1, &source, nullptr);

@@ -16,6 +16,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 
 namespace cw {
 
@@ -36,5 +37,19 @@ public:
 private:
     std::string m_where;
 };
+
+/// What `body` returns; a cw::Error it throws is thrown again as cw::Error(where, its message), so
+/// a caller puts the option, spec or file a failure came from in front of a module's message:
+///
+///     options.stereo = withContext("--stereo", [&] { return render::parseStereoMode(text); });
+///     // "--stereo: unknown stereo mode 'wobble' (expected one of mono side-by-side ...)"
+template <typename Body>
+decltype(auto) withContext(std::string_view where, Body&& body) {
+    try {
+        return std::forward<Body>(body)();
+    } catch (const Error& error) {
+        throw Error(where, error.what());
+    }
+}
 
 }  // namespace cw
