@@ -202,12 +202,13 @@ void Tracker::pollUntilStopped() {
         } catch (...) {
             counters.setError("device fault: unknown exception in poll()");
         }
-        counters.notifyChange();  // faults counted during the poll
+        if (status != PollStatus::Ok) {
+            m_device->close();
+            counters.connected.store(false, std::memory_order_relaxed);
+            if (status == PollStatus::Finished) counters.finished.store(true, std::memory_order_relaxed);
+        }
+        counters.notifyChange();  // faults counted during the poll, a loss, the end
         if (status == PollStatus::Ok) continue;
-        m_device->close();
-        counters.connected.store(false, std::memory_order_relaxed);
-        if (status == PollStatus::Finished) counters.finished.store(true, std::memory_order_relaxed);
-        counters.notifyChange();
         if (status == PollStatus::Finished) return;
         pauseBeforeReopening();
     }
