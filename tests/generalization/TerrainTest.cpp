@@ -152,6 +152,10 @@ TEST(Terrain, WatertightMeshPassesTheChecks) {
     buildTerrain(city, hillDem("TerrainWatertight"), {});
     const ClosedMesh mesh = buildWatertightMesh(city);
     EXPECT_EQ(mesh.buildingGroups, 3u);  // the two buildings that share a wall are one prism
+    std::vector<bool> used(mesh.vertices.size(), false);  // the files carry the surface and nothing else
+    for (const auto& triangle : mesh.triangles)
+        for (const std::uint32_t v : triangle) used.at(v) = true;
+    EXPECT_EQ(std::count(used.begin(), used.end(), false), 0) << "vertices no triangle uses";
     const MeshChecks checks = checkClosedMesh(mesh);
     EXPECT_TRUE(checks.polygonMesh);
     EXPECT_TRUE(checks.closed);

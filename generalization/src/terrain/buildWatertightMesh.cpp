@@ -38,6 +38,24 @@ std::uint64_t edgeKey(std::uint32_t a, std::uint32_t b) {
     return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
 }
 
+/// Removes the vertices no triangle uses and renumbers the triangles: a terrain vertex inside a
+/// building group is replaced by its roof copy, and the files should carry the surface only.
+void dropUnusedVertices(ClosedMesh& mesh) {
+    std::vector<std::uint32_t> renumbered(mesh.vertices.size(), kNone);
+    for (const auto& triangle : mesh.triangles)
+        for (const std::uint32_t v : triangle) renumbered[v] = 0;
+    std::vector<glm::dvec3> used;
+    used.reserve(mesh.vertices.size());
+    for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+        if (renumbered[v] == kNone) continue;
+        renumbered[v] = static_cast<std::uint32_t>(used.size());
+        used.push_back(mesh.vertices[v]);
+    }
+    for (auto& triangle : mesh.triangles)
+        for (std::uint32_t& v : triangle) v = renumbered[v];
+    mesh.vertices = std::move(used);
+}
+
 std::uint32_t findRoot(std::vector<std::uint32_t>& parent, std::uint32_t i) {
     while (parent[i] != i) i = parent[i] = parent[parent[i]];
     return i;
@@ -183,6 +201,7 @@ ClosedMesh buildWatertightMesh(const CityModel& city) {
             }
         }
     }
+    dropUnusedVertices(mesh);
     return mesh;
 }
 

@@ -30,8 +30,9 @@ MeshChecks checkClosedMesh(const ClosedMesh& mesh) {
     if (!PMP::is_polygon_soup_a_polygon_mesh(polygons)) return checks;
     CGAL::Surface_mesh<Point> surface;
     PMP::polygon_soup_to_polygon_mesh(points, polygons, surface);
-    // The checks are about the surface the triangles make: a point no triangle uses is no part of
-    // it, and CGAL's is_valid_polygon_mesh (a precondition of is_outward_oriented) refuses one.
+    // The checks are about the surface the triangles make: a point no triangle uses (none from
+    // buildWatertightMesh, but a mesh read from elsewhere may carry one) is no part of it, and
+    // CGAL's is_valid_polygon_mesh, a precondition of is_outward_oriented, refuses it.
     for (const auto vertex : surface.vertices()) {
         if (surface.is_isolated(vertex)) surface.remove_vertex(vertex);
     }
