@@ -28,6 +28,7 @@ include(CitywallDependencies)
 
 # The module dependency graph, written down once (leaves first):
 #   core           -> (std only: atomic files, cw::Error, CW_ASSERT, angles, the injectable clock)
+#   materials      -> core (nlohmann-json, OpenImageIO): the material library, facade draws, texture layers
 #   generalization -> core (CGAL, Clipper, osmium, GDAL/PROJ, citygml, assimp)
 #   scene          -> core (zlib): the baked scene file, the contract between the two halves
 #   shaders        -> (nothing: the GLSL sources, embedded)
@@ -35,6 +36,7 @@ include(CitywallDependencies)
 #   tracking, calibration: their own issues
 #   app            -> generalization, render
 add_subdirectory(core)
+add_subdirectory(materials)
 add_subdirectory(generalization)
 add_subdirectory(scene)
 add_subdirectory(shaders)

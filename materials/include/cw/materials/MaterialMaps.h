@@ -1,0 +1,21 @@
+#pragma once
+/// \file
+/// Loading one material map (a Material's albedo, normal or orm) at a given square size.
+///
+///     const cw::materials::Image albedo = cw::materials::loadMap(material.albedo, 512);
+
+#include <cstdint>
+#include <string>
+
+#include <cw/materials/Image.h>
+
+namespace cw::materials {
+
+/// One map at `size` x `size` pixels (size >= 1): a file read with OpenImageIO (any channel count
+/// expanded to RGBA: grey -> RGB, missing alpha -> 255) and resized, or a "builtin:" pattern generated at
+/// that size (deterministic, tileable: opposite edges match so repeats show no seam). For built-in
+/// patterns "builtin:brick" is the albedo, "builtin:brick_n" the normal map, "builtin:brick_orm" the ORM.
+/// Thread-safe. \throws cw::Error naming the file (or the "builtin:" name) when it cannot be read.
+Image loadMap(const std::string& map, std::uint32_t size);
+
+}  // namespace cw::materials
