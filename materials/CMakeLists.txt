@@ -5,8 +5,10 @@ cw_add_module(materials
   SOURCES
     src/BuiltInLibrary.cpp
     src/Category.cpp
+    src/FacadeDraw.cpp
     src/MaterialLibrary.cpp
     src/MaterialMaps.cpp
+    src/MaterialOverrides.cpp
     src/Openings.cpp
     src/Patterns.cpp
   PUBLIC_DEPS cw::core
