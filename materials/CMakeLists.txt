@@ -11,6 +11,8 @@ cw_add_module(materials
     src/MaterialOverrides.cpp
     src/Openings.cpp
     src/Patterns.cpp
+    src/TextureBake.cpp
+    src/TintedVariants.cpp
   PUBLIC_DEPS cw::core
   PRIVATE_DEPS nlohmann_json::nlohmann_json PkgConfig::OPENIMAGEIO Threads::Threads
 )

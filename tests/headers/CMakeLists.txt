@@ -5,6 +5,13 @@ set(cw_public_headers
   core/include/cw/core/Clock.h
   core/include/cw/core/Contract.h
   core/include/cw/core/Error.h
+  materials/include/cw/materials/Category.h
+  materials/include/cw/materials/FacadeDraw.h
+  materials/include/cw/materials/Image.h
+  materials/include/cw/materials/MaterialLibrary.h
+  materials/include/cw/materials/MaterialMaps.h
+  materials/include/cw/materials/MaterialOverrides.h
+  materials/include/cw/materials/TextureBake.h
   generalization/include/cw/generalization/CityModel.h
   generalization/include/cw/generalization/bake.h
   generalization/include/cw/generalization/export.h
@@ -64,5 +71,5 @@ foreach(header IN LISTS cw_public_headers)
   list(APPEND cw_header_sources ${source})
 endforeach()
 add_library(cw_headers_compile_alone OBJECT ${cw_header_sources})
-target_link_libraries(cw_headers_compile_alone PRIVATE cw::generalization cw::render cw::shaders cw::tracking cw::calibration)
+target_link_libraries(cw_headers_compile_alone PRIVATE cw::materials cw::generalization cw::render cw::shaders cw::tracking cw::calibration)
 cw_set_warnings(cw_headers_compile_alone)
