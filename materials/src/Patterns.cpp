@@ -167,6 +167,26 @@ std::uint8_t toByte(float value) {
     return static_cast<std::uint8_t>(std::clamp(value, 0.0f, 1.0f) * 255.0f + 0.5f);
 }
 
+// Normals from the height field by central differences that wrap around, so the normal map tiles
+// too. Image rows go down while tangent-space +Y (green, OpenGL convention) goes up.
+void writeNormals(const Pattern& pattern, std::uint32_t size, const std::vector<float>& height_m, std::uint8_t* normal) {
+    const float pixelU_m = pattern.size_m[0] / static_cast<float>(size), pixelV_m = pattern.size_m[1] / static_cast<float>(size);
+    for (std::uint32_t row = 0; row < size; ++row) {
+        // Neighbours by comparison, not %: four divisions per pixel were most of a flat pattern's time.
+        const std::size_t up = row == 0 ? size - 1 : row - 1, down = row + 1 == size ? 0 : row + 1;
+        for (std::uint32_t column = 0; column < size; ++column) {
+            const std::size_t left = column == 0 ? size - 1 : column - 1, right = column + 1 == size ? 0 : column + 1;
+            const float dhdx = (height_m[row * size + right] - height_m[row * size + left]) / (2.0f * pixelU_m);
+            const float dhdDown = (height_m[down * size + column] - height_m[up * size + column]) / (2.0f * pixelV_m);
+            const float nx = -dhdx, ny = dhdDown, nz = 1.0f;
+            const float inverse = 1.0f / std::sqrt(nx * nx + ny * ny + nz * nz);
+            std::uint8_t* out = normal + (static_cast<std::size_t>(row) * size + column) * 4;
+            out[0] = toByte(nx * inverse * 0.5f + 0.5f), out[1] = toByte(ny * inverse * 0.5f + 0.5f);
+            out[2] = toByte(nz * inverse * 0.5f + 0.5f), out[3] = 255;
+        }
+    }
+}
+
 }  // namespace
 
 std::span<const Pattern> wallPatterns() noexcept { return kWallPatterns; }
@@ -201,44 +221,38 @@ std::optional<BuiltInMap> parseBuiltInMap(std::string_view map) noexcept {
 }
 
 PatternMaps generatePattern(const Pattern& pattern, std::uint32_t size) {
-    const std::size_t pixels = static_cast<std::size_t>(size) * size;
     PatternMaps maps;
     for (Image* image : {&maps.albedo, &maps.normal, &maps.orm}) {
         image->width = image->height = size;
-        image->rgba.resize(pixels * 4);
+        image->rgba.resize(static_cast<std::size_t>(size) * size * 4);
     }
-    std::vector<float> height_m(pixels);
+    generatePatternInto(pattern, size, maps.albedo.rgba.data(), maps.normal.rgba.data(), maps.orm.rgba.data());
+    return maps;
+}
+
+void generatePatternInto(const Pattern& pattern, std::uint32_t size, std::uint8_t* albedo, std::uint8_t* normal,
+                         std::uint8_t* orm) {
+    const std::size_t pixels = static_cast<std::size_t>(size) * size;
+    thread_local std::vector<float> height_m;   // reused: a fresh buffer per pattern costs its page faults
+    height_m.resize(pixels);
     const float step = 1.0f / static_cast<float>(size);
     for (std::uint32_t row = 0; row < size; ++row) {
         const float v = (static_cast<float>(row) + 0.5f) * step;
         for (std::uint32_t column = 0; column < size; ++column) {
             const Sample s = pattern.sample((static_cast<float>(column) + 0.5f) * step, v);
             const std::size_t i = static_cast<std::size_t>(row) * size + column;
-            std::uint8_t* albedo = &maps.albedo.rgba[i * 4];
-            std::uint8_t* orm = &maps.orm.rgba[i * 4];
-            albedo[0] = toByte(s.colour[0]), albedo[1] = toByte(s.colour[1]), albedo[2] = toByte(s.colour[2]);
-            albedo[3] = toByte(s.alpha);
-            orm[0] = toByte(s.occlusion), orm[1] = toByte(s.roughness), orm[2] = toByte(s.metalness), orm[3] = 255;
+            if (albedo) {
+                std::uint8_t* out = albedo + i * 4;
+                out[0] = toByte(s.colour[0]), out[1] = toByte(s.colour[1]), out[2] = toByte(s.colour[2]), out[3] = toByte(s.alpha);
+            }
+            if (orm) {
+                std::uint8_t* out = orm + i * 4;
+                out[0] = toByte(s.occlusion), out[1] = toByte(s.roughness), out[2] = toByte(s.metalness), out[3] = 255;
+            }
             height_m[i] = s.height_m;
         }
     }
-    // Normals from the height field by central differences that wrap around, so the normal map tiles
-    // too. Image rows go down while tangent-space +Y (green, OpenGL convention) goes up.
-    const float pixelU_m = pattern.size_m[0] / static_cast<float>(size), pixelV_m = pattern.size_m[1] / static_cast<float>(size);
-    for (std::uint32_t row = 0; row < size; ++row) {
-        const std::size_t up = (row + size - 1) % size, down = (row + 1) % size;
-        for (std::uint32_t column = 0; column < size; ++column) {
-            const std::size_t left = (column + size - 1) % size, right = (column + 1) % size;
-            const float dhdx = (height_m[row * size + right] - height_m[row * size + left]) / (2.0f * pixelU_m);
-            const float dhdDown = (height_m[down * size + column] - height_m[up * size + column]) / (2.0f * pixelV_m);
-            const float nx = -dhdx, ny = dhdDown, nz = 1.0f;
-            const float inverse = 1.0f / std::sqrt(nx * nx + ny * ny + nz * nz);
-            std::uint8_t* normal = &maps.normal.rgba[(static_cast<std::size_t>(row) * size + column) * 4];
-            normal[0] = toByte(nx * inverse * 0.5f + 0.5f), normal[1] = toByte(ny * inverse * 0.5f + 0.5f);
-            normal[2] = toByte(nz * inverse * 0.5f + 0.5f), normal[3] = 255;
-        }
-    }
-    return maps;
+    if (normal) writeNormals(pattern, size, height_m, normal);
 }
 
 }  // namespace cw::materials::detail

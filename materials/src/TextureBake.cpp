@@ -69,11 +69,17 @@ void copyLayer(const Image& image, std::vector<std::uint8_t>& array, std::uint32
 void runJob(const Job& job, BakedTextures& baked) {
     std::vector<std::uint8_t>* arrays[] = {&baked.albedo, &baked.normal, &baked.orm};
     if (job.pattern) {
-        const detail::PatternMaps maps = detail::generatePattern(*job.pattern, baked.layerSize);
+        const std::size_t bytes = static_cast<std::size_t>(baked.layerSize) * baked.layerSize * 4;
+        std::uint8_t* destinations[3] = {nullptr, nullptr, nullptr};   // by MapKind
+        std::vector<std::pair<std::uint8_t*, int>> copies;               // a map also used in another array
         for (const auto& [kind, destination] : job.destinations) {
-            const Image& image = kind == detail::MapKind::Albedo ? maps.albedo : kind == detail::MapKind::Normal ? maps.normal : maps.orm;
-            copyLayer(image, *arrays[destination.array], destination.layer);
+            std::uint8_t* layer = arrays[destination.array]->data() + destination.layer * bytes;
+            std::uint8_t*& first = destinations[static_cast<int>(kind)];
+            if (first) copies.emplace_back(layer, static_cast<int>(kind));
+            else first = layer;
         }
+        detail::generatePatternInto(*job.pattern, baked.layerSize, destinations[0], destinations[1], destinations[2]);
+        for (const auto& [layer, kind] : copies) std::memcpy(layer, destinations[kind], bytes);
         return;
     }
     const Image image = loadMap(job.map, baked.layerSize);

@@ -43,6 +43,15 @@ TEST(TextureBake, EmptyMapsHaveNoLayer) {
     EXPECT_TRUE(std::equal(direct.rgba.begin(), direct.rgba.end(), baked.albedo.begin() + std::ptrdiff_t(layer * bytes)));
 }
 
+TEST(TextureBake, AMapUsedInTwoArraysIsInBoth) {
+    MaterialLibrary library;
+    library.materials = {{"odd", Category::Wall, "builtin:brick", "builtin:brick", "builtin:brick_orm", {1, 1}, {1, 1, 1}}};
+    const BakedTextures baked = bakeTextures(library, 32);
+    ASSERT_EQ(baked.normalLayers(), 1u);
+    EXPECT_EQ(baked.normal, baked.albedo);
+    EXPECT_EQ(baked.orm, loadMap("builtin:brick_orm", 32).rgba);
+}
+
 TEST(TextureBake, TintedVariantsCostNoLayers) {
     const MaterialLibrary base = builtInMaterialLibrary();
     const MaterialLibrary many = withTintedVariants(base, 400);

@@ -52,4 +52,10 @@ struct PatternMaps {
 };
 PatternMaps generatePattern(const Pattern& pattern, std::uint32_t size);
 
+/// The same maps written straight into `size * size * 4` bytes each (a texture array layer); a null
+/// destination is not written. Saves allocating, zero-filling and copying three images per pattern,
+/// which took a third of the bake's time.
+void generatePatternInto(const Pattern& pattern, std::uint32_t size, std::uint8_t* albedo, std::uint8_t* normal,
+                         std::uint8_t* orm);
+
 }  // namespace cw::materials::detail
