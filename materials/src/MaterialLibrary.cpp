@@ -142,15 +142,15 @@ private:
         const std::string label = entryLabel("styles", index, style.name);
         const auto entryFail = [&](const std::string& what) { fail(label + ": " + what); };
         for (const auto& [key, value] : json.items()) {
-            if (key != "name" && key != "probability" && key != "materials") entryFail("unknown key '" + key + "'");
+            if (key != "name" && key != "probability" && key != "categories") entryFail("unknown key '" + key + "'");
         }
         if (const auto probability = json.find("probability"); probability != json.end()) {
             if (!probability->is_number() || !(probability->get<double>() >= 0.0))
                 entryFail("probability must be a number >= 0");
             style.probability = probability->get<double>();
         }
-        const auto categories = json.find("materials");
-        if (categories == json.end() || !categories->is_object()) entryFail("missing \"materials\" object");
+        const auto categories = json.find("categories");
+        if (categories == json.end() || !categories->is_object()) entryFail("missing \"categories\" object");
         for (const auto& [key, value] : categories->items()) {
             const auto category = categoryFromName(key);
             if (!category) entryFail("unknown category '" + key + "'");
@@ -159,24 +159,32 @@ private:
         return style;
     }
 
-    /// One category of a style: {"name": weight, ...} or ["name", ...].
+    /// One category of a style: [{"material": "name", "probability": weight}, ...]; a bare "name"
+    /// stands for weight 1, a missing probability too.
     std::vector<WeightedMaterial> readChoices(const Json& json, Category category, const MaterialLibrary& library,
                                               const std::string& label) const {
         const auto choiceFail = [&](const std::string& what) { fail(label + ": " + what); };
         std::vector<std::pair<std::string, double>> named;
-        if (json.is_array()) {
-            for (const auto& item : json) {
-                if (!item.is_string()) choiceFail("materials must be names");
+        if (!json.is_array()) choiceFail("must be an array of {\"material\", \"probability\"}");
+        for (const auto& item : json) {
+            if (item.is_string()) {
                 named.emplace_back(item.get<std::string>(), 1.0);
+                continue;
             }
-        } else if (json.is_object()) {
-            for (const auto& [key, weight] : json.items()) {
-                if (!weight.is_number() || !(weight.get<double>() >= 0.0))
-                    choiceFail("weight of '" + key + "' must be a number >= 0");
-                named.emplace_back(key, weight.get<double>());
+            const auto material = item.is_object() ? item.find("material") : item.end();
+            if (!item.is_object() || material == item.end() || !material->is_string())
+                choiceFail("each entry needs a \"material\" name");
+            for (const auto& [key, value] : item.items()) {
+                if (key != "material" && key != "probability") choiceFail("unknown key '" + key + "'");
             }
-        } else {
-            choiceFail("must be an object of weights or an array of names");
+            const std::string materialName = material->get<std::string>();
+            double weight = 1.0;
+            if (const auto probability = item.find("probability"); probability != item.end()) {
+                if (!probability->is_number() || !(probability->get<double>() >= 0.0))
+                    choiceFail("probability of '" + materialName + "' must be a number >= 0");
+                weight = probability->get<double>();
+            }
+            named.emplace_back(materialName, weight);
         }
         std::vector<WeightedMaterial> choices;
         double total = 0.0;

@@ -47,8 +47,8 @@ constexpr std::string_view kGood = R"({
     {"name": "tiles", "category": "roof", "albedo": "maps/b.png"}
   ],
   "styles": [
-    {"name": "old", "probability": 3, "materials": {"wall": {"plaster": 0.25, "brick": 0.75}, "roof": ["tiles"]}},
-    {"name": "plain", "materials": {"wall": ["plaster"]}}
+    {"name": "old", "probability": 3, "categories": {"wall": [{"material": "plaster", "probability": 0.25}, {"material": "brick", "probability": 0.75}], "roof": [{"material": "tiles"}]}},
+    {"name": "plain", "categories": {"wall": ["plaster"]}}
   ]
 })";
 
@@ -123,20 +123,20 @@ TEST_F(MaterialLibraryFiles, MalformedStylesNameFileAndEntry) {
               f + "styles[0] 'old': wall: unknown material 'brik'");
     EXPECT_EQ(error(replaced(kGood, R"("roof": ["tiles"])", R"("roof": ["brick"])")),
               f + "styles[0] 'old': roof: material 'brick' is a wall, not a roof");
-    EXPECT_EQ(error(replaced(kGood, R"("roof": ["tiles"])", R"("roofs": ["tiles"])")),
+    EXPECT_EQ(error(replaced(kGood, R"("roof": [{"material": "tiles"}])", R"("roofs": [{"material": "tiles"}])")),
               f + "styles[0] 'old': unknown category 'roofs'");
     EXPECT_EQ(error(replaced(kGood, R"("probability": 3)", R"("probability": -1)")),
               f + "styles[0] 'old': probability must be a number >= 0");
-    EXPECT_EQ(error(replaced(kGood, R"("plaster": 0.25, "brick": 0.75)", R"("plaster": 0, "brick": 0)")),
+    EXPECT_EQ(error(replaced(kGood, R"("probability": 0.25}, {"material": "brick", "probability": 0.75})", R"("probability": 0}, {"material": "brick", "probability": 0})")),
               f + "styles[0] 'old': wall: no material has a weight > 0");
-    EXPECT_EQ(error(replaced(kGood, R"("plaster": 0.25)", R"("plaster": -0.25)")),
-              f + "styles[0] 'old': wall: weight of 'plaster' must be a number >= 0");
+    EXPECT_EQ(error(replaced(kGood, R"("plaster", "probability": 0.25)", R"("plaster", "probability": -0.25)")),
+              f + "styles[0] 'old': wall: probability of 'plaster' must be a number >= 0");
     EXPECT_EQ(error(replaced(replaced(kGood, R"("probability": 3)", R"("probability": 0)"), R"("name": "plain",)",
                              R"("name": "plain", "probability": 0,)")),
               f + "no style has a probability > 0");
     EXPECT_EQ(error(replaced(kGood, R"("name": "plain")", R"("name": "old")")), f + "styles[1] 'old': duplicate name (also styles[0])");
-    EXPECT_EQ(error(replaced(kGood, R"("name": "plain", "materials": {"wall": ["plaster"]})", R"("name": "plain")")),
-              f + "styles[1] 'plain': missing \"materials\" object");
+    EXPECT_EQ(error(replaced(kGood, R"("name": "plain", "categories": {"wall": ["plaster"]})", R"("name": "plain")")),
+              f + "styles[1] 'plain': missing \"categories\" object");
 }
 
 TEST_F(MaterialLibraryFiles, MalformedFilesNameTheFile) {

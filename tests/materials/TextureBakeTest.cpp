@@ -113,9 +113,9 @@ TEST(TextureBake, RealTexturesLoadAndShareLayers) {
                              R"(", "size_m": [2.5, 2.5], "tint": [1.0, 0.9, 0.6]},
         {"name": "door", "category": "door", "albedo": ")" + doors + R"(/DE19F1FreisingDoor00005_small.png", "size_m": [0.8, 2.1]},
         {"name": "garage", "category": "door", "albedo": ")" + doors + R"(/DE20F1GarageDoor00001.jpg", "size_m": [2.5, 2.125]}],
-      "styles": [{"name": "old", "probability": 0.6, "materials": {"wall": {"Plaster002": 2, "plaster_yellow": 1, "Bricks008": 1},
+      "styles": [{"name": "old", "probability": 0.6, "categories": {"wall": [{"material": "Plaster002", "probability": 2}, {"material": "plaster_yellow", "probability": 1}, {"material": "Bricks008", "probability": 1}],
                    "upper_window": ["Windows"], "ground_window": ["Window"], "door": ["door"], "roof": ["RoofingTiles010"]}},
-                 {"name": "new", "probability": 0.4, "materials": {"wall": ["Concrete034", "WoodSiding008"], "glass": ["Facade005"],
+                 {"name": "new", "probability": 0.4, "categories": {"wall": ["Concrete034", "WoodSiding008"], "glass": ["Facade005"],
                    "upper_window": ["Windows"], "ground_window": ["Window"], "door": ["garage"], "roof": ["RoofingTiles010"]}}]})";
     test::writeText(folder / "library.json", json);
     const MaterialLibrary library = loadMaterialLibrary(folder);

@@ -13,10 +13,12 @@
 ///                        "normal": "Bricks008/Bricks008_Normal.jpg", "orm": "Bricks008/Bricks008_ORM.jpg",
 ///                        "size_m": [2.0, 2.0], "tint": [1.0, 0.9, 0.9] }, ... ],
 ///       "styles": [ { "name": "brick", "probability": 0.4,
-///                     "materials": { "wall": { "brick": 0.7, "brick_dark": 0.3 }, "roof": ["roof_tiles"] } } ] }
+///                     "categories": { "wall": [ { "material": "brick", "probability": 0.7 },
+///                                               { "material": "brick_dark", "probability": 0.3 } ],
+///                                     "roof": [ { "material": "roof_tiles" } ] } } ] }
 ///
-/// A category's materials are an object of name -> relative weight (>= 0, at least one > 0) or an array of
-/// names (equal weights). Style probabilities are relative weights too (>= 0, at least one style > 0).
+/// A category's materials are an array of {"material", "probability"} (a relative weight >= 0, 1 when
+/// missing, at least one > 0); a bare name stands for weight 1. Style probabilities are relative weights too (>= 0, at least one style > 0).
 
 #include <array>
 #include <cstdint>
