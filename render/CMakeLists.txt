@@ -21,6 +21,7 @@ cw_add_module(render
     src/Effects.cpp
     src/ShadowCascades.cpp
     src/GpuScene.cpp
+    src/SceneTextures.cpp
     src/TerrainHeights.cpp
     src/GBuffer.cpp
     src/ShadowMaps.cpp

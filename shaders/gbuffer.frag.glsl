@@ -1,14 +1,21 @@
 #version 450 core
 // G-buffer pass: albedo + specular level (RGBA8), octahedral view-space normal (RG16_SNORM) and
-// feature id (R32UI). Compiled with CW_DISCARD for draws that need the landmark clip zones or the
+// feature id (R32UI). Abstract surfaces take one colour per draw; textured ones (facades, roofs,
+// CAD models) compose their materials per pixel (facades.glsl) and bend the normal by the maps. Compiled with CW_DISCARD for draws that need the landmark clip zones or the
 // LOA cross-fade; without it the shader never discards, so the depth test can run early.
 #include "common.glsl"
 #include "landmarks.glsl"
+#include "facades.glsl"
 
 in vec3 vNormal_view;
+in vec3 vTangentU_view;
+in vec3 vTangentV_view;
 in vec2 vPosition_m;
+in vec2 vUv_m;
+in float vWindowU;
 flat in uint vMaterial;
 flat in uint vFeatureId;
+flat in uint vSurface;
 
 layout(location = 0) out vec4 oAlbedoSpecular;
 layout(location = 1) out vec2 oNormal;
@@ -52,8 +59,15 @@ void main() {
 #endif
     // Blocks cut open by a clip zone are drawn double-sided: their inner walls face the viewer.
     vec3 normal_view = normalize(vNormal_view);
+    if (vSurface == kSurfaceAbstract) {
+        oAlbedoSpecular = kMaterialColour[min(vMaterial, 11u)];
+    } else {
+        const Layer layer = surfaceLayer(vSurface, vUv_m, vWindowU);
+        oAlbedoSpecular = vec4(layer.albedo.rgb * layer.orm.r, specularLevel(layer.orm));
+        const vec3 bent = mat3(normalize(vTangentU_view), normalize(vTangentV_view), normal_view) * layer.normal;
+        if (dot(bent, bent) > 1e-8) normal_view = normalize(bent);
+    }
     if (!gl_FrontFacing) normal_view = -normal_view;
-    oAlbedoSpecular = kMaterialColour[min(vMaterial, 11u)];
     oNormal = octEncode(normal_view);
     oFeatureId = vFeatureId;
 }

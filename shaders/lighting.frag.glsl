@@ -1,6 +1,6 @@
 #version 450 core
 // Deferred lighting of one eye into RGBA16F: the sun (Lambert and a little Blinn-Phong by the
-// specular level) with cascaded shadows, hemisphere ambient times SSAO, the sky where nothing was
+// specular level) with cascaded shadows, the sky mirrored by the specular level (with CW_SKY), hemisphere ambient times SSAO, the sky where nothing was
 // drawn, and exponential distance fog toward the sky. Effects are compile-time switches
 // (CW_SHADOWS with CW_CASCADES, CW_SSAO, CW_SKY, CW_FOG), so what is off costs nothing.
 #include "common.glsl"
@@ -98,6 +98,15 @@ void main() {
     ambient *= texture(uAo, vUv).r;
 #endif
     vec3 colour = albedoSpecular.rgb * (ambient + kSunColour * sun) + kSunColour * specular;
+#ifdef CW_SKY
+    // The environment: the sky mirrored in glossy surfaces (windows, water, wet tiles), stronger at
+    // grazing angles (Schlick's Fresnel), by the specular level the G-buffer holds.
+    const vec3 reflected_city = uCityFromView * reflect(dir_view, normal_view);
+    const float grazing = 1.0 - max(dot(normal_view, -dir_view), 0.0);
+    const float grazing2 = grazing * grazing;
+    const float fresnel = albedoSpecular.a * (0.25 + 0.75 * grazing2 * grazing2 * grazing);
+    colour += skyGradient(reflected_city) * fresnel * (reflected_city.z > 0.0 ? 1.0 : 0.3);
+#endif
 
 #ifdef CW_FOG
     const float fog = 1.0 - exp2(-uFogDensityLog2_perView * distance_view);

@@ -44,7 +44,10 @@ gl::VertexArray sceneVertexArray(GLuint vertexBuffer, GLuint indexBuffer, GLuint
     glVertexArrayAttribIFormat(vao, 2, 1, GL_UNSIGNED_INT, offsetof(scene::SceneVertex, normalAndFlags));
     glVertexArrayAttribIFormat(vao, 3, 1, GL_UNSIGNED_INT, offsetof(scene::SceneVertex, featureId));
     glVertexArrayAttribIFormat(vao, 4, 1, GL_UNSIGNED_INT, 0);
-    for (GLuint attribute = 0; attribute < 4; ++attribute) {
+    glVertexArrayAttribFormat(vao, 5, 2, GL_FLOAT, GL_FALSE, offsetof(scene::SceneVertex, uv_m));
+    glVertexArrayAttribFormat(vao, 6, 1, GL_FLOAT, GL_FALSE, offsetof(scene::SceneVertex, windowU));
+    glVertexArrayAttribIFormat(vao, 7, 1, GL_UNSIGNED_INT, offsetof(scene::SceneVertex, surface));
+    for (GLuint attribute : {0u, 1u, 2u, 3u, 5u, 6u, 7u}) {
         glVertexArrayAttribBinding(vao, attribute, kVertexBinding);
         glEnableVertexArrayAttrib(vao, attribute);
     }
@@ -83,10 +86,10 @@ GpuScene GpuScene::create(const scene::SceneFile& scene) {
         std::max(halfSize.x, halfSize.y) + std::max(kMinGroundMargin_m, 2.0f * std::max(halfSize.x, halfSize.y));
     const std::uint32_t up = scene::packNormalAndFlags(0.0f, 0.0f, 1.0f, 0u);
     const scene::SceneVertex ground[4] = {
-        {{centre.x - reach, centre.y - reach, groundZ_m}, up, 0u},
-        {{centre.x + reach, centre.y - reach, groundZ_m}, up, 0u},
-        {{centre.x + reach, centre.y + reach, groundZ_m}, up, 0u},
-        {{centre.x - reach, centre.y + reach, groundZ_m}, up, 0u},
+        {{centre.x - reach, centre.y - reach, groundZ_m}, up, 0u, {0.0f, 0.0f}, 0.0f, 0u},
+        {{centre.x + reach, centre.y - reach, groundZ_m}, up, 0u, {0.0f, 0.0f}, 0.0f, 0u},
+        {{centre.x + reach, centre.y + reach, groundZ_m}, up, 0u, {0.0f, 0.0f}, 0.0f, 0u},
+        {{centre.x - reach, centre.y + reach, groundZ_m}, up, 0u, {0.0f, 0.0f}, 0.0f, 0u},
     };
     const std::uint32_t groundIndices[6] = {0, 1, 2, 0, 2, 3};
 
@@ -124,6 +127,7 @@ GpuScene GpuScene::create(const scene::SceneFile& scene) {
     glNamedBufferData(gpu.m_landmarkBlock.id(), kLandmarkBlockSize, gpu.m_landmarkScratch.data(), GL_STREAM_DRAW);
 
     gpu.m_indirect = gl::createBuffer();
+    gpu.m_textures = SceneTextures::create(scene);
     return gpu;
 }
 
@@ -231,6 +235,7 @@ void GpuScene::bind() const noexcept {
     glBindBufferBase(GL_UNIFORM_BUFFER, kLandmarkBlockBinding, m_landmarkBlock.id());
     glBindBufferBase(GL_UNIFORM_BUFFER, kLandmarkCentreBlockBinding, m_landmarkCentreBlock.id());
     glBindBuffer(GL_DRAW_INDIRECT_BUFFER, m_indirect.id());
+    m_textures->bind();
 }
 
 void GpuScene::draw(const DrawRange& range) const noexcept {

@@ -6,6 +6,7 @@
 /// command buffer every geometry pass draws from.
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <utility>
@@ -17,6 +18,7 @@
 #include <cw/scene/SceneFile.h>
 #include <cw/render/SceneLayout.h>
 
+#include "SceneTextures.h"
 #include "gl/GlObjects.h"
 
 namespace cw::render::detail {
@@ -82,7 +84,11 @@ public:
     /// Uploads the frame's command list (one orphaning upload per frame).
     void uploadCommands() noexcept;
 
-    /// Binds the vertex array, the landmark block and the indirect buffer for the geometry passes.
+    /// The materials, facades and texture arrays.
+    const SceneTextures& textures() const noexcept { return *m_textures; }
+
+    /// Binds the vertex array, the landmark block, the indirect buffer and the textures for the
+    /// geometry passes.
     void bind() const noexcept;
     /// One glMultiDrawElementsIndirect of an uploaded range (nothing for an empty one).
     void draw(const DrawRange& range) const noexcept;
@@ -112,6 +118,7 @@ private:
     std::vector<DrawCommand> m_commands;
     std::vector<std::pair<float, DrawCommand>> m_sortScratch[2];
     std::size_t m_indirectCapacity = 0;
+    std::optional<SceneTextures> m_textures;
 };
 
 }  // namespace cw::render::detail

@@ -15,31 +15,40 @@ LoaThresholds sanitized(const LoaThresholds& thresholds) noexcept {
     if (!std::isfinite(result.firstSwitch_m) || result.firstSwitch_m <= 0.0) result.firstSwitch_m = defaults.firstSwitch_m;
     if (!std::isfinite(result.ratio) || result.ratio <= 1.0) result.ratio = defaults.ratio;
     if (!std::isfinite(result.hysteresis) || result.hysteresis < 0.0) result.hysteresis = defaults.hysteresis;
+    if (!std::isfinite(result.loa0Ceiling_m) || result.loa0Ceiling_m <= 0.0 ||
+        result.loa0Ceiling_m >= result.firstSwitch_m) {
+        result.loa0Ceiling_m = std::min(defaults.loa0Ceiling_m, 0.5 * result.firstSwitch_m);
+    }
     return result;
 }
 
+// Where `level` gives way to level + 1.
 double switchHeight_m(std::uint32_t level, const LoaThresholds& valid) noexcept {
-    if (level == 0) return 0.0;
+    if (level == 0) return valid.loa0Ceiling_m;
     return valid.firstSwitch_m * std::pow(valid.ratio, static_cast<double>(level - 1));
 }
 
+// Where `level` takes over from level - 1: the lower end of its own range.
+double switchIntoHeight_m(std::uint32_t level, const LoaThresholds& valid) noexcept {
+    return level == 0 ? 0.0 : switchHeight_m(level - 1, valid);
+}
+
 bool contains(std::span<const std::uint32_t> levels, std::uint32_t level) noexcept {
-    return level != 0 && std::find(levels.begin(), levels.end(), level) != levels.end();
+    return std::find(levels.begin(), levels.end(), level) != levels.end();
 }
 
 // Without hysteresis: the most detailed available level not coarser than the ideal one for the
 // height, else the most detailed available one.
 std::uint32_t freshLoa(double height_m, std::span<const std::uint32_t> levels, const LoaThresholds& valid) noexcept {
-    std::uint32_t best = 0;
+    std::optional<std::uint32_t> best;
     std::uint32_t finest = std::numeric_limits<std::uint32_t>::max();
     for (const std::uint32_t level : levels) {
-        if (level == 0) continue;
         finest = std::min(finest, level);
         // The ideal level is >= `level` exactly when the switch into `level` is at or below the height.
-        if (switchHeight_m(level - 1, valid) <= height_m) best = std::max(best, level);
+        if (switchIntoHeight_m(level, valid) <= height_m) best = std::max(best.value_or(level), level);
     }
     if (finest == std::numeric_limits<std::uint32_t>::max()) return 0;
-    return best != 0 ? best : finest;
+    return best.value_or(finest);
 }
 
 double smoothstep(double x) noexcept {
@@ -67,16 +76,15 @@ std::uint32_t autoLoa(double heightAboveGround_m, std::span<const std::uint32_t>
         // coarser level); the finest level has no lower end, the coarsest no upper end.
         const std::uint32_t level = *current;
         std::uint32_t finest = level;
-        std::uint32_t next = 0;
+        std::optional<std::uint32_t> next;
         for (const std::uint32_t candidate : levels) {
-            if (candidate == 0) continue;
             finest = std::min(finest, candidate);
-            if (candidate > level && (next == 0 || candidate < next)) next = candidate;
+            if (candidate > level && (!next || candidate < *next)) next = candidate;
         }
         const double widen = 1.0 + valid.hysteresis;
-        const double low_m = level == finest ? -1.0 : switchHeight_m(level - 1, valid) / widen;
+        const double low_m = level == finest ? -1.0 : switchIntoHeight_m(level, valid) / widen;
         const double high_m =
-            next == 0 ? std::numeric_limits<double>::infinity() : switchHeight_m(next - 1, valid) * widen;
+            next ? switchIntoHeight_m(*next, valid) * widen : std::numeric_limits<double>::infinity();
         if (height_m >= low_m && height_m < high_m) return level;
     }
     return freshLoa(height_m, levels, valid);

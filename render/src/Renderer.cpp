@@ -231,6 +231,11 @@ Renderer::~Renderer() = default;
 
 const RendererSettings& Renderer::settings() const noexcept { return m_impl->settings; }
 
+Renderer::TextureStats Renderer::textureStats() const noexcept {
+    const detail::SceneTextures& textures = m_impl->scene.textures();
+    return {textures.materials(), textures.layers(), static_cast<double>(textures.bytes()) / (1024.0 * 1024.0)};
+}
+
 double Renderer::groundHeight(double x_m, double y_m) const noexcept { return m_impl->terrain.heightAt(x_m, y_m); }
 
 glm::dvec3 Renderer::sceneCentre_m() const noexcept {

@@ -342,8 +342,8 @@ std::uint32_t* allocateIndexBuffer(std::size_t count) {
 void detail::IndexBufferDeleter::operator()(std::uint32_t* indices) const noexcept { std::free(indices); }
 
 const SceneLayout::Level* SceneLayout::level(std::uint32_t level) const noexcept {
-    if (level < 1 || level > 32) return nullptr;
-    const std::uint8_t slot = m_levelSlot[level - 1];
+    if (level > scene::kMaxLoa) return nullptr;
+    const std::uint8_t slot = m_levelSlot[level];
     return slot == 0 ? nullptr : &m_levels[slot - 1u];
 }
 
@@ -506,16 +506,16 @@ SceneLayout detail::SceneLayoutBuilder::build(const SceneTables& scene, const Sc
     copyIndices(indices, meshes, layout.m_meshOrder, targetOffsets, layout.m_indices.get());
 
     // 5. One BVH per level.
-    std::array<bool, 32> present{};
+    std::array<bool, scene::kMaxLoa + 1> present{};
     for (const scene::SceneLoa& loa : scene.loas) {
-        if (loa.level >= 1 && loa.level <= 32) present[loa.level - 1] = true;
+        if (loa.level <= scene::kMaxLoa) present[loa.level] = true;
     }
-    for (std::uint32_t level = 1; level <= 32; ++level) {
-        if (!present[level - 1]) continue;
-        layout.m_levelSlot[level - 1] = static_cast<std::uint8_t>(layout.m_levels.size() + 1);
+    for (std::uint32_t level = 0; level <= scene::kMaxLoa; ++level) {
+        if (!present[level]) continue;
+        layout.m_levelSlot[level] = static_cast<std::uint8_t>(layout.m_levels.size() + 1);
         layout.m_levelList.push_back(level);
         SceneLayout::Level& data = layout.m_levels.emplace_back();
-        const std::uint32_t bit = 1u << (level - 1);
+        const std::uint32_t bit = scene::loaBit(level);
         for (std::uint32_t c = 0; c < layout.m_clusters.size(); ++c) {
             const Cluster& cluster = layout.m_clusters[c];
             if ((cluster.loaMask & bit) == 0) continue;

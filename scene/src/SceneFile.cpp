@@ -31,6 +31,12 @@ enum class SectionId : std::uint32_t {
     Hierarchy = 7,
     CadModels = 8,
     Strings = 9,   // NUL-terminated UTF-8: crs, inputKey, then CAD model paths
+    Facades = 10,
+    Materials = 11,
+    TextureInfo = 12,  // one SceneTextureInfo, or none
+    AlbedoTexels = 13,
+    NormalTexels = 14,
+    OrmTexels = 15,
 };
 
 struct SceneFileHeader {
@@ -145,7 +151,58 @@ struct SceneFile::Sections {
     std::span<const SceneHierarchyNode> hierarchy;
     std::span<const SceneCadModel> cadModels;
     std::span<const char> strings;
+    std::span<const SceneFacade> facades;
+    std::span<const SceneMaterial> materials;
+    std::span<const SceneTextureInfo> textureInfo;
+    std::span<const std::uint8_t> albedoTexels;
+    std::span<const std::uint8_t> normalTexels;
+    std::span<const std::uint8_t> ormTexels;
 };
+
+namespace {
+
+// The texture tables against each other and every vertex's surface against them, so the shaders'
+// storage buffer and texture array lookups stay in range.
+// (A template: SceneFile::Sections is private, and deduction need not name it.)
+template <typename Sections>
+void checkSurfaces(const Sections& sections, std::string_view source) {
+    const SceneTextureInfo info = sections.textureInfo.empty() ? SceneTextureInfo{0, 0, 0, 0} : sections.textureInfo[0];
+    const std::uint64_t layerBytes = std::uint64_t{info.layerSize} * info.layerSize * 4u;
+    if (info.layerSize > 16384 || sections.albedoTexels.size() != layerBytes * info.albedoLayers ||
+        sections.normalTexels.size() != layerBytes * info.normalLayers ||
+        sections.ormTexels.size() != layerBytes * info.ormLayers) {
+        throw Error(source, "texture layers do not match their texel sections");
+    }
+    for (std::size_t i = 0; i < sections.materials.size(); ++i) {
+        const SceneMaterial& material = sections.materials[i];
+        const auto inRange = [](std::int32_t layer, std::uint32_t layers) {
+            return layer >= -1 && layer < static_cast<std::int64_t>(layers);
+        };
+        if (!inRange(material.albedoLayer, info.albedoLayers) || material.albedoLayer < 0 ||
+            !inRange(material.normalLayer, info.normalLayers) || !inRange(material.ormLayer, info.ormLayers) ||
+            static_cast<std::size_t>(material.category) >= kSceneMaterialCategories ||
+            !(material.size_m[0] > 0.0f) || !(material.size_m[1] > 0.0f)) {
+            throw Error(source, "material " + std::to_string(i) + " names a missing texture layer or has a bad size");
+        }
+    }
+    for (std::size_t i = 0; i < sections.facades.size(); ++i) {
+        for (const std::uint16_t material : sections.facades[i].material) {
+            if (material != kNoSceneMaterial && material >= sections.materials.size()) {
+                throw Error(source, "facade " + std::to_string(i) + " names a missing material");
+            }
+        }
+    }
+    for (const SceneVertex& vertex : sections.vertices) {
+        const SurfaceKind kind = surfaceKind(vertex.surface);
+        const std::uint32_t index = surfaceIndex(vertex.surface);
+        const bool ok = kind == SurfaceKind::Abstract ||
+                        (kind == SurfaceKind::Textured ? index < sections.materials.size()
+                                                       : kind <= kLastSurfaceKind && index < sections.facades.size());
+        if (!ok) throw Error(source, "a vertex names a missing facade or material");
+    }
+}
+
+}  // namespace
 
 void encodeScene(const SceneData& data, const std::function<void(std::span<const std::byte>)>& write) {
     StringTable strings;
@@ -166,6 +223,12 @@ void encodeScene(const SceneData& data, const std::function<void(std::span<const
         section(SectionId::Hierarchy, std::span(data.hierarchy)),
         section(SectionId::CadModels, std::span<const SceneCadModel>(cadModels)),
         section(SectionId::Strings, strings.bytes()),
+        section(SectionId::Facades, std::span(data.facades)),
+        section(SectionId::Materials, std::span(data.materials)),
+        section(SectionId::TextureInfo, std::span(&data.textures, data.textures.layerSize > 0 ? 1 : 0)),
+        section(SectionId::AlbedoTexels, std::span(data.albedoTexels)),
+        section(SectionId::NormalTexels, std::span(data.normalTexels)),
+        section(SectionId::OrmTexels, std::span(data.ormTexels)),
     };
     constexpr std::size_t sectionCount = std::size(sections);
 
@@ -278,6 +341,12 @@ SceneFile SceneFile::fromStorage(std::span<const std::byte> bytes, std::shared_p
             case SectionId::Hierarchy: ok = bind(sections->hierarchy); break;
             case SectionId::CadModels: ok = bind(sections->cadModels); break;
             case SectionId::Strings: ok = bind(sections->strings); break;
+            case SectionId::Facades: ok = bind(sections->facades); break;
+            case SectionId::Materials: ok = bind(sections->materials); break;
+            case SectionId::TextureInfo: ok = bind(sections->textureInfo) && sections->textureInfo.size() <= 1; break;
+            case SectionId::AlbedoTexels: ok = bind(sections->albedoTexels); break;
+            case SectionId::NormalTexels: ok = bind(sections->normalTexels); break;
+            case SectionId::OrmTexels: ok = bind(sections->ormTexels); break;
             default: break;  // a newer minor version's section: ignored
         }
         if (!ok) {
@@ -323,6 +392,7 @@ SceneFile SceneFile::fromStorage(std::span<const std::byte> bytes, std::shared_p
         std::string_view ignored;
         if (!stringAt(model.pathOffset, ignored)) throw Error(source, "corrupted CAD model path");
     }
+    checkSurfaces(*sections, source);
 
     SceneFile file;
     file.m_storage = std::move(storage);
@@ -345,6 +415,15 @@ std::span<const SceneLoa> SceneFile::loas() const { return m_sections->loas; }
 std::span<const SceneDynamicLandmark> SceneFile::dynamicLandmarks() const { return m_sections->dynamicLandmarks; }
 std::span<const SceneHierarchyNode> SceneFile::hierarchy() const { return m_sections->hierarchy; }
 std::span<const SceneCadModel> SceneFile::cadModels() const { return m_sections->cadModels; }
+
+std::span<const SceneFacade> SceneFile::facades() const { return m_sections->facades; }
+std::span<const SceneMaterial> SceneFile::materials() const { return m_sections->materials; }
+SceneTextureInfo SceneFile::textures() const {
+    return m_sections->textureInfo.empty() ? SceneTextureInfo{0, 0, 0, 0} : m_sections->textureInfo[0];
+}
+std::span<const std::uint8_t> SceneFile::albedoTexels() const { return m_sections->albedoTexels; }
+std::span<const std::uint8_t> SceneFile::normalTexels() const { return m_sections->normalTexels; }
+std::span<const std::uint8_t> SceneFile::ormTexels() const { return m_sections->ormTexels; }
 
 std::string_view SceneFile::cadModelPath(const SceneCadModel& model) const {
     const char* begin = m_sections->strings.data() + model.pathOffset;

@@ -88,7 +88,7 @@ void addWallBox(scene::SceneData& data, std::uint32_t id, const glm::dmat4& T_ci
         lo = glm::min(lo, c);
         hi = glm::max(hi, c);
     }
-    test::addBox(data, id, scene::SceneKind::Block, 1u, {float(lo.x), float(lo.y), float(lo.z)},
+    test::addBox(data, id, scene::SceneKind::Block, scene::loaBit(1), {float(lo.x), float(lo.y), float(lo.z)},
                  {float(hi.x), float(hi.y), float(hi.z)});
 }
 
@@ -99,7 +99,7 @@ scene::SceneData baseScene() {
     data.loas.push_back({1, 1, 0, 0, 0, 0, 0, 0.0f});
     std::uint32_t id = 100;
     for (const float x : {-3000.0f, 3000.0f})
-        for (const float y : {-3000.0f, 3000.0f}) test::addBox(data, id++, scene::SceneKind::Block, 1u, {x, y, 0.0f}, {x + 1, y + 1, 60.0f});
+        for (const float y : {-3000.0f, 3000.0f}) test::addBox(data, id++, scene::SceneKind::Block, scene::loaBit(1), {x, y, 0.0f}, {x + 1, y + 1, 60.0f});
     return data;
 }
 

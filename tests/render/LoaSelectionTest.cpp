@@ -17,7 +17,7 @@ TEST(AutoLoa, GeometricThresholds) {
     EXPECT_DOUBLE_EQ(loaSwitchHeight_m(1), 300.0);
     EXPECT_DOUBLE_EQ(loaSwitchHeight_m(2), 750.0);
     EXPECT_DOUBLE_EQ(loaSwitchHeight_m(3), 1875.0);
-    EXPECT_DOUBLE_EQ(loaSwitchHeight_m(0), 0.0);
+    EXPECT_DOUBLE_EQ(loaSwitchHeight_m(0), 80.0);  // LOA 0 gives way to LOA 1
 
     EXPECT_EQ(autoLoa(0.0, kLevels), 1u);
     EXPECT_EQ(autoLoa(299.0, kLevels), 1u);
@@ -36,8 +36,26 @@ TEST(AutoLoa, GeometricThresholds) {
     EXPECT_EQ(autoLoa(200.0, kLevels, std::nullopt, custom), 3u);
 }
 
+TEST(AutoLoa, CityAsItIsNearTheGroundAbstractionsAbove) {
+    constexpr std::array<std::uint32_t, 4> withLoa0{0, 1, 2, 3};
+    EXPECT_EQ(autoLoa(1.7, withLoa0), 0u);   // walking
+    EXPECT_EQ(autoLoa(79.0, withLoa0), 0u);  // low flight
+    EXPECT_EQ(autoLoa(80.0, withLoa0), 1u);
+    EXPECT_EQ(autoLoa(300.0, withLoa0), 2u);
+    // Hysteresis about the 80 m switch: up at 92 m, back down below 69.6 m.
+    EXPECT_EQ(autoLoa(91.0, withLoa0, 0u), 0u);
+    EXPECT_EQ(autoLoa(93.0, withLoa0, 0u), 1u);
+    EXPECT_EQ(autoLoa(70.0, withLoa0, 1u), 1u);
+    EXPECT_EQ(autoLoa(69.0, withLoa0, 1u), 0u);
+    // A ceiling at or above the first switch falls back to at most half of it.
+    LoaThresholds odd;
+    odd.firstSwitch_m = 100.0;
+    odd.loa0Ceiling_m = 150.0;
+    EXPECT_DOUBLE_EQ(loaSwitchHeight_m(0, odd), 50.0);
+}
+
 TEST(AutoLoa, MissingLevelsFallBackToFinerOnes) {
-    const std::vector<std::uint32_t> sparse{4, 0, 1};  // any order; 0 is no LOA
+    const std::vector<std::uint32_t> sparse{4, 0, 1};  // any order
     EXPECT_EQ(autoLoa(100.0, sparse), 1u);
     EXPECT_EQ(autoLoa(1000.0, sparse), 1u);  // ideal 3, not available: the finer 1
     EXPECT_EQ(autoLoa(2000.0, sparse), 4u);

@@ -15,9 +15,9 @@
 namespace cw::render {
 namespace {
 
-constexpr std::uint32_t kLoa1 = 0b01u;
-constexpr std::uint32_t kLoa2 = 0b10u;
-constexpr std::uint32_t kBoth = 0b11u;
+constexpr std::uint32_t kLoa1 = scene::loaBit(1);
+constexpr std::uint32_t kLoa2 = scene::loaBit(2);
+constexpr std::uint32_t kBoth = kLoa1 | kLoa2;
 constexpr std::uint32_t kSharedLandmark = 5000;
 constexpr std::uint32_t kStaticLandmark = 5001;
 constexpr std::uint32_t kDynamicLandmark = 6000;
@@ -286,7 +286,7 @@ TEST(SceneLayout, CountsTrianglesAndBoundsPerLoa) {
             for (std::uint32_t k = node.first; k < node.first + node.clusterCount; ++k) {
                 const std::uint32_t c = layout.bvhClusters(level)[k];
                 leaves.insert(c);
-                EXPECT_NE(layout.clusters()[c].loaMask & (1u << (level - 1)), 0u);
+                EXPECT_NE(layout.clusters()[c].loaMask & scene::loaBit(level), 0u);
                 const Aabb& box = layout.clusters()[c].cullBounds_m;
                 EXPECT_TRUE(glm::all(glm::lessThanEqual(nodes[0].bounds_m.min_m, box.min_m)));
                 EXPECT_TRUE(glm::all(glm::greaterThanEqual(nodes[0].bounds_m.max_m, box.max_m)));
@@ -322,7 +322,7 @@ TEST(SceneLayout, SkipsAndCountsInvalidMeshes) {
     data.meshes.push_back(withRange(0, 0));                  // empty: dropped without counting
     // A mesh with broken baked bounds gets its vertices' bounds.
     scene::SceneMesh nanBounds = withRange(data.meshes[5].firstIndex, 36);
-    nanBounds.loaMask = 0b100u;
+    nanBounds.loaMask = 0b1000u;
     nanBounds.boundsMin_m[0] = std::nanf("");
     data.meshes.push_back(nanBounds);
 
@@ -330,7 +330,7 @@ TEST(SceneLayout, SkipsAndCountsInvalidMeshes) {
     EXPECT_EQ(layout.skippedMeshes(), 5u);
     EXPECT_EQ(layout.indices().size(), validIndices + 36);
     const auto own = std::find_if(layout.clusters().begin(), layout.clusters().end(),
-                                  [](const Cluster& c) { return c.loaMask == 0b100u; });  // its own partition
+                                  [](const Cluster& c) { return c.loaMask == 0b1000u; });  // its own partition
     ASSERT_NE(own, layout.clusters().end());
     EXPECT_EQ(own->bounds_m.min_m, glm::vec3(510, 10, 0));
     EXPECT_EQ(own->bounds_m.max_m, glm::vec3(590, 90, 20));

@@ -31,7 +31,7 @@ constexpr int kHeight_px = 1600;
 scene::SceneData oneTowerScene() {
     scene::SceneData data;
     data.crs = "local";
-    cw::test::addBox(data, 1, scene::SceneKind::Landmark, 1u, {-kHalfWidth_m, -kHalfWidth_m, 0.0f}, {kHalfWidth_m, kHalfWidth_m, kHeight_m},
+    cw::test::addBox(data, 1, scene::SceneKind::Landmark, scene::loaBit(1), {-kHalfWidth_m, -kHalfWidth_m, 0.0f}, {kHalfWidth_m, kHalfWidth_m, kHeight_m},
                      scene::kVertexLandmark | scene::kVertexDynamicLandmark);
     data.features.push_back({1, 0xffffffffu, scene::SceneKind::Landmark, 1, kHeight_m, {0.0f, 0.0f}, 1});
     data.loas.push_back({1, 1, 0, 0, 0, 1, 0, 0.0f});

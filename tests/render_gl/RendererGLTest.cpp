@@ -124,9 +124,9 @@ scene::SceneData oneLoa() {
 /// A block 20 m wide 40 to 60 m north of the origin, a landmark and a dynamic landmark beside it.
 scene::SceneData streetScene() {
     scene::SceneData data = oneLoa();
-    cw::test::addBox(data, 1, scene::SceneKind::Block, 1u, {-10.0f, 40.0f, 0.0f}, {10.0f, 60.0f, 20.0f});
-    cw::test::addBox(data, 2, scene::SceneKind::Landmark, 1u, {-40.0f, 60.0f, 0.0f}, {-30.0f, 70.0f, 35.0f}, scene::kVertexLandmark);
-    cw::test::addBox(data, 3, scene::SceneKind::Landmark, 1u, {30.0f, 60.0f, 0.0f}, {36.0f, 66.0f, 50.0f},
+    cw::test::addBox(data, 1, scene::SceneKind::Block, scene::loaBit(1), {-10.0f, 40.0f, 0.0f}, {10.0f, 60.0f, 20.0f});
+    cw::test::addBox(data, 2, scene::SceneKind::Landmark, scene::loaBit(1), {-40.0f, 60.0f, 0.0f}, {-30.0f, 70.0f, 35.0f}, scene::kVertexLandmark);
+    cw::test::addBox(data, 3, scene::SceneKind::Landmark, scene::loaBit(1), {30.0f, 60.0f, 0.0f}, {36.0f, 66.0f, 50.0f},
                      scene::kVertexLandmark | scene::kVertexDynamicLandmark);
     data.dynamicLandmarks.push_back({3, {33.0f, 63.0f, 0.0f}, 50.0f, 4.2f, 100.0f, 400.0f, 1, {}});
     return data;
@@ -252,7 +252,7 @@ TEST(Renderer, ADynamicLandmarkScaledTwiceIsTwiceAsTall) {
     // Its base centre lies on the front face, which therefore stays in its plane when scaled:
     // the depicted height doubles exactly, whatever the perspective.
     scene::SceneData data = oneLoa();
-    cw::test::addBox(data, 5, scene::SceneKind::Landmark, 1u, {-5.0f, 0.0f, 0.0f}, {5.0f, 10.0f, 48.0f},
+    cw::test::addBox(data, 5, scene::SceneKind::Landmark, scene::loaBit(1), {-5.0f, 0.0f, 0.0f}, {5.0f, 10.0f, 48.0f},
                      scene::kVertexLandmark | scene::kVertexDynamicLandmark);
     data.dynamicLandmarks.push_back({5, {0.0f, 0.0f, 0.0f}, 48.0f, 7.0f, 50.0f, 500.0f, 1, {}});
     const scene::SceneFile scene = cw::test::sceneFileOf(data);
@@ -279,9 +279,9 @@ TEST(Renderer, ADynamicLandmarkScaledTwiceIsTwiceAsTall) {
 TEST(Renderer, BlocksInsideAnEnlargedLandmarksClipZoneAreDiscarded) {
     CW_REQUIRE_GL();
     scene::SceneData data = oneLoa();
-    cw::test::addBox(data, 1, scene::SceneKind::Block, 1u, {15.0f, -6.0f, 0.0f}, {35.0f, 6.0f, 12.0f});
-    cw::test::addBox(data, 2, scene::SceneKind::Block, 1u, {-35.0f, -6.0f, 0.0f}, {-15.0f, 6.0f, 12.0f});
-    cw::test::addBox(data, 3, scene::SceneKind::Landmark, 1u, {-2.0f, -2.0f, 0.0f}, {2.0f, 2.0f, 30.0f},
+    cw::test::addBox(data, 1, scene::SceneKind::Block, scene::loaBit(1), {15.0f, -6.0f, 0.0f}, {35.0f, 6.0f, 12.0f});
+    cw::test::addBox(data, 2, scene::SceneKind::Block, scene::loaBit(1), {-35.0f, -6.0f, 0.0f}, {-15.0f, 6.0f, 12.0f});
+    cw::test::addBox(data, 3, scene::SceneKind::Landmark, scene::loaBit(1), {-2.0f, -2.0f, 0.0f}, {2.0f, 2.0f, 30.0f},
                      scene::kVertexLandmark | scene::kVertexDynamicLandmark);
     data.dynamicLandmarks.push_back({3, {0.0f, 0.0f, 0.0f}, 30.0f, 2.8f, 100.0f, 400.0f, 1, {}});
     const scene::SceneFile scene = cw::test::sceneFileOf(data);
@@ -334,9 +334,9 @@ TEST(Renderer, SideBySideHasZeroDisparityOnTheScreenAndTheGeometricDisparityBehi
     const float screenY = static_cast<float>(kDesktopViewDistance_m);
     constexpr float kFar_m = 100.0f;
     scene::SceneData data = oneLoa();
-    cw::test::addBox(data, 1, scene::SceneKind::Landmark, 1u, {-0.02f, screenY, 9.98f}, {0.02f, screenY + 0.01f, 10.02f},
+    cw::test::addBox(data, 1, scene::SceneKind::Landmark, scene::loaBit(1), {-0.02f, screenY, 9.98f}, {0.02f, screenY + 0.01f, 10.02f},
                      scene::kVertexLandmark);
-    cw::test::addBox(data, 2, scene::SceneKind::Landmark, 1u, {-4.0f, screenY + kFar_m, 14.0f},
+    cw::test::addBox(data, 2, scene::SceneKind::Landmark, scene::loaBit(1), {-4.0f, screenY + kFar_m, 14.0f},
                      {4.0f, screenY + kFar_m + 1.0f, 20.0f}, scene::kVertexLandmark | scene::kVertexDynamicLandmark);
     const scene::SceneFile scene = cw::test::sceneFileOf(data);
     auto renderer = makeRenderer(scene, StereoMode::SideBySide, effects("none"), width_px, height_px);
@@ -365,7 +365,7 @@ TEST(Renderer, SideBySideHasZeroDisparityOnTheScreenAndTheGeometricDisparityBehi
 TEST(Renderer, SideBySideWithAnOddWidthGivesTheRightEyeTheExtraColumn) {
     CW_REQUIRE_GL();
     scene::SceneData data = oneLoa();
-    cw::test::addBox(data, 1, scene::SceneKind::Block, 1u, {-10.0f, 40.0f, 0.0f}, {10.0f, 60.0f, 20.0f});
+    cw::test::addBox(data, 1, scene::SceneKind::Block, scene::loaBit(1), {-10.0f, 40.0f, 0.0f}, {10.0f, 60.0f, 20.0f});
     const scene::SceneFile scene = cw::test::sceneFileOf(data);
     auto renderer = makeRenderer(scene, StereoMode::SideBySide, effects("all"), 161, 60);
     ASSERT_TRUE(renderer);
@@ -441,8 +441,8 @@ TEST(Renderer, LoaBlendShowsOnlyLoaFromAtZeroAndOnlyLoaToAtOne) {
     data.crs = "local";
     data.loas.push_back({1, 1, 0, 0, 0, 0, 0, 0.0f});
     data.loas.push_back({2, 2, 0, 0, 0, 0, 0, 0.0f});
-    cw::test::addBox(data, 1, scene::SceneKind::Block, 0b01u, {-14.0f, 40.0f, 0.0f}, {-4.0f, 60.0f, 14.0f});
-    cw::test::addBox(data, 2, scene::SceneKind::Block, 0b10u, {4.0f, 40.0f, 0.0f}, {14.0f, 60.0f, 14.0f});
+    cw::test::addBox(data, 1, scene::SceneKind::Block, scene::loaBit(1), {-14.0f, 40.0f, 0.0f}, {-4.0f, 60.0f, 14.0f});
+    cw::test::addBox(data, 2, scene::SceneKind::Block, scene::loaBit(2), {4.0f, 40.0f, 0.0f}, {14.0f, 60.0f, 14.0f});
     const scene::SceneFile scene = cw::test::sceneFileOf(data);
     auto renderer = makeRenderer(scene, StereoMode::Mono, effects("none"));
     ASSERT_TRUE(renderer);
@@ -482,7 +482,7 @@ TEST(Renderer, LoaBlendShowsOnlyLoaFromAtZeroAndOnlyLoaToAtOne) {
 TEST(Renderer, ATallBlockCastsItsShadowAwayFromTheSun) {
     CW_REQUIRE_GL();
     scene::SceneData data = oneLoa();
-    cw::test::addBox(data, 1, scene::SceneKind::Block, 1u, {-5.0f, -5.0f, 0.0f}, {5.0f, 5.0f, 60.0f});
+    cw::test::addBox(data, 1, scene::SceneKind::Block, scene::loaBit(1), {-5.0f, -5.0f, 0.0f}, {5.0f, 5.0f, 60.0f});
     const scene::SceneFile scene = cw::test::sceneFileOf(data);
     auto renderer = makeRenderer(scene, StereoMode::Mono, effects("shadows"));
     ASSERT_TRUE(renderer);

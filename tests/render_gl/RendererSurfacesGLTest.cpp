@@ -26,7 +26,7 @@ TEST(RendererSurfaces, ScreensOfDifferentSizesEachKeepTheirOwnOutput) {
     CW_REQUIRE_GL();
     scene::SceneData data;
     data.loas.push_back({1, 1, 0, 0, 0, 0, 0, 0.0f});
-    test::addBox(data, 1, scene::SceneKind::Block, 1u, {-10.0f, 0.0f, 0.0f}, {10.0f, 20.0f, 15.0f});
+    test::addBox(data, 1, scene::SceneKind::Block, scene::loaBit(1), {-10.0f, 0.0f, 0.0f}, {10.0f, 20.0f, 15.0f});
     const scene::SceneFile scene = test::sceneFileOf(data);
     RendererSettings settings;
     settings.stereo = StereoMode::SideBySide;

@@ -1,6 +1,8 @@
 #include <cw/scene/SceneFile.h>
 
+#include <algorithm>
 #include <cstring>
+#include <iterator>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -206,15 +208,88 @@ TEST(SceneFile, RejectsUnknownKindsAndGroundClasses) {
     EXPECT_NE(error.find("unknown ground class"), std::string::npos) << error;
 }
 
-TEST(SceneFile, RejectsVersionTwoFilesWithAVersionError) {
-    // Version 2 meshes were 48 bytes, without a ground class: such a file must be baked again.
-    static_assert(scene::kSceneVersionMajor == 3);
+TEST(SceneFile, RejectsVersionThreeFilesWithAVersionError) {
+    // Version 3 vertices were 20 bytes and its LOA masks started at LOA 1: such a file must be baked again.
+    static_assert(scene::kSceneVersionMajor == 4);
     std::vector<std::byte> bytes = scene::encodeScene(smallScene());
-    const std::uint32_t version = 2;
+    const std::uint32_t version = 3;
     std::memcpy(bytes.data() + 8, &version, sizeof(version));
     const std::string error = thrownMessage([&] { scene::SceneFile::fromBytes(std::move(bytes), "old.cwscene"); });
-    EXPECT_NE(error.find("old.cwscene: scene file version 2 is not supported (expected 3)"), std::string::npos) << error;
+    EXPECT_NE(error.find("old.cwscene: scene file version 3 is not supported (expected 4)"), std::string::npos) << error;
     EXPECT_EQ(error.find('\n'), std::string::npos);
+}
+
+// smallScene() with one facade, two materials in two 4 x 4 layers, and its vertices on the facade.
+scene::SceneData texturedScene() {
+    scene::SceneData data = smallScene();
+    data.textures = {4u, 2u, 1u, 0u};
+    data.albedoTexels.assign(2 * 4 * 4 * 4, 200u);
+    data.normalTexels.assign(4 * 4 * 4, 128u);
+    data.materials.push_back({0, 0, -1, SceneMaterialCategory::Wall, {2.0f, 2.0f}, {}, {1.0f, 0.9f, 0.8f, 1.0f}});
+    data.materials.push_back({1, -1, -1, SceneMaterialCategory::UpperWindow, {2.5f, 3.0f}, {}, {1.0f, 1.0f, 1.0f, 1.0f}});
+    SceneFacade facade{};
+    std::fill(std::begin(facade.material), std::end(facade.material), kNoSceneMaterial);
+    facade.material[0] = 0;
+    facade.material[2] = 1;
+    facade.doorColumn = 3;
+    facade.groundFloor_m = 4.0f;
+    facade.floorHeight_m = 3.0f;
+    facade.wallTop_m = 16.0f;
+    data.facades.push_back(facade);
+    for (SceneVertex& vertex : data.vertices) {
+        vertex.uv_m[0] = vertex.position_m[0];
+        vertex.uv_m[1] = 2.0f;
+        vertex.windowU = 0.5f * vertex.position_m[0];
+        vertex.surface = packSurface(SurfaceKind::Wall, 0);
+    }
+    return data;
+}
+
+TEST(SceneFile, RoundTripKeepsFacadesMaterialsAndTextures) {
+    const auto file = scene::SceneFile::fromBytes(scene::encodeScene(texturedScene()), "memory");
+    EXPECT_EQ(file.textures().layerSize, 4u);
+    EXPECT_EQ(file.textures().albedoLayers, 2u);
+    EXPECT_EQ(file.albedoTexels().size(), 128u);
+    EXPECT_EQ(file.normalTexels().size(), 64u);
+    EXPECT_TRUE(file.ormTexels().empty());
+    ASSERT_EQ(file.materials().size(), 2u);
+    EXPECT_EQ(file.materials()[1].category, SceneMaterialCategory::UpperWindow);
+    EXPECT_EQ(file.materials()[0].tint[2], 0.8f);
+    ASSERT_EQ(file.facades().size(), 1u);
+    EXPECT_EQ(file.facades()[0].doorColumn, 3u);
+    EXPECT_EQ(file.facades()[0].material[2], 1u);
+    EXPECT_EQ(surfaceKind(file.vertices()[2].surface), SurfaceKind::Wall);
+    EXPECT_EQ(file.vertices()[2].windowU, 1.0f);
+    // A scene without textures says so with zeros.
+    EXPECT_EQ(scene::SceneFile::fromBytes(scene::encodeScene(smallScene()), "memory").textures().layerSize, 0u);
+}
+
+TEST(SceneFile, RejectsSurfacesAndMaterialsThatPointPastTheirTables) {
+    const auto rejects = [](scene::SceneData data, std::string_view expected) {
+        const std::string error = thrownMessage([&] { scene::SceneFile::fromBytes(scene::encodeScene(data), "bad.cwscene"); });
+        EXPECT_EQ(error, "bad.cwscene: " + std::string(expected));
+    };
+    scene::SceneData data = texturedScene();
+    data.vertices[1].surface = packSurface(SurfaceKind::Roof, 1);
+    rejects(data, "a vertex names a missing facade or material");
+    data = texturedScene();
+    data.vertices[1].surface = packSurface(SurfaceKind::Textured, 2);
+    rejects(data, "a vertex names a missing facade or material");
+    data = texturedScene();
+    data.vertices[1].surface = (9u << 24);
+    rejects(data, "a vertex names a missing facade or material");
+    data = texturedScene();
+    data.materials[1].albedoLayer = 2;
+    rejects(data, "material 1 names a missing texture layer or has a bad size");
+    data = texturedScene();
+    data.materials[0].size_m[1] = 0.0f;
+    rejects(data, "material 0 names a missing texture layer or has a bad size");
+    data = texturedScene();
+    data.facades[0].material[4] = 2;
+    rejects(data, "facade 0 names a missing material");
+    data = texturedScene();
+    data.albedoTexels.pop_back();
+    rejects(data, "texture layers do not match their texel sections");
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #pragma once
 /// \file
-/// Which level of abstraction (LOA, 1-based as in scene::SceneFile.h: LOA 1 is the most detailed) to show
+/// Which level of abstraction (LOA as in scene::SceneFile.h: LOA 0 is the city as it is, LOA 1 the most
+/// detailed abstraction) to show
 /// for the camera's height above the ground, and the timed cross-fade between two LOAs.
 ///
 /// The scene shows one LOA at a time; a change cross-fades over LoaBlend's duration. The renderer
@@ -23,10 +24,12 @@
 
 namespace cw::render {
 
-/// Heights at which autoLoa() switches, geometric: LOA 1 below firstSwitch_m, and each next switch
-/// `ratio` times higher. With the defaults: LOA 1 below 300 m, LOA 2 from 300 m, LOA 3 from 750 m,
-/// LOA 4 from 1875 m, LOA 5 from 4688 m, ...
+/// Heights at which autoLoa() switches: LOA 0 (street level, walking and low flight) below
+/// loa0Ceiling_m, LOA 1 below firstSwitch_m, and each next switch `ratio` times higher. With the
+/// defaults: LOA 0 below 80 m, LOA 1 from 80 m, LOA 2 from 300 m, LOA 3 from 750 m, LOA 4 from
+/// 1875 m, LOA 5 from 4688 m, ...
 struct LoaThresholds {
+    double loa0Ceiling_m = 80.0;   ///< height of the switch from LOA 0 to LOA 1 (> 0, < firstSwitch_m)
     double firstSwitch_m = 300.0;  ///< height of the switch from LOA 1 to LOA 2, metres (> 0)
     double ratio = 2.5;            ///< each further switch is this many times higher (> 1)
     /// Relative hysteresis band: the level shown stays until the height leaves its own range
@@ -36,17 +39,17 @@ struct LoaThresholds {
 };
 
 /// The height above ground (metres) at which LOA `level` gives way to LOA `level + 1`:
-/// firstSwitch_m * ratio^(level - 1), for level >= 1; 0 for level 0. Invalid thresholds (not
-/// finite, firstSwitch_m <= 0, ratio <= 1, hysteresis < 0) are replaced by the defaults.
+/// firstSwitch_m * ratio^(level - 1), for level >= 1; loa0Ceiling_m for level 0. Invalid thresholds
+/// (not finite, firstSwitch_m <= 0, ratio <= 1, hysteresis < 0, loa0Ceiling_m outside (0,
+/// firstSwitch_m)) are replaced by the defaults (a ceiling by at most half of firstSwitch_m).
 double loaSwitchHeight_m(std::uint32_t level, const LoaThresholds& thresholds = {}) noexcept;
 
-/// The LOA to show at `heightAboveGround_m` among the available `levels` (1-based, any order;
-/// entries 0 are ignored): the ideal level for the height (1 + the number of switch heights at or
-/// below it), or the most detailed available level not coarser than that, or the most detailed
+/// The LOA to show at `heightAboveGround_m` among the available `levels` (any order): the ideal
+/// level for the height (the number of switch heights at or below it), or the most detailed available level not coarser than that, or the most detailed
 /// available level if all are coarser. When `current` is one of `levels`, it is kept while the
 /// height stays within its range widened by the hysteresis, so hovering at a switch height does not
 /// flip. A negative or non-finite height counts as 0 (non-finite keeps a valid `current`).
-/// 0 if `levels` holds no valid level.
+/// 0 if `levels` is empty.
 std::uint32_t autoLoa(double heightAboveGround_m, std::span<const std::uint32_t> levels,
                       std::optional<std::uint32_t> current = std::nullopt,
                       const LoaThresholds& thresholds = {}) noexcept;

@@ -121,6 +121,14 @@ public:
     Renderer(const Renderer&) = delete;
     Renderer& operator=(const Renderer&) = delete;
 
+    /// The scene's materials, texture array layers (all map kinds) and their GPU memory with mipmaps.
+    struct TextureStats {
+        std::uint32_t materials = 0;
+        std::uint32_t layers = 0;
+        double mib = 0.0;
+    };
+    TextureStats textureStats() const noexcept;
+
     /// Draws one frame into the renderer's own composed RGBA8 target of width_px x height_px
     /// (sRGB-encoded colour). Leaves the default framebuffer untouched; see present().
     FrameStats render(const FrameView& view) noexcept;

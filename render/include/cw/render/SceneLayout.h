@@ -105,7 +105,7 @@ struct Cluster {
     std::uint32_t firstIndex = 0;  ///< into SceneLayout::indices()
     std::uint32_t indexCount = 0;  ///< 3 * triangleCount
     std::uint32_t triangleCount = 0;
-    std::uint32_t loaMask = 0;     ///< scene::SceneMesh::loaMask of every mesh in it: bit (level - 1)
+    std::uint32_t loaMask = 0;     ///< scene::SceneMesh::loaMask of every mesh in it: scene::loaBit(level)
     Material material = Material::Block;
     std::uint32_t firstMesh = 0;   ///< into SceneLayout::meshOrder()
     std::uint32_t meshCount = 0;
@@ -153,7 +153,7 @@ struct IndexBufferDeleter {
 }  // namespace detail
 
 /// The clusters, reordered index buffer and per-LOA BVHs of one scene; see buildSceneLayout().
-/// Levels are scene::SceneLoa::level (1 to 32); asking for a level the layout does not have gives empty
+/// Levels are scene::SceneLoa::level (0 to scene::kMaxLoa); asking for a level the layout does not have gives empty
 /// spans, empty bounds and zero counts. Move-only: the index buffer is 100 MB for a large city.
 class SceneLayout {
 public:
@@ -168,7 +168,7 @@ public:
     /// Scene mesh indices (into SceneTables::meshes) in index buffer order; Cluster::firstMesh
     /// and meshCount point here.
     std::span<const std::uint32_t> meshOrder() const noexcept { return m_meshOrder; }
-    /// The distinct levels of the scene's LOA table within 1 to 32, ascending.
+    /// The distinct levels of the scene's LOA table within 0 to scene::kMaxLoa, ascending.
     std::span<const std::uint32_t> loaLevels() const noexcept { return m_levelList; }
 
     /// The baked bounds of all drawn geometry, and of the geometry one level shows. The union of
@@ -211,7 +211,7 @@ private:
     std::vector<std::uint32_t> m_meshOrder;
     std::vector<std::uint32_t> m_levelList;
     std::vector<Level> m_levels;              // parallel to m_levelList
-    std::array<std::uint8_t, 32> m_levelSlot{};  // level - 1 -> 1 + index into m_levels, or 0
+    std::array<std::uint8_t, scene::kMaxLoa + 1> m_levelSlot{};  // level -> 1 + index into m_levels, or 0
     Aabb m_bounds_m;
     std::uint32_t m_skippedMeshes = 0;
 };

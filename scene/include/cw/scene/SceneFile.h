@@ -7,8 +7,8 @@
 /// The header's checksum is CRC-32 over the whole file (the checksum field read as zero). Sections are arrays of the
 /// plain structs below, so a reader maps the file (one read) and points spans into it: no parsing
 /// per vertex. A reader rejects other magic, another major version, a bad checksum, or any section
-/// that runs past the end or has a size that is not a multiple of its element size, and meshes of
-/// unknown kinds or ground classes.
+/// that runs past the end or has a size that is not a multiple of its element size, meshes of
+/// unknown kinds or ground classes, and surfaces, facades and materials that point past their tables.
 ///
 ///     const SceneFile scene = SceneFile::open("city.cwscene");  // throws cw::Error naming the file
 ///     upload(scene.vertices(), scene.indices());
@@ -29,8 +29,10 @@
 namespace cw::scene {
 
 inline constexpr std::array<char, 8> kSceneMagic{'C', 'W', 'S', 'C', 'E', 'N', 'E', '\0'};
-/// 3: SceneMesh::groundClass and SceneKind::Terrain (version 2 files must be baked again).
-inline constexpr std::uint32_t kSceneVersionMajor = 3;
+/// 3: SceneMesh::groundClass and SceneKind::Terrain.
+/// 4: LOA 0 (the city as it is), so loaMask is bit `level`; SceneVertex gains texture coordinates and
+///    a surface; facades, materials and texture layers (version 3 files must be baked again).
+inline constexpr std::uint32_t kSceneVersionMajor = 4;
 inline constexpr std::uint32_t kSceneVersionMinor = 0;
 
 /// What a mesh or feature is (values are stable: they are stored in files).
@@ -47,19 +49,53 @@ inline constexpr SceneGroundClass kLastSceneGroundClass = SceneGroundClass::Wate
 /// The feature id of meshes that stand for no feature (terrain).
 inline constexpr std::uint32_t kSceneNoFeature = 0xffffffffu;
 
+/// LOAs are 0 (the city as it is: every source building, textured and roofed) to kMaxLoa (LOA 1..n are
+/// seed 000's abstractions); SceneMesh::loaMask has bit loaBit(level) set for each level that shows it.
+inline constexpr std::uint32_t kMaxLoa = 31;
+constexpr std::uint32_t loaBit(std::uint32_t level) noexcept { return level <= kMaxLoa ? 1u << level : 0u; }
+
 /// Vertex flags, stored in the two top bits of SceneVertex::normalAndFlags.
 inline constexpr std::uint32_t kVertexLandmark = 1u << 0;         ///< isLandmark of seed 000 §4.4
 inline constexpr std::uint32_t kVertexDynamicLandmark = 1u << 1;  ///< scaled per frame
 
-/// 20 bytes: scene files of large cities are hundreds of MB, and every byte is read, uploaded and
+/// What a triangle's pixels show, from SceneVertex::surface (packSurface()).
+enum class SurfaceKind : std::uint32_t {
+    Abstract = 0,   ///< seed 000's readable colours: the draw's material (blocks, cells, roads, terrain)
+    Wall = 1,       ///< a facade wall: wall material, ground floor with door and windows, upper windows
+    PartyWall = 2,  ///< a wall shared with a neighbour, or too narrow for a window: wall material only
+    Roof = 3,       ///< the facade's roof material
+    Textured = 4,   ///< one material, uv in its repeats (CAD models); the index is a SceneMaterial
+};
+inline constexpr SurfaceKind kLastSurfaceKind = SurfaceKind::Textured;
+inline constexpr std::uint32_t kMaxSurfaceIndex = (1u << 24) - 1u;
+
+/// A surface kind and the SceneFacade (Wall, PartyWall, Roof) or SceneMaterial (Textured) it uses.
+constexpr std::uint32_t packSurface(SurfaceKind kind, std::uint32_t index) noexcept {
+    return (static_cast<std::uint32_t>(kind) << 24) | (index & kMaxSurfaceIndex);
+}
+constexpr SurfaceKind surfaceKind(std::uint32_t surface) noexcept { return static_cast<SurfaceKind>(surface >> 24); }
+constexpr std::uint32_t surfaceIndex(std::uint32_t surface) noexcept { return surface & kMaxSurfaceIndex; }
+
+/// 36 bytes: scene files of large cities are hundreds of MB, and every byte is read, uploaded and
 /// drawn. The normal is GL_INT_2_10_10_10_REV (signed normalized x, y, z in bits 0-29), which GL
 /// reads directly as a normalized vertex attribute; the 2-bit w holds the flags.
+///
+/// Texture coordinates follow seed 001 §3: V along the direction of greatest ascent (up on walls, up
+/// the slope on roofs, north on flat roofs), U = V x N (generalization/facades.h says why), both in
+/// metres, so a material repeats at its
+/// real size (SceneMaterial::size_m). On walls V is metres above the building's base, and windowU
+/// counts window columns: U stretched per wall so that a whole number of window tiles fits it, and
+/// running on around the building so that SceneFacade::doorColumn names one column of one wall.
+/// The tangent frame is U, V and N: shaders rebuild it from the normal and the rule above.
 struct SceneVertex {
     float position_m[3];          ///< city frame: x east, y north, z up
     std::uint32_t normalAndFlags;  ///< see packNormalAndFlags()
     std::uint32_t featureId;
+    float uv_m[2];                 ///< Textured: in the material's repeats instead
+    float windowU;                 ///< Wall: window columns; else 0
+    std::uint32_t surface;         ///< packSurface(); 0 is Abstract
 };
-static_assert(sizeof(SceneVertex) == 20);
+static_assert(sizeof(SceneVertex) == 36);
 
 /// Packs a unit normal (components in [-1, 1]) and two flag bits.
 constexpr std::uint32_t packNormalAndFlags(float x, float y, float z, std::uint32_t flags) {
@@ -89,7 +125,7 @@ constexpr std::uint32_t vertexFlags(std::uint32_t normalAndFlags) { return norma
 struct SceneMesh {
     std::uint32_t featureId;
     SceneKind kind;
-    std::uint32_t loaMask;       ///< bit (level - 1)
+    std::uint32_t loaMask;       ///< loaBit(level) for every level that shows it
     std::uint32_t firstIndex;    ///< into indices()
     std::uint32_t indexCount;
     std::int32_t cadModel;       ///< index into cadModels(), or -1
@@ -104,7 +140,7 @@ struct SceneFeature {
     std::uint32_t id;
     std::uint32_t generalizesTo;   ///< 0xffffffff: none
     SceneKind kind;
-    std::uint32_t loa;             ///< 1-based; 0 for source buildings
+    std::uint32_t loa;             ///< 0 for source buildings (LOA 0), else the generalized LOA
     float height_m;
     float centroid_m[2];
     std::uint32_t hierarchyLevel;  ///< landmarks: highest hierarchy level reached; else 0
@@ -150,6 +186,49 @@ struct SceneCadModel {
 };
 static_assert(sizeof(SceneCadModel) == 80);
 
+/// No material for a category of a facade.
+inline constexpr std::uint16_t kNoSceneMaterial = 0xffff;
+
+/// What a facade's material categories are (materials::Category; values are stored in files).
+enum class SceneMaterialCategory : std::uint32_t {
+    Wall = 0, GroundWindow = 1, UpperWindow = 2, Door = 3, Roof = 4, Glass = 5 };
+inline constexpr std::size_t kSceneMaterialCategories = 6;
+
+/// One building's facade (seed 001 §3): one material per category for the whole building, and the
+/// floor layout its walls are split into per pixel. std430-compatible: the shaders read the array as
+/// a storage buffer (the material pairs as uvec3, little endian).
+struct SceneFacade {
+    std::uint16_t material[kSceneMaterialCategories];  ///< index into materials() per SceneMaterialCategory, or kNoSceneMaterial
+    std::uint32_t doorColumn;  ///< the window column (SceneVertex::windowU) of the door, or 0xffffffff
+    float groundFloor_m;       ///< height of the ground floor (doors, ground windows)
+    float floorHeight_m;       ///< of each upper floor (upper windows)
+    float wallTop_m;           ///< height of the eaves above the base: no window reaches above it
+    float reserved;
+};
+static_assert(sizeof(SceneFacade) == 32);
+
+/// A material of the library: which texture array layers hold its maps, and its real size. std430-compatible.
+struct SceneMaterial {
+    std::int32_t albedoLayer;   ///< sRGB with alpha (windows and doors: the mask composed over the wall)
+    std::int32_t normalLayer;   ///< tangent-space normal map, OpenGL convention; -1: flat
+    std::int32_t ormLayer;      ///< occlusion, roughness, metalness; -1: 1, 0.8, 0
+    SceneMaterialCategory category;
+    float size_m[2];            ///< one repeat: width along U, height along V
+    float reserved[2];
+    float tint[4];              ///< linear RGB multiplier, alpha unused
+};
+static_assert(sizeof(SceneMaterial) == 48);
+
+/// The texture arrays: square RGBA8 layers of layerSize pixels, level 0 only (the renderer builds
+/// the mipmaps on upload, which is faster than reading them).
+struct SceneTextureInfo {
+    std::uint32_t layerSize;
+    std::uint32_t albedoLayers;
+    std::uint32_t normalLayers;
+    std::uint32_t ormLayers;
+};
+static_assert(sizeof(SceneTextureInfo) == 16);
+
 /// An allocator whose resize() leaves new elements default-initialized: a city's vertex buffer is
 /// hundreds of MB that is written right after it is sized, and zeroing it first is a second pass
 /// over memory touched for the first time.
@@ -190,6 +269,12 @@ struct SceneData {
     std::vector<SceneHierarchyNode> hierarchy;
     std::vector<SceneCadModel> cadModels;
     std::vector<std::string> cadModelPaths;   ///< parallel to cadModels (encodeScene fills pathOffset)
+    std::vector<SceneFacade> facades;
+    std::vector<SceneMaterial> materials;
+    SceneTextureInfo textures{0, 0, 0, 0};
+    std::vector<std::uint8_t> albedoTexels;   ///< textures.albedoLayers layers of layerSize^2 RGBA8
+    std::vector<std::uint8_t> normalTexels;
+    std::vector<std::uint8_t> ormTexels;
 };
 
 /// Writes the scene file for data through `write`, piece by piece, with no copy of the payload:
@@ -226,6 +311,13 @@ public:
     std::span<const SceneDynamicLandmark> dynamicLandmarks() const;
     std::span<const SceneHierarchyNode> hierarchy() const;
     std::span<const SceneCadModel> cadModels() const;
+    std::span<const SceneFacade> facades() const;
+    std::span<const SceneMaterial> materials() const;
+    /// All zero for a scene without textures.
+    SceneTextureInfo textures() const;
+    std::span<const std::uint8_t> albedoTexels() const;
+    std::span<const std::uint8_t> normalTexels() const;
+    std::span<const std::uint8_t> ormTexels() const;
     /// The path of a CAD model, from the string table.
     std::string_view cadModelPath(const SceneCadModel& model) const;
 

@@ -1,0 +1,101 @@
+#include "SceneTextures.h"
+
+#include <algorithm>
+#include <bit>
+#include <cstring>
+#include <span>
+#include <vector>
+
+namespace cw::render::detail {
+namespace {
+
+constexpr GLuint kMaterialTableBinding = 2;
+constexpr GLuint kFacadeTableBinding = 3;
+constexpr GLuint kAlbedoUnit = 8;
+constexpr GLuint kNormalUnit = 9;
+constexpr GLuint kOrmUnit = 10;
+// Anisotropic filtering keeps facades seen at a grazing angle from a street sharp; 8 is where the
+// gain flattens out.
+constexpr float kWantedAnisotropy = 8.0f;
+
+float maxAnisotropy() {
+    if (epoxy_gl_version() < 46 && !epoxy_has_gl_extension("GL_ARB_texture_filter_anisotropic") &&
+        !epoxy_has_gl_extension("GL_EXT_texture_filter_anisotropic")) {
+        return 1.0f;
+    }
+    GLfloat supported = 1.0f;
+    glGetFloatv(GL_MAX_TEXTURE_MAX_ANISOTROPY, &supported);
+    return std::clamp(supported, 1.0f, kWantedAnisotropy);
+}
+
+// One array of `layers` square RGBA8 layers with a full mip chain, repeating, trilinear. Layers
+// beyond the texels given (a scene without textures) are a blank white.
+gl::Texture layerArray(GLenum internalFormat, std::uint32_t size, std::uint32_t layers,
+                       std::span<const std::uint8_t> texels, float anisotropy, std::uint64_t& bytes) {
+    const std::uint32_t levels = static_cast<std::uint32_t>(std::bit_width(size));
+    gl::Texture texture = gl::createTexture(GL_TEXTURE_2D_ARRAY);
+    glTextureStorage3D(texture.id(), static_cast<GLsizei>(levels), internalFormat, static_cast<GLsizei>(size),
+                       static_cast<GLsizei>(size), static_cast<GLsizei>(layers));
+    if (!texels.empty()) {
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+        glTextureSubImage3D(texture.id(), 0, 0, 0, 0, static_cast<GLsizei>(size), static_cast<GLsizei>(size),
+                            static_cast<GLsizei>(layers), GL_RGBA, GL_UNSIGNED_BYTE, texels.data());
+    } else {
+        const std::vector<std::uint8_t> white(std::size_t{size} * size * 4u * layers, 255u);
+        glTextureSubImage3D(texture.id(), 0, 0, 0, 0, static_cast<GLsizei>(size), static_cast<GLsizei>(size),
+                            static_cast<GLsizei>(layers), GL_RGBA, GL_UNSIGNED_BYTE, white.data());
+    }
+    glGenerateTextureMipmap(texture.id());
+    glTextureParameteri(texture.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTextureParameteri(texture.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTextureParameteri(texture.id(), GL_TEXTURE_WRAP_S, GL_REPEAT);
+    glTextureParameteri(texture.id(), GL_TEXTURE_WRAP_T, GL_REPEAT);
+    if (anisotropy > 1.0f) glTextureParameterf(texture.id(), GL_TEXTURE_MAX_ANISOTROPY, anisotropy);
+    bytes += std::uint64_t{size} * size * 4u * layers * 4u / 3u;  // with the mip chain
+    return texture;
+}
+
+template <typename T>
+gl::Buffer tableBuffer(std::span<const T> entries) {
+    if (entries.empty()) {
+        const T none{};
+        return gl::createBuffer(sizeof none, &none, 0);
+    }
+    return gl::createBuffer(static_cast<GLsizeiptr>(entries.size_bytes()), entries.data(), 0);
+}
+
+}  // namespace
+
+SceneTextures SceneTextures::create(const scene::SceneFile& scene) {
+    SceneTextures textures;
+    const scene::SceneTextureInfo info = scene.textures();
+    const float anisotropy = maxAnisotropy();
+    const bool any = info.layerSize > 0;
+    const std::uint32_t size = any ? info.layerSize : 1u;
+    const auto layersOr1 = [](std::uint32_t layers) { return std::max(layers, 1u); };
+    textures.m_albedo = layerArray(GL_SRGB8_ALPHA8, size, layersOr1(info.albedoLayers),
+                                   info.albedoLayers > 0 ? scene.albedoTexels() : std::span<const std::uint8_t>{},
+                                   anisotropy, textures.m_bytes);
+    textures.m_normal = layerArray(GL_RGBA8, size, layersOr1(info.normalLayers),
+                                   info.normalLayers > 0 ? scene.normalTexels() : std::span<const std::uint8_t>{},
+                                   anisotropy, textures.m_bytes);
+    textures.m_orm = layerArray(GL_RGBA8, size, layersOr1(info.ormLayers),
+                                info.ormLayers > 0 ? scene.ormTexels() : std::span<const std::uint8_t>{}, anisotropy,
+                                textures.m_bytes);
+    if (!any) textures.m_bytes = 0;
+    textures.m_layers = info.albedoLayers + info.normalLayers + info.ormLayers;
+    textures.m_materialCount = static_cast<std::uint32_t>(scene.materials().size());
+    textures.m_materialTable = tableBuffer(scene.materials());
+    textures.m_facadeTable = tableBuffer(scene.facades());
+    return textures;
+}
+
+void SceneTextures::bind() const noexcept {
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kMaterialTableBinding, m_materialTable.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kFacadeTableBinding, m_facadeTable.id());
+    glBindTextureUnit(kAlbedoUnit, m_albedo.id());
+    glBindTextureUnit(kNormalUnit, m_normal.id());
+    glBindTextureUnit(kOrmUnit, m_orm.id());
+}
+
+}  // namespace cw::render::detail

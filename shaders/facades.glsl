@@ -1,0 +1,138 @@
+// Materials and procedural facades (seed 001 §3, §5), per pixel: a wall material, and over it the
+// window and door tiles of the facade's floors, composed by the tiles' alpha. Geometry is never
+// split: which tile a pixel shows follows from its texture coordinates (V metres above the base,
+// windowU in window columns) and the facade's floor layout, so a whole city's hundreds of
+// materials cost three texture arrays and a few table lookups.
+//
+// The tables are std430 mirrors of scene::SceneMaterial and scene::SceneFacade (GpuScene fills them).
+
+struct SceneMaterial {
+    ivec4 layersCategory;   // albedo, normal, orm layer (-1: none), category
+    vec4 size_m;            // xy: one repeat
+    vec4 tint;
+};
+
+struct SceneFacade {
+    uvec4 materialsDoor;    // xyz: two 16-bit material indices each (wall, ground window | upper window,
+                            // door | roof, glass), w: the door's window column
+    vec4 floors_m;          // ground floor height, upper floor height, wall top
+};
+
+layout(std430, binding = 2) readonly buffer MaterialTable { SceneMaterial uMaterials[]; };
+layout(std430, binding = 3) readonly buffer FacadeTable { SceneFacade uFacades[]; };
+layout(binding = 8) uniform sampler2DArray uAlbedoMaps;   // sRGB: read as linear
+layout(binding = 9) uniform sampler2DArray uNormalMaps;
+layout(binding = 10) uniform sampler2DArray uOrmMaps;
+
+const uint kSurfaceAbstract = 0u;
+const uint kSurfaceWall = 1u;
+const uint kSurfacePartyWall = 2u;
+const uint kSurfaceRoof = 3u;
+const uint kSurfaceTextured = 4u;
+const uint kNoMaterial = 0xffffu;
+
+// What one material gives a pixel.
+struct Layer {
+    vec4 albedo;        // linear, alpha: the tile's mask
+    vec3 normal;        // tangent space
+    vec3 orm;           // occlusion, roughness, metalness
+};
+
+// One material at `uv` (in its repeats) with explicit gradients, so tiles restarted by fract()
+// keep the mip level of the continuous coordinate and show no seam.
+Layer sampleMaterial(uint index, vec2 uv, vec2 dUvdx, vec2 dUvdy) {
+    const SceneMaterial m = uMaterials[index];
+    Layer layer;
+    layer.albedo = textureGrad(uAlbedoMaps, vec3(uv, float(m.layersCategory.x)), dUvdx, dUvdy) * vec4(m.tint.rgb, 1.0);
+    layer.normal = m.layersCategory.y >= 0
+                       ? textureGrad(uNormalMaps, vec3(uv, float(m.layersCategory.y)), dUvdx, dUvdy).xyz * 2.0 - 1.0
+                       : vec3(0.0, 0.0, 1.0);
+    layer.orm = m.layersCategory.z >= 0 ? textureGrad(uOrmMaps, vec3(uv, float(m.layersCategory.z)), dUvdx, dUvdy).rgb
+                                        : vec3(1.0, 0.8, 0.0);
+    return layer;
+}
+
+// A material tiled by its real size over metres.
+Layer sampleTiled(uint index, vec2 uv_m) {
+    const vec2 uv = uv_m / uMaterials[index].size_m.xy;
+    return sampleMaterial(index, uv, dFdx(uv), dFdy(uv));
+}
+
+uint facadeMaterial(SceneFacade facade, uint category) {
+    const uint pair = facade.materialsDoor[category >> 1];
+    return (category & 1u) == 0u ? pair & 0xffffu : pair >> 16;
+}
+
+Layer over(Layer base, Layer top) {
+    const float a = top.albedo.a;
+    Layer result;
+    result.albedo = vec4(mix(base.albedo.rgb, top.albedo.rgb, a), 1.0);
+    result.normal = mix(base.normal, top.normal, a);
+    result.orm = mix(base.orm, top.orm, a);
+    return result;
+}
+
+// The window or door tile of a wall pixel, if its floor has one: the ground floor has the door in
+// its column and ground windows elsewhere, each full upper floor below the wall top its windows,
+// and what remains (an attic, a floor cut short) the wall alone.
+Layer facadeWall(SceneFacade facade, vec2 uv_m, float windowU, bool openings) {
+    Layer wall = sampleTiled(facadeMaterial(facade, 0u), uv_m);
+    if (!openings) return wall;
+    const float groundFloor_m = facade.floors_m.x, floor_m = facade.floors_m.y, wallTop_m = facade.floors_m.z;
+    const vec2 dWindowdx = vec2(dFdx(windowU), dFdx(uv_m.y)), dWindowdy = vec2(dFdy(windowU), dFdy(uv_m.y));
+    uint tile = kNoMaterial;
+    vec2 tileUv = vec2(fract(windowU), 0.0);
+    vec2 tileScale = vec2(1.0, 1.0 / groundFloor_m);
+    if (uv_m.y < groundFloor_m) {
+        const uint doorMaterial = facadeMaterial(facade, 3u);
+        if (uint(floor(windowU)) == facade.materialsDoor.w && doorMaterial != kNoMaterial) {
+            // The door keeps its own width in the middle of its column (about a window wide): wall
+            // on both sides of it.
+            const uint window = facadeMaterial(facade, 2u);
+            const float columnWidth_m = window != kNoMaterial ? uMaterials[window].size_m.x : 2.5;
+            const float widen = columnWidth_m / uMaterials[doorMaterial].size_m.x;
+            tileUv.x = (tileUv.x - 0.5) * widen + 0.5;
+            if (tileUv.x < 0.0 || tileUv.x > 1.0) return wall;
+            tile = doorMaterial;
+            tileScale.x = widen;
+            tileScale.y = 1.0 / uMaterials[doorMaterial].size_m.y;
+            tileUv.y = uv_m.y / uMaterials[doorMaterial].size_m.y;
+            if (tileUv.y > 1.0) return wall;
+        } else {
+            tile = facadeMaterial(facade, 1u);
+            tileUv.y = uv_m.y / groundFloor_m;
+        }
+    } else {
+        const float above_m = uv_m.y - groundFloor_m;
+        const float level = floor(above_m / floor_m);
+        if (groundFloor_m + (level + 1.0) * floor_m <= wallTop_m + 0.01) {
+            tile = facadeMaterial(facade, 2u);
+            tileUv.y = above_m / floor_m - level;
+            tileScale.y = 1.0 / floor_m;
+        }
+    }
+    if (tile == kNoMaterial) return wall;
+    const Layer opening = sampleMaterial(tile, tileUv, dWindowdx * tileScale, dWindowdy * tileScale);
+    return over(wall, opening);
+}
+
+// The layer of a textured surface (not Abstract).
+Layer surfaceLayer(uint surface, vec2 uv_m, float windowU) {
+    const uint kind = surface >> 24, index = surface & 0xffffffu;
+    if (kind == kSurfaceTextured) {
+        return sampleMaterial(index, uv_m, dFdx(uv_m), dFdy(uv_m));
+    }
+    const SceneFacade facade = uFacades[index];
+    if (kind == kSurfaceRoof) {
+        const uint roof = facadeMaterial(facade, 4u);
+        return sampleTiled(roof != kNoMaterial ? roof : facadeMaterial(facade, 0u), uv_m);
+    }
+    return facadeWall(facade, uv_m, windowU, kind == kSurfaceWall);
+}
+
+// The G-buffer's specular level from a roughness: glossy glass and metal high, rough brick low
+// (the lighting pass scales its highlight and sky reflection by it).
+float specularLevel(vec3 orm) {
+    const float gloss = 1.0 - clamp(orm.g, 0.0, 1.0);
+    return mix(0.02 + 0.6 * gloss * gloss, 0.9 * gloss, clamp(orm.b, 0.0, 1.0));
+}
