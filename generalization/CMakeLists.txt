@@ -40,6 +40,7 @@ cw_add_module(generalization
     # --- meshes and exports (helper: output) ---
     src/output/bake.cpp
     src/output/roofs.cpp
+    src/output/facades.cpp
     src/output/PolygonTriangulation.cpp
     src/output/writeGeoJson.cpp
     src/output/writeGlb.cpp

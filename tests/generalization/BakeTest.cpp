@@ -221,7 +221,7 @@ TEST(BakeMeshes, FlagsMasksAndHeights) {
     EXPECT_EQ(tower->kind, FeatureKind::Landmark);
     EXPECT_TRUE(tower->isLandmark);
     EXPECT_TRUE(tower->isDynamicLandmark);
-    EXPECT_EQ(tower->loaMask, 0b11u);
+    EXPECT_EQ(tower->loaMask, loaBit(1) | loaBit(2));
     EXPECT_EQ(tower->cadModel, -1);
     float top = 0.0f;
     for (const glm::vec3& p : tower->mesh.positions_m) top = std::max(top, p.z);
@@ -231,7 +231,7 @@ TEST(BakeMeshes, FlagsMasksAndHeights) {
     ASSERT_NE(hall, nullptr);
     EXPECT_TRUE(hall->isLandmark);
     EXPECT_FALSE(hall->isDynamicLandmark);
-    EXPECT_EQ(hall->loaMask, 0b01u);
+    EXPECT_EQ(hall->loaMask, loaBit(1));
     EXPECT_EQ(hall->cadModel, 0);
 
     for (const FeatureId id : {8u, 9u, 10u, 14u}) {
@@ -240,7 +240,7 @@ TEST(BakeMeshes, FlagsMasksAndHeights) {
         EXPECT_EQ(block->kind, FeatureKind::Block);
         EXPECT_FALSE(block->isLandmark);
         EXPECT_FALSE(block->isDynamicLandmark);
-        EXPECT_EQ(block->loaMask, id == 14u ? 0b10u : 0b01u);
+        EXPECT_EQ(block->loaMask, id == 14u ? loaBit(2) : loaBit(1));
         checkPrism(block->mesh, Floor::Omit);
     }
     // Block 10 aggregates building 3, whose base is at 2 m: the block stands on it.
@@ -255,8 +255,9 @@ TEST(BakeMeshes, FlagsMasksAndHeights) {
     ASSERT_TRUE(road && water);
     EXPECT_EQ(road->kind, FeatureKind::Road);
     EXPECT_EQ(water->kind, FeatureKind::Water);
-    EXPECT_EQ(road->loaMask, 0b01u);
-    EXPECT_EQ(find(meshes, 15)->loaMask, 0b10u);
+    EXPECT_EQ(road->loaMask, loaBit(0) | loaBit(1));  // the finest LOA's streets are LOA 0's too
+    EXPECT_EQ(water->loaMask, loaBit(0) | loaBit(1));
+    EXPECT_EQ(find(meshes, 15)->loaMask, loaBit(2));
     for (const glm::vec3& p : road->mesh.positions_m) EXPECT_FLOAT_EQ(p.z, 0.05f);
     for (const glm::vec3& p : water->mesh.positions_m) EXPECT_FLOAT_EQ(p.z, 0.02f);
     EXPECT_NEAR(signedAreaXy(water->mesh), 95.0 * 45.0 - 400.0, 1e-3);  // the island is left out

@@ -21,6 +21,7 @@ cw_add_test_executable(cw_generalization_tests
     # --- meshes and exports (helper: output) ---
     BakeTest.cpp
     RoofsTest.cpp
+    FacadesTest.cpp
     ExportTest.cpp
     # --- repair ---
     RepairTest.cpp

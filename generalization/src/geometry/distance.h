@@ -9,13 +9,18 @@
 
 namespace cw::generalization::geometry {
 
-/// Squared distance from `point` to the closed segment a-b (a degenerate segment is its point).
-inline double squaredDistanceToSegment(Point2 point, Point2 a, Point2 b) {
+/// The point of the closed segment a-b nearest to `point` (a degenerate segment is its point).
+inline Point2 closestPointOnSegment(Point2 point, Point2 a, Point2 b) {
     const Point2 ab = b - a;
     const double length2 = ab.x * ab.x + ab.y * ab.y;
     const double along = (point.x - a.x) * ab.x + (point.y - a.y) * ab.y;
     const double t = length2 > 0.0 ? std::clamp(along / length2, 0.0, 1.0) : 0.0;
-    const Point2 offset = point - (a + t * ab);
+    return a + t * ab;
+}
+
+/// Squared distance from `point` to the closed segment a-b.
+inline double squaredDistanceToSegment(Point2 point, Point2 a, Point2 b) {
+    const Point2 offset = point - closestPointOnSegment(point, a, b);
     return offset.x * offset.x + offset.y * offset.y;
 }
 

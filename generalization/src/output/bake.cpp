@@ -120,9 +120,9 @@ std::vector<FeatureMesh> bakeMeshes(const CityModel& city, const GeneralizedCity
     // Landmarks first, one mesh per building shared by every LOA that shows it.
     std::vector<std::uint32_t> landmarkMask(city.buildings.size(), 0);
     for (const Loa& loa : generalized.loas) {
-        if (loa.level < 1 || loa.level > 32) continue;
+        if (loa.level < 1 || loa.level > 31) continue;
         for (const std::uint32_t building : loa.landmarks) {
-            if (building < landmarkMask.size()) landmarkMask[building] |= 1u << (loa.level - 1);
+            if (building < landmarkMask.size()) landmarkMask[building] |= loaBit(loa.level);
         }
     }
     std::vector<bool> dynamic(city.buildings.size(), false);
@@ -146,8 +146,14 @@ std::vector<FeatureMesh> bakeMeshes(const CityModel& city, const GeneralizedCity
                         building.baseZ_m + std::max(building.height_m, kMinimumPrismHeight_m), &roofs[index]});
     }
 
+    int finestLevel = std::numeric_limits<int>::max();
     for (const Loa& loa : generalized.loas) {
-        const std::uint32_t mask = loa.level >= 1 && loa.level <= 32 ? 1u << (loa.level - 1) : 0u;
+        if (loa.level >= 1) finestLevel = std::min(finestLevel, loa.level);
+    }
+    for (const Loa& loa : generalized.loas) {
+        const std::uint32_t mask = loa.level >= 1 ? loaBit(loa.level) : 0u;
+        // LOA 0 shows its buildings as they are on the streets and water of the finest LOA.
+        const std::uint32_t areaMask = loa.level == finestLevel ? mask | loaBit(0) : mask;
 
         // A block stands on the lowest base of the buildings it aggregates (0 without terrain): on a
         // slope the mean would leave its downhill walls floating.
@@ -180,7 +186,7 @@ std::vector<FeatureMesh> bakeMeshes(const CityModel& city, const GeneralizedCity
                 FeatureMesh& feature = meshes.emplace_back();
                 feature.id = area.id;
                 feature.kind = kind;
-                feature.loaMask = mask;
+                feature.loaMask = areaMask;
                 jobs.push_back({kind, &area.polygon, 0.0, z_m});
             }
         }

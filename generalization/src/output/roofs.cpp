@@ -5,6 +5,7 @@
 #include <cw/generalization/roofs.h>
 
 #include "FootprintNeighbours.h"
+#include "output/StreetIndex.h"
 #include "geometry/UniformGrid.h"
 #include "geometry/convexHull.h"
 #include "geometry/distance.h"
@@ -25,8 +26,6 @@ namespace cw::generalization {
 namespace {
 
 constexpr double kDegree = std::numbers::pi / 180.0;
-// Road segments are binned into cells of this size for the nearest-street query.
-constexpr double kRoadCell_m = 50.0;
 
 // Andrew's monotone chain over the ring's vertices, counter-clockwise, without collinear points.
 std::vector<Point2> convexHull(const Ring& ring) {
@@ -80,58 +79,6 @@ std::optional<Rectangle> minimumAreaRectangle(const Ring& ring) {
 // The angle between two line directions, in [0, 90] degrees.
 double lineAngle_deg(Point2 a, Point2 b) { return std::acos(std::min(1.0, std::abs(glm::dot(a, b)))) / kDegree; }
 
-struct Segment {
-    Point2 a, b;
-    std::uint32_t street = 0;  ///< roads of one name share it
-};
-
-// The road segments near each point, binned once.
-class StreetIndex {
-public:
-    explicit StreetIndex(const std::vector<Road>& roads) {
-        std::unordered_map<std::string, std::uint32_t> streetOfName;
-        std::vector<geometry::Box2> boxes;
-        geometry::Box2 extent;
-        for (std::size_t r = 0; r < roads.size(); ++r) {
-            const Road& road = roads[r];
-            auto street = static_cast<std::uint32_t>(roads.size() + streetOfName.size());
-            if (!road.name.empty()) street = streetOfName.emplace(road.name, street).first->second;
-            else street = static_cast<std::uint32_t>(r);
-            for (std::size_t i = 0; i + 1 < road.line.size(); ++i) {
-                const Segment segment{road.line[i], road.line[i + 1], street};
-                if (!(glm::length(segment.b - segment.a) > 0.0)) continue;
-                m_segments.push_back(segment);
-                boxes.push_back(geometry::Box2::around(segment.a, segment.b));
-                extent.add(boxes.back());
-            }
-        }
-        m_grid = geometry::UniformGrid(geometry::GridCells::covering(extent, kRoadCell_m), boxes);
-    }
-
-    struct Near {
-        const Segment* segment = nullptr;
-        double distance_m = 0.0;
-    };
-
-    /// The segments within distance_m of p, nearest first (ties by segment order).
-    std::vector<Near> near(Point2 p, double distance_m) const {
-        std::vector<Near> found;
-        std::vector<std::uint32_t> indices;
-        m_grid.query(geometry::Box2{p, p}.expanded(distance_m), indices);
-        for (const std::uint32_t index : indices) {
-            const Segment& s = m_segments[index];
-            const double d = geometry::distanceToSegment(p, s.a, s.b);
-            if (d <= distance_m) found.push_back({&s, d});
-        }
-        std::stable_sort(found.begin(), found.end(), [](const Near& x, const Near& y) { return x.distance_m < y.distance_m; });
-        return found;
-    }
-
-private:
-    std::vector<Segment> m_segments;
-    geometry::UniformGrid m_grid;
-};
-
 constexpr std::uint32_t kNoStreet = std::numeric_limits<std::uint32_t>::max();
 
 // What the rule decides per building before the neighbours vote.
@@ -169,7 +116,7 @@ Candidate decide(const Building& building, const StreetIndex& streets, const Roo
 
     const std::vector<StreetIndex::Near> near = streets.near(r.centre, rules.streetDistance_m);
     if (near.empty()) return c;
-    const Segment& nearest = *near.front().segment;
+    const StreetSegment& nearest = *near.front().segment;
     c.street = nearest.street;
     const Point2 street = glm::normalize(nearest.b - nearest.a);
     const Point2 across(-r.axis.y, r.axis.x);

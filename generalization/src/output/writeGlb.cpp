@@ -199,7 +199,7 @@ tinygltf::Model buildModel(const std::vector<FeatureMesh>& meshes, const General
         tinygltf::Value::Object rootExtras;
         rootExtras["loa"] = tinygltf::Value(loa.level);
         root.extras = tinygltf::Value(std::move(rootExtras));
-        const std::uint32_t bit = loa.level >= 1 && loa.level <= 32 ? 1u << (loa.level - 1) : 0u;
+        const std::uint32_t bit = loaBit(loa.level);
         const auto rootIndex = static_cast<int>(model.nodes.size());
         model.nodes.push_back(std::move(root));
         scene.nodes.push_back(rootIndex);

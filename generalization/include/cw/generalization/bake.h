@@ -13,18 +13,29 @@
 
 namespace cw::generalization {
 
+/// What a vertex of a textured building shows (facades.h); values match scene::SurfaceKind.
+enum class FacadeSurface : std::uint8_t { Abstract = 0, Wall = 1, PartyWall = 2, Roof = 3 };
+
 /// An indexed triangle list with one normal per vertex (flat shading: walls and roofs do not share vertices).
+/// Textured buildings (facades.h) also carry per vertex texture coordinates (seed 001 §3: V up or
+/// up-slope, U = N x V, metres), window columns and the surface; the others leave them empty.
 struct TriangleMesh {
     std::vector<glm::vec3> positions_m;   ///< city frame
     std::vector<glm::vec3> normals;
     std::vector<std::uint32_t> indices;   ///< counter-clockwise seen from outside
+    std::vector<glm::vec2> uvs_m;         ///< empty, or one per vertex
+    std::vector<float> windowU;           ///< empty, or one per vertex: window columns on walls
+    std::vector<FacadeSurface> surfaces;  ///< empty, or one per vertex
 };
+
+/// The bit of FeatureMesh::loaMask for LOA `level` (0: the city as it is, 1..31 the generalized LOAs).
+constexpr std::uint32_t loaBit(int level) noexcept { return level >= 0 && level <= 31 ? 1u << level : 0u; }
 
 /// The mesh of one feature, and the LOAs in which it is shown.
 struct FeatureMesh {
     FeatureId id = kNoFeature;
     FeatureKind kind = FeatureKind::Block;
-    std::uint32_t loaMask = 0;   ///< bit (level - 1) set where shown
+    std::uint32_t loaMask = 0;   ///< loaBit(level) set where shown
     bool isLandmark = false;
     bool isDynamicLandmark = false;
     std::int32_t cadModel = -1;  ///< the footprint stands for this CityModel::cadModels entry
@@ -47,7 +58,8 @@ TriangleMesh extrudePolygon(const Polygon& polygon, double baseZ_m, double topZ_
 TriangleMesh roofedPrism(const Roof& roof, double baseZ_m, Floor floor = Floor::Include);
 
 /// All meshes of a generalized city: one per block of each LOA, one per landmark building (shared by
-/// the LOAs that show it), and flat road (z = 0.05 m) and water (z = 0.02 m) areas per LOA. Prisms have
+/// the LOAs that show it), and flat road (z = 0.05 m) and water (z = 0.02 m) areas per LOA; the finest
+/// LOA's road and water areas are also LOA 0's (whose buildings bakeCityAsItIs() in facades.h makes). Prisms have
 /// no floor: it lies on the ground, never seen, and would be a sixth of the vertices and a quarter of
 /// the triangles of a city. A block stands on the lowest base of the buildings it aggregates, so its
 /// walls reach the ground on a slope (the roof keeps its height above that base).
