@@ -9,13 +9,14 @@ add_library(cw_app_batch STATIC
   src/PreprocessCommand.cpp
   src/Pipeline.cpp
   src/SceneBaking.cpp
+  src/SceneMaterials.cpp
   src/Report.cpp
   src/RepairCommand.cpp
   src/RepairedInputs.cpp
   src/RepairBench.cpp
 )
 target_include_directories(cw_app_batch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(cw_app_batch PUBLIC cw::generalization cw::scene CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(cw_app_batch PUBLIC cw::generalization cw::materials cw::scene CLI11::CLI11 nlohmann_json::nlohmann_json)
 cw_set_warnings(cw_app_batch)
 cw_precompile_headers(cw_app_batch <CLI/CLI.hpp> <nlohmann/json.hpp>)
 

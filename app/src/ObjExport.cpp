@@ -25,7 +25,7 @@ void appendNumber(std::string& out, std::size_t value) {
 }  // namespace
 
 ObjExportStats writeLoaObj(const scene::SceneFile& scene, std::uint32_t level, const std::filesystem::path& path) {
-    const std::uint32_t bit = level >= 1 && level <= 32 ? 1u << (level - 1) : 0u;
+    const std::uint32_t bit = scene::loaBit(level);
     const auto vertices = scene.vertices();
     const auto indices = scene.indices();
     constexpr std::uint32_t kUnused = std::numeric_limits<std::uint32_t>::max();

@@ -1,6 +1,7 @@
 #include "Pipeline.h"
 
 #include "SceneBaking.h"
+#include "SceneMaterials.h"
 
 #include <cw/core/AtomicFile.h>
 #include <cw/core/Error.h>
@@ -8,6 +9,7 @@
 #include <cw/generalization/export.h>
 #include <cw/scene/SceneFile.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -98,6 +100,18 @@ std::string inputKeyFor(const PreprocessOptions& options) {
         << h.minFloors << "," << h.maxFloors;
     for (const auto& band : h.bands) key << ";" << band.maxArea_m2 << ":" << band.floors;
     key << "|roofs=" << static_cast<int>(options.roofs.style) << "," << options.roofs.pitch_deg;
+    const auto fileStamp = [&](const std::filesystem::path& file) {
+        std::error_code error;
+        key << file.string() << ":" << std::filesystem::file_size(file, error) << ":"
+            << std::filesystem::last_write_time(file, error).time_since_epoch().count();
+    };
+    key << "|materials=";
+    if (options.materialsDirectory) fileStamp(*options.materialsDirectory / "library.json");
+    key << "|overrides=";
+    if (options.materialOverridesFile) fileStamp(*options.materialOverridesFile);
+    const auto& f = options.facades;
+    key << "|textures=" << options.textureSize_px << "|facades=" << f.groundFloor_m << "," << f.floorHeight_m << ","
+        << f.partyWallDistance_m << "," << f.streetDistance_m;
     if (options.repair) {
         const auto& r = options.repair->options;
         key << "|repair=" << r.snapTolerance_m << "," << r.streetExtension_m << "," << r.minFootprintArea_m2 << ","
@@ -138,6 +152,14 @@ PreprocessResult runPreprocess(const PreprocessOptions& options) {
         }
     }
 
+    // The library before the inputs: a bad one fails in a moment, not after the import.
+    const materials::MaterialLibrary library = options.materialsDirectory
+                                                   ? materials::loadMaterialLibrary(*options.materialsDirectory)
+                                                   : materials::builtInMaterialLibrary();
+    const materials::MaterialOverrides overrides =
+        options.materialOverridesFile ? materials::MaterialOverrides::load(*options.materialOverridesFile, library)
+                                      : materials::MaterialOverrides{};
+
     progress("import: " + std::to_string(options.inputs.size()) + " input(s)");
     Clock::time_point stage = Clock::now();
     if (options.repair) {
@@ -169,9 +191,25 @@ PreprocessResult runPreprocess(const PreprocessOptions& options) {
 
     progress("bake: meshes");
     stage = Clock::now();
-    const std::vector<generalization::FeatureMesh> meshes = generalization::bakeMeshes(result.city, result.generalized, options.roofs);
+    std::vector<generalization::FeatureMesh> meshes = generalization::bakeMeshes(result.city, result.generalized, options.roofs);
+    progress("bake: LOA 0 and facades");
+    const std::vector<materials::BuildingMaterials> drawn = drawCityMaterials(result.city, library, overrides);
+    const generalization::CityAsItIs cityAsItIs = generalization::bakeCityAsItIs(
+        result.city, options.roofs, windowWidths(library, drawn), options.facades);
+    generalization::dressLandmarks(meshes, cityAsItIs);
+    progress("bake: " + std::to_string(library.materials.size()) + " materials");
+    SceneMaterials materials = sceneMaterials(library, materials::bakeTextures(library, options.textureSize_px), drawn,
+                                              cityAsItIs.facades);
+    result.materials.count = library.materials.size();
+    result.materials.textureLayers = materials.textures.albedoLayers + materials.textures.normalLayers +
+                                     materials.textures.ormLayers;
+    for (std::size_t s = 0; s < library.styles.size(); ++s) {
+        const auto buildings = static_cast<std::size_t>(std::count_if(
+            drawn.begin(), drawn.end(), [&](const materials::BuildingMaterials& b) { return b.style == s; }));
+        result.materials.perStyle.emplace_back(library.styles[s].name, buildings);
+    }
     progress("bake: scene buffers");
-    scene::SceneData scene = toSceneData(result.city, result.generalized, meshes);
+    scene::SceneData scene = toSceneData(result.city, result.generalized, meshes, &cityAsItIs, std::move(materials));
     scene.inputKey = inputKey;
     result.seconds.bake = secondsSince(stage);
 

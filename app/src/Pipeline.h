@@ -2,6 +2,7 @@
 // The preprocessing pipeline shared by `citywall preprocess` and `citywall bench preprocess`:
 // import -> generalize -> bake -> scene file (+ exports), with the time of every stage.
 
+#include <cw/generalization/facades.h>
 #include <cw/generalization/generalize.h>
 #include <cw/generalization/import.h>
 #include <cw/generalization/repair.h>
@@ -11,6 +12,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace cw::app {
@@ -57,6 +59,10 @@ struct PreprocessOptions {
     std::optional<std::filesystem::path> terrainFile;     ///< --terrain DEM: terrain under the city, buildings on it
     generalization::TerrainOptions terrain;
     std::optional<std::filesystem::path> watertightFile;  ///< --watertight OUT.{ply,obj,stl}: needs terrainFile
+    std::optional<std::filesystem::path> materialsDirectory;  ///< --materials DIR (library.json); else the built-in library
+    std::optional<std::filesystem::path> materialOverridesFile;  ///< --material-overrides FILE.json
+    std::uint32_t textureSize_px = 512;   ///< --texture-size: texture layer size
+    generalization::FacadeRules facades;
 };
 
 struct StageSeconds {
@@ -77,6 +83,12 @@ struct PreprocessResult {
     std::size_t sceneBytes = 0;
     generalization::TerrainStats terrain;        ///< with --terrain
     generalization::MeshChecks watertightChecks;  ///< with --watertight
+    /// The materials: how many, the texture layers, and buildings per style (by style name).
+    struct Materials {
+        std::size_t count = 0;
+        std::uint32_t textureLayers = 0;
+        std::vector<std::pair<std::string, std::size_t>> perStyle;
+    } materials;
 };
 
 /// A string that changes whenever an input file, an option or the program version changes.

@@ -108,6 +108,14 @@ CommandRunner addPreprocessCommand(CLI::App& parent) {
         ->capture_default_str();
     command->add_option("--watertight", options->watertightFile,
                         "With --terrain: write one closed mesh of terrain and buildings (.ply, .obj or .stl)");
+    command->add_option("--materials", options->materialsDirectory,
+                        "Material library: DIR/library.json with its maps (default: the built-in, generated library)");
+    command->add_option("--material-overrides", options->materialOverridesFile,
+                        "JSON assigning a style or materials by building id or name (prominent buildings)")
+        ->check(CLI::ExistingFile);
+    command->add_option("--texture-size", options->textureSize_px, "Texture layer size, pixels (a power of two)")
+        ->check(CLI::IsMember({16u, 32u, 64u, 128u, 256u, 512u, 1024u, 2048u}))
+        ->capture_default_str();
     command->add_flag("--force", options->force, "Rebuild even when the output is up to date");
     command->add_flag("-q,--quiet", options->quiet, "No progress or summary output");
 

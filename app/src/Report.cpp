@@ -57,6 +57,8 @@ nlohmann::json makeReport(const PreprocessOptions& options, const PreprocessResu
                            {"d_end", landmark.dEnd_m},
                            {"top_level", landmark.topLevel}});
     }
+    json perStyle = json::object();
+    for (const auto& [style, buildings] : result.materials.perStyle) perStyle[style] = buildings;
     return {
         {"inputs", options.inputs},
         {"output", options.output.string()},
@@ -70,6 +72,8 @@ nlohmann::json makeReport(const PreprocessOptions& options, const PreprocessResu
         {"loas", loas},
         {"hierarchy", hierarchy},
         {"dynamic_landmarks", dynamic},
+        {"materials",
+         {{"count", result.materials.count}, {"texture_layers", result.materials.textureLayers}, {"per_style", perStyle}}},
         {"scene_bytes", result.sceneBytes},
         {"stage_seconds",
          {{"import", result.seconds.import},

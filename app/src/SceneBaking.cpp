@@ -63,9 +63,23 @@ scene::SceneMesh writeMesh(const MeshSource& source, MeshSlot slot, scene::Scene
         const glm::vec3& normal = mesh.normals[i];
         *vertex++ = {{position.x, position.y, position.z},
                      scene::packNormalAndFlags(normal.x, normal.y, normal.z, source.flags),
-                     source.featureId};
+                     source.featureId,
+                     {0.0f, 0.0f},
+                     0.0f,
+                     0u};
         lower = glm::min(lower, position);
         upper = glm::max(upper, position);
+    }
+    // Facade surfaces index the building's facade, which is the building's feature id.
+    if (mesh.surfaces.size() == mesh.positions_m.size() && mesh.uvs_m.size() == mesh.positions_m.size() &&
+        mesh.windowU.size() == mesh.positions_m.size() && source.featureId < scene.facades.size()) {
+        scene::SceneVertex* textured = scene.vertices.data() + slot.firstVertex;
+        for (std::size_t i = 0; i < mesh.positions_m.size(); ++i, ++textured) {
+            textured->uv_m[0] = mesh.uvs_m[i].x;
+            textured->uv_m[1] = mesh.uvs_m[i].y;
+            textured->windowU = mesh.windowU[i];
+            textured->surface = scene::packSurface(static_cast<scene::SurfaceKind>(mesh.surfaces[i]), source.featureId);
+        }
     }
     std::uint32_t* index = scene.indices.data() + slot.firstIndex;
     for (std::uint32_t local : mesh.indices) *index++ = slot.firstVertex + local;
@@ -132,8 +146,16 @@ scene::SceneFeature sceneFeature(generalization::FeatureId id, generalization::F
 
 scene::SceneData toSceneData(const generalization::CityModel& city,
                               const generalization::GeneralizedCity& generalized,
-                              const std::vector<generalization::FeatureMesh>& meshes) {
+                              const std::vector<generalization::FeatureMesh>& meshes,
+                              const generalization::CityAsItIs* cityAsItIs, SceneMaterials materials) {
     scene::SceneData scene;
+    // The facades first: writeMesh() checks a textured mesh's facade against them.
+    scene.facades = std::move(materials.facades);
+    scene.materials = std::move(materials.materials);
+    scene.textures = materials.textures;
+    scene.albedoTexels = std::move(materials.albedoTexels);
+    scene.normalTexels = std::move(materials.normalTexels);
+    scene.ormTexels = std::move(materials.ormTexels);
     scene.crs = city.frame.crs;
     scene.origin[0] = city.frame.origin.x;
     scene.origin[1] = city.frame.origin.y;
@@ -141,12 +163,13 @@ scene::SceneData toSceneData(const generalization::CityModel& city,
     // The terrain after the features, its tiles in every LOA's mask: it is the same ground at every
     // LOA, and tiles let culling drop what a view does not see.
     const std::vector<generalization::TerrainTileMesh> terrain = generalization::bakeTerrain(city.terrain);
-    std::uint32_t everyLoa = 0;
-    for (const auto& loa : generalized.loas) {
-        if (loa.level >= 1 && loa.level <= 32) everyLoa |= 1u << (loa.level - 1);
-    }
+    std::uint32_t everyLoa = cityAsItIs ? generalization::loaBit(0) : 0u;
+    for (const auto& loa : generalized.loas) everyLoa |= generalization::loaBit(loa.level);
     std::vector<MeshSource> sources;
-    sources.reserve(meshes.size() + terrain.size());
+    sources.reserve(meshes.size() + terrain.size() + (cityAsItIs ? cityAsItIs->meshes.size() : 0));
+    if (cityAsItIs) {
+        for (const auto& feature : cityAsItIs->meshes) sources.push_back(sourceOf(feature));
+    }
     for (const auto& feature : meshes) sources.push_back(sourceOf(feature));
     for (const auto& tile : terrain) {
         sources.push_back({&tile.mesh, scene::kSceneNoFeature, scene::SceneKind::Terrain, everyLoa, 0u, -1,
@@ -163,6 +186,19 @@ scene::SceneData toSceneData(const generalization::CityModel& city,
         }
     }
 
+    if (cityAsItIs) {
+        // LOA 0: every source building as it is, generalizing to what the finest LOA makes of it.
+        const auto* finest = generalized.loas.empty() ? nullptr : &generalized.loas.front();
+        for (const auto& feature : cityAsItIs->meshes) {
+            const auto& source = city.buildings[feature.id];
+            const auto generalizesTo = finest && feature.id < finest->buildingGeneralizesTo.size()
+                                           ? finest->buildingGeneralizesTo[feature.id]
+                                           : kNoFeature;
+            scene.features.push_back(sceneFeature(feature.id, generalizesTo, FeatureKind::Building, 0, source.height_m,
+                                                  generalization::centroidOf(source.footprint)));
+        }
+        scene.loas.push_back({0u, 0u, static_cast<std::uint32_t>(city.roads.size()), 0u, 0u, 0u, 0u, 0.0f});
+    }
     for (std::size_t l = 0; l < generalized.loas.size(); ++l) {
         const auto& loa = generalized.loas[l];
         const auto* next = l + 1 < generalized.loas.size() ? &generalized.loas[l + 1] : nullptr;

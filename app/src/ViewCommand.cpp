@@ -29,10 +29,10 @@ std::optional<std::uint32_t> parseLoa(const std::string& text) {
     try {
         std::size_t used = 0;
         const int level = std::stoi(text, &used);
-        if (used == text.size() && level >= 1) return static_cast<std::uint32_t>(level);
+        if (used == text.size() && level >= 0) return static_cast<std::uint32_t>(level);
     } catch (const std::exception&) {
     }
-    throw Error("--loa '" + text + "': expected a level (1, 2, ...) or auto");
+    throw Error("--loa '" + text + "': expected a level (0 the city as it is, 1, 2, ...) or auto");
 }
 
 }  // namespace

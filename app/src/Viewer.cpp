@@ -114,6 +114,7 @@ HeadlessResult runHeadless(const ViewOptions& options) {
     auto renderer = createRenderer(loaded.scene, options);
     glFinish();
     result.upload_ms = msSince(uploadStart);
+    result.textures = renderer->textureStats();
 
 
     const render::WallConfig wall = wallOf(options, options.size_px);
@@ -159,6 +160,9 @@ HeadlessResult runHeadless(const ViewOptions& options) {
         stats["gl_renderer"] = result.glRenderer;
         stats["load_ms"] = {{"read", result.read_ms}, {"upload", result.upload_ms}};
         stats["scene"] = options.scene.string();
+        stats["materials"] = result.textures.materials;
+        stats["texture_layers"] = result.textures.layers;
+        stats["texture_mib"] = result.textures.mib;
         writeFileAtomically(*options.statsFile, stats.dump(2) + "\n");
     }
     return result;

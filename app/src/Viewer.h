@@ -61,6 +61,7 @@ struct HeadlessResult {
     double read_ms = 0.0;
     double upload_ms = 0.0;
     std::string glRenderer;
+    render::Renderer::TextureStats textures;
 };
 
 /// Renders options.frames frames headless (a hidden window under the current DISPLAY) and writes

@@ -1,0 +1,88 @@
+#include "SceneMaterials.h"
+
+#include <cw/core/Error.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <string>
+
+namespace cw::app {
+namespace {
+
+constexpr double kDefaultWindowWidth_m = 2.5;
+
+std::int32_t materialOf(const materials::BuildingMaterials& drawn, materials::Category category) {
+    return drawn.material[static_cast<std::size_t>(category)];
+}
+
+}  // namespace
+
+std::vector<materials::BuildingMaterials> drawCityMaterials(const generalization::CityModel& city,
+                                                            const materials::MaterialLibrary& library,
+                                                            const materials::MaterialOverrides& overrides) {
+    std::vector<materials::BuildingMaterials> drawn;
+    drawn.reserve(city.buildings.size());
+    for (const generalization::Building& building : city.buildings) {
+        drawn.push_back(overrides.materialsFor(library, building.sourceId, building.name));
+    }
+    return drawn;
+}
+
+std::vector<double> windowWidths(const materials::MaterialLibrary& library,
+                                 const std::vector<materials::BuildingMaterials>& drawn) {
+    std::vector<double> widths;
+    widths.reserve(drawn.size());
+    for (const materials::BuildingMaterials& building : drawn) {
+        std::int32_t window = materialOf(building, materials::Category::UpperWindow);
+        if (window < 0) window = materialOf(building, materials::Category::GroundWindow);
+        widths.push_back(window >= 0 ? library.materials[static_cast<std::size_t>(window)].size_m[0]
+                                     : kDefaultWindowWidth_m);
+    }
+    return widths;
+}
+
+SceneMaterials sceneMaterials(const materials::MaterialLibrary& library, materials::BakedTextures baked,
+                              const std::vector<materials::BuildingMaterials>& drawn,
+                              const std::vector<generalization::FacadeLayout>& layouts) {
+    if (library.materials.size() >= scene::kNoSceneMaterial) {
+        throw Error(library.source, std::to_string(library.materials.size()) + " materials, more than the " +
+                                        std::to_string(scene::kNoSceneMaterial - 1) + " a scene holds");
+    }
+    SceneMaterials scene;
+    scene.materials.reserve(library.materials.size());
+    for (std::size_t i = 0; i < library.materials.size(); ++i) {
+        const materials::Material& material = library.materials[i];
+        const materials::BakedTextures::Layers& layers = baked.materials[i];
+        scene::SceneMaterial entry{};
+        entry.albedoLayer = layers.albedo;
+        entry.normalLayer = layers.normal;
+        entry.ormLayer = layers.orm;
+        entry.category = static_cast<scene::SceneMaterialCategory>(material.category);
+        entry.size_m[0] = material.size_m[0];
+        entry.size_m[1] = material.size_m[1];
+        std::copy_n(material.tint.begin(), 3, entry.tint);
+        entry.tint[3] = 1.0f;
+        scene.materials.push_back(entry);
+    }
+    scene.facades.reserve(drawn.size());
+    for (std::size_t b = 0; b < drawn.size(); ++b) {
+        scene::SceneFacade facade{};
+        for (std::size_t c = 0; c < scene::kSceneMaterialCategories; ++c) {
+            const std::int32_t material = drawn[b].material[c];
+            facade.material[c] = material >= 0 ? static_cast<std::uint16_t>(material) : scene::kNoSceneMaterial;
+        }
+        const generalization::FacadeLayout layout = b < layouts.size() ? layouts[b] : generalization::FacadeLayout{};
+        facade.doorColumn = layout.doorColumn;
+        facade.groundFloor_m = layout.groundFloor_m;
+        facade.floorHeight_m = layout.floorHeight_m > 0.0f ? layout.floorHeight_m : 3.0f;
+        facade.wallTop_m = layout.wallTop_m;
+        scene.facades.push_back(facade);
+    }
+    scene.textures = {baked.layerSize, baked.albedoLayers(), baked.normalLayers(), baked.ormLayers()};
+    scene.albedoTexels = std::move(baked.albedo);
+    scene.normalTexels = std::move(baked.normal);
+    scene.ormTexels = std::move(baked.orm);
+    return scene;
+}
+
+}  // namespace cw::app
