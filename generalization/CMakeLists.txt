@@ -5,6 +5,7 @@ cw_add_module(generalization
     # --- common (lead) ---
     src/CrsTransform.cpp
     src/ClipperConvert.cpp
+    src/cutIntoTiles.cpp
     src/polygon.cpp
     src/FootprintNeighbours.cpp
     # --- geometry kernel: boxes, predicates, the uniform grid (header-only but the exact fallback) ---

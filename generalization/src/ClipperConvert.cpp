@@ -76,4 +76,11 @@ std::vector<Polygon> polygonsFromPaths(const ClipperLib::Paths& paths) {
     return polygonsFromTree(tree);
 }
 
+geometry::Box2 boundsOf(const ClipperLib::Paths& paths) {
+    geometry::Box2 box;
+    for (const ClipperLib::Path& path : paths)
+        for (const ClipperLib::IntPoint& point : path) box.add(fromClipper(point));
+    return box;
+}
+
 }  // namespace cw::generalization

@@ -11,6 +11,8 @@
 #include <cw/generalization/CityModel.h>
 #include <cw/generalization/polygon.h>
 
+#include "geometry/Box2.h"
+
 #include <vector>
 
 #include <polyclipping/clipper.hpp>
@@ -31,6 +33,9 @@ void appendClipperPaths(const Polygon& polygon, ClipperLib::Paths& paths);
 std::vector<Polygon> polygonsFromTree(const ClipperLib::PolyTree& tree);
 /// The same from flat paths, resolved with the non-zero rule (runs a union).
 std::vector<Polygon> polygonsFromPaths(const ClipperLib::Paths& paths);
+
+/// The box of Clipper paths, in metres.
+geometry::Box2 boundsOf(const ClipperLib::Paths& paths);
 
 
 }  // namespace cw::generalization

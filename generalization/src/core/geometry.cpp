@@ -10,13 +10,6 @@
 
 namespace cw::generalization::core {
 
-Box2 boundsOf(const ClipperLib::Paths& paths) {
-    Box2 box;
-    for (const ClipperLib::Path& path : paths)
-        for (const ClipperLib::IntPoint& point : path) box.add(fromClipper(point));
-    return box;
-}
-
 bool isFinite(Point2 point) { return std::isfinite(point.x) && std::isfinite(point.y); }
 
 bool isFinite(const Polygon& polygon) {

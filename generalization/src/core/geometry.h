@@ -5,6 +5,7 @@
 #include <cw/generalization/CityModel.h>
 #include <cw/generalization/polygon.h>
 
+#include "ClipperConvert.h"
 #include "geometry/Box2.h"
 
 #include <optional>
@@ -15,9 +16,7 @@ namespace cw::generalization::core {
 
 using geometry::Box2;
 using geometry::boundsOf;
-
-/// The box of Clipper paths, in metres.
-Box2 boundsOf(const ClipperLib::Paths& paths);
+using cw::generalization::boundsOf;  // of Clipper paths (ClipperConvert.h)
 
 bool isFinite(Point2 point);
 /// True when every vertex of the polygon is finite.

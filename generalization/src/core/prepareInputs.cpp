@@ -1,6 +1,7 @@
 #include "core/PreparedInputs.h"
 
 #include "ClipperConvert.h"
+#include "cutIntoTiles.h"
 #include "core/RoadArrangement.h"
 #include "parallel.h"
 
@@ -131,31 +132,7 @@ void tileWater(const PreparedWater& water, const Box2& frame, std::vector<Clippe
         tiles.push_back(water.paths);
         return;
     }
-    const auto tileIndex = [&](double value, double origin) { return static_cast<long>(std::floor((value - origin) / kGridCell_m)); };
-    const auto clip = [](const ClipperLib::Paths& subject, Point2 low, Point2 high) {
-        const ClipperLib::Path rectangle{toClipper(low), toClipper({high.x, low.y}), toClipper(high), toClipper({low.x, high.y})};
-        ClipperLib::Clipper clipper;
-        clipper.AddPaths(subject, ClipperLib::ptSubject, true);
-        clipper.AddPath(rectangle, ClipperLib::ptClip, true);
-        ClipperLib::Paths piece;
-        clipper.Execute(ClipperLib::ctIntersection, piece, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
-        return piece;
-    };
-    // Row strips first, then tiles of each strip: a long river clipped tile by tile against its whole
-    // outline cost tiles x vertices.
-    const long firstColumn = tileIndex(box.min.x, frame.min.x), lastColumn = tileIndex(box.max.x, frame.min.x);
-    for (long ty = tileIndex(box.min.y, frame.min.y); ty <= tileIndex(box.max.y, frame.min.y); ++ty) {
-        const double low_y = frame.min.y + static_cast<double>(ty) * kGridCell_m;
-        const ClipperLib::Paths strip =
-            clip(water.paths, {frame.min.x + static_cast<double>(firstColumn) * kGridCell_m, low_y},
-                 {frame.min.x + static_cast<double>(lastColumn + 1) * kGridCell_m, low_y + kGridCell_m});
-        if (strip.empty()) continue;
-        for (long tx = firstColumn; tx <= lastColumn; ++tx) {
-            const Point2 low = frame.min + Point2{static_cast<double>(tx), static_cast<double>(ty)} * kGridCell_m;
-            ClipperLib::Paths piece = clip(strip, low, low + Point2{kGridCell_m});
-            if (!piece.empty()) tiles.push_back(std::move(piece));
-        }
-    }
+    for (ClipperLib::Paths& piece : cutIntoTiles(water.paths, frame.min, kGridCell_m)) tiles.push_back(std::move(piece));
 }
 
 }  // namespace cw::generalization::core
