@@ -13,6 +13,7 @@ cw_add_module(generalization
     # --- import (helper: import) ---
     src/import/importInputs.cpp
     src/import/OsmReader.cpp
+    src/import/Coastline.cpp
     src/import/GdalReader.cpp
     src/import/CityGmlReader.cpp
     src/import/CadManifest.cpp

@@ -1,4 +1,5 @@
-// OpenStreetMap (.osm.pbf, .osm, .osm.bz2) through libosmium: buildings, water areas and roads.
+// OpenStreetMap (.osm.pbf, .osm, .osm.bz2) through libosmium: buildings, water areas, roads and the
+// sea behind natural=coastline (Coastline.h).
 //
 // The file is decoded once into memory and its objects are sorted and de-duplicated there, so
 // unsorted extracts (nyc_west_village) work like sorted ones. Then three passes run over the
@@ -6,6 +7,7 @@
 // ways through the location handler, our road/way checks and the manager, which assembles closed
 // ways and multipolygon relations alike with osmium::area::Assembler.
 
+#include "Coastline.h"
 #include "SourceData.h"
 
 #include <cw/generalization/import.h>
@@ -177,7 +179,9 @@ public:
         auto& secondPass = manager.handler([this](osmium::memory::Buffer&& buffer) { handleAreas(buffer); });
         for (osmium::OSMObject* object : m_objects) {
             if (object->type() == osmium::item_type::node) {
-                locations.node(static_cast<const osmium::Node&>(*object));
+                const auto& node = static_cast<const osmium::Node&>(*object);
+                locations.node(node);
+                if (node.location().valid()) m_nodeBounds_deg.add(Point2(node.location().lon(), node.location().lat()));
             } else if (object->type() == osmium::item_type::way) {
                 auto& way = static_cast<osmium::Way&>(*object);
                 locations.way(way);
@@ -186,6 +190,7 @@ public:
             }
         }
         secondPass.flush();
+        appendSea(m_coastline, extractBounds_deg(), m_data);
 
         manager.for_each_incomplete_relation([this](const osmium::relations::RelationHandle& handle) {
             if (m_candidateRelations.count(handle->id())) {
@@ -213,6 +218,12 @@ private:
             // .xml and other suffixes osmium does not know: importInputs() sniffed them as OSM XML.
             if (file.format() == osmium::io::file_format::unknown) file.set_format(osmium::io::file_format::xml);
             osmium::io::Reader reader(file, osmium::io::read_meta::no, decoderPool());
+            const osmium::io::Header header = reader.header();  // a copy: boxes() refers into it
+            for (const osmium::Box& box : header.boxes()) {
+                if (!box.valid()) continue;
+                m_headerBounds_deg.add(Point2(box.bottom_left().lon(), box.bottom_left().lat()));
+                m_headerBounds_deg.add(Point2(box.top_right().lon(), box.top_right().lat()));
+            }
             while (osmium::memory::Buffer buffer = reader.read()) m_buffers.push_back(std::move(buffer));
             reader.close();
         } catch (const std::exception& error) {
@@ -251,6 +262,7 @@ private:
     void handleWay(const osmium::Way& way) {
         const osmium::TagList& tags = way.tags();
         if (const char* highway = tags.get_value_by_key("highway")) addRoad(way, highway);
+        if (tags.has_tag("natural", "coastline")) addCoastline(way);
 
         const osmium::WayNodeList& nodes = way.nodes();
         if (nodes.size() < 4 || nodes.front().ref() != nodes.back().ref()) return;
@@ -287,6 +299,30 @@ private:
         finishPiece();
         if (cut) m_data.warn(road.sourceId, "missing node locations (road cut at the gap)");
     }
+
+    // A way cut by the extract's edge gives its pieces with locations: their ends that match no
+    // other coastline way lie near the edge, where appendSea() carries them on to the bounds.
+    void addCoastline(const osmium::Way& way) {
+        CoastlineWay piece;
+        piece.wayId = way.id();
+        auto finishPiece = [&] {
+            if (piece.nodeIds.size() >= 2) m_coastline.push_back(piece);
+            piece.nodeIds.clear();
+            piece.lonLat_deg.clear();
+        };
+        for (const osmium::NodeRef& node : way.nodes()) {
+            if (!node.location().valid()) {
+                finishPiece();
+                continue;
+            }
+            piece.nodeIds.push_back(node.ref());
+            piece.lonLat_deg.emplace_back(node.location().lon_without_check(), node.location().lat_without_check());
+        }
+        finishPiece();
+    }
+
+    // The file header's bounds where it has them (the extract's cut), else the box of the nodes read.
+    geometry::Box2 extractBounds_deg() const { return m_headerBounds_deg.empty() ? m_nodeBounds_deg : m_headerBounds_deg; }
 
     void handleAreas(osmium::memory::Buffer& buffer) {
         for (const osmium::Area& area : buffer.select<osmium::Area>()) {
@@ -373,6 +409,8 @@ private:
     std::unordered_set<osmium::object_id_type> m_candidateRelations;
     std::unordered_map<osmium::object_id_type, const osmium::Way*> m_candidateWays;
     std::vector<const osmium::Way*> m_failedWays;
+    std::vector<CoastlineWay> m_coastline;
+    geometry::Box2 m_headerBounds_deg, m_nodeBounds_deg;
 };
 
 }  // namespace
