@@ -6,6 +6,7 @@ cw_add_test_executable(cw_generalization_tests
     # --- import (helper: import) ---
     ImportTest.cpp
     OsmReaderTest.cpp
+    CoastlineTest.cpp
     GdalReaderTest.cpp
     CityGmlReaderTest.cpp
     CadManifestReaderTest.cpp
