@@ -2,6 +2,7 @@
 
 #include <cw/scene/SceneFile.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -24,6 +25,49 @@ TEST(PreprocessCommand, HelpIsAvailableForEveryCommand) {
         EXPECT_EQ(result.exitCode, 0) << arguments << "\n" << result.output;
         EXPECT_NE(result.output.find("Usage"), std::string::npos) << arguments;
     }
+}
+
+TEST(PreprocessCommand, BadMaterialLibraryIsOneLineNamingTheEntryAndWritesNothing) {
+    const fs::path scratch = cw::test::scratchDirectory("PreprocessCommand.BadLibrary");
+    fs::create_directories(scratch / "lib");
+    std::ofstream(scratch / "lib" / "library.json")
+        << R"({"materials": [{"name": "x", "category": "walls", "albedo": "builtin:brick", "size_m": [2, 2]}],
+               "styles": [{"name": "s", "categories": {"wall": ["x"]}}]})";
+    const fs::path scene = scratch / "city.cwscene";
+    const RunResult result = runCitywall("preprocess synthetic:tiny -q -o " + quoted(scene) + " --materials " +
+                                             quoted(scratch / "lib") + " --report " + quoted(scratch / "report.json"),
+                                         scratch);
+    EXPECT_NE(result.exitCode, 0);
+    EXPECT_NE(result.output.find("library.json: materials[0] 'x': unknown category 'walls'"), std::string::npos)
+        << result.output;
+    EXPECT_EQ(std::count(result.output.begin(), result.output.end(), '\n'), 1) << result.output;
+    EXPECT_FALSE(fs::exists(scene));
+    EXPECT_FALSE(fs::exists(scratch / "report.json"));
+}
+
+TEST(PreprocessCommand, MaterialOverridesGiveBuildingsTheirStyle) {
+    const fs::path scratch = cw::test::scratchDirectory("PreprocessCommand.Overrides");
+    const fs::path plain = scratch / "plain.json", overridden = scratch / "overridden.json";
+    ASSERT_EQ(runCitywall("preprocess synthetic:tiny -q -o " + quoted(scratch / "a.cwscene") + " --report " + quoted(plain),
+                          scratch).exitCode, 0);
+    const auto buildings = readJson(plain)["buildings"].get<std::size_t>();
+    ASSERT_LT(readJson(plain)["materials"]["per_style"]["wooden"].get<std::size_t>(), buildings);
+    // Every building by its id: all of them wooden.
+    std::ofstream overrides(scratch / "overrides.json");
+    overrides << R"({"buildings": [)";
+    for (std::size_t b = 1; b <= buildings; ++b) {
+        overrides << (b > 1 ? ", " : "") << R"({"id": "synthetic:b)" << b << R"(", "style": "wooden"})";
+    }
+    overrides << "]}";
+    overrides.close();
+    const RunResult result = runCitywall("preprocess synthetic:tiny -q -o " + quoted(scratch / "b.cwscene") +
+                                             " --material-overrides " + quoted(scratch / "overrides.json") +
+                                             " --report " + quoted(overridden),
+                                         scratch);
+    ASSERT_EQ(result.exitCode, 0) << result.output;
+    const auto after = readJson(overridden)["materials"]["per_style"];
+    EXPECT_EQ(after["wooden"].get<std::size_t>(), buildings) << after.dump();
+    EXPECT_EQ(after["brick"].get<std::size_t>(), 0u);
 }
 
 TEST(PreprocessCommand, SyntheticCityEndToEndWithEveryOutput) {
@@ -54,7 +98,11 @@ TEST(PreprocessCommand, SyntheticCityEndToEndWithEveryOutput) {
     EXPECT_LE(report["dynamic_landmarks"].size(), 10u);
 
     const auto file = openScene(scene);
-    EXPECT_EQ(file.loas().size(), 4u);
+    EXPECT_EQ(file.loas().size(), 5u);  // LOA 0 and the four generalized ones
+    EXPECT_EQ(file.loas()[0].level, 0u);
+    EXPECT_EQ(file.facades().size(), report["buildings"].get<std::size_t>());
+    EXPECT_EQ(file.materials().size(), report["materials"]["count"].get<std::size_t>());
+    EXPECT_GT(file.textures().albedoLayers, 0u);
     EXPECT_FALSE(file.vertices().empty());
     EXPECT_FALSE(file.meshes().empty());
     EXPECT_EQ(file.crs(), "EPSG:32633");
@@ -136,7 +184,7 @@ TEST_P(RealDataPreprocess, ProducesAValidSceneAndReport) {
     EXPECT_GT(report["buildings"].get<int>(), 0);
     ASSERT_GE(report["loas"].size(), 1u);
     const auto file = openScene(scene);
-    EXPECT_EQ(file.loas().size(), report["loas"].size());
+    EXPECT_EQ(file.loas().size(), report["loas"].size() + 1);  // and LOA 0
     EXPECT_FALSE(file.meshes().empty());
     EXPECT_TRUE(fs::exists(scratch / "geojson" / "loa1.geojson"));
 }

@@ -197,9 +197,9 @@ TEST(ViewCommand, HeadlessWallWithATrackerWritesEveryScreenAndRecords) {
 
 /// Renders the tiny city from a fixed camera and compares with tests/app/golden/<name>.png.
 /// CW_UPDATE_GOLDEN=1 writes the golden image instead (review it before committing).
-void expectGolden(const std::string& name, const std::string& arguments) {
+void expectGolden(const std::string& name, const std::string& arguments, const std::string& camera = "0,-700,260,0,-20") {
     const fs::path scratch = scratchDirectory("ViewCommand.Golden." + name);
-    const RunResult result = runCitywall("view " + quoted(tinyScene()) + " --headless --camera 0,-700,260,0,-20 " + arguments +
+    const RunResult result = runCitywall("view " + quoted(tinyScene()) + " --headless --camera " + camera + " " + arguments +
                                              " --out " + quoted(scratch),
                                          scratch);
     ASSERT_EQ(result.exitCode, 0) << result.output;
@@ -230,6 +230,26 @@ TEST(ViewCommand, GoldenImageMono) {
 TEST(ViewCommand, GoldenImageSideBySideWithoutEffects) {
     CW_REQUIRE_DISPLAY();
     expectGolden("tiny_side_by_side_plain", "--size 320x120 --loa 2 --stereo side-by-side --effects none");
+}
+
+TEST(ViewCommand, GoldenImageTexturedStreetAtLoa0) {
+    // LOA 0 of the tiny city from 30 m over a street: textured walls with windows and doors, roofs.
+    CW_REQUIRE_DISPLAY();
+    expectGolden("tiny_loa0_street", "--size 320x180 --loa 0", "0,-420,30,0,-10");
+}
+
+TEST(ViewCommand, StatsCountTheMaterials) {
+    CW_REQUIRE_DISPLAY();
+    const fs::path scratch = scratchDirectory("ViewCommand.MaterialStats");
+    const RunResult result = runCitywall("view " + quoted(tinyScene()) + " --headless --loa 0 --size 64x36 --stats " +
+                                             quoted(scratch / "stats.json"),
+                                         scratch);
+    ASSERT_EQ(result.exitCode, 0) << result.output;
+    std::ifstream in(scratch / "stats.json");
+    const nlohmann::json stats = nlohmann::json::parse(in);
+    EXPECT_GE(stats["materials"].get<int>(), 20);        // the built-in library
+    EXPECT_GT(stats["texture_layers"].get<int>(), 10);
+    EXPECT_GT(stats["texture_mib"].get<double>(), 1.0);
 }
 
 TEST(ViewCommand, GoldenImageAnaglyph) {

@@ -119,9 +119,9 @@ TEST_F(MaterialLibraryFiles, MalformedMaterialsNameFileAndEntry) {
 
 TEST_F(MaterialLibraryFiles, MalformedStylesNameFileAndEntry) {
     const std::string f = file() + ": ";
-    EXPECT_EQ(error(replaced(kGood, R"("plaster": 0.25, "brick")", R"("plaster": 0.25, "brik")")),
+    EXPECT_EQ(error(replaced(kGood, R"({"material": "brick", "probability": 0.75})", R"({"material": "brik", "probability": 0.75})")),
               f + "styles[0] 'old': wall: unknown material 'brik'");
-    EXPECT_EQ(error(replaced(kGood, R"("roof": ["tiles"])", R"("roof": ["brick"])")),
+    EXPECT_EQ(error(replaced(kGood, R"("roof": [{"material": "tiles"}])", R"("roof": [{"material": "brick"}])")),
               f + "styles[0] 'old': roof: material 'brick' is a wall, not a roof");
     EXPECT_EQ(error(replaced(kGood, R"("roof": [{"material": "tiles"}])", R"("roofs": [{"material": "tiles"}])")),
               f + "styles[0] 'old': unknown category 'roofs'");

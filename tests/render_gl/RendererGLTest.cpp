@@ -570,7 +570,7 @@ scene::SceneData hillScene() {
                 for (const std::uint32_t corner : {0u, 1u, 2u, 0u, 2u, 3u}) data.indices.push_back(base + corner);
             }
         }
-        data.meshes.push_back({scene::kSceneNoFeature, scene::SceneKind::Terrain, 1u, firstIndex,
+        data.meshes.push_back({scene::kSceneNoFeature, scene::SceneKind::Terrain, scene::loaBit(1), firstIndex,
                                static_cast<std::uint32_t>(data.indices.size()) - firstIndex, -1,
                                {-100.0f, -100.0f, lowZ}, {100.0f, 100.0f, highZ}, ground});
     }
