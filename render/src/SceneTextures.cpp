@@ -4,6 +4,7 @@
 #include <bit>
 #include <cstring>
 #include <span>
+#include <string_view>
 #include <vector>
 
 namespace cw::render::detail {
@@ -18,7 +19,18 @@ constexpr GLuint kOrmUnit = 10;
 // gain flattens out.
 constexpr float kWantedAnisotropy = 8.0f;
 
+// Mesa's software rasterizers filter anisotropically from the implicit derivatives even where the
+// shader gives textureGrad() its own (measured on llvmpipe 15: every window column edge, where
+// fract() restarts the tile, and every triangle edge of a facade showed a line of the whole tile's
+// average). They get trilinear filtering only.
+bool softwareRasterizer() {
+    const auto* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    const std::string_view name = renderer ? renderer : "";
+    return name.find("llvmpipe") != std::string_view::npos || name.find("softpipe") != std::string_view::npos;
+}
+
 float maxAnisotropy() {
+    if (softwareRasterizer()) return 1.0f;
     if (epoxy_gl_version() < 46 && !epoxy_has_gl_extension("GL_ARB_texture_filter_anisotropic") &&
         !epoxy_has_gl_extension("GL_EXT_texture_filter_anisotropic")) {
         return 1.0f;
