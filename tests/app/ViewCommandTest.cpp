@@ -197,9 +197,10 @@ TEST(ViewCommand, HeadlessWallWithATrackerWritesEveryScreenAndRecords) {
 
 /// Renders the tiny city from a fixed camera and compares with tests/app/golden/<name>.png.
 /// CW_UPDATE_GOLDEN=1 writes the golden image instead (review it before committing).
-void expectGolden(const std::string& name, const std::string& arguments, const std::string& camera = "0,-700,260,0,-20") {
+void expectGolden(const std::string& name, const std::string& arguments, const std::string& camera = "0,-700,260,0,-20",
+                  const fs::path& scene = tinyScene()) {
     const fs::path scratch = scratchDirectory("ViewCommand.Golden." + name);
-    const RunResult result = runCitywall("view " + quoted(tinyScene()) + " --headless --camera " + camera + " " + arguments +
+    const RunResult result = runCitywall("view " + quoted(scene) + " --headless --camera " + camera + " " + arguments +
                                              " --out " + quoted(scratch),
                                          scratch);
     ASSERT_EQ(result.exitCode, 0) << result.output;
@@ -236,6 +237,55 @@ TEST(ViewCommand, GoldenImageTexturedStreetAtLoa0) {
     // LOA 0 of the tiny city from 30 m over a street: textured walls with windows and doors, roofs.
     CW_REQUIRE_DISPLAY();
     expectGolden("tiny_loa0_street", "--size 320x180 --loa 0", "0,-420,30,0,-10");
+}
+
+/// A material library of the CC0 textures in `textures` (real sizes from its SOURCES.md), written as
+/// DIR/library.json with absolute paths, as the README shows it.
+void writeCc0Library(const fs::path& directory, const fs::path& textures) {
+    fs::create_directories(directory);
+    const auto set = [&](const std::string& name, const std::string& category, const std::string& folder,
+                         const std::string& extension, double width_m, double height_m, const std::string& tint) {
+        const std::string base = (textures / folder / folder).string();
+        return "{\"name\": \"" + name + "\", \"category\": \"" + category + "\", \"albedo\": \"" + base + "_Color." +
+               extension + "\", \"normal\": \"" + base + "_Normal." + extension + "\", \"orm\": \"" + base + "_ORM." +
+               extension + "\", \"size_m\": [" + std::to_string(width_m) + ", " + std::to_string(height_m) + "], \"tint\": " +
+               tint + "}";
+    };
+    std::ofstream(directory / "library.json")
+        << "{\"materials\": [" << set("plaster", "wall", "Plaster002", "jpg", 2.5, 2.5, "[1, 1, 1]") << ", "
+        << set("plaster_ochre", "wall", "Plaster002", "jpg", 2.5, 2.5, "[1, 0.85, 0.6]") << ", "
+        << set("bricks", "wall", "Bricks008", "jpg", 2.0, 2.0, "[1, 1, 1]") << ", "
+        << set("concrete", "wall", "Concrete034", "jpg", 1.2, 0.6, "[1, 1, 1]") << ", "
+        << set("tiles", "roof", "RoofingTiles010", "jpg", 2.4, 2.4, "[1, 1, 1]") << ", "
+        << set("window", "upper_window", "Window", "png", 2.5, 3.0, "[1, 1, 1]") << ", "
+        << set("shop", "ground_window", "Windows", "png", 3.0, 4.0, "[1, 1, 1]") << ", "
+        << "{\"name\": \"door\", \"category\": \"door\", \"albedo\": \""
+        << (textures / "doors" / "DE19F1FreisingDoor00005_small.png").string() << "\", \"size_m\": [1.5, 3.0]}],"
+        << R"( "styles": [{"name": "old town", "probability": 0.7, "categories": {"wall": [{"material": "plaster", "probability": 2},
+             {"material": "plaster_ochre"}, {"material": "bricks"}], "upper_window": ["window"], "ground_window": ["shop"],
+             "door": ["door"], "roof": ["tiles"]}},
+           {"name": "post-war", "probability": 0.3, "categories": {"wall": ["concrete"], "upper_window": ["window"],
+             "ground_window": ["shop"], "door": ["door"], "roof": ["tiles"]}}]})";
+}
+
+TEST(ViewCommand, GoldenImageMunichAtLoa0WithTheCc0Library) {
+    // The Altstadt south of Marienplatz with the real CC0 textures: plaster, brick and concrete
+    // facades with windows, tiled roofs.
+    CW_REQUIRE_DISPLAY();
+    CW_REQUIRE_TEST_DATA(munich, "osm/munich_centre.osm.pbf");
+    CW_REQUIRE_TEST_DATA(textures, "textures/Plaster002/Plaster002_Color.jpg");
+    const fs::path scratch = scratchDirectory("ViewCommand.Munich");
+    writeCc0Library(scratch / "cc0", textures.parent_path().parent_path());
+    const fs::path scene = scratch / "munich.cwscene";
+    const RunResult baked = runCitywall("preprocess " + quoted(munich) + " -q -o " + quoted(scene) + " --materials " +
+                                            quoted(scratch / "cc0") + " --report " + quoted(scratch / "report.json"),
+                                        scratch);
+    ASSERT_EQ(baked.exitCode, 0) << baked.output;
+    std::ifstream report(scratch / "report.json");
+    const nlohmann::json json = nlohmann::json::parse(report);
+    EXPECT_EQ(json["materials"]["count"].get<int>(), 8);
+    EXPECT_EQ(json["materials"]["texture_layers"].get<int>(), 7 + 6 + 6);  // plaster_ochre shares; the door has only albedo
+    expectGolden("munich_loa0_cc0", "--size 320x180 --loa 0", "-180,480,45,-10,-10", scene);
 }
 
 TEST(ViewCommand, StatsCountTheMaterials) {
