@@ -87,6 +87,34 @@ TEST(CityGmlReader, BerlinMuseumIsland) {
     EXPECT_LT(city.frame.originZ_m, 45.0);
 }
 
+TEST(CityGmlReader, Lod2BuildingsKeepTheirRoofAndWallSurfacesAboveTheirBase) {
+    CW_REQUIRE_TEST_DATA(path, "citygml/berlin_lod2_3900_5820.gml");
+    const CityModel city = importTimed(path);
+    std::size_t roofs = 0, walls = 0, withSurfaces = 0;
+    for (const Building& b : city.buildings) {
+        if (!b.surfaces.empty()) ++withSurfaces;
+        double top = 0.0, bottom = 1e9;
+        for (const BuildingSurface& surface : b.surfaces) {
+            ASSERT_EQ(surface.xy.size(), surface.height_m.size());
+            ASSERT_GE(surface.xy.size(), 3u);
+            (surface.kind == BuildingSurface::Kind::Roof ? roofs : walls) += 1;
+            for (const double h : surface.height_m) top = std::max(top, h), bottom = std::min(bottom, h);
+            // In the city frame, near the footprint (not in EPSG:25833 metres).
+            for (const Point2& p : surface.xy) EXPECT_LT(glm::length(p), 2000.0);
+        }
+        if (b.surfaces.empty()) continue;
+        EXPECT_NEAR(bottom, 0.0, 1e-6) << b.sourceId;  // heights above the base
+        EXPECT_GT(top, 0.0) << b.sourceId;
+    }
+    // The file's 199 RoofSurface and 736 WallSurface hold 365 and 1818 polygons; buildings whose
+    // footprint is split into parts keep prisms, so a few are left out.
+    EXPECT_GT(withSurfaces, 60u);
+    EXPECT_GT(roofs, 300u);
+    EXPECT_LE(roofs, 365u);
+    EXPECT_GT(walls, 1500u);
+    EXPECT_LE(walls, 1818u);
+}
+
 TEST(CityGmlReader, BerlinFriedrichstrasse) {
     CW_REQUIRE_TEST_DATA(path, "citygml/berlin_lod2_3900_5820.gml");
     const CityModel city = importTimed(path);

@@ -184,6 +184,45 @@ TEST(Facades, DoorTurnsWithTheStreetAndBakingIsDeterministic) {
     EXPECT_LT(static_cast<float>(a.facades[0].doorColumn), west.high);
 }
 
+TEST(Facades, Lod2SurfacesAreDrawnAsMeasuredWithFacadesOnTheirWalls) {
+    // A 10 x 6 m house with a gable roof from its own surfaces: walls to 6 m, ridge at 9 m along x.
+    Building house = box(0.0, 0.0, 10.0, 6.0, 9.0, "citygml:house");
+    const auto surface = [](BuildingSurface::Kind kind, std::vector<glm::dvec3> corners) {
+        BuildingSurface s;
+        s.kind = kind;
+        for (const glm::dvec3& c : corners) s.xy.emplace_back(c.x, c.y), s.height_m.push_back(c.z);
+        return s;
+    };
+    using K = BuildingSurface::Kind;
+    house.surfaces = {surface(K::Wall, {{0, 0, 0}, {10, 0, 0}, {10, 0, 6}, {0, 0, 6}}),
+                      surface(K::Wall, {{10, 0, 0}, {10, 6, 0}, {10, 6, 6}, {10, 3, 9}, {10, 0, 6}}),
+                      surface(K::Wall, {{10, 6, 0}, {0, 6, 0}, {0, 6, 6}, {10, 6, 6}}),
+                      surface(K::Wall, {{0, 6, 0}, {0, 0, 0}, {0, 0, 6}, {0, 3, 9}, {0, 6, 6}}),
+                      surface(K::Roof, {{0, 0, 6}, {10, 0, 6}, {10, 3, 9}, {0, 3, 9}}),
+                      surface(K::Roof, {{10, 6, 6}, {0, 6, 6}, {0, 3, 9}, {10, 3, 9}})};
+    house.baseZ_m = 2.0;  // on a terrain: the surfaces stand on the base
+    CityModel city;
+    city.buildings.push_back(house);
+    const CityAsItIs loa0 = bakeCityAsItIs(city, flatRoofs(), std::vector<double>{2.5});
+    ASSERT_EQ(loa0.meshes.size(), 1u);
+    const TriangleMesh& mesh = loa0.meshes[0].mesh;
+    float top = -1.0f, bottom = 1e9f;
+    for (const glm::vec3& p : mesh.positions_m) top = std::max(top, p.z), bottom = std::min(bottom, p.z);
+    EXPECT_FLOAT_EQ(top, 11.0f);   // the ridge, not a flat prism at 11 m everywhere
+    EXPECT_FLOAT_EQ(bottom, 2.0f);
+    EXPECT_FLOAT_EQ(loa0.facades[0].wallTop_m, 6.0f);  // the eaves
+    // Every triangle faces outward: its winding agrees with its normal.
+    for (std::size_t t = 0; t < mesh.indices.size(); t += 3) {
+        const glm::vec3 a = mesh.positions_m[mesh.indices[t]], b = mesh.positions_m[mesh.indices[t + 1]],
+                        c = mesh.positions_m[mesh.indices[t + 2]];
+        EXPECT_GT(glm::dot(glm::cross(b - a, c - a), mesh.normals[mesh.indices[t]]), 0.0f);
+    }
+    std::size_t roofVertices = 0;
+    for (const FacadeSurface s : mesh.surfaces) roofVertices += s == FacadeSurface::Roof;
+    EXPECT_EQ(roofVertices, 8u);
+    EXPECT_EQ(loa0.facades[0].windowColumns, 4u + 2u + 4u + 2u);
+}
+
 TEST(Facades, LandmarksWearTheirLoa0Facade) {
     CityModel city;
     city.buildings.push_back(box(0.0, 0.0, 10.0, 10.0, 60.0));

@@ -1,6 +1,7 @@
 // CityGML (1.0/2.0, any LoD) through libcitygml: each bldg:Building, with its BuildingParts,
-// becomes one LOD1 prism: the footprint is the union of its ground surfaces (or of all its
-// surfaces seen from above when it has none), the height its measuredHeight or z extent.
+// becomes one building: the footprint is the union of its ground surfaces (or of all its surfaces
+// seen from above when it has none), the height its measuredHeight or z extent, and (LoD2 and up)
+// its roof and wall surfaces, which LOA 0 draws instead of the prism.
 
 #include "ClipperConvert.h"
 #include "SourceData.h"
@@ -49,10 +50,17 @@ std::string upper(std::string text) {
     return text;
 }
 
-// The polygons of one building, ground surfaces apart, and its z range.
+// One roof or wall polygon's outer ring, absolute coordinates of the file's CRS.
+struct RawSurface {
+    BuildingSurface::Kind kind = BuildingSurface::Kind::Wall;
+    std::vector<TVec3d> ring;
+};
+
+// The polygons of one building, ground surfaces apart, its roof and wall surfaces, and its z range.
 struct BuildingGeometry {
     ClipperLib::Paths ground;
     ClipperLib::Paths all;
+    std::vector<RawSurface> surfaces;
     double zMin_m = std::numeric_limits<double>::infinity();
     double zMax_m = -std::numeric_limits<double>::infinity();
 };
@@ -83,8 +91,19 @@ void addRingsFromAbove(const citygml::Polygon& polygon, ClipperLib::Paths& paths
     }
 }
 
-void collectGeometry(const citygml::Geometry& geometry, bool groundObject, BuildingGeometry& out) {
-    const bool ground = groundObject || geometry.getType() == citygml::Geometry::GeometryType::GT_Ground;
+// What a geometry or object is: ground, a roof or wall (kept as a surface), or something else.
+enum class SurfaceRole { Other, Ground, Roof, Wall };
+
+SurfaceRole roleOf(citygml::Geometry::GeometryType type, SurfaceRole inherited) {
+    using Type = citygml::Geometry::GeometryType;
+    if (type == Type::GT_Ground) return SurfaceRole::Ground;
+    if (type == Type::GT_Roof) return SurfaceRole::Roof;
+    if (type == Type::GT_Wall) return SurfaceRole::Wall;
+    return inherited;
+}
+
+void collectGeometry(const citygml::Geometry& geometry, SurfaceRole inherited, BuildingGeometry& out) {
+    const SurfaceRole role = roleOf(geometry.getType(), inherited);
     for (unsigned i = 0; i < geometry.getPolygonsCount(); ++i) {
         const auto polygon = geometry.getPolygon(i);
         if (!polygon) continue;
@@ -93,18 +112,44 @@ void collectGeometry(const citygml::Geometry& geometry, bool groundObject, Build
                 out.zMin_m = std::min(out.zMin_m, vertex.z);
                 out.zMax_m = std::max(out.zMax_m, vertex.z);
             }
+            if (role == SurfaceRole::Roof || role == SurfaceRole::Wall) {
+                RawSurface surface;
+                surface.kind = role == SurfaceRole::Roof ? BuildingSurface::Kind::Roof : BuildingSurface::Kind::Wall;
+                surface.ring = exterior->getVertices();
+                if (surface.ring.size() > 1 && surface.ring.front() == surface.ring.back()) surface.ring.pop_back();
+                if (surface.ring.size() >= 3) out.surfaces.push_back(std::move(surface));
+            }
         }
         addRingsFromAbove(*polygon, out.all);
-        if (ground) addRingsFromAbove(*polygon, out.ground);
+        if (role == SurfaceRole::Ground) addRingsFromAbove(*polygon, out.ground);
     }
-    for (unsigned i = 0; i < geometry.getGeometriesCount(); ++i) collectGeometry(geometry.getGeometry(i), ground, out);
+    for (unsigned i = 0; i < geometry.getGeometriesCount(); ++i) collectGeometry(geometry.getGeometry(i), role, out);
 }
 
-void collectObject(const citygml::CityObject& object, BuildingGeometry& out) {
-    const bool ground = object.getType() == citygml::CityObject::CityObjectsType::COT_GroundSurface;
-    for (unsigned i = 0; i < object.getGeometriesCount(); ++i) collectGeometry(object.getGeometry(i), ground, out);
+void collectObject(const citygml::CityObject& object, SurfaceRole inherited, BuildingGeometry& out) {
+    using Type = citygml::CityObject::CityObjectsType;
+    SurfaceRole role = inherited;
+    if (object.getType() == Type::COT_GroundSurface) role = SurfaceRole::Ground;
+    if (object.getType() == Type::COT_RoofSurface) role = SurfaceRole::Roof;
+    if (object.getType() == Type::COT_WallSurface) role = SurfaceRole::Wall;
+    for (unsigned i = 0; i < object.getGeometriesCount(); ++i) collectGeometry(object.getGeometry(i), role, out);
     // Thematic surfaces and BuildingParts are child objects: one building, one footprint.
-    for (unsigned i = 0; i < object.getChildCityObjectsCount(); ++i) collectObject(object.getChildCityObject(i), out);
+    for (unsigned i = 0; i < object.getChildCityObjectsCount(); ++i) collectObject(object.getChildCityObject(i), role, out);
+}
+
+// The roof and wall surfaces relative to the base (zMin), in the footprint's frame.
+std::vector<BuildingSurface> surfacesAboveBase(const BuildingGeometry& geometry) {
+    std::vector<BuildingSurface> surfaces;
+    if (!std::isfinite(geometry.zMin_m)) return surfaces;
+    for (const RawSurface& raw : geometry.surfaces) {
+        BuildingSurface& surface = surfaces.emplace_back();
+        surface.kind = raw.kind;
+        for (const TVec3d& vertex : raw.ring) {
+            surface.xy.emplace_back(vertex.x, vertex.y);
+            surface.height_m.push_back(vertex.z - geometry.zMin_m);
+        }
+    }
+    return surfaces;
 }
 
 // The largest polygon of the union, and how many others there were.
@@ -200,7 +245,7 @@ SourceData readCityGml(const std::string& path, const ImportOptions& /*options*/
         if (!object) continue;
         const std::string id = "citygml:" + object->getId();
         BuildingGeometry geometry;
-        collectObject(*object, geometry);
+        collectObject(*object, SurfaceRole::Other, geometry);
         std::size_t otherParts = 0;
         Polygon footprint = largestUnion(geometry.ground, otherParts);
         if (footprint.outer.empty()) footprint = largestUnion(geometry.all, otherParts);
@@ -215,6 +260,8 @@ SourceData readCityGml(const std::string& path, const ImportOptions& /*options*/
         building.name = attributeOf(*object, "name");
         building.footprint = std::move(footprint);
         building.baseZ_m = std::isfinite(geometry.zMin_m) ? geometry.zMin_m : 0.0;
+        // A multi-part footprint keeps only its largest part: its surfaces would not match it.
+        if (otherParts == 0) building.surfaces = surfacesAboveBase(geometry);
         const std::string measured = attributeOf(*object, "measuredHeight");
         char* end = nullptr;
         const double measured_m = measured.empty() ? 0.0 : std::strtod(measured.c_str(), &end);

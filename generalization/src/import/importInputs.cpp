@@ -265,6 +265,7 @@ private:
             if (building.cadModel >= 0) continue;  // relative to its model, see SourceData
             ring(building.footprint.outer);
             for (Ring& hole : building.footprint.holes) ring(hole);
+            for (BuildingSurface& surface : building.surfaces) ring(surface.xy);
         }
         for (Road& road : source.roads) ring(road.line);
         for (WaterArea& water : source.water) {
@@ -408,7 +409,12 @@ private:
                 building.cadModel = static_cast<std::int32_t>(firstCad) + building.cadModel;
             }
             checkHeight(building, source);
+            for (BuildingSurface& surface : building.surfaces) {
+                for (Point2& point : surface.xy) point -= offset;
+            }
             std::vector<Polygon> pieces = cleanPolygon(std::move(building.footprint), offset, source, building.sourceId);
+            // Split into pieces, the surfaces would belong to none of them alone: prisms then.
+            if (pieces.size() != 1) building.surfaces.clear();
             for (std::size_t i = 0; i < pieces.size(); ++i) {
                 Building piece = building;
                 piece.footprint = std::move(pieces[i]);

@@ -7,6 +7,7 @@
 #include "geometry/Box2.h"
 #include "geometry/UniformGrid.h"
 #include "geometry/distance.h"
+#include "output/PolygonTriangulation.h"
 #include "output/StreetIndex.h"
 #include "parallel.h"
 
@@ -210,8 +211,59 @@ FacadeLayout dress(TriangleMesh& mesh, const Building& building, std::uint32_t i
     return layout;
 }
 
-// The mesh of building i as bakeMeshes() draws a landmark: the roofed prism where its roof is pitched.
+// One planar polygon of a building's own model, triangulated in its plane, flat shaded with its
+// Newell normal (outward for CityGML's counter-clockwise rings). Degenerate polygons add nothing.
+void appendSurface(TriangleMesh& mesh, const BuildingSurface& surface, double baseZ_m) {
+    const std::size_t n = std::min(surface.xy.size(), surface.height_m.size());
+    if (n < 3) return;
+    std::vector<glm::dvec3> ring(n);
+    for (std::size_t i = 0; i < n; ++i) ring[i] = {surface.xy[i].x, surface.xy[i].y, baseZ_m + surface.height_m[i]};
+    glm::dvec3 normal(0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+        const glm::dvec3 a = ring[i], b = ring[(i + 1) % n];
+        normal += glm::dvec3((a.y - b.y) * (a.z + b.z), (a.z - b.z) * (a.x + b.x), (a.x - b.x) * (a.y + b.y));
+    }
+    if (!(glm::length(normal) > 1e-9) || !std::isfinite(normal.x + normal.y + normal.z)) return;
+    normal = glm::normalize(normal);
+    // A right-handed basis of the plane, so counter-clockwise about the normal is counter-clockwise in 2D.
+    const glm::dvec3 helper = std::abs(normal.z) < 0.9 ? glm::dvec3(0.0, 0.0, 1.0) : glm::dvec3(1.0, 0.0, 0.0);
+    const glm::dvec3 e1 = glm::normalize(glm::cross(helper, normal)), e2 = glm::cross(normal, e1);
+    const glm::dvec3 origin = ring[0];
+    Polygon polygon;
+    for (const glm::dvec3& p : ring) polygon.outer.emplace_back(glm::dot(p - origin, e1), glm::dot(p - origin, e2));
+    const Triangulation triangulation = triangulateDomain(polygon, false);
+    const auto first = static_cast<std::uint32_t>(mesh.positions_m.size());
+    for (const Point2& point : triangulation.points) {
+        mesh.positions_m.emplace_back(origin + point.x * e1 + point.y * e2);
+        mesh.normals.emplace_back(normal);
+    }
+    for (const auto& triangle : triangulation.triangles) {
+        for (const std::uint32_t corner : triangle) mesh.indices.push_back(first + corner);
+    }
+}
+
+// A building with its own walls and roofs (CityGML LoD2): their mesh, and the eaves: the highest
+// of the roof polygons' lowest corners. The lowest corner of all would be a courtyard annex's and
+// leave the main walls without upper windows; dormers and towers reach higher only on their own walls.
+TriangleMesh surfacesMesh(const Building& building, double& wallTop_m) {
+    TriangleMesh mesh;
+    double eaves_m = -std::numeric_limits<double>::infinity();
+    for (const BuildingSurface& surface : building.surfaces) {
+        appendSurface(mesh, surface, building.baseZ_m);
+        if (surface.kind != BuildingSurface::Kind::Roof || surface.height_m.empty()) continue;
+        eaves_m = std::max(eaves_m, *std::min_element(surface.height_m.begin(), surface.height_m.end()));
+    }
+    wallTop_m = std::isfinite(eaves_m) && eaves_m > 0.0 ? eaves_m : building.height_m;
+    return mesh;
+}
+
+// The mesh of building i: its own surfaces where it has them, else as bakeMeshes() draws a
+// landmark: the roofed prism where its roof is pitched.
 TriangleMesh buildingMesh(const Building& building, const Roof& roof, double& wallTop_m) {
+    if (!building.surfaces.empty()) {
+        TriangleMesh own = surfacesMesh(building, wallTop_m);
+        if (!own.indices.empty()) return own;
+    }
     if (roof.kind != RoofKind::Flat) {
         TriangleMesh roofed = roofedPrism(roof, building.baseZ_m, Floor::Omit);
         if (!roofed.indices.empty()) {

@@ -39,6 +39,18 @@ enum class HeightSource : std::uint8_t {
     CadModel,  ///< the extent of a placed CAD model
 };
 
+/// One planar wall or roof polygon of a building's own 3D model (CityGML LoD2 and up), so LOA 0
+/// draws the building as it was measured rather than as a prism. xy is in the footprint's frame
+/// (the city frame after import), height_m metres above the building's base (so the base can still
+/// move onto a terrain); the ring runs counter-clockwise seen from outside, as CityGML orients it,
+/// and its closing vertex is not repeated.
+struct BuildingSurface {
+    enum class Kind : std::uint8_t { Wall, Roof };
+    Kind kind = Kind::Wall;
+    Ring xy;
+    std::vector<double> height_m;  ///< parallel to xy
+};
+
 /// A footprint-plus-height building (LOD1 prism), possibly standing for a detailed CAD model.
 struct Building {
     std::string sourceId;        ///< e.g. "osm:w123", "citygml:BLDG_0003", "manifest.json#2"
@@ -48,6 +60,7 @@ struct Building {
     double baseZ_m = 0.0;        ///< terrain height of the base (0 without terrain)
     HeightSource heightSource = HeightSource::Rule;
     std::int32_t cadModel = -1;  ///< index into CityModel::cadModels, or -1
+    std::vector<BuildingSurface> surfaces;  ///< its own walls and roofs (CityGML LoD2+), or empty: a prism
 };
 
 /// A road centre line with a weight class: larger is more important. OSM classes map to

@@ -62,7 +62,8 @@ struct CityAsItIs {
     std::vector<FacadeLayout> facades;
 };
 
-/// Every building of `city` as it is, roofed by chooseRoofs(city, roofRules), with windows
+/// Every building of `city` as it is: its own walls and roofs where it has them (CityGML LoD2,
+/// Building::surfaces), else roofed by chooseRoofs(city, roofRules); with windows
 /// windowWidth_m[i] wide (> 0; the upper window material's real width; missing or not positive:
 /// 2.5 m) on building i. Deterministic, whatever the thread count.
 CityAsItIs bakeCityAsItIs(const CityModel& city, const RoofRules& roofRules, std::span<const double> windowWidth_m,
