@@ -85,7 +85,11 @@ std::vector<Region> regionsOf(const FacadeLayout& layout, const FacadeOpenings& 
     if (layout.doorColumn != kNoDoor && openings.door) {
         const auto door = static_cast<float>(layout.doorColumn);
         regions.push_back({-kInfinity, door, -kInfinity, ground_m, groundTile, 0.0f, ground_m});
-        regions.push_back({door, door + 1.0f, -kInfinity, ground_m, FacadeTile::Door, 0.0f, ground_m});
+        const bool lower = openings.doorHeight_m > 0.0f && openings.doorHeight_m < ground_m;
+        const float doorTop_m = lower ? openings.doorHeight_m : ground_m;
+        regions.push_back({door, door + 1.0f, -kInfinity, doorTop_m, FacadeTile::Door, 0.0f,
+                           openings.doorHeight_m > 0.0f ? openings.doorHeight_m : ground_m});
+        if (lower) regions.push_back({door, door + 1.0f, doorTop_m, ground_m, FacadeTile::Wall});
         regions.push_back({door + 1.0f, kInfinity, -kInfinity, ground_m, groundTile, 0.0f, ground_m});
     } else {
         regions.push_back({-kInfinity, kInfinity, -kInfinity, ground_m, groundTile, 0.0f, ground_m});

@@ -21,10 +21,14 @@ inline constexpr std::size_t kFacadeTileCount = 5;
 /// missing door a ground window, as the renderer does).
 struct FacadeOpenings {
     bool groundWindow = false, upperWindow = false, door = false;
+    /// The door material's height (size_m[1]): its tile reaches that high, plain wall above it up to
+    /// the ground floor's top; 0 or more than the ground floor: the whole ground floor.
+    float doorHeight_m = 0.0f;
 };
 
 /// Per FacadeTile, the triangles that show it. uvs_m holds the coordinates its texture repeats over,
-/// V up: Roof and Wall the mesh's metres; GroundWindow and Door (window columns, ground floors) and
+/// V up: Roof and Wall the mesh's metres; GroundWindow (window columns, ground floors), Door (its
+/// column, the door's height) and
 /// UpperWindow (window columns, upper floors from the top of the ground floor), one tile per unit.
 /// windowU and surfaces stay empty.
 struct FacadeTiles {
