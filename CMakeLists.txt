@@ -29,7 +29,8 @@ include(CitywallDependencies)
 # The module dependency graph, written down once (leaves first):
 #   core           -> (std only: atomic files, cw::Error, CW_ASSERT, angles, the injectable clock)
 #   materials      -> core (nlohmann-json, OpenImageIO): the material library, facade draws, texture layers
-#   generalization -> core (CGAL, Clipper, osmium, GDAL/PROJ, citygml, assimp)
+#   generalization -> core (CGAL, Clipper, osmium, GDAL/PROJ, citygml, assimp, stb), materials (private:
+#                     the GLB export of LOA 0's look)
 #   scene          -> core (zlib): the baked scene file, the contract between the two halves
 #   shaders        -> (nothing: the GLSL sources, embedded)
 #   render         -> scene, shaders

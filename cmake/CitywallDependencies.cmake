@@ -16,6 +16,8 @@ find_package(EXPAT REQUIRED)
 find_package(GEOS REQUIRED)
 pkg_check_modules(CLIPPER REQUIRED IMPORTED_TARGET polyclipping)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+# stb_image_write encodes the PNG textures a GLB embeds (Debian's libstb, which libtinygltf links too).
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 # The renderer: GLFW for windows and input, libepoxy as the GL loader (no init call, and it
 # resolves core and extension entry points lazily for whichever context is current), OpenImageIO
 # for the frames it writes and the golden images it compares.

@@ -1,5 +1,8 @@
 # cw::generalization: map data in, generalized LOA city out. Never includes GL.
-# CGAL, Clipper, GDAL/PROJ, osmium, citygml, assimp, tinygltf and cairo stay private to src/.
+# CGAL, Clipper, GDAL/PROJ, osmium, citygml, assimp, tinygltf, stb and cairo stay private to src/.
+# cw::materials is private too: the exports load and compose the maps of LOA 0's look, but the
+# public headers only forward-declare its types (export.h), so a consumer that exports no look
+# never sees it.
 cw_add_module(generalization
   SOURCES
     # --- common (lead) ---
@@ -46,6 +49,10 @@ cw_add_module(generalization
     src/output/PolygonTriangulation.cpp
     src/output/writeGeoJson.cpp
     src/output/writeGlb.cpp
+    src/output/writeTexturedLoa0.cpp
+    src/output/FacadeTiles.cpp
+    src/output/FacadeComposites.cpp
+    src/output/encodePng.cpp
     src/output/writePreviewPngs.cpp
     # --- repair ---
     src/repair/SegmentGraph.cpp
@@ -64,6 +71,6 @@ cw_add_module(generalization
   PUBLIC_DEPS cw::core glm::glm
   PRECOMPILED_HEADERS
   PRIVATE_DEPS
-    CGAL::CGAL PkgConfig::CLIPPER GDAL::GDAL PROJ::proj cw_osmium citygml assimp::assimp
-    TinyGLTF::TinyGLTF PkgConfig::CAIRO nlohmann_json::nlohmann_json Threads::Threads
+    cw::materials CGAL::CGAL PkgConfig::CLIPPER GDAL::GDAL PROJ::proj cw_osmium citygml assimp::assimp
+    TinyGLTF::TinyGLTF PkgConfig::STB PkgConfig::CAIRO nlohmann_json::nlohmann_json Threads::Threads
 )

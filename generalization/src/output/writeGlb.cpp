@@ -1,4 +1,5 @@
-// glTF 2.0 binary export of the baked meshes.
+// glTF 2.0 binary export of the baked meshes (and, with a TexturedLoa0, LOA 0's textured buildings,
+// which writeTexturedLoa0.cpp appends to the same buffer).
 //
 // The model has three buffer views over one buffer (positions, normals, indices) that every mesh's
 // accessors index into: one view per accessor would put three JSON objects per feature into the
@@ -9,6 +10,9 @@
 
 #include <cw/core/AtomicFile.h>
 #include <cw/generalization/export.h>
+
+#include "output/GltfFrame.h"
+#include "output/TexturedLoa0Gltf.h"
 
 #include <algorithm>
 #include <array>
@@ -60,9 +64,6 @@ const char* kindName(FeatureKind kind) {
     return "feature";
 }
 
-// City frame z-up to glTF y-up: (x, y, z) -> (x, z, -y), a rotation, so windings stay counter-clockwise.
-std::array<float, 3> toGltf(const glm::vec3& v) { return {v.x, v.z, -v.y}; }
-
 bool usable(const TriangleMesh& mesh) {
     return !mesh.indices.empty() && !mesh.positions_m.empty() && mesh.normals.size() == mesh.positions_m.size();
 }
@@ -80,7 +81,37 @@ tinygltf::Value extrasFor(const FeatureMesh& feature) {
     return tinygltf::Value(std::move(extras));
 }
 
-tinygltf::Model buildModel(const std::vector<FeatureMesh>& meshes, const GeneralizedCity& generalized) {
+tinygltf::Node loaRoot(int level) {
+    tinygltf::Node root;
+    root.name = "LOA" + std::to_string(level);
+    tinygltf::Value::Object rootExtras;
+    rootExtras["loa"] = tinygltf::Value(level);
+    root.extras = tinygltf::Value(std::move(rootExtras));
+    return root;
+}
+
+// The nodes of the meshes shown at `level`, children of a new root node in `scene`.
+void addLoaNodes(tinygltf::Model& model, tinygltf::Scene& scene, int level, const std::vector<FeatureMesh>& meshes,
+                 const std::vector<int>& meshIndex, const std::vector<int>& moreChildren = {}) {
+    const std::uint32_t bit = loaBit(level);
+    const auto rootIndex = static_cast<int>(model.nodes.size());
+    model.nodes.push_back(loaRoot(level));
+    scene.nodes.push_back(rootIndex);
+    std::vector<int> children = moreChildren;
+    for (std::size_t i = 0; i < meshes.size(); ++i) {
+        if (meshIndex[i] < 0 || (meshes[i].loaMask & bit) == 0) continue;
+        tinygltf::Node child;
+        child.name = model.meshes[static_cast<std::size_t>(meshIndex[i])].name;
+        child.mesh = meshIndex[i];
+        child.extras = extrasFor(meshes[i]);
+        children.push_back(static_cast<int>(model.nodes.size()));
+        model.nodes.push_back(std::move(child));
+    }
+    model.nodes[static_cast<std::size_t>(rootIndex)].children = std::move(children);
+}
+
+tinygltf::Model buildModel(const std::vector<FeatureMesh>& meshes, const GeneralizedCity& generalized,
+                           const TexturedLoa0* loa0) {
     tinygltf::Model model;
     model.asset.version = "2.0";
     model.asset.generator = "citywall";
@@ -188,31 +219,18 @@ tinygltf::Model buildModel(const std::vector<FeatureMesh>& meshes, const General
         model.bufferViews.push_back(view(normalStart, indexStart - normalStart, TINYGLTF_TARGET_ARRAY_BUFFER, 12));
         model.bufferViews.push_back(
             view(indexStart, buffer.data.size() - indexStart, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER, 0));
-        model.buffers.push_back(std::move(buffer));
     }
+    if (!model.meshes.empty() || loa0) model.buffers.push_back(std::move(buffer));
 
     tinygltf::Scene scene;
     scene.name = "citywall";
-    for (const Loa& loa : generalized.loas) {
-        tinygltf::Node root;
-        root.name = "LOA" + std::to_string(loa.level);
-        tinygltf::Value::Object rootExtras;
-        rootExtras["loa"] = tinygltf::Value(loa.level);
-        root.extras = tinygltf::Value(std::move(rootExtras));
-        const std::uint32_t bit = loaBit(loa.level);
-        const auto rootIndex = static_cast<int>(model.nodes.size());
-        model.nodes.push_back(std::move(root));
-        scene.nodes.push_back(rootIndex);
-        for (std::size_t i = 0; i < meshes.size(); ++i) {
-            if (meshIndex[i] < 0 || (meshes[i].loaMask & bit) == 0) continue;
-            tinygltf::Node child;
-            child.name = model.meshes[static_cast<std::size_t>(meshIndex[i])].name;
-            child.mesh = meshIndex[i];
-            child.extras = extrasFor(meshes[i]);
-            model.nodes[static_cast<std::size_t>(rootIndex)].children.push_back(static_cast<int>(model.nodes.size()));
-            model.nodes.push_back(std::move(child));
-        }
+    if (loa0) {
+        // LOA 0 first: its buildings (textured, appended after the LOA meshes) and its roads and water.
+        const std::vector<int> buildings = addTexturedLoa0(model, *loa0);
+        addLoaNodes(model, scene, 0, meshes, meshIndex, buildings);
     }
+    for (const Loa& loa : generalized.loas) addLoaNodes(model, scene, loa.level, meshes, meshIndex);
+    if (!model.buffers.empty() && model.buffers[0].data.empty()) model.buffers.clear();   // glTF: byteLength >= 1
     model.scenes.push_back(std::move(scene));
     model.defaultScene = 0;
     return model;
@@ -221,7 +239,7 @@ tinygltf::Model buildModel(const std::vector<FeatureMesh>& meshes, const General
 }  // namespace
 
 void writeGlb(const std::filesystem::path& file, const std::vector<FeatureMesh>& meshes,
-              const GeneralizedCity& generalized) {
+              const GeneralizedCity& generalized, const TexturedLoa0* loa0) {
     if (!file.parent_path().empty()) {
         std::error_code error;
         std::filesystem::create_directories(file.parent_path(), error);
@@ -232,7 +250,7 @@ void writeGlb(const std::filesystem::path& file, const std::vector<FeatureMesh>&
     }
     tinygltf::Model model;
     try {
-        model = buildModel(meshes, generalized);
+        model = buildModel(meshes, generalized, loa0);
     } catch (const std::runtime_error& exception) {
         throw std::runtime_error("cannot write " + file.string() + ": " + exception.what());
     }
