@@ -10,6 +10,9 @@
 
 #include <cw/core/AtomicFile.h>
 #include <cw/generalization/export.h>
+#include <cw/materials/Category.h>
+#include <cw/materials/FacadeDraw.h>
+#include <cw/materials/MaterialLibrary.h>
 
 #include "CrsTransform.h"
 #include "ClipperConvert.h"
@@ -214,11 +217,65 @@ std::filesystem::path loaFile(const std::filesystem::path& directory, int level,
     return directory / ("loa" + std::to_string(level) + std::string(extension));
 }
 
+// `,"style":"brick","materials":{"wall":"brick_red",...}` for building `index`, if it has a look.
+void writeLook(JsonText& json, const BuildingLooks& looks, std::size_t index) {
+    if (!looks.library || !looks.perBuilding || index >= looks.perBuilding->size()) return;
+    const materials::BuildingMaterials& drawn = (*looks.perBuilding)[index];
+    const materials::MaterialLibrary& library = *looks.library;
+    json.key("style");
+    if (drawn.style < library.styles.size()) {
+        json.string(library.styles[drawn.style].name);
+    } else {
+        json.raw("null");
+    }
+    json.key("materials");
+    json.raw('{');
+    bool first = true;
+    for (std::size_t c = 0; c < materials::kCategoryCount; ++c) {
+        const std::int32_t material = drawn.material[c];
+        if (material < 0 || static_cast<std::size_t>(material) >= library.materials.size()) continue;
+        json.key(materials::categoryName(static_cast<materials::Category>(c)), first);
+        json.string(library.materials[static_cast<std::size_t>(material)].name);
+        first = false;
+    }
+    json.raw('}');
+}
+
+void writeName(JsonText& json, const Building& building) {
+    json.key("name");
+    if (building.name.empty()) {
+        json.raw("null");
+    } else {
+        json.string(building.name);
+    }
+}
+
+// loa0.geojson: every source building as it is, with its look.
+void writeCityAsItIs(GeoJsonWriter& writer, const std::filesystem::path& file, const CityModel& city,
+                     const BuildingLooks& looks) {
+    writer.begin();
+    JsonText& json = writer.json();
+    for (std::size_t index = 0; index < city.buildings.size(); ++index) {
+        const Building& building = city.buildings[index];
+        writer.beginFeature(building.footprint, "building", static_cast<FeatureId>(index), kNoFeature, building.height_m);
+        writeName(json, building);
+        json.key("source_id");
+        json.string(building.sourceId);
+        writeLook(json, looks, index);
+        writer.endFeature();
+    }
+    writer.end();
+    writeFileAtomically(file, std::string_view(writer.text()));
+}
+
 }  // namespace
 
-void writeGeoJson(const std::filesystem::path& directory, const CityModel& city, const GeneralizedCity& generalized) {
-    if (generalized.loas.empty()) return;
-    const std::filesystem::path firstFile = loaFile(directory, generalized.loas.front().level, ".geojson");
+void writeGeoJson(const std::filesystem::path& directory, const CityModel& city, const GeneralizedCity& generalized,
+                  const BuildingLooks& looks) {
+    const bool cityAsItIs = looks.library != nullptr && looks.perBuilding != nullptr;
+    if (generalized.loas.empty() && !cityAsItIs) return;
+    const std::filesystem::path firstFile =
+        loaFile(directory, cityAsItIs ? 0 : generalized.loas.front().level, ".geojson");
     std::error_code error;
     std::filesystem::create_directories(directory, error);
     if (error) {
@@ -235,6 +292,7 @@ void writeGeoJson(const std::filesystem::path& directory, const CityModel& city,
         }
     }
     GeoJsonWriter writer(city, std::move(toWgs84));
+    if (cityAsItIs) writeCityAsItIs(writer, firstFile, city, looks);
 
     // The highest hierarchy level each building reaches.
     std::vector<int> hierarchyLevel(city.buildings.size(), -1);
@@ -291,12 +349,7 @@ void writeGeoJson(const std::filesystem::path& directory, const CityModel& city,
                 generalizesTo = next->buildingGeneralizesTo[index];
             }
             writer.beginFeature(building.footprint, "landmark", index, generalizesTo, building.height_m);
-            json.key("name");
-            if (building.name.empty()) {
-                json.raw("null");
-            } else {
-                json.string(building.name);
-            }
+            writeName(json, building);
             json.key("hierarchy_level");
             if (hierarchyLevel[index] >= 0) {
                 json.integer(hierarchyLevel[index]);
@@ -307,6 +360,7 @@ void writeGeoJson(const std::filesystem::path& directory, const CityModel& city,
             json.raw(dynamic[index] ? "true" : "false");
             json.key("source_id");
             json.string(building.sourceId);
+            writeLook(json, looks, index);
             writer.endFeature();
         }
         for (const Area& road : loa.roads) {
