@@ -24,12 +24,15 @@ cw_add_test_executable(cw_generalization_tests
     RoofsTest.cpp
     FacadesTest.cpp
     ExportTest.cpp
+    FacadeTilesTest.cpp
+    TexturedExportTest.cpp
     # --- repair ---
     RepairTest.cpp
     # --- terrain ---
     TerrainTest.cpp
-  DEPS cw::generalization GDAL::GDAL nlohmann_json::nlohmann_json
+  DEPS cw::generalization cw::materials GDAL::GDAL nlohmann_json::nlohmann_json
 )
 target_include_directories(cw_generalization_tests PRIVATE ${PROJECT_SOURCE_DIR}/generalization/src)
-# ExportTest loads the GLB back with tinygltf and reads the PNG previews with cairo.
-target_link_libraries(cw_generalization_tests PRIVATE TinyGLTF::TinyGLTF PkgConfig::CAIRO)
+# ExportTest loads the GLB back with tinygltf and reads the PNG previews with cairo; TexturedExportTest
+# also reads it with assimp (as `assimp info` does).
+target_link_libraries(cw_generalization_tests PRIVATE TinyGLTF::TinyGLTF PkgConfig::CAIRO assimp::assimp)
