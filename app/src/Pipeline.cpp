@@ -24,6 +24,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// LOA 0's maps in the GLB: a city's few dozen materials and composites at this size keep the file
+// in megabytes, and Blender shows a facade tile well at it.
+constexpr std::uint32_t kGlbTextureSize_px = 256;
+
 double secondsSince(Clock::time_point start) {
     return std::chrono::duration<double>(Clock::now() - start).count();
 }
@@ -50,7 +54,10 @@ bool requestedExportsExist(const PreprocessOptions& options, int loaCount) {
         }
         return true;
     };
-    if (options.geojsonDirectory && !loaFilesExist(*options.geojsonDirectory, ".geojson")) return false;
+    if (options.geojsonDirectory && (!loaFilesExist(*options.geojsonDirectory, ".geojson") ||
+                                     !std::filesystem::exists(*options.geojsonDirectory / "loa0.geojson"))) {
+        return false;
+    }
     if (options.previewDirectory && !loaFilesExist(*options.previewDirectory, ".png")) return false;
     if (options.glbFile && !std::filesystem::exists(*options.glbFile)) return false;
     if (options.reportFile && !std::filesystem::exists(*options.reportFile)) return false;
@@ -223,13 +230,15 @@ PreprocessResult runPreprocess(const PreprocessOptions& options) {
     result.seconds.write = secondsSince(stage);
 
     stage = Clock::now();
+    const generalization::BuildingLooks looks{&library, &drawn};
     if (options.geojsonDirectory) {
         progress("export: GeoJSON to " + options.geojsonDirectory->string());
-        generalization::writeGeoJson(*options.geojsonDirectory, result.city, result.generalized);
+        generalization::writeGeoJson(*options.geojsonDirectory, result.city, result.generalized, looks);
     }
     if (options.glbFile) {
         progress("export: glTF to " + options.glbFile->string());
-        generalization::writeGlb(*options.glbFile, meshes, result.generalized);
+        const generalization::TexturedLoa0 loa0{&cityAsItIs, looks, std::min(options.textureSize_px, kGlbTextureSize_px)};
+        generalization::writeGlb(*options.glbFile, meshes, result.generalized, &loa0);
     }
     if (options.previewDirectory) {
         progress("export: previews to " + options.previewDirectory->string());

@@ -7,7 +7,7 @@ cw_add_test_executable(cw_app_tests
     TrackCommandTest.cpp
     CalibrateCameraCommandTest.cpp
     RepairCommandTest.cpp
-  DEPS cw::render cw::tracking nlohmann_json::nlohmann_json
+  DEPS cw::render cw::tracking cw::materials nlohmann_json::nlohmann_json
 )
 add_dependencies(cw_app_tests citywall)
 target_compile_definitions(cw_app_tests PRIVATE CW_CITYWALL_EXE="$<TARGET_FILE:citywall>")

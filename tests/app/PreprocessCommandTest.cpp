@@ -1,9 +1,12 @@
 // End to end: the citywall executable as a user runs it, on the embedded city and on real data.
 
+#include <cw/materials/MaterialLibrary.h>
 #include <cw/scene/SceneFile.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -17,6 +20,17 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace cw::test;
+
+// The JSON chunk of a glTF binary (glTF 2.0 section 4.4: a 12-byte header, then the JSON chunk).
+nlohmann::json glbJson(const fs::path& file) {
+    std::ifstream stream(file, std::ios::binary);
+    std::uint32_t header[5] = {};
+    stream.read(reinterpret_cast<char*>(header), sizeof header);
+    if (!stream || header[0] != 0x46546C67u || header[4] != 0x4E4F534Au) return {};   // "glTF", "JSON"
+    std::string text(header[3], '\0');
+    stream.read(text.data(), static_cast<std::streamsize>(text.size()));
+    return nlohmann::json::parse(text);
+}
 
 TEST(PreprocessCommand, HelpIsAvailableForEveryCommand) {
     const fs::path scratch = cw::test::scratchDirectory("PreprocessCommand.Help");
@@ -112,6 +126,34 @@ TEST(PreprocessCommand, SyntheticCityEndToEndWithEveryOutput) {
     }
     EXPECT_TRUE(fs::exists(scratch / "city.glb"));
     EXPECT_TRUE(leftoverTemporaries(scratch).empty());
+
+    // LOA 0 keeps its look in the exports: textured buildings in the GLB, styles and materials of the
+    // (built-in) library in the GeoJSON.
+    const auto gltf = glbJson(scratch / "city.glb");
+    ASSERT_TRUE(gltf.contains("scenes")) << "not a GLB";
+    const auto& roots = gltf["scenes"][0]["nodes"];
+    ASSERT_EQ(roots.size(), 5u);
+    EXPECT_EQ(gltf["nodes"][roots[0].get<std::size_t>()]["name"], "LOA0");
+    EXPECT_EQ(gltf["nodes"][roots[1].get<std::size_t>()]["name"], "LOA1");
+    std::size_t texturedMaterials = 0;
+    for (const auto& material : gltf["materials"]) {
+        if (material["pbrMetallicRoughness"].contains("baseColorTexture")) ++texturedMaterials;
+    }
+    EXPECT_GT(texturedMaterials, 4u);
+    for (const auto& image : gltf["images"]) {
+        EXPECT_EQ(image["mimeType"], "image/png");
+        EXPECT_TRUE(image.contains("bufferView"));
+    }
+    const cw::materials::MaterialLibrary library = cw::materials::builtInMaterialLibrary();
+    const auto loa0 = readJson(scratch / "geojson" / "loa0.geojson");
+    EXPECT_EQ(loa0["features"].size(), report["buildings"].get<std::size_t>());
+    for (const auto& feature : loa0["features"]) {
+        ASSERT_TRUE(library.findStyle(feature["properties"]["style"].get<std::string>()).has_value());
+        ASSERT_FALSE(feature["properties"]["materials"].empty());
+        for (const auto& [category, name] : feature["properties"]["materials"].items()) {
+            ASSERT_TRUE(library.findMaterial(name.get<std::string>()).has_value()) << category << " " << name;
+        }
+    }
 }
 
 TEST(PreprocessCommand, UnchangedInputsReuseTheSceneUnlessForced) {
