@@ -18,6 +18,8 @@ cw_add_module(generalization
     src/import/CityGmlReader.cpp
     src/import/CadManifest.cpp
     src/import/CadManifestReader.cpp
+    src/import/CadScene.cpp
+    src/import/cadMeshes.cpp
     src/import/heights.cpp
     # --- synthetic city ---
     src/synthetic/generateSyntheticCity.cpp

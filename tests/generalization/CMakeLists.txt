@@ -10,6 +10,7 @@ cw_add_test_executable(cw_generalization_tests
     GdalReaderTest.cpp
     CityGmlReaderTest.cpp
     CadManifestReaderTest.cpp
+    CadMeshesTest.cpp
     HeightsTest.cpp
     # --- synthetic city (helper: synthetic) ---
     SyntheticCityTest.cpp

@@ -49,6 +49,11 @@ CadManifestEntry parseModel(const json& model, std::size_t index, const std::str
             const std::string up = value.is_string() ? value.get<std::string>() : std::string();
             if (up != "y" && up != "z") throwInputError(path, where + ": \"up\" must be \"y\" or \"z\"");
             entry.yUp = up == "y";
+        } else if (key == "texture") {
+            if (!value.is_string()) throwInputError(path, where + ": \"texture\" must be a string");
+            std::filesystem::path texture = value.get<std::string>();
+            if (texture.is_relative()) texture = directory / texture;
+            entry.texture = texture.lexically_normal();
         } else if (key == "name") {
             if (!value.is_string()) throwInputError(path, where + ": \"name\" must be a string");
             entry.name = value.get<std::string>();

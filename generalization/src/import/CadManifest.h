@@ -3,6 +3,7 @@
 // any model: its own translation unit so that the parser can be fuzzed without assimp.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -18,6 +19,7 @@ struct CadManifestEntry {
     glm::dvec3 rotation_deg{0.0};  ///< intrinsic x, y, z
     double scale = 1.0;            ///< model units to metres, positive and finite
     bool yUp = true;               ///< the model's up axis is y (else z)
+    std::optional<std::filesystem::path> texture;  ///< like `file`; for materials without a texture of their own
     std::string name;
 };
 

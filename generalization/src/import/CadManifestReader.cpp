@@ -8,9 +8,14 @@
 //                  "rotation_deg": [rx, ry, rz],  // or one number: about z; intrinsic x, y, z
 //                  "scale": 1.0,            // model units to metres
 //                  "up": "y",               // the model's up axis: "y" (glTF, OBJ convention) or "z"
+//                  "texture": "castle.png", // optional, relative to the manifest: for materials without
+//                                           // a texture of their own (an OBJ without its .mtl)
 //                  "name": "Castle"}]}
+//
+// The renderer draws the model itself, textured (cadMeshes.h); generalization sees the footprint.
 
 #include "CadManifest.h"
+#include "CadScene.h"
 #include "ClipperConvert.h"
 #include "SourceData.h"
 #include "unionFromAbove.h"
@@ -26,9 +31,6 @@
 #include <string>
 #include <vector>
 
-#include <assimp/Importer.hpp>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
@@ -74,12 +76,7 @@ ModelShape loadShape(const CadManifestEntry& entry, const glm::dmat3& rotation, 
     const std::string file = entry.file.string();
     if (!std::filesystem::is_regular_file(entry.file)) throwInputError(file, "CAD model not found (listed in " + manifestPath + ")");
     Assimp::Importer importer;
-    const aiScene* scene = importer.ReadFile(
-        file, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices);
-    if (!scene || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || scene->mNumMeshes == 0) {
-        throwInputError(file, std::string("cannot read CAD model: ") +
-                                  (scene ? "no meshes" : importer.GetErrorString()));
-    }
+    const aiScene* scene = &readCadScene(importer, file, CadDetail::Shape);
     ModelShape shape;
     std::vector<glm::dvec3> vertices;
     for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
@@ -142,6 +139,7 @@ SourceData readCadManifest(const std::string& path, const ImportOptions& /*optio
         model.position_m = entry.position;
         model.rotation_deg = eulerFromRotation(rotation);
         model.scale = entry.scale;
+        if (entry.texture) model.texture = std::filesystem::absolute(*entry.texture).lexically_normal().string();
 
         const std::string id = manifestName + "#" + std::to_string(i);
         std::size_t otherParts = 0;

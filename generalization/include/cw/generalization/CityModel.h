@@ -72,6 +72,7 @@ struct CadModel {
     glm::dvec3 position_m{0.0};          ///< city frame position of the model's origin
     glm::dvec3 rotation_deg{0.0};        ///< intrinsic rotations about x, then y, then z (see cadModelTransform)
     double scale = 1.0;                  ///< model units to metres
+    std::string texture;                 ///< absolute path of the manifest's "texture" (for materials without one), or empty
     std::int32_t building = -1;          ///< index of the footprint building in CityModel::buildings
 };
 

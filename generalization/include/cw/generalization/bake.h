@@ -19,6 +19,8 @@ enum class FacadeSurface : std::uint8_t { Abstract = 0, Wall = 1, PartyWall = 2,
 /// An indexed triangle list with one normal per vertex (flat shading: walls and roofs do not share vertices).
 /// Textured buildings (facades.h) also carry per vertex texture coordinates (seed 001 §3: V up or
 /// up-slope, U = N x V, metres), window columns and the surface; the others leave them empty.
+/// CAD models (cadMeshes.h) carry texture coordinates in their materials' repeats and, per vertex,
+/// the material instead (a Textured surface).
 struct TriangleMesh {
     std::vector<glm::vec3> positions_m;   ///< city frame
     std::vector<glm::vec3> normals;
@@ -26,6 +28,7 @@ struct TriangleMesh {
     std::vector<glm::vec2> uvs_m;         ///< empty, or one per vertex
     std::vector<float> windowU;           ///< empty, or one per vertex: window columns on walls
     std::vector<FacadeSurface> surfaces;  ///< empty, or one per vertex
+    std::vector<std::uint32_t> materials; ///< empty, or one per vertex: its material (CAD models)
 };
 
 /// The bit of FeatureMesh::loaMask for LOA `level` (0: the city as it is, 1..31 the generalized LOAs).
