@@ -3,6 +3,7 @@
 #include <cstring>
 #include <exception>
 #include <map>
+#include <memory>
 #include <thread>
 
 #include <cw/core/Error.h>
@@ -24,11 +25,12 @@ struct Destination {
     std::uint32_t layer;
 };
 
-/// One unit of loading work: a file (one map) or a built-in pattern (all of its maps that are used,
-/// generated in one pass: the three come from the same samples).
+/// One unit of loading work: a file (one map), an image in memory or a built-in pattern (all of its
+/// maps that are used, generated in one pass: the three come from the same samples).
 struct Job {
     std::string map;                        // the file, or the pattern's albedo name
     const detail::Pattern* pattern = nullptr;
+    const Image* image = nullptr;           // kept alive by the library's Material::albedoImage
     std::vector<std::pair<detail::MapKind, Destination>> destinations;
 };
 
@@ -44,9 +46,19 @@ public:
         const auto builtIn = detail::parseBuiltInMap(map);
         const std::string jobKey = builtIn ? std::string(builtIn->pattern->name) : map;
         auto [job, inserted] = m_jobIndex.emplace(jobKey, m_jobs.size());
-        if (inserted) m_jobs.push_back({map, builtIn ? builtIn->pattern : nullptr, {}});
+        if (inserted) m_jobs.push_back({map, builtIn ? builtIn->pattern : nullptr, nullptr, {}});
         m_jobs[job->second].destinations.emplace_back(builtIn ? builtIn->kind : detail::MapKind::Albedo, destination);
         return static_cast<std::int32_t>(destination.layer);
+    }
+
+    /// The albedo layer of an image in memory, shared by every material holding the same image.
+    std::int32_t layerOf(const std::shared_ptr<const Image>& image, const std::string& name) {
+        const auto [found, inserted] = m_imageLayers.emplace(image.get(), m_layerCounts[0]);
+        if (inserted) {
+            m_layerCounts[0]++;
+            m_jobs.push_back({name, nullptr, image.get(), {{detail::MapKind::Albedo, Destination{0, found->second}}}});
+        }
+        return static_cast<std::int32_t>(found->second);
     }
 
     std::vector<Job>& jobs() noexcept { return m_jobs; }
@@ -55,6 +67,7 @@ public:
 private:
     std::map<std::pair<int, std::string>, std::uint32_t> m_layers;
     std::map<std::string, std::size_t> m_jobIndex;
+    std::map<const Image*, std::uint32_t> m_imageLayers;
     std::vector<Job> m_jobs;
     std::uint32_t m_layerCounts[3] = {0, 0, 0};
 };
@@ -82,7 +95,7 @@ void runJob(const Job& job, BakedTextures& baked) {
         for (const auto& [layer, kind] : copies) std::memcpy(layer, destinations[kind], bytes);
         return;
     }
-    const Image image = loadMap(job.map, baked.layerSize);
+    const Image image = job.image ? resizeImage(*job.image, baked.layerSize, job.map) : loadMap(job.map, baked.layerSize);
     for (const auto& [kind, destination] : job.destinations) copyLayer(image, *arrays[destination.array], destination.layer);
 }
 
@@ -100,7 +113,8 @@ BakedTextures bakeTextures(const MaterialLibrary& library, std::uint32_t layerSi
     Planner planner;
     for (const Material& material : library.materials) {
         BakedTextures::Layers layers;
-        layers.albedo = planner.layerOf(material.albedo, 0);
+        layers.albedo = material.albedoImage ? planner.layerOf(material.albedoImage, material.albedo)
+                                             : planner.layerOf(material.albedo, 0);
         layers.normal = planner.layerOf(material.normal, 1);
         layers.orm = planner.layerOf(material.orm, 2);
         baked.materials.push_back(layers);

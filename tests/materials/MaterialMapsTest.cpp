@@ -1,5 +1,9 @@
 #include <cw/materials/MaterialMaps.h>
 
+#include <fstream>
+#include <iterator>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "MaterialTestFiles.h"
@@ -45,6 +49,26 @@ TEST(MaterialMaps, FailuresNameTheMap) {
     EXPECT_TRUE(thrownMessage([&] { loadMap(missing, 16); }).starts_with(missing + ": cannot read image"));
     EXPECT_EQ(thrownMessage([] { loadMap("builtin:marble", 16); }), "builtin:marble: no such built-in map");
     EXPECT_EQ(thrownMessage([] { loadMap("builtin:brick_x", 16); }), "builtin:brick_x: no such built-in map");
+}
+
+TEST(MaterialMaps, EncodedImagesInMemoryDecodeLikeTheirFiles) {
+    // CAD models embed their textures (GLB): the same PNG read from memory and from its file.
+    const auto folder = cw::test::scratchDirectory("MaterialMapsDecode");
+    test::writePng(folder / "ramp.png", 24, 8, 3, 20);
+    std::ifstream in(folder / "ramp.png", std::ios::binary);
+    const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const Image decoded = decodeImage(bytes, "png", "model.glb#texture0");
+    const Image read = readImage((folder / "ramp.png").string());
+    EXPECT_EQ(decoded.width, 24u);
+    EXPECT_EQ(decoded.height, 8u);
+    EXPECT_EQ(decoded.rgba, read.rgba);
+    EXPECT_EQ(decoded.rgba[3 * 4], 23);   // column 3, red
+    const Image square = resizeImage(decoded, 16, "model.glb#texture0");
+    EXPECT_EQ(square.rgba.size(), 16u * 16u * 4u);
+    EXPECT_EQ(resizeImage(square, 16, "same").rgba, square.rgba);
+    const std::vector<std::uint8_t> garbage{1, 2, 3, 4};
+    EXPECT_TRUE(thrownMessage([&] { decodeImage(garbage, "png", "model.glb#texture1"); }).starts_with("model.glb#texture1: "));
+    EXPECT_TRUE(thrownMessage([] { resizeImage(Image{}, 16, "empty"); }).starts_with("empty: image has no pixels"));
 }
 
 TEST(MaterialMaps, BuiltInMapsHaveTheirKinds) {

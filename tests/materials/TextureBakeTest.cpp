@@ -1,7 +1,9 @@
 #include <cw/materials/MaterialMaps.h>
 #include <cw/materials/TextureBake.h>
 
+#include <algorithm>
 #include <chrono>
+#include <memory>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -45,11 +47,42 @@ TEST(TextureBake, EmptyMapsHaveNoLayer) {
 
 TEST(TextureBake, AMapUsedInTwoArraysIsInBoth) {
     MaterialLibrary library;
-    library.materials = {{"odd", Category::Wall, "builtin:brick", "builtin:brick", "builtin:brick_orm", {1, 1}, {1, 1, 1}}};
+    library.materials = {{"odd", Category::Wall, "builtin:brick", "builtin:brick", "builtin:brick_orm", {1, 1}, {1, 1, 1}, nullptr}};
     const BakedTextures baked = bakeTextures(library, 32);
     ASSERT_EQ(baked.normalLayers(), 1u);
     EXPECT_EQ(baked.normal, baked.albedo);
     EXPECT_EQ(baked.orm, loadMap("builtin:brick_orm", 32).rgba);
+}
+
+TEST(TextureBake, ImagesInMemoryGetOneLayerEach) {
+    // CAD materials carry decoded textures; materials sharing one image share its layer.
+    auto ramp = std::make_shared<Image>();
+    ramp->width = 8;
+    ramp->height = 4;
+    for (std::uint32_t i = 0; i < 8 * 4; ++i) ramp->rgba.insert(ramp->rgba.end(), {std::uint8_t(i * 8), 40, 80, 255});
+    auto white = std::make_shared<Image>();
+    white->width = white->height = 1;
+    white->rgba = {255, 255, 255, 255};
+    MaterialLibrary library = builtInMaterialLibrary();
+    const std::size_t first = library.materials.size();
+    for (const auto& image : {ramp, white, ramp}) {
+        Material material;
+        material.name = "cad:" + std::to_string(library.materials.size());
+        material.albedo = "in memory";   // only names it
+        material.albedoImage = image;
+        library.materials.push_back(material);
+    }
+    const BakedTextures plain = bakeTextures(builtInMaterialLibrary(), 16);
+    const BakedTextures baked = bakeTextures(library, 16);
+    EXPECT_EQ(baked.albedoLayers(), plain.albedoLayers() + 2);
+    EXPECT_EQ(baked.materials[first].albedo, baked.materials[first + 2].albedo);
+    EXPECT_NE(baked.materials[first].albedo, baked.materials[first + 1].albedo);
+    const std::size_t bytes = 16 * 16 * 4;
+    const Image expected = resizeImage(*ramp, 16, "ramp");
+    const auto layer = std::size_t(baked.materials[first].albedo);
+    EXPECT_TRUE(std::equal(expected.rgba.begin(), expected.rgba.end(), baked.albedo.begin() + std::ptrdiff_t(layer * bytes)));
+    const auto whiteLayer = std::size_t(baked.materials[first + 1].albedo);
+    EXPECT_EQ(baked.albedo[whiteLayer * bytes + 5], 255);
 }
 
 TEST(TextureBake, TintedVariantsCostNoLayers) {

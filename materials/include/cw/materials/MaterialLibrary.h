@@ -23,12 +23,14 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include <cw/materials/Category.h>
+#include <cw/materials/Image.h>
 
 namespace cw::materials {
 
@@ -47,6 +49,9 @@ struct Material {
     std::array<float, 2> size_m{1.0f, 1.0f};
     /// Multiplies the albedo's RGB (linear factor, applied by the renderer).
     std::array<float, 3> tint{1.0f, 1.0f, 1.0f};
+    /// An albedo already in memory (a CAD model's texture, decoded): when set, baked instead of
+    /// `albedo`, which then only names it. Materials sharing one image share its layer.
+    std::shared_ptr<const Image> albedoImage;
 };
 
 /// One choice within a style's category: `material` indexes MaterialLibrary::materials, `probability` is a

@@ -34,7 +34,8 @@ struct BakedTextures {
     std::vector<Layers> materials;
 };
 
-/// Loads every distinct map once (loadMap) and resizes it to `layerSize`, on two threads (the calling one
+/// Loads every distinct map once (loadMap; a Material::albedoImage is taken as it is, one layer per
+/// distinct image) and resizes it to `layerSize`, on two threads (the calling one
 /// and one std::jthread). \throws cw::Error when `layerSize` is not a power of two in 16..2048, or naming
 /// the map that cannot be read.
 BakedTextures bakeTextures(const MaterialLibrary& library, std::uint32_t layerSize = 512);
