@@ -14,6 +14,7 @@ set(cw_public_headers
   materials/include/cw/materials/TextureBake.h
   generalization/include/cw/generalization/CityModel.h
   generalization/include/cw/generalization/bake.h
+  generalization/include/cw/generalization/cadMeshes.h
   generalization/include/cw/generalization/export.h
   generalization/include/cw/generalization/generalize.h
   generalization/include/cw/generalization/import.h
