@@ -8,6 +8,7 @@
 add_library(cw_app_batch STATIC
   src/PreprocessCommand.cpp
   src/Pipeline.cpp
+  src/CadDrawing.cpp
   src/SceneBaking.cpp
   src/SceneMaterials.cpp
   src/Report.cpp

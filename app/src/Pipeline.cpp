@@ -1,5 +1,6 @@
 #include "Pipeline.h"
 
+#include "CadDrawing.h"
 #include "SceneBaking.h"
 #include "SceneMaterials.h"
 
@@ -13,6 +14,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <stdexcept>
 #include <sstream>
 
@@ -76,7 +78,7 @@ bool outputUpToDate(const PreprocessOptions& options, const std::string& inputKe
 std::string inputKeyFor(const PreprocessOptions& options) {
     std::ostringstream key;
     key.precision(17);
-    key << "citywall-preprocess-2";
+    key << "citywall-preprocess-3";
     for (const std::string& input : options.inputs) {
         key << "|" << input;
         if (isFileInput(input)) {
@@ -194,13 +196,23 @@ PreprocessResult runPreprocess(const PreprocessOptions& options) {
     std::vector<generalization::FeatureMesh> meshes = generalization::bakeMeshes(result.city, result.generalized, options.roofs);
     progress("bake: LOA 0 and facades");
     const std::vector<materials::BuildingMaterials> drawn = drawCityMaterials(result.city, library, overrides);
-    const generalization::CityAsItIs cityAsItIs = generalization::bakeCityAsItIs(
+    generalization::CityAsItIs cityAsItIs = generalization::bakeCityAsItIs(
         result.city, options.roofs, windowWidths(library, drawn), options.facades);
     generalization::dressLandmarks(meshes, cityAsItIs);
-    progress("bake: " + std::to_string(library.materials.size()) + " materials");
-    SceneMaterials materials = sceneMaterials(library, materials::bakeTextures(library, options.textureSize_px), drawn,
-                                              cityAsItIs.facades);
-    result.materials.count = library.materials.size();
+    // CAD models replace their prisms (LOA 0 and the landmark meshes) with their own textured
+    // meshes; their materials come after the library's in the scene's table.
+    materials::MaterialLibrary drawnLibrary = library;
+    if (!result.city.cadModels.empty()) {
+        progress("bake: " + std::to_string(result.city.cadModels.size()) + " CAD models");
+        CadDrawing cad = loadCadDrawing(result.city, library.materials.size(), result.city.warnings);
+        drawCadModels(meshes, cad);
+        drawCadModels(cityAsItIs.meshes, cad);
+        std::move(cad.materials.begin(), cad.materials.end(), std::back_inserter(drawnLibrary.materials));
+    }
+    progress("bake: " + std::to_string(drawnLibrary.materials.size()) + " materials");
+    SceneMaterials materials = sceneMaterials(
+        drawnLibrary, materials::bakeTextures(drawnLibrary, options.textureSize_px), drawn, cityAsItIs.facades);
+    result.materials.count = drawnLibrary.materials.size();
     result.materials.textureLayers = materials.textures.albedoLayers + materials.textures.normalLayers +
                                      materials.textures.ormLayers;
     for (std::size_t s = 0; s < library.styles.size(); ++s) {

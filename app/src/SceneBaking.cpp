@@ -81,6 +81,16 @@ scene::SceneMesh writeMesh(const MeshSource& source, MeshSlot slot, scene::Scene
             textured->surface = scene::packSurface(static_cast<scene::SurfaceKind>(mesh.surfaces[i]), source.featureId);
         }
     }
+    // Textured surfaces (CAD models) name their scene material per vertex; uv is in its repeats.
+    if (mesh.materials.size() == mesh.positions_m.size() && mesh.uvs_m.size() == mesh.positions_m.size()) {
+        scene::SceneVertex* textured = scene.vertices.data() + slot.firstVertex;
+        for (std::size_t i = 0; i < mesh.positions_m.size(); ++i, ++textured) {
+            if (mesh.materials[i] >= scene.materials.size()) continue;   // no such material: abstract
+            textured->uv_m[0] = mesh.uvs_m[i].x;
+            textured->uv_m[1] = mesh.uvs_m[i].y;
+            textured->surface = scene::packSurface(scene::SurfaceKind::Textured, mesh.materials[i]);
+        }
+    }
     std::uint32_t* index = scene.indices.data() + slot.firstIndex;
     for (std::uint32_t local : mesh.indices) *index++ = slot.firstVertex + local;
     scene::SceneMesh range{};
@@ -149,7 +159,7 @@ scene::SceneData toSceneData(const generalization::CityModel& city,
                               const std::vector<generalization::FeatureMesh>& meshes,
                               const generalization::CityAsItIs* cityAsItIs, SceneMaterials materials) {
     scene::SceneData scene;
-    // The facades first: writeMesh() checks a textured mesh's facade against them.
+    // The facades and materials first: writeMesh() checks a textured mesh's against them.
     scene.facades = std::move(materials.facades);
     scene.materials = std::move(materials.materials);
     scene.textures = materials.textures;

@@ -22,7 +22,8 @@ struct SceneMaterials {
 };
 
 /// The scene of a generalized city; with `cityAsItIs`, LOA 0 too. Meshes with facade surfaces take
-/// their facade from `materials` by their feature id.
+/// their facade from `materials` by their feature id; meshes with per-vertex materials (CAD models)
+/// are Textured surfaces of those scene materials.
 scene::SceneData toSceneData(const generalization::CityModel& city,
                               const generalization::GeneralizedCity& generalized,
                               const std::vector<generalization::FeatureMesh>& meshes,
