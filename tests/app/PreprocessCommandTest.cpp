@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -225,6 +226,110 @@ TEST(PreprocessCommand, OsmAndCadManifestMerge) {
     bool cadMeshShown = false;
     for (const auto& mesh : file.meshes()) cadMeshShown |= mesh.cadModel == 0 && mesh.loaMask != 0;
     EXPECT_TRUE(cadMeshShown);
+}
+
+// The vertices of CAD model `model`'s meshes, and the scene materials its Textured surfaces use.
+struct CadSurfaces {
+    std::size_t vertices = 0, textured = 0;
+    std::set<std::uint32_t> materials;
+};
+
+CadSurfaces cadSurfaces(const cw::scene::SceneFile& file, std::int32_t model) {
+    CadSurfaces result;
+    const auto indices = file.indices();
+    const auto vertices = file.vertices();
+    for (const auto& mesh : file.meshes()) {
+        if (mesh.cadModel != model) continue;
+        for (std::uint32_t i = mesh.firstIndex; i < mesh.firstIndex + mesh.indexCount; ++i) {
+            const auto& vertex = vertices[indices[i]];
+            ++result.vertices;
+            if (cw::scene::surfaceKind(vertex.surface) != cw::scene::SurfaceKind::Textured) continue;
+            ++result.textured;
+            result.materials.insert(vertex.surface & 0xffffffu);
+        }
+    }
+    return result;
+}
+
+TEST(PreprocessCommand, CadModelsAreDrawnWithTheirOwnTextures) {
+    CW_REQUIRE_TEST_DATA(models, "models");
+    CW_REQUIRE_TEST_DATA(box, "models/assimp/BoxTextured.glb");
+    const fs::path scratch = cw::test::scratchDirectory("PreprocessCommand.CadTextures");
+    // An OBJ whose material names a texture that is not there, and a model assimp cannot read.
+    std::ofstream(scratch / "tri.mtl") << "newmtl red\nKd 0.8 0.1 0.1\nmap_Kd no_such_texture.png\n";
+    std::ofstream(scratch / "tri.obj") << "mtllib tri.mtl\nv 0 0 0\nv 4 0 0\nv 0 0 4\nv 4 0 4\nv 2 3 2\nvt 0 0\nvt 1 0\nvt 0 1\n"
+                                           "usemtl red\nf 1/1 3/3 2/2\nf 2/2 3/3 4/2\nf 1/1 2/2 5/3\nf 2/2 4/2 5/3\nf 4/2 3/3 5/3\nf 3/3 1/1 5/3\n";
+    const nlohmann::json manifest = {
+        {"crs", "local"},
+        {"models",
+         {{{"file", box.string()}, {"position", {0, 0, 0}}, {"scale", 10.0}, {"name", "Box"}},
+          {{"file", (models / "raylib_medieval/castle.obj").string()}, {"position", {120, 0, 0}},
+           {"texture", (models / "raylib_medieval/castle_diffuse.png").string()}, {"name", "Castle"}},
+          {{"file", (models / "assimp/test1.3ds").string()}, {"position", {-120, 0, 0}}, {"up", "z"}},
+          {{"file", "tri.obj"}, {"position", {0, 120, 0}}}}}};
+    std::ofstream(scratch / "landmarks.json") << manifest.dump(2);
+    const fs::path scene = scratch / "city.cwscene";
+    const RunResult result = runCitywall("preprocess " + quoted(scratch / "landmarks.json") + " -q -o " + quoted(scene) +
+                                             " --texture-size 64 --report " + quoted(scratch / "report.json"),
+                                         scratch);
+    ASSERT_EQ(result.exitCode, 0) << result.output;
+    const auto report = readJson(scratch / "report.json");
+    EXPECT_EQ(report["cad_models"].get<int>(), 4);
+    EXPECT_EQ(report["warnings"]["by_reason"]["CAD texture not found"].get<int>(), 1) << report["warnings"].dump();
+    const auto file = openScene(scene);
+    ASSERT_EQ(file.cadModels().size(), 4u);
+    const auto materials = file.materials();
+    const std::uint32_t layerBytes = file.textures().layerSize * file.textures().layerSize * 4;
+    for (std::int32_t model = 0; model < 4; ++model) {
+        const CadSurfaces surfaces = cadSurfaces(file, model);
+        EXPECT_GT(surfaces.vertices, 0u) << model;
+        EXPECT_EQ(surfaces.textured, surfaces.vertices) << "model " << model << ": every vertex is the model's own";
+        for (std::uint32_t material : surfaces.materials) {
+            ASSERT_LT(material, materials.size());
+            const auto& entry = materials[material];
+            ASSERT_GE(entry.albedoLayer, 0);
+            ASSERT_LE(std::size_t(entry.albedoLayer + 1) * layerBytes, file.albedoTexels().size());
+            EXPECT_FLOAT_EQ(entry.size_m[0], 1.0f);
+        }
+    }
+    // The box's embedded image (the Cesium logo on a light ground) is in its layer: not one flat colour.
+    const CadSurfaces box0 = cadSurfaces(file, 0);
+    ASSERT_EQ(box0.materials.size(), 1u);
+    const auto layer = file.albedoTexels().subspan(std::size_t(materials[*box0.materials.begin()].albedoLayer) * layerBytes, layerBytes);
+    std::set<std::uint32_t> colours;
+    for (std::size_t p = 0; p < layer.size(); p += 4) colours.insert(layer[p] | layer[p + 1] << 8 | layer[p + 2] << 16);
+    EXPECT_GT(colours.size(), 16u);
+    // The missing texture: the OBJ's red diffuse colour tints a white layer.
+    const CadSurfaces tri = cadSurfaces(file, 3);
+    ASSERT_EQ(tri.materials.size(), 1u);
+    const auto& red = materials[*tri.materials.begin()];
+    EXPECT_FLOAT_EQ(red.tint[0], 0.8f);
+    EXPECT_FLOAT_EQ(red.tint[1], 0.1f);
+    EXPECT_EQ(file.albedoTexels()[std::size_t(red.albedoLayer) * layerBytes], 255);
+    // The castle and test1.3ds found their textures: layers that are not white.
+    for (std::int32_t model : {1, 2}) {
+        const CadSurfaces surfaces = cadSurfaces(file, model);
+        bool coloured = false;
+        for (std::uint32_t material : surfaces.materials) {
+            const auto texels = file.albedoTexels().subspan(std::size_t(materials[material].albedoLayer) * layerBytes, layerBytes);
+            coloured |= std::any_of(texels.begin(), texels.end(), [](std::uint8_t v) { return v < 200; });
+        }
+        EXPECT_TRUE(coloured) << "model " << model;
+    }
+}
+
+TEST(PreprocessCommand, ACadModelThatCannotBeReadIsOneLineNamingIt) {
+    // Its footprint comes from the model, so there is no prism to keep: import refuses it.
+    const fs::path scratch = cw::test::scratchDirectory("PreprocessCommand.CadUnreadable");
+    std::ofstream(scratch / "broken.glb") << "glTF but not really";
+    std::ofstream(scratch / "landmarks.json") << R"({"models": [{"file": "broken.glb"}]})";
+    const RunResult result = runCitywall("preprocess " + quoted(scratch / "landmarks.json") + " -q -o " +
+                                             quoted(scratch / "city.cwscene"),
+                                         scratch);
+    EXPECT_NE(result.exitCode, 0);
+    EXPECT_NE(result.output.find("broken.glb"), std::string::npos) << result.output;
+    EXPECT_EQ(std::count(result.output.begin(), result.output.end(), '\n'), 1) << result.output;
+    EXPECT_FALSE(fs::exists(scratch / "city.cwscene"));
 }
 
 }  // namespace

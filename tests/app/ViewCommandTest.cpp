@@ -257,4 +257,54 @@ TEST(ViewCommand, GoldenImageAnaglyph) {
     expectGolden("tiny_anaglyph", "--size 240x160 --loa 1 --stereo anaglyph");
 }
 
+// Shares of bluish, greenish and reddish pixels in rows [top, bottom) of an RGB(A) frame.
+struct ColourShares {
+    double blue = 0.0, green = 0.0, red = 0.0;
+};
+
+ColourShares colourShares(const cw::render::Image& image, int top, int bottom) {
+    ColourShares shares;
+    int pixels = 0;
+    for (int y = top; y < bottom; ++y) {
+        const std::uint8_t* row = image.row(y);
+        for (int x = 0; x < image.width; ++x, ++pixels) {
+            const int r = row[x * image.channels], g = row[x * image.channels + 1], b = row[x * image.channels + 2];
+            shares.blue += b > r + 30 && b > g;
+            shares.green += g > r + 20 && g > b;
+            shares.red += r > g + 30 && r > b + 30;
+        }
+    }
+    if (pixels > 0) shares.blue /= pixels, shares.green /= pixels, shares.red /= pixels;
+    return shares;
+}
+
+TEST(ViewCommand, ACadModelShowsItsOwnTexture) {
+    // BoxTextured.glb, 10 m large and standing on the ground, seen from 5 m in front of its south
+    // face: the frame is the face, and it shows the embedded image (blue sky over green hills,
+    // upright), not the brick red of an abstract landmark or a facade of the library.
+    CW_REQUIRE_DISPLAY();
+    CW_REQUIRE_TEST_DATA(box, "models/assimp/BoxTextured.glb");
+    const fs::path scratch = scratchDirectory("ViewCommand.CadTexture");
+    std::ofstream(scratch / "landmarks.json")
+        << nlohmann::json{{"crs", "local"}, {"models", {{{"file", box.string()}, {"position", {0, 0, 5}}, {"scale", 10.0}}}}}.dump();
+    const RunResult preprocess = runCitywall("preprocess " + quoted(scratch / "landmarks.json") + " -q -o " +
+                                                 quoted(scratch / "box.cwscene"),
+                                             scratch);
+    ASSERT_EQ(preprocess.exitCode, 0) << preprocess.output;
+    for (const char* loa : {"0", "1"}) {
+        const fs::path frames = scratch / (std::string("loa") + loa);
+        const RunResult view = runCitywall("view " + quoted(scratch / "box.cwscene") + " --headless --size 160x120 --loa " +
+                                               loa + " --camera 0,-10,5,0,0 --out " + quoted(frames),
+                                           scratch);
+        ASSERT_EQ(view.exitCode, 0) << view.output;
+        const cw::render::Image frame = readPng(frames / "000000.png");
+        const ColourShares upper = colourShares(frame, 0, frame.height / 3);
+        const ColourShares lower = colourShares(frame, 2 * frame.height / 3, frame.height);
+        EXPECT_GT(upper.blue, 0.2) << "LOA " << loa << ": the sky of the texture at the top";
+        EXPECT_GT(lower.green, 0.2) << "LOA " << loa << ": its hills at the bottom";
+        EXPECT_LT(upper.green, lower.green) << "LOA " << loa << ": upright, not upside down";
+        EXPECT_LT(upper.red + lower.red, 0.05) << "LOA " << loa << ": no brick red";
+    }
+}
+
 }  // namespace

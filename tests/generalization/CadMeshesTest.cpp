@@ -105,7 +105,7 @@ TEST(CadMeshes, TexturesAreFoundInAnotherCase) {
         if (material.textureFile.empty()) continue;
         ++textured;
         EXPECT_TRUE(fs::is_regular_file(material.textureFile)) << material.textureFile;
-        EXPECT_EQ(fs::path(material.textureFile).parent_path(), model.parent_path());
+        EXPECT_TRUE(fs::equivalent(fs::path(material.textureFile).parent_path(), model.parent_path()));
     }
     EXPECT_GE(textured, 1u);
 }

@@ -52,7 +52,7 @@ CityModel smallCity() {
             }
         }
     city.buildings[100].cadModel = 0;
-    city.cadModels.push_back({"/tmp/model.glb", {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, 1.0, 100});
+    city.cadModels.push_back({"/tmp/model.glb", {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, 1.0, {}, 100});
     WaterArea pond;
     pond.sourceId = "pond";
     pond.area.outer = {{250.0, 250.0}, {300.0, 250.0}, {300.0, 300.0}, {250.0, 300.0}};

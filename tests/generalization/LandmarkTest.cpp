@@ -82,7 +82,7 @@ TEST(Landmark, CadModelsAreAlwaysLandmarks) {
     CityModel city = row({10, 10, 10, 10, 5});
     city.buildings[4].cadModel = 0;
     city.buildings[4].heightSource = HeightSource::CadModel;
-    city.cadModels.push_back({"/tmp/model.glb", {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, 1.0, 4});
+    city.cadModels.push_back({"/tmp/model.glb", {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, 1.0, {}, 4});
     EXPECT_EQ(landmarksOf(city, 2.0), std::vector<std::uint32_t>{4});
 }
 

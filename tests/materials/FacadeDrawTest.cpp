@@ -63,8 +63,8 @@ TEST(FacadeDraw, SharesFollowTheProbabilities) {
 
 TEST(FacadeDraw, DrawsOnlyWhatTheStyleAllows) {
     MaterialLibrary library;
-    library.materials = {{"w", Category::Wall, "builtin:brick", "", "", {1, 1}, {1, 1, 1}},
-                         {"r", Category::Roof, "builtin:roof_tiles", "", "", {1, 1}, {1, 1, 1}}};
+    library.materials = {{"w", Category::Wall, "builtin:brick", "", "", {1, 1}, {1, 1, 1}, nullptr},
+                         {"r", Category::Roof, "builtin:roof_tiles", "", "", {1, 1}, {1, 1, 1}, nullptr}};
     Style never;
     never.name = "never";
     never.probability = 0.0;

@@ -59,7 +59,7 @@ fs::path caseInsensitiveMatch(const fs::path& directory, const std::string& name
 // A texture name as a model file writes it, resolved against the model's folder: the exact path,
 // else the same name in another case there, else the bare file name next to the model (absolute
 // paths of the machine that exported it). Empty when none exists.
-fs::path resolveTexture(const std::string& written, const fs::path& modelDirectory) {
+fs::path resolveOneTexture(const std::string& written, const fs::path& modelDirectory) {
     std::string name = percentDecoded(written);
     std::replace(name.begin(), name.end(), '\\', '/');
     if (name.starts_with("file://")) name.erase(0, 7);
@@ -71,6 +71,22 @@ fs::path resolveTexture(const std::string& written, const fs::path& modelDirecto
     const std::string fileName = path.filename().string();
     if (fs::path found = caseInsensitiveMatch(path.parent_path(), fileName); !found.empty()) return found;
     return caseInsensitiveMatch(modelDirectory, fileName);
+}
+
+// X3D gives a list of alternatives ("earth-topo.png" "earth-topo.jpg" ...), which assimp hands on
+// with the quotes between them: the first that exists wins.
+fs::path resolveTexture(const std::string& written, const fs::path& modelDirectory) {
+    if (written.find('"') == std::string::npos) return resolveOneTexture(written, modelDirectory);
+    std::size_t start = 0;
+    while (start <= written.size()) {
+        const std::size_t end = std::min(written.find('"', start), written.size());
+        const std::string piece = written.substr(start, end - start);
+        if (piece.find_first_not_of(" \t") != std::string::npos && piece.find("://") == std::string::npos) {
+            if (fs::path found = resolveOneTexture(piece, modelDirectory); !found.empty()) return found;
+        }
+        start = end + 1;
+    }
+    return {};
 }
 
 CadEmbeddedTexture copyEmbedded(const aiTexture& texture) {
