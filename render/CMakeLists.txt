@@ -16,6 +16,7 @@ cw_add_module(render
     src/ImageFile.cpp
     src/gl/GlProgram.cpp
     src/passes/SsaoPass.cpp
+    src/passes/BloomPass.cpp
     src/passes/FxaaPass.cpp
     src/passes/LegendOverlay.cpp
     src/Effects.cpp

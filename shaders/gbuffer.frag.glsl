@@ -3,6 +3,8 @@
 // feature id (R32UI). Abstract surfaces take one colour per draw; textured ones (facades, roofs,
 // CAD models) compose their materials per pixel (facades.glsl) and bend the normal by the maps. Compiled with CW_DISCARD for draws that need the landmark clip zones or the
 // LOA cross-fade; without it the shader never discards, so the depth test can run early.
+// CW_NO_TEXTURES (the effect "textures" off) gives every surface its abstract colour and flat
+// normal: the untextured reference the renderer benchmark compares the textured frame time with.
 #include "common.glsl"
 #include "landmarks.glsl"
 #include "facades.glsl"
@@ -59,6 +61,9 @@ void main() {
 #endif
     // Blocks cut open by a clip zone are drawn double-sided: their inner walls face the viewer.
     vec3 normal_view = normalize(vNormal_view);
+#ifdef CW_NO_TEXTURES
+    oAlbedoSpecular = kMaterialColour[min(vMaterial, 11u)];
+#else
     if (vSurface == kSurfaceAbstract) {
         oAlbedoSpecular = kMaterialColour[min(vMaterial, 11u)];
     } else {
@@ -67,6 +72,7 @@ void main() {
         const vec3 bent = mat3(normalize(vTangentU_view), normalize(vTangentV_view), normal_view) * layer.normal;
         if (dot(bent, bent) > 1e-8) normal_view = normalize(bent);
     }
+#endif
     if (!gl_FrontFacing) normal_view = -normal_view;
     oNormal = octEncode(normal_view);
     oFeatureId = vFeatureId;

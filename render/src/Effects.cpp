@@ -10,14 +10,16 @@ namespace {
 
 using EffectFlag = bool Effects::*;
 
-constexpr std::array<std::pair<std::string_view, EffectFlag>, 7> kEffectNames{{
+constexpr std::array<std::pair<std::string_view, EffectFlag>, 9> kEffectNames{{
     {"shadows", &Effects::shadows},
     {"ssao", &Effects::ssao},
     {"sky", &Effects::sky},
     {"fog", &Effects::fog},
+    {"bloom", &Effects::bloom},
     {"tonemap", &Effects::tonemap},
     {"fxaa", &Effects::fxaa},
     {"legend", &Effects::legend},
+    {"textures", &Effects::textures},
 }};
 
 Effects allEffects(bool on) {
@@ -70,7 +72,7 @@ Effects parseEffects(std::string_view text) {
         if (!known) {
             throw Error("effects '" + std::string(text) + "'",
                         "unknown effect '" + std::string(words[i]) +
-                            "' (expected all, none or a comma list of shadows, ssao, sky, fog, tonemap, fxaa, legend, "
+                            "' (expected all, none or a comma list of shadows, ssao, sky, fog, bloom, tonemap, fxaa, legend, textures, "
                             "each optionally prefixed with -)");
         }
     }

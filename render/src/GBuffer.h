@@ -23,6 +23,8 @@ public:
     GLuint featureId() const noexcept { return m_featureId.id(); }
     GLuint hdr() const noexcept { return m_hdr.id(); }
     GLuint ldr() const noexcept { return m_ldr.id(); }
+    /// The framebuffer whose colour attachment 0 is hdr() (bloom adds onto it).
+    GLuint hdrFramebuffer() const noexcept { return m_hdrFramebuffer.id(); }
 
     /// Binds the G-buffer framebuffer with the viewport over it and clears depth to 0 (reversed
     /// Z: the sky). Colour is not cleared: the lighting pass reads it only where depth > 0.

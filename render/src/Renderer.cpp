@@ -21,6 +21,7 @@
 #include "TerrainHeights.h"
 #include "StereoComposer.h"
 #include "gl/GlProgram.h"
+#include "passes/BloomPass.h"
 #include "passes/FxaaPass.h"
 #include "passes/LegendOverlay.h"
 #include "passes/SsaoPass.h"
@@ -57,6 +58,7 @@ constexpr double kLegendMinScale = 1.005;
 struct EyeTargets {
     GBuffer gbuffer;
     std::optional<passes::SsaoPass> ssao;
+    std::optional<passes::BloomPass> bloom;
 };
 
 /// A composed output of one size and its eyes' targets. A wall whose screens differ in size keeps
@@ -166,7 +168,7 @@ struct Renderer::Impl {
                    double shadowFar_m, const FrameView& view);
 };
 
-// Throws cw::Error when the SSAO programs do not build.
+// Throws cw::Error when the SSAO or bloom programs do not build.
 void Renderer::Impl::allocateTargets() {
     std::vector<Viewport> sizes;
     for (const Eye eye : eyesOf(settings.stereo)) {
@@ -180,10 +182,14 @@ void Renderer::Impl::allocateTargets() {
     targets.clear();
     for (const Viewport& size : sizes) {
         auto eyeTargets =
-            std::make_unique<EyeTargets>(EyeTargets{GBuffer(size.width_px, size.height_px), std::nullopt});
+            std::make_unique<EyeTargets>(EyeTargets{GBuffer(size.width_px, size.height_px), std::nullopt, std::nullopt});
         if (settings.effects.ssao) {
             eyeTargets->ssao = passes::SsaoPass::create();
             eyeTargets->ssao->resize(size.width_px, size.height_px);
+        }
+        if (settings.effects.bloom) {
+            eyeTargets->bloom = passes::BloomPass::create();
+            eyeTargets->bloom->resize(size.width_px, size.height_px);
         }
         targets.push_back(std::move(eyeTargets));
     }
@@ -208,9 +214,12 @@ std::unique_ptr<Renderer> Renderer::create(const scene::SceneFile& scene, const 
     auto impl = std::make_unique<Impl>(settings, std::move(gpuScene), std::move(lighting), std::move(tonemap),
                                        std::move(composer));
 
-    impl->gbufferProgram = gl::buildProgram("gbuffer.vert.glsl", "gbuffer.frag.glsl", {});
-    const std::string discardDefines[] = {"CW_DISCARD"};
-    impl->gbufferDiscardProgram = gl::buildProgram("gbuffer.vert.glsl", "gbuffer.frag.glsl", discardDefines);
+    // Without textures a variant of its own, not a uniform: the textured path costs nothing then.
+    std::vector<std::string> defines;
+    if (!settings.effects.textures) defines.emplace_back("CW_NO_TEXTURES");
+    impl->gbufferProgram = gl::buildProgram("gbuffer.vert.glsl", "gbuffer.frag.glsl", defines);
+    defines.emplace_back("CW_DISCARD");
+    impl->gbufferDiscardProgram = gl::buildProgram("gbuffer.vert.glsl", "gbuffer.frag.glsl", defines);
 
     if (settings.effects.shadows) {
         impl->shadowMaps = detail::ShadowMaps::create(settings.shadowMapSize_px, settings.shadowCascades);
@@ -281,10 +290,11 @@ void Renderer::resize(int width_px, int height_px) {
     try {
         d.allocateTargets();
     } catch (const Error& failure) {
-        // The SSAO programs compiled at create(); should they fail now, draw without occlusion.
-        std::fprintf(stderr, "citywall: renderer: %s; SSAO off\n", failure.what());
+        // The SSAO and bloom programs compiled at create(); should they fail now, draw without them.
+        std::fprintf(stderr, "citywall: renderer: %s; SSAO and bloom off\n", failure.what());
         d.settings.effects.ssao = false;
-        d.allocateTargets();  // builds no program without SSAO, so it does not throw
+        d.settings.effects.bloom = false;
+        d.allocateTargets();  // builds no program without SSAO and bloom, so it does not throw
     }
 }
 
@@ -423,6 +433,7 @@ void Renderer::Impl::finishEye(const EyeFrame& eye, EyeTargets& eyeTargets,
         inputs.shadowFadeEnd_view = static_cast<float>((cascades.empty() ? 0.0 : shadowFar_m) * eye.scale);
     }
     lighting.run(gbuffer, inputs);
+    if (eyeTargets.bloom) eyeTargets.bloom->run(gbuffer.hdr(), gbuffer.hdrFramebuffer());
 
     const detail::EyeDestination destination = composer().destination(eye.eye);
     const Viewport& viewport = destination.viewport;

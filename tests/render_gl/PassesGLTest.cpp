@@ -1,6 +1,8 @@
 // The renderer's private screen passes (render/src/passes) on small synthetic inputs: SSAO on a
-// ray-cast floor-and-wall G-buffer, FXAA on a hard edge, the exaggeration legend on a cleared target.
+// ray-cast floor-and-wall G-buffer, FXAA on a hard edge, the exaggeration legend on a cleared target,
+// bloom on a single bright pixel.
 
+#include "passes/BloomPass.h"
 #include "passes/FxaaPass.h"
 #include "passes/LegendOverlay.h"
 #include "passes/SsaoPass.h"
@@ -490,4 +492,161 @@ TEST(LegendOverlay, DrawsAPanelInTheLowerLeftThatGrowsWithTheText) {
     glGetIntegerv(GL_VIEWPORT, viewport);
     EXPECT_EQ(viewport[2], 640) << "the viewport is left at the one given";
     EXPECT_EQ(glGetError(), static_cast<GLenum>(GL_NO_ERROR));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bloom: an RGBA16F image through its own framebuffer, as the lighting pass leaves it.
+
+namespace {
+
+struct HdrTarget {
+    gl::Texture colour;
+    gl::Framebuffer framebuffer;
+    int width_px = 0;
+    int height_px = 0;
+};
+
+/// An RGBA16F target holding `pixels` (rgb per pixel, row 0 at the bottom; alpha 1).
+HdrTarget hdrTarget(int width_px, int height_px, const std::vector<glm::vec3>& pixels) {
+    HdrTarget t{gl::createTexture2D(GL_RGBA16F, width_px, height_px, GL_NEAREST), gl::createFramebuffer(), width_px,
+                height_px};
+    std::vector<glm::vec4> rgba;
+    for (const glm::vec3& p : pixels) rgba.emplace_back(p, 1.0f);
+    glTextureSubImage2D(t.colour.id(), 0, 0, 0, width_px, height_px, GL_RGBA, GL_FLOAT, rgba.data());
+    glNamedFramebufferTexture(t.framebuffer.id(), GL_COLOR_ATTACHMENT0, t.colour.id(), 0);
+    return t;
+}
+
+std::vector<glm::vec4> readHdr(const HdrTarget& t) {
+    std::vector<glm::vec4> pixels(static_cast<std::size_t>(t.width_px * t.height_px));
+    glGetTextureImage(t.colour.id(), 0, GL_RGBA, GL_FLOAT, static_cast<GLsizei>(pixels.size() * sizeof(glm::vec4)),
+                      pixels.data());
+    return pixels;
+}
+
+constexpr int kBloomWidth_px = 96;
+constexpr int kBloomHeight_px = 80;
+
+std::size_t bloomIndex(int x, int y) { return static_cast<std::size_t>(y * kBloomWidth_px + x); }
+
+}  // namespace
+
+TEST(BloomPass, ResizeBuildsAHalfSizeChainOfAtMostFiveLevels) {
+    CW_REQUIRE_GL();
+    auto bloom = passes::BloomPass::create();
+    EXPECT_EQ(bloom.levels(), 0);
+    bloom.resize(960, 1080);
+    ASSERT_EQ(bloom.levels(), 5);
+    EXPECT_EQ(bloom.levelWidth_px(0), 480);
+    EXPECT_EQ(bloom.levelHeight_px(0), 540);
+    EXPECT_EQ(bloom.levelWidth_px(4), 30);
+    EXPECT_EQ(bloom.levelHeight_px(4), 34);
+    bloom.resize(kBloomWidth_px, kBloomHeight_px);  // 48x40, 24x20, 12x10, 6x5, then 3x3 is too small
+    EXPECT_EQ(bloom.levels(), 4);
+    bloom.resize(5, 3);
+    EXPECT_EQ(bloom.levels(), 1) << "a tiny image still gets its half-size level";
+    EXPECT_EQ(bloom.levelWidth_px(0), 3);
+    EXPECT_EQ(bloom.levelHeight_px(0), 2);
+}
+
+TEST(BloomPass, ABrightPixelGlowsIntoItsNeighboursWithBoundedEnergy) {
+    CW_REQUIRE_GL();
+    const passes::BloomParameters parameters;
+    auto bloom = passes::BloomPass::create(parameters);
+    bloom.resize(kBloomWidth_px, kBloomHeight_px);
+    // One sun-disc pixel on black (on a grey ground the faint outer glow would be below half-float
+    // resolution).
+    const glm::vec3 ground(0.0f);
+    const glm::vec3 sun(20.0f, 18.0f, 15.0f);
+    const int sunX = 41, sunY = 37;
+    std::vector<glm::vec3> pixels(static_cast<std::size_t>(kBloomWidth_px * kBloomHeight_px), ground);
+    pixels[bloomIndex(sunX, sunY)] = sun;
+    const HdrTarget off = hdrTarget(kBloomWidth_px, kBloomHeight_px, pixels);
+    const HdrTarget on = hdrTarget(kBloomWidth_px, kBloomHeight_px, pixels);
+    bloom.run(on.colour.id(), on.framebuffer.id());
+    ASSERT_EQ(glGetError(), static_cast<GLenum>(GL_NO_ERROR));
+    const std::vector<glm::vec4> before = readHdr(off);
+    const std::vector<glm::vec4> after = readHdr(on);
+    const auto red = [](const std::vector<glm::vec4>& image, int x, int y) { return image[bloomIndex(x, y)].r; };
+
+    // Without the pass the neighbours are black; with it they are lit, the nearer more.
+    for (const auto& [dx, dy] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -2}, std::pair{3, 3}}) {
+        SCOPED_TRACE(testing::Message() << "neighbour " << dx << "," << dy);
+        EXPECT_EQ(red(before, sunX + dx, sunY + dy), 0.0f);
+        EXPECT_GT(red(after, sunX + dx, sunY + dy), 1e-5f);
+    }
+    EXPECT_GT(red(after, sunX + 1, sunY), red(after, sunX + 6, sunY));
+    EXPECT_GT(red(after, sunX + 6, sunY), red(before, sunX + 6, sunY)) << "the glow reaches several pixels";
+    EXPECT_GE(red(after, sunX, sunY), red(before, sunX, sunY)) << "the bright pixel keeps its own light";
+
+    // Energy: what was added is at most `intensity` times the light above the threshold, finite,
+    // with alpha untouched, and nothing darkens.
+    double added = 0.0;
+    for (std::size_t i = 0; i < after.size(); ++i) {
+        const glm::vec4 a = after[i];
+        ASSERT_TRUE(std::isfinite(a.r) && std::isfinite(a.g) && std::isfinite(a.b)) << "pixel " << i;
+        ASSERT_EQ(a.a, 1.0f) << "pixel " << i;
+        ASSERT_GE(a.r, before[i].r) << "pixel " << i;
+        added += static_cast<double>(a.r - before[i].r);
+    }
+    EXPECT_GT(added, 0.0);
+    EXPECT_LE(added, 1.05 * parameters.intensity * (sun.r - parameters.threshold)) << "added red light";
+}
+
+TEST(BloomPass, ABrightDiscAddsAboutTheIntensityOfItsLightAboveTheThreshold) {
+    CW_REQUIRE_GL();
+    const passes::BloomParameters parameters;
+    auto bloom = passes::BloomPass::create(parameters);
+    bloom.resize(kBloomWidth_px, kBloomHeight_px);
+    // A 10 x 10 patch of radiance 4 (the knee passes brightness - threshold = 3 of it): unlike a lone
+    // pixel, which the Karis average treats as a firefly, it blooms with nearly the full intensity.
+    const float radiance = 4.0f;
+    std::vector<glm::vec3> pixels(static_cast<std::size_t>(kBloomWidth_px * kBloomHeight_px), glm::vec3(0.0f));
+    for (int y = 35; y < 45; ++y)
+        for (int x = 43; x < 53; ++x) pixels[bloomIndex(x, y)] = glm::vec3(radiance);
+    const HdrTarget image = hdrTarget(kBloomWidth_px, kBloomHeight_px, pixels);
+    bloom.run(image.colour.id(), image.framebuffer.id());
+    double added = 0.0;
+    const std::vector<glm::vec4> after = readHdr(image);
+    for (std::size_t i = 0; i < after.size(); ++i) added += static_cast<double>(after[i].r - pixels[i].r);
+    const double aboveThreshold = 100.0 * (radiance - parameters.threshold);
+    EXPECT_GT(added, 0.6 * parameters.intensity * aboveThreshold);
+    EXPECT_LT(added, 1.05 * parameters.intensity * aboveThreshold);
+    EXPECT_GT(after[bloomIndex(40, 40)].r, 0.0f) << "light beyond the patch's edge";
+}
+
+TEST(BloomPass, KeepsABlackImageBlackAndContainsNaNAndInfinity) {
+    CW_REQUIRE_GL();
+    auto bloom = passes::BloomPass::create();
+    bloom.resize(kBloomWidth_px, kBloomHeight_px);
+    std::vector<glm::vec3> black(static_cast<std::size_t>(kBloomWidth_px * kBloomHeight_px), glm::vec3(0.0f));
+    const HdrTarget dark = hdrTarget(kBloomWidth_px, kBloomHeight_px, black);
+    bloom.run(dark.colour.id(), dark.framebuffer.id());
+    for (const glm::vec4& p : readHdr(dark)) ASSERT_EQ(glm::vec3(p), glm::vec3(0.0f));
+    // Sunlit walls and sky (below threshold - knee) do not bloom at all: the image stays exact.
+    const std::vector<glm::vec3> dim(black.size(), glm::vec3(0.45f, 0.4f, 0.3f));
+    const HdrTarget plain = hdrTarget(kBloomWidth_px, kBloomHeight_px, dim);
+    const std::vector<glm::vec4> plainBefore = readHdr(plain);
+    bloom.run(plain.colour.id(), plain.framebuffer.id());
+    EXPECT_EQ(readHdr(plain), plainBefore);
+
+    // One NaN and one infinite pixel (a broken normal, a division by zero upstream): elsewhere
+    // finite light at most, and not a NaN anywhere.
+    const std::size_t nan = bloomIndex(10, 10), inf = bloomIndex(70, 60);
+    std::vector<glm::vec3> broken = black;
+    broken[nan] = glm::vec3(std::numeric_limits<float>::quiet_NaN());
+    broken[inf] = glm::vec3(kInf);
+    const HdrTarget bad = hdrTarget(kBloomWidth_px, kBloomHeight_px, broken);
+    bloom.run(bad.colour.id(), bad.framebuffer.id());
+    const std::vector<glm::vec4> after = readHdr(bad);
+    int litPixels = 0;
+    for (std::size_t i = 0; i < after.size(); ++i) {
+        if (i == nan || i == inf) continue;  // they stay what they were
+        const glm::vec4 p = after[i];
+        ASSERT_TRUE(std::isfinite(p.r) && std::isfinite(p.g) && std::isfinite(p.b)) << "pixel " << i;
+        ASSERT_LT(p.r, 100.0f) << "pixel " << i;
+        litPixels += p.r > 0.0f;
+    }
+    EXPECT_GT(litPixels, 0) << "the infinite pixel blooms as a very bright one";
+    EXPECT_EQ(after[bloomIndex(11, 10)].r, 0.0f) << "the NaN spreads nothing";
 }

@@ -40,14 +40,18 @@ struct Effects {
     bool ssao = true;     ///< screen-space ambient occlusion on the ambient term
     bool sky = true;      ///< sky gradient with sun disc (off: one flat sky colour)
     bool fog = true;      ///< exponential distance fog toward the sky colour
+    bool bloom = true;    ///< the brightest light (sun disc, glints) glows slightly before tone mapping
     bool tonemap = true;  ///< ACES-fitted tone curve (off: clamp)
     bool fxaa = true;     ///< FXAA 3.11 on the tone-mapped image
     bool legend = true;   ///< "landmarks exaggerated" note per eye while a landmark is enlarged
+    /// Material textures on textured surfaces (LOA 0 facades, roofs, CAD models); off: every surface
+    /// takes its abstract colour (a G-buffer shader variant, no per-pixel branch), for comparisons.
+    bool textures = true;
 
     friend bool operator==(const Effects&, const Effects&) = default;
 };
 
-/// "all", "none", or a comma list of names ("shadows,ssao,sky,fog,tonemap,fxaa,legend"). A list of
+/// "all", "none", or a comma list of names ("shadows,ssao,sky,fog,bloom,tonemap,fxaa,legend,textures"). A list of
 /// plain names switches on just those; a list whose words all start with "-" switches those off
 /// from "all" ("-fxaa,-legend"); "all" or "none" may start a list that then adds or removes names
 /// ("none,sky,fog", "all,-ssao"). Spaces around words are ignored. Throws cw::Error naming the bad
