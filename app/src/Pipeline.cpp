@@ -106,7 +106,12 @@ std::string inputKeyFor(const PreprocessOptions& options) {
             << std::filesystem::last_write_time(file, error).time_since_epoch().count();
     };
     key << "|materials=";
-    if (options.materialsDirectory) fileStamp(*options.materialsDirectory / "library.json");
+    if (options.library) {
+        key << "memory:" << options.library->source << ":" << options.library->materials.size();
+        for (const materials::Material& material : options.library->materials) key << "," << material.name;
+    } else if (options.materialsDirectory) {
+        fileStamp(*options.materialsDirectory / "library.json");
+    }
     key << "|overrides=";
     if (options.materialOverridesFile) fileStamp(*options.materialOverridesFile);
     const auto& f = options.facades;
@@ -153,9 +158,9 @@ PreprocessResult runPreprocess(const PreprocessOptions& options) {
     }
 
     // The library before the inputs: a bad one fails in a moment, not after the import.
-    const materials::MaterialLibrary library = options.materialsDirectory
-                                                   ? materials::loadMaterialLibrary(*options.materialsDirectory)
-                                                   : materials::builtInMaterialLibrary();
+    const materials::MaterialLibrary library = options.library              ? *options.library
+                                               : options.materialsDirectory ? materials::loadMaterialLibrary(*options.materialsDirectory)
+                                                                            : materials::builtInMaterialLibrary();
     const materials::MaterialOverrides overrides =
         options.materialOverridesFile ? materials::MaterialOverrides::load(*options.materialOverridesFile, library)
                                       : materials::MaterialOverrides{};

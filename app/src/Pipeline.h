@@ -8,6 +8,7 @@
 #include <cw/generalization/repair.h>
 #include <cw/generalization/roofs.h>
 #include <cw/generalization/terrain.h>
+#include <cw/materials/MaterialLibrary.h>
 
 #include <filesystem>
 #include <optional>
@@ -60,6 +61,9 @@ struct PreprocessOptions {
     generalization::TerrainOptions terrain;
     std::optional<std::filesystem::path> watertightFile;  ///< --watertight OUT.{ply,obj,stl}: needs terrainFile
     std::optional<std::filesystem::path> materialsDirectory;  ///< --materials DIR (library.json); else the built-in library
+    /// A library in memory (`bench render --materials N`); wins over materialsDirectory when set. The
+    /// scene's input key names its source, size and material names, so a different one bakes again.
+    std::optional<materials::MaterialLibrary> library;
     std::optional<std::filesystem::path> materialOverridesFile;  ///< --material-overrides FILE.json
     std::uint32_t textureSize_px = 512;   ///< --texture-size: texture layer size
     generalization::FacadeRules facades;

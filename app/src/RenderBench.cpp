@@ -1,16 +1,22 @@
 // `citywall bench render`: our headless stereo frames of a Berlin-size city beside OpenSceneGraph's
-// osgviewer drawing the same triangles (exported as OBJ) at the same size and stereo split.
+// osgviewer drawing the same triangles (exported as OBJ) at the same size and stereo split, and on
+// LOA 0 (the textured city as it is) the same frames with textures against without.
 
 #include "Commands.h"
 
 #include <cw/core/Error.h>
+#include <cw/materials/TextureBake.h>
 #include "ObjExport.h"
 #include "Pipeline.h"
 #include "Viewer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cctype>
 #include <cstdlib>
+#include <limits>
+#include <tuple>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -27,13 +33,20 @@ constexpr double kReferenceOsgLoad_s = 143.0;
 constexpr double kReferenceOsgFrame_ms = 100.0;
 constexpr double kTargetLoadRatio = 100.0;
 constexpr std::uint32_t kTargetDrawCallsPerEye = 200;
+// Issue 12: textured LOA 0 costs at most 1.3 times the same frames with abstract colours.
+constexpr double kTargetTexturedRatio = 1.3;
 
 struct RenderBenchOptions {
     std::string input = "synthetic:berlin";
     std::filesystem::path workDirectory = std::filesystem::temp_directory_path() / "citywall-bench";
     std::string size = "1920x1080";
-    std::vector<std::uint32_t> loas{1, 4};
+    std::vector<std::uint32_t> loas{0, 1, 4};
     int frames = 30;
+    /// Runs of each variant in the textured comparison, alternating; the best median counts (the
+    /// machine is shared and noisy, and the ratio of two medians is what the target is about).
+    int textureRuns = 2;
+    std::optional<std::size_t> materialCount;          ///< --materials N: a library of at least N
+    std::optional<std::filesystem::path> cameraPath;   ///< else the overview pose, fixed
     // osgviewer's OBJ load takes minutes and varies by seconds between runs; the runs must differ by
     // enough frames that their time, not that variance, is what the subtraction measures.
     std::vector<int> osgFrames{2, 42};
@@ -71,60 +84,21 @@ OsgFigures measureOsgviewer(const std::filesystem::path& obj, const std::vector<
     return figures;
 }
 
-int runRenderBench(const RenderBenchOptions& bench) {
-    if (bench.osgFrames.size() != 2 || bench.osgFrames[0] < 1 || bench.osgFrames[1] <= bench.osgFrames[0])
-        throw Error("--osg-frames wants two frame counts, the second larger, e.g. 2,42");
-    std::filesystem::create_directories(bench.workDirectory);
+/// One LOA of our frames beside osgviewer's.
+struct Row {
+    std::uint32_t loa;
+    std::size_t triangles;
+    HeadlessResult ours;
+    std::optional<OsgFigures> osg;
+};
 
-    // The scene: preprocessed once and reused while inputs and options are unchanged.
-    PreprocessOptions preprocess;
-    preprocess.inputs = {bench.input};
-    preprocess.output = bench.workDirectory / "bench.cwscene";
-    preprocess.quiet = true;
-    const PreprocessResult baked = runPreprocess(preprocess);
-    std::fprintf(stderr, "bench render: scene %s (%s)\n", preprocess.output.c_str(), baked.reused ? "reused" : "baked now");
-
-    ViewOptions view;
-    view.scene = preprocess.output;
-    view.headless = true;
-    view.frames = bench.frames;
-    view.quiet = true;
-    view.view.stereo = render::StereoMode::SideBySide;
-    view.effects = withContext("--effects", [&] { return render::parseEffects(bench.effects); });
-    int width = 0;
-    int height = 0;
-    if (std::sscanf(bench.size.c_str(), "%dx%d", &width, &height) != 2 || width <= 0 || height <= 0)
-        throw Error("--size '" + bench.size + "': expected WIDTHxHEIGHT");
-    view.size_px = {width, height};
-
-    const bool osg = !bench.skipOsg && haveProgram("osgviewer");
-    if (!bench.skipOsg && !osg) std::fprintf(stderr, "bench render: osgviewer not found (Debian package openscenegraph): ours only\n");
-    const LoadedScene loaded = loadScene(preprocess.output);
-
-    struct Row {
-        std::uint32_t loa;
-        std::size_t triangles;
-        HeadlessResult ours;
-        std::optional<OsgFigures> osg;
-    };
-    std::vector<Row> rows;
-    for (const std::uint32_t loa : bench.loas) {
-        view.view.fixedLoa = loa;
-        Row row{loa, 0, runHeadless(view), std::nullopt};
-        const std::filesystem::path obj = bench.workDirectory / ("loa" + std::to_string(loa) + ".obj");
-        row.triangles = writeLoaObj(loaded.scene, loa, obj).triangles;
-        std::fprintf(stderr, "bench render: LOA %u: ours %.1f ms per frame; %s written\n", loa, row.ours.statistics.median_ms(),
-                     obj.c_str());
-        if (osg) row.osg = measureOsgviewer(obj, bench.osgFrames, width, height);
-        rows.push_back(std::move(row));
-    }
-
-    std::printf("citywall bench render: %s, %dx%d side-by-side stereo, effects %s, %d frames, on %s\n", bench.input.c_str(),
-                width, height, render::toString(view.effects).c_str(), bench.frames,
-                rows.empty() ? "?" : rows.front().ours.glRenderer.c_str());
-    std::printf("%-4s %10s | %12s %10s %12s | %12s %9s | %10s %12s %9s\n", "LOA", "triangles", "ours ms/frm", "draws/eye",
-                "tris drawn", "osg ms/frm", "osg/ours", "ours load", "osg load", "osg/ours");
+/// Prints the rows (nothing without any); returns whether they met the targets.
+bool printOsgRows(const std::vector<Row>& rows, const std::vector<int>& osgFrames) {
     bool met = true;
+    if (!rows.empty()) {
+        std::printf("%-4s %10s | %12s %10s %12s | %12s %9s | %10s %12s %9s\n", "LOA", "triangles", "ours ms/frm", "draws/eye",
+                    "tris drawn", "osg ms/frm", "osg/ours", "ours load", "osg load", "osg/ours");
+    }
     for (const Row& row : rows) {
         const FrameStatistics& s = row.ours.statistics;
         const double ourLoad_s = (row.ours.read_ms + row.ours.upload_ms) / 1000.0;
@@ -139,13 +113,142 @@ int runRenderBench(const RenderBenchOptions& bench) {
             std::printf(" %12s %9s | %9.3fs %12s %9s\n", "-", "-", ourLoad_s, "-", "-");
         }
     }
-    std::printf("ours: median of render + glFinish per composed frame (both eyes, every pass); load = scene read + GPU upload.\n");
-    std::printf("osgviewer: two runs of %d and %d frames, subtracted; its load is the rest of the short run.\n",
-                bench.osgFrames[0], bench.osgFrames[1]);
-    std::printf("reference (issue, this machine): osgviewer %.0f s load and about %.0f ms per frame for 620k triangles;\n"
-                "targets: ours at least as fast per frame with the full deferred pipeline, load > %.0fx faster, < %u draw calls per eye.\n",
-                kReferenceOsgLoad_s, kReferenceOsgFrame_ms, kTargetLoadRatio, kTargetDrawCallsPerEye);
-    std::printf("targets %s%s\n", met ? "met" : "NOT met", osg ? "" : " (draw calls only: no osgviewer run)");
+    if (!rows.empty()) {
+        std::printf("ours: median of render + glFinish per composed frame (both eyes, every pass); load = scene open + GPU upload.\n");
+        std::printf("osgviewer: two runs of %d and %d frames, subtracted; its load is the rest of the short run.\n",
+                    osgFrames[0], osgFrames[1]);
+        std::printf("reference (issue, this machine): osgviewer %.0f s load and about %.0f ms per frame for 620k triangles;\n"
+                    "targets: ours at least as fast per frame with the full deferred pipeline, load > %.0fx faster, < %u draw calls per eye.\n",
+                    kReferenceOsgLoad_s, kReferenceOsgFrame_ms, kTargetLoadRatio, kTargetDrawCallsPerEye);
+    }
+    return met;
+}
+
+/// The textured comparison on LOA 0: the best median of each variant over alternating runs.
+struct TextureComparison {
+    HeadlessResult textured;
+    HeadlessResult untextured;
+    double textured_ms = 0.0;
+    double untextured_ms = 0.0;
+    double ratio() const { return textured_ms / std::max(untextured_ms, 1e-9); }
+};
+
+TextureComparison compareTextures(ViewOptions view, int runs) {
+    TextureComparison comparison;
+    comparison.textured_ms = comparison.untextured_ms = std::numeric_limits<double>::infinity();
+    for (int run = 0; run < runs; ++run) {
+        for (const bool textures : {true, false}) {
+            view.effects.textures = textures;
+            HeadlessResult result = runHeadless(view);
+            const double median_ms = result.statistics.median_ms();
+            double& best_ms = textures ? comparison.textured_ms : comparison.untextured_ms;
+            if (median_ms < best_ms) {
+                best_ms = median_ms;
+                (textures ? comparison.textured : comparison.untextured) = std::move(result);
+            }
+            std::fprintf(stderr, "bench render: LOA 0 %s, run %d: %.1f ms per frame\n", textures ? "textured" : "untextured",
+                         run + 1, median_ms);
+        }
+    }
+    return comparison;
+}
+
+/// Prints the comparison; returns whether the textured frames met the target.
+bool printTextureComparison(const TextureComparison& c, std::size_t triangles) {
+    const HeadlessResult& t = c.textured;
+    std::printf("\nLOA 0, the city as it is: %zu triangles, %u materials, %u texture layers, %.1f MiB of textures\n",
+                triangles, t.textures.materials, t.textures.layers, t.textures.mib);
+    std::printf("%-11s %12s %10s %12s | %10s %10s\n", "", "ms/frame", "draws/eye", "tris drawn", "open", "upload");
+    for (const auto& [name, result, ms] : {std::tuple{"textured", &c.textured, c.textured_ms},
+                                           std::tuple{"untextured", &c.untextured, c.untextured_ms}}) {
+        const FrameStatistics& s = result->statistics;
+        std::printf("%-11s %12.1f %10u %12u | %8.0fms %8.0fms\n", name, ms, s.medianDrawCalls() / 2, s.medianTriangles(),
+                    result->read_ms, result->upload_ms);
+    }
+    const bool met = c.ratio() <= kTargetTexturedRatio;
+    std::printf("textured / untextured: %.2fx (target: at most %.1fx on llvmpipe) %s\n", c.ratio(), kTargetTexturedRatio,
+                met ? "met" : "NOT met");
+    std::printf("each the best median of its runs; untextured: every surface in its abstract colour (effect 'textures' off)\n");
+    return met;
+}
+
+PreprocessOptions benchPreprocess(const RenderBenchOptions& bench) {
+    PreprocessOptions preprocess;
+    preprocess.inputs = {bench.input};
+    std::string name = "bench";
+    if (bench.materialCount) {
+        preprocess.library = materials::withTintedVariants(materials::builtInMaterialLibrary(), *bench.materialCount);
+        name += "-materials" + std::to_string(*bench.materialCount);
+    }
+    // One file per input and library, so that switching between them does not bake again each time.
+    std::string input = bench.input;
+    std::replace_if(input.begin(), input.end(), [](char c) { return !std::isalnum(static_cast<unsigned char>(c)); }, '_');
+    preprocess.output = bench.workDirectory / (name + "-" + input + ".cwscene");
+    preprocess.quiet = true;
+    return preprocess;
+}
+
+int runRenderBench(const RenderBenchOptions& bench) {
+    if (bench.osgFrames.size() != 2 || bench.osgFrames[0] < 1 || bench.osgFrames[1] <= bench.osgFrames[0])
+        throw Error("--osg-frames wants two frame counts, the second larger, e.g. 2,42");
+    std::filesystem::create_directories(bench.workDirectory);
+
+    // The scene: preprocessed once and reused while inputs and options are unchanged.
+    const PreprocessOptions preprocess = benchPreprocess(bench);
+    const auto bakeStart = std::chrono::steady_clock::now();
+    const PreprocessResult baked = runPreprocess(preprocess);
+    std::fprintf(stderr, "bench render: scene %s (%s, %.1f s)\n", preprocess.output.c_str(),
+                 baked.reused ? "reused" : "baked now",
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - bakeStart).count());
+
+    ViewOptions view;
+    view.scene = preprocess.output;
+    view.headless = true;
+    view.frames = bench.frames;
+    view.quiet = true;
+    view.cameraPath = bench.cameraPath;
+    view.view.stereo = render::StereoMode::SideBySide;
+    view.effects = withContext("--effects", [&] { return render::parseEffects(bench.effects); });
+    int width = 0;
+    int height = 0;
+    if (std::sscanf(bench.size.c_str(), "%dx%d", &width, &height) != 2 || width <= 0 || height <= 0)
+        throw Error("--size '" + bench.size + "': expected WIDTHxHEIGHT");
+    view.size_px = {width, height};
+
+    const bool osg = !bench.skipOsg && haveProgram("osgviewer");
+    if (!bench.skipOsg && !osg) std::fprintf(stderr, "bench render: osgviewer not found (Debian package openscenegraph): ours only\n");
+    const LoadedScene loaded = loadScene(preprocess.output);
+
+    std::vector<Row> rows;
+    std::optional<TextureComparison> textures;
+    std::size_t loa0Triangles = 0;
+    for (const std::uint32_t loa : bench.loas) {
+        view.view.fixedLoa = loa;
+        const std::filesystem::path obj = bench.workDirectory / ("loa" + std::to_string(loa) + ".obj");
+        const std::size_t triangles = writeLoaObj(loaded.scene, loa, obj).triangles;
+        if (loa == 0 && view.effects.textures) {
+            // osgviewer would draw LOA 0 without its textures: the fair comparison is our own.
+            textures = compareTextures(view, bench.textureRuns);
+            loa0Triangles = triangles;
+            continue;
+        }
+        Row row{loa, triangles, runHeadless(view), std::nullopt};
+        std::fprintf(stderr, "bench render: LOA %u: ours %.1f ms per frame; %s written\n", loa, row.ours.statistics.median_ms(),
+                     obj.c_str());
+        if (osg) row.osg = measureOsgviewer(obj, bench.osgFrames, width, height);
+        rows.push_back(std::move(row));
+    }
+
+    std::printf("citywall bench render: %s, %dx%d side-by-side stereo, effects %s, %d frames, %s, on %s\n", bench.input.c_str(),
+                width, height, render::toString(view.effects).c_str(), bench.frames,
+                bench.cameraPath ? bench.cameraPath->c_str() : "the overview pose",
+                rows.empty() ? (textures ? textures->textured.glRenderer.c_str() : "?") : rows.front().ours.glRenderer.c_str());
+    bool met = printOsgRows(rows, bench.osgFrames);
+    if (textures) {
+        met = printTextureComparison(*textures, loa0Triangles) && met;
+        met = met && textures->textured.statistics.medianDrawCalls() / 2 < kTargetDrawCallsPerEye;
+    }
+    std::printf("targets %s%s\n", met ? "met" : "NOT met", osg || rows.empty() ? "" : " (draw calls only: no osgviewer run)");
     return met ? 0 : 1;
 }
 
@@ -154,12 +257,26 @@ int runRenderBench(const RenderBenchOptions& bench) {
 CommandRunner addRenderBenchCommand(CLI::App& bench) {
     auto options = std::make_shared<RenderBenchOptions>();
     CLI::App* render = bench.add_subcommand(
-        "render", "Headless stereo frames of a city beside OpenSceneGraph's osgviewer on the same geometry");
-    render->add_option("--input", options->input, "City to preprocess and render")->capture_default_str();
+        "render", "Headless stereo frames of a city beside OpenSceneGraph's osgviewer on the same geometry; LOA 0 "
+                  "textured against untextured");
+    render->add_option("--input", options->input, "City to preprocess and render (synthetic:small for a quick run)")
+        ->capture_default_str();
     render->add_option("--work-dir", options->workDirectory, "Where the scene and the OBJ exports are kept")->capture_default_str();
     render->add_option("--size", options->size, "Frame size WIDTHxHEIGHT")->capture_default_str();
-    render->add_option("--loa", options->loas, "Levels of abstraction to render")->delimiter(',')->capture_default_str();
+    render->add_option("--loa", options->loas, "Levels of abstraction to render (0: the textured city as it is, compared "
+                                                "with itself untextured instead of with osgviewer)")
+        ->delimiter(',')
+        ->capture_default_str();
     render->add_option("--frames", options->frames, "Our frames per LOA")->check(CLI::Range(1, 100000))->capture_default_str();
+    render->add_option("--texture-runs", options->textureRuns, "Alternating runs of LOA 0 textured and untextured (best counts)")
+        ->check(CLI::Range(1, 100))
+        ->capture_default_str();
+    render->add_option("--materials", options->materialCount,
+                       "Bake with a library of at least N materials (the built-in one and tinted variants)")
+        ->check(CLI::Range(std::size_t{1}, std::size_t{60000}));
+    render->add_option("--camera-path", options->cameraPath, "Camera path (JSON, as view --camera-path) for every run; "
+                                                             "default: the overview pose")
+        ->check(CLI::ExistingFile);
     render->add_option("--osg-frames", options->osgFrames, "Frame counts of the two osgviewer runs")->delimiter(',')->capture_default_str();
     render->add_flag("--no-osg", options->skipOsg, "Do not run osgviewer");
     render->add_option("--effects", options->effects, "Renderer effects (see citywall view --effects)")->capture_default_str();
