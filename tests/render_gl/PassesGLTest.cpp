@@ -599,7 +599,8 @@ TEST(BloomPass, ABrightDiscAddsAboutTheIntensityOfItsLightAboveTheThreshold) {
     auto bloom = passes::BloomPass::create(parameters);
     bloom.resize(kBloomWidth_px, kBloomHeight_px);
     // A 10 x 10 patch of radiance 4 (the knee passes brightness - threshold = 3 of it): unlike a lone
-    // pixel, which the Karis average treats as a firefly, it blooms with nearly the full intensity.
+    // pixel, whose light the first half-size box averages below the threshold, it blooms with nearly
+    // the full intensity.
     const float radiance = 4.0f;
     std::vector<glm::vec3> pixels(static_cast<std::size_t>(kBloomWidth_px * kBloomHeight_px), glm::vec3(0.0f));
     for (int y = 35; y < 45; ++y)
@@ -630,23 +631,29 @@ TEST(BloomPass, KeepsABlackImageBlackAndContainsNaNAndInfinity) {
     bloom.run(plain.colour.id(), plain.framebuffer.id());
     EXPECT_EQ(readHdr(plain), plainBefore);
 
-    // One NaN and one infinite pixel (a broken normal, a division by zero upstream): elsewhere
-    // finite light at most, and not a NaN anywhere.
+    // A NaN pixel (a broken normal upstream) spreads nothing; an infinite one (a division by zero)
+    // blooms as a bright but finite one.
     const std::size_t nan = bloomIndex(10, 10), inf = bloomIndex(70, 60);
     std::vector<glm::vec3> broken = black;
     broken[nan] = glm::vec3(std::numeric_limits<float>::quiet_NaN());
+    const HdrTarget withNaN = hdrTarget(kBloomWidth_px, kBloomHeight_px, broken);
+    bloom.run(withNaN.colour.id(), withNaN.framebuffer.id());
+    const std::vector<glm::vec4> afterNaN = readHdr(withNaN);
+    for (std::size_t i = 0; i < afterNaN.size(); ++i)
+        if (i != nan) ASSERT_EQ(glm::vec3(afterNaN[i]), glm::vec3(0.0f)) << "pixel " << i;
+
+    broken = black;
     broken[inf] = glm::vec3(kInf);
-    const HdrTarget bad = hdrTarget(kBloomWidth_px, kBloomHeight_px, broken);
-    bloom.run(bad.colour.id(), bad.framebuffer.id());
-    const std::vector<glm::vec4> after = readHdr(bad);
+    const HdrTarget withInf = hdrTarget(kBloomWidth_px, kBloomHeight_px, broken);
+    bloom.run(withInf.colour.id(), withInf.framebuffer.id());
+    const std::vector<glm::vec4> after = readHdr(withInf);
     int litPixels = 0;
     for (std::size_t i = 0; i < after.size(); ++i) {
-        if (i == nan || i == inf) continue;  // they stay what they were
+        if (i == inf) continue;  // it stays what it was
         const glm::vec4 p = after[i];
         ASSERT_TRUE(std::isfinite(p.r) && std::isfinite(p.g) && std::isfinite(p.b)) << "pixel " << i;
-        ASSERT_LT(p.r, 100.0f) << "pixel " << i;
+        ASSERT_LT(p.r, 1.0f) << "pixel " << i;
         litPixels += p.r > 0.0f;
     }
-    EXPECT_GT(litPixels, 0) << "the infinite pixel blooms as a very bright one";
-    EXPECT_EQ(after[bloomIndex(11, 10)].r, 0.0f) << "the NaN spreads nothing";
+    EXPECT_GT(litPixels, 10) << "the infinite pixel blooms as a very bright one";
 }

@@ -20,7 +20,7 @@ struct BloomParameters {
 };
 
 /// The mip chain of Jimenez 2014 (Call of Duty: Advanced Warfare): the HDR image thresholded with a
-/// soft knee into a half-size level (13-tap filter with a Karis average against fireflies), four
+/// soft knee into a half-size level (its 4-tap box; each input clamped, NaN to black), four
 /// more 13-tap steps down to 1/32, then 3x3 tent steps back up with additive blending, and the
 /// half-size sum added onto the HDR image with intensity / levels. All RGBA16F; nothing changes
 /// from frame to frame but the input, so golden images stay stable. Fewer levels on small images
@@ -71,7 +71,7 @@ private:
     BloomPass(gl::Program prefilter, gl::Program downsample, gl::Program upsample, gl::Program composite,
               gl::VertexArray emptyVao, gl::Sampler bilinear, float compositeIntensity) noexcept;
 
-    gl::Program m_prefilterProgram;   ///< HDR to level 0: threshold, Karis average
+    gl::Program m_prefilterProgram;   ///< HDR to level 0: clamp, 4-tap box, threshold
     gl::Program m_downsampleProgram;  ///< level i to i + 1
     gl::Program m_upsampleProgram;    ///< level i + 1 added onto i
     gl::Program m_compositeProgram;   ///< level 0 added onto the HDR image
