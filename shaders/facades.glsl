@@ -8,8 +8,8 @@
 
 struct SceneMaterial {
     ivec4 layersCategory;   // albedo, normal, orm layer (-1: none), category
-    vec4 size_m;            // xy: one repeat
-    vec4 tint;
+    vec4 size_m;            // xy: one repeat, zw: the ORM map's mean roughness and metalness
+    vec4 tint;              // rgb: tint, a: the ORM map's mean occlusion
 };
 
 struct SceneFacade {
@@ -38,23 +38,37 @@ struct Layer {
     vec3 orm;           // occlusion, roughness, metalness
 };
 
+// Where a pixel covers more texels than this (squared, along its longer axis), a normal map's relief
+// and an ORM map's variation are below the pixel: the material's mean roughness and metalness
+// stand in, and only the albedo is fetched. That is most of a city seen from above the street,
+// and two fetches of three saved where every fetch is CPU time (llvmpipe).
+const float kDetailTexels2 = 3.0 * 3.0;
+
 // One material at `uv` (in its repeats) with explicit gradients, so tiles restarted by fract()
 // keep the mip level of the continuous coordinate and show no seam.
 Layer sampleMaterial(uint index, vec2 uv, vec2 dUvdx, vec2 dUvdy) {
     const SceneMaterial m = uMaterials[index];
     Layer layer;
     layer.albedo = textureGrad(uAlbedoMaps, vec3(uv, float(m.layersCategory.x)), dUvdx, dUvdy) * vec4(m.tint.rgb, 1.0);
-    layer.normal = m.layersCategory.y >= 0
-                       ? textureGrad(uNormalMaps, vec3(uv, float(m.layersCategory.y)), dUvdx, dUvdy).xyz * 2.0 - 1.0
-                       : vec3(0.0, 0.0, 1.0);
-    layer.orm = m.layersCategory.z >= 0 ? textureGrad(uOrmMaps, vec3(uv, float(m.layersCategory.z)), dUvdx, dUvdy).rgb
-                                        : vec3(1.0, 0.8, 0.0);
+    layer.normal = vec3(0.0, 0.0, 1.0);
+    layer.orm = vec3(m.tint.a, m.size_m.zw);
+    const float layerSize = float(textureSize(uAlbedoMaps, 0).x);
+    if (max(dot(dUvdx, dUvdx), dot(dUvdy, dUvdy)) * layerSize * layerSize < kDetailTexels2) {
+        if (m.layersCategory.y >= 0) {
+            layer.normal = textureGrad(uNormalMaps, vec3(uv, float(m.layersCategory.y)), dUvdx, dUvdy).xyz * 2.0 - 1.0;
+        }
+        if (m.layersCategory.z >= 0) {
+            layer.orm = textureGrad(uOrmMaps, vec3(uv, float(m.layersCategory.z)), dUvdx, dUvdy).rgb;
+        }
+    }
     return layer;
 }
 
-// A material tiled by its real size over metres.
+// A material tiled by its real size over metres. Layers are stored as images are, top row first,
+// so t = 0 is an image's top: up the wall (V) is down the image (-t), which keeps windows upright
+// and normal maps' green (image up) pointing up the wall.
 Layer sampleTiled(uint index, vec2 uv_m) {
-    const vec2 uv = uv_m / uMaterials[index].size_m.xy;
+    const vec2 uv = vec2(uv_m.x, -uv_m.y) / uMaterials[index].size_m.xy;
     return sampleMaterial(index, uv, dFdx(uv), dFdy(uv));
 }
 
@@ -112,6 +126,9 @@ Layer facadeWall(SceneFacade facade, vec2 uv_m, float windowU, bool openings) {
         }
     }
     if (tile == kNoMaterial) return wall;
+    // Tiles run up the wall from their bottom row (see sampleTiled()).
+    tileUv.y = 1.0 - tileUv.y;
+    tileScale.y = -tileScale.y;
     const Layer opening = sampleMaterial(tile, tileUv, dWindowdx * tileScale, dWindowdy * tileScale);
     return over(wall, opening);
 }

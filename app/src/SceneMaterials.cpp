@@ -3,6 +3,7 @@
 #include <cw/core/Error.h>
 
 #include <algorithm>
+#include <array>
 #include <cstddef>
 #include <string>
 
@@ -13,6 +14,21 @@ constexpr double kDefaultWindowWidth_m = 2.5;
 
 std::int32_t materialOf(const materials::BuildingMaterials& drawn, materials::Category category) {
     return drawn.material[static_cast<std::size_t>(category)];
+}
+
+// The mean occlusion, roughness and metalness of one ORM layer; without one, the shaders' defaults.
+std::array<float, 3> meanOrm(const materials::BakedTextures& baked, std::int32_t layer) {
+    if (layer < 0) return {1.0f, 0.8f, 0.0f};
+    const std::size_t texels = std::size_t{baked.layerSize} * baked.layerSize;
+    const std::uint8_t* begin = baked.orm.data() + static_cast<std::size_t>(layer) * texels * 4u;
+    std::uint64_t occlusion = 0, roughness = 0, metalness = 0;
+    for (std::size_t i = 0; i < texels; ++i) {
+        occlusion += begin[4 * i];
+        roughness += begin[4 * i + 1];
+        metalness += begin[4 * i + 2];
+    }
+    const auto mean = [&](std::uint64_t sum) { return static_cast<float>(sum) / (255.0f * static_cast<float>(texels)); };
+    return {mean(occlusion), mean(roughness), mean(metalness)};
 }
 
 }  // namespace
@@ -60,8 +76,11 @@ SceneMaterials sceneMaterials(const materials::MaterialLibrary& library, materia
         entry.category = static_cast<scene::SceneMaterialCategory>(material.category);
         entry.size_m[0] = material.size_m[0];
         entry.size_m[1] = material.size_m[1];
+        const std::array<float, 3> mean = meanOrm(baked, layers.orm);
+        entry.meanRoughnessMetalness[0] = mean[1];
+        entry.meanRoughnessMetalness[1] = mean[2];
         std::copy_n(material.tint.begin(), 3, entry.tint);
-        entry.tint[3] = 1.0f;
+        entry.tint[3] = mean[0];
         scene.materials.push_back(entry);
     }
     scene.facades.reserve(drawn.size());

@@ -19,31 +19,38 @@ constexpr GLuint kOrmUnit = 10;
 // gain flattens out.
 constexpr float kWantedAnisotropy = 8.0f;
 
-// Mesa's software rasterizers filter anisotropically from the implicit derivatives even where the
-// shader gives textureGrad() its own (measured on llvmpipe 15: every window column edge, where
-// fract() restarts the tile, and every triangle edge of a facade showed a line of the whole tile's
-// average). They get trilinear filtering only.
-bool softwareRasterizer() {
+// How the arrays are filtered. On a GPU: trilinear and anisotropic. Mesa's software rasterizers
+// filter anisotropically from the implicit derivatives even where the shader gives textureGrad()
+// its own (measured on llvmpipe 15: every window column edge, where fract() restarts the tile, and
+// every triangle edge of a facade showed a line of the whole tile's average), and there every
+// texel fetched is CPU time: they get one mip level per sample (bilinear), which halves the
+// fetches of the textured G-buffer for a difference seen only as a mip seam in the distance.
+struct Filtering {
+    GLenum minFilter = GL_LINEAR_MIPMAP_LINEAR;
+    float anisotropy = 1.0f;
+};
+
+Filtering filteringForThisDriver() {
     const auto* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
     const std::string_view name = renderer ? renderer : "";
-    return name.find("llvmpipe") != std::string_view::npos || name.find("softpipe") != std::string_view::npos;
-}
-
-float maxAnisotropy() {
-    if (softwareRasterizer()) return 1.0f;
+    if (name.find("llvmpipe") != std::string_view::npos || name.find("softpipe") != std::string_view::npos) {
+        return {GL_LINEAR_MIPMAP_NEAREST, 1.0f};
+    }
+    Filtering filtering;
     if (epoxy_gl_version() < 46 && !epoxy_has_gl_extension("GL_ARB_texture_filter_anisotropic") &&
         !epoxy_has_gl_extension("GL_EXT_texture_filter_anisotropic")) {
-        return 1.0f;
+        return filtering;
     }
     GLfloat supported = 1.0f;
     glGetFloatv(GL_MAX_TEXTURE_MAX_ANISOTROPY, &supported);
-    return std::clamp(supported, 1.0f, kWantedAnisotropy);
+    filtering.anisotropy = std::clamp(supported, 1.0f, kWantedAnisotropy);
+    return filtering;
 }
 
-// One array of `layers` square RGBA8 layers with a full mip chain, repeating, trilinear. Layers
-// beyond the texels given (a scene without textures) are a blank white.
+// One array of `layers` square RGBA8 layers with a full mip chain, repeating. Layers beyond the
+// texels given (a scene without textures) are a blank white.
 gl::Texture layerArray(GLenum internalFormat, std::uint32_t size, std::uint32_t layers,
-                       std::span<const std::uint8_t> texels, float anisotropy, std::uint64_t& bytes) {
+                       std::span<const std::uint8_t> texels, const Filtering& filtering, std::uint64_t& bytes) {
     const std::uint32_t levels = static_cast<std::uint32_t>(std::bit_width(size));
     gl::Texture texture = gl::createTexture(GL_TEXTURE_2D_ARRAY);
     glTextureStorage3D(texture.id(), static_cast<GLsizei>(levels), internalFormat, static_cast<GLsizei>(size),
@@ -58,11 +65,11 @@ gl::Texture layerArray(GLenum internalFormat, std::uint32_t size, std::uint32_t 
                             static_cast<GLsizei>(layers), GL_RGBA, GL_UNSIGNED_BYTE, white.data());
     }
     glGenerateTextureMipmap(texture.id());
-    glTextureParameteri(texture.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTextureParameteri(texture.id(), GL_TEXTURE_MIN_FILTER, static_cast<GLint>(filtering.minFilter));
     glTextureParameteri(texture.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     glTextureParameteri(texture.id(), GL_TEXTURE_WRAP_S, GL_REPEAT);
     glTextureParameteri(texture.id(), GL_TEXTURE_WRAP_T, GL_REPEAT);
-    if (anisotropy > 1.0f) glTextureParameterf(texture.id(), GL_TEXTURE_MAX_ANISOTROPY, anisotropy);
+    if (filtering.anisotropy > 1.0f) glTextureParameterf(texture.id(), GL_TEXTURE_MAX_ANISOTROPY, filtering.anisotropy);
     bytes += std::uint64_t{size} * size * 4u * layers * 4u / 3u;  // with the mip chain
     return texture;
 }
@@ -81,18 +88,18 @@ gl::Buffer tableBuffer(std::span<const T> entries) {
 SceneTextures SceneTextures::create(const scene::SceneFile& scene) {
     SceneTextures textures;
     const scene::SceneTextureInfo info = scene.textures();
-    const float anisotropy = maxAnisotropy();
+    const Filtering filtering = filteringForThisDriver();
     const bool any = info.layerSize > 0;
     const std::uint32_t size = any ? info.layerSize : 1u;
     const auto layersOr1 = [](std::uint32_t layers) { return std::max(layers, 1u); };
     textures.m_albedo = layerArray(GL_SRGB8_ALPHA8, size, layersOr1(info.albedoLayers),
                                    info.albedoLayers > 0 ? scene.albedoTexels() : std::span<const std::uint8_t>{},
-                                   anisotropy, textures.m_bytes);
+                                   filtering, textures.m_bytes);
     textures.m_normal = layerArray(GL_RGBA8, size, layersOr1(info.normalLayers),
                                    info.normalLayers > 0 ? scene.normalTexels() : std::span<const std::uint8_t>{},
-                                   anisotropy, textures.m_bytes);
+                                   filtering, textures.m_bytes);
     textures.m_orm = layerArray(GL_RGBA8, size, layersOr1(info.ormLayers),
-                                info.ormLayers > 0 ? scene.ormTexels() : std::span<const std::uint8_t>{}, anisotropy,
+                                info.ormLayers > 0 ? scene.ormTexels() : std::span<const std::uint8_t>{}, filtering,
                                 textures.m_bytes);
     if (!any) textures.m_bytes = 0;
     textures.m_layers = info.albedoLayers + info.normalLayers + info.ormLayers;

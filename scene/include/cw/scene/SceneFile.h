@@ -214,12 +214,15 @@ struct SceneMaterial {
     std::int32_t ormLayer;      ///< occlusion, roughness, metalness; -1: 1, 0.8, 0
     SceneMaterialCategory category;
     float size_m[2];            ///< one repeat: width along U, height along V
-    float reserved[2];
-    float tint[4];              ///< linear RGB multiplier, alpha unused
+    /// The ORM layer's mean roughness and metalness (0.8, 0 without one): what a pixel covering many
+    /// texels shows, so the renderer fetches the maps only where their detail is seen.
+    float meanRoughnessMetalness[2];
+    float tint[4];              ///< linear RGB multiplier; alpha: the ORM map's mean occlusion (1 without one)
 };
 static_assert(sizeof(SceneMaterial) == 48);
 
-/// The texture arrays: square RGBA8 layers of layerSize pixels, level 0 only (the renderer builds
+/// The texture arrays: square RGBA8 layers of layerSize pixels, rows top first as images are stored
+/// (texture coordinate t = 0 is an image's top row), level 0 only (the renderer builds
 /// the mipmaps on upload, which is faster than reading them).
 struct SceneTextureInfo {
     std::uint32_t layerSize;
