@@ -12,23 +12,13 @@
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
+#include "FacadeFixtures.h"
+
 namespace cw::generalization {
 namespace {
 
-Building box(double x0, double y0, double x1, double y1, double height_m, std::string id) {
-    Building building;
-    building.sourceId = std::move(id);
-    building.footprint.outer = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-    building.height_m = height_m;
-    building.heightSource = HeightSource::Measured;
-    return building;
-}
-
-RoofRules flatRoofs() {
-    RoofRules rules;
-    rules.style = RoofStyle::None;
-    return rules;
-}
+using test::box;
+using test::flatRoofs;
 
 double area_m2(const TriangleMesh& mesh) {
     double area = 0.0;

@@ -12,17 +12,10 @@
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
+#include "FacadeFixtures.h"
+
 namespace cw::generalization {
 namespace {
-
-Building box(double x0, double y0, double x1, double y1, double height_m, std::string id = "osm:w1") {
-    Building building;
-    building.sourceId = std::move(id);
-    building.footprint.outer = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-    building.height_m = height_m;
-    building.heightSource = HeightSource::Measured;
-    return building;
-}
 
 Road street(std::vector<Point2> line) {
     Road road;
@@ -32,11 +25,8 @@ Road street(std::vector<Point2> line) {
     return road;
 }
 
-RoofRules flatRoofs() {
-    RoofRules rules;
-    rules.style = RoofStyle::None;
-    return rules;
-}
+using test::box;
+using test::flatRoofs;
 
 // The vertices of one wall: those with the given outward normal.
 std::vector<std::size_t> wallVertices(const TriangleMesh& mesh, glm::vec3 normal) {
