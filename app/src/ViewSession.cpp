@@ -80,6 +80,12 @@ render::FrameView ViewSession::frameView(std::size_t screen) const {
     view.loaTo = m_loaBlend.to();
     view.loaBlend = m_loaBlend.blending() ? static_cast<float>(m_loaBlend.t()) : 0.0f;
     if (!m_loaBlend.blending()) view.loaFrom = view.loaTo;
+    // LOA 0 is the city as it is: nothing there is exaggerated, so no landmark grows and no clip
+    // zone cuts its buildings open (a blend with LOA 1 shows LOA 1's landmarks growing).
+    if (view.loaFrom == 0 && view.loaTo == 0) {
+        view.legendMaxScale = 1.0;
+        return view;
+    }
     view.landmarks = m_landmarks.instances();
     double maxScale = 1.0;
     for (const render::LandmarkInstance& landmark : m_landmarks.instances()) maxScale = std::max(maxScale, double(landmark.scale));
