@@ -10,6 +10,7 @@ struct SceneMaterial {
     ivec4 layersCategory;   // albedo, normal, orm layer (-1: none), category
     vec4 size_m;            // xy: one repeat, zw: the ORM map's mean roughness and metalness
     vec4 tint;              // rgb: tint, a: the ORM map's mean occlusion
+    vec4 openingBox;        // s0, t0, s1, t1: where the albedo's alpha is above zero
 };
 
 struct SceneFacade {
@@ -129,6 +130,9 @@ Layer facadeWall(SceneFacade facade, vec2 uv_m, float windowU, bool openings) {
     // Tiles run up the wall from their bottom row (see sampleTiled()).
     tileUv.y = 1.0 - tileUv.y;
     tileScale.y = -tileScale.y;
+    // Most of a window tile is the wall around the opening: fetch the tile only where it is not clear.
+    const vec4 box = uMaterials[tile].openingBox;
+    if (any(lessThan(tileUv, box.xy)) || any(greaterThan(tileUv, box.zw))) return wall;
     const Layer opening = sampleMaterial(tile, tileUv, dWindowdx * tileScale, dWindowdy * tileScale);
     return over(wall, opening);
 }

@@ -31,6 +31,27 @@ std::array<float, 3> meanOrm(const materials::BakedTextures& baked, std::int32_t
     return {mean(occlusion), mean(roughness), mean(metalness)};
 }
 
+// The bounding box of an albedo layer's texels with alpha above zero, in [0, 1] (rows from the
+// top), one texel wider on each side for the bilinear footprint; the whole tile when every texel
+// is opaque or the layer is missing.
+std::array<float, 4> openingBox(const materials::BakedTextures& baked, std::int32_t layer) {
+    if (layer < 0 || baked.layerSize == 0) return {0.0f, 0.0f, 1.0f, 1.0f};
+    const std::uint32_t size = baked.layerSize;
+    const std::uint8_t* texels = baked.albedo.data() + static_cast<std::size_t>(layer) * size * size * 4u;
+    std::uint32_t x0 = size, y0 = size, x1 = 0, y1 = 0;
+    for (std::uint32_t y = 0; y < size; ++y) {
+        for (std::uint32_t x = 0; x < size; ++x) {
+            if (texels[(std::size_t{y} * size + x) * 4u + 3u] == 0) continue;
+            x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
+        }
+    }
+    if (x0 > x1) return {0.0f, 0.0f, 0.0f, 0.0f};  // all transparent: never fetched
+    const auto at = [&](std::int64_t texel) {
+        return std::clamp(static_cast<float>(texel) / static_cast<float>(size), 0.0f, 1.0f);
+    };
+    return {at(std::int64_t{x0} - 1), at(std::int64_t{y0} - 1), at(std::int64_t{x1} + 2), at(std::int64_t{y1} + 2)};
+}
+
 }  // namespace
 
 std::vector<materials::BuildingMaterials> drawCityMaterials(const generalization::CityModel& city,
@@ -81,6 +102,8 @@ SceneMaterials sceneMaterials(const materials::MaterialLibrary& library, materia
         entry.meanRoughnessMetalness[1] = mean[2];
         std::copy_n(material.tint.begin(), 3, entry.tint);
         entry.tint[3] = mean[0];
+        const std::array<float, 4> box = openingBox(baked, layers.albedo);
+        std::copy(box.begin(), box.end(), entry.openingBox);
         scene.materials.push_back(entry);
     }
     scene.facades.reserve(drawn.size());

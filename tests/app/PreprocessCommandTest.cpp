@@ -118,6 +118,19 @@ TEST(PreprocessCommand, SyntheticCityEndToEndWithEveryOutput) {
     EXPECT_EQ(file.facades().size(), report["buildings"].get<std::size_t>());
     EXPECT_EQ(file.materials().size(), report["materials"]["count"].get<std::size_t>());
     EXPECT_GT(file.textures().albedoLayers, 0u);
+    // Walls are opaque: their whole tile; windows are fetched only around their opening.
+    for (const cw::scene::SceneMaterial& material : file.materials()) {
+        const float* box = material.openingBox;
+        if (material.category == cw::scene::SceneMaterialCategory::Wall) {
+            EXPECT_EQ(box[0], 0.0f);
+            EXPECT_EQ(box[3], 1.0f);
+        } else if (material.category == cw::scene::SceneMaterialCategory::UpperWindow) {
+            EXPECT_GT(box[0], 0.05f);
+            EXPECT_LT(box[2], 0.95f);
+            EXPECT_LT(box[0], box[2]);
+            EXPECT_LT(box[1], box[3]);
+        }
+    }
     EXPECT_FALSE(file.vertices().empty());
     EXPECT_FALSE(file.meshes().empty());
     EXPECT_EQ(file.crs(), "EPSG:32633");

@@ -225,8 +225,8 @@ scene::SceneData texturedScene() {
     data.textures = {4u, 2u, 1u, 0u};
     data.albedoTexels.assign(2 * 4 * 4 * 4, 200u);
     data.normalTexels.assign(4 * 4 * 4, 128u);
-    data.materials.push_back({0, 0, -1, SceneMaterialCategory::Wall, {2.0f, 2.0f}, {}, {1.0f, 0.9f, 0.8f, 1.0f}});
-    data.materials.push_back({1, -1, -1, SceneMaterialCategory::UpperWindow, {2.5f, 3.0f}, {}, {1.0f, 1.0f, 1.0f, 1.0f}});
+    data.materials.push_back({0, 0, -1, SceneMaterialCategory::Wall, {2.0f, 2.0f}, {}, {1.0f, 0.9f, 0.8f, 1.0f}, {0.0f, 0.0f, 1.0f, 1.0f}});
+    data.materials.push_back({1, -1, -1, SceneMaterialCategory::UpperWindow, {2.5f, 3.0f}, {}, {1.0f, 1.0f, 1.0f, 1.0f}, {0.2f, 0.2f, 0.8f, 0.8f}});
     SceneFacade facade{};
     std::fill(std::begin(facade.material), std::end(facade.material), kNoSceneMaterial);
     facade.material[0] = 0;

@@ -218,8 +218,12 @@ struct SceneMaterial {
     /// texels shows, so the renderer fetches the maps only where their detail is seen.
     float meanRoughnessMetalness[2];
     float tint[4];              ///< linear RGB multiplier; alpha: the ORM map's mean occlusion (1 without one)
+    /// Where the albedo's alpha is above zero, in texture coordinates of one repeat (s0, t0, s1, t1;
+    /// t = 0 is the image's top row): a window or door tile is fetched only there. 0, 0, 1, 1 for
+    /// opaque materials.
+    float openingBox[4];
 };
-static_assert(sizeof(SceneMaterial) == 48);
+static_assert(sizeof(SceneMaterial) == 64);
 
 /// The texture arrays: square RGBA8 layers of layerSize pixels, rows top first as images are stored
 /// (texture coordinate t = 0 is an image's top row), level 0 only (the renderer builds
