@@ -58,7 +58,7 @@ CommandRunner addViewCommand(CLI::App& parent) {
     };
     auto raw = std::make_shared<Raw>();
     view->add_option("scene", raw->options.scene, "Scene file written by `citywall preprocess` (required)");
-    view->add_option("--loa", raw->loa, "Level of abstraction to show: 1, 2, ... or auto (from the camera height)")
+    view->add_option("--loa", raw->loa, "Level of abstraction to show: 0 (the city as it is), 1, 2, ... or auto (from the camera height)")
         ->capture_default_str();
     view->add_option("--stereo", raw->stereo, "mono, side-by-side, top-bottom, anaglyph or quad-buffer")->capture_default_str();
     view->add_option("--mode", raw->mode, "Navigation: fly, walk or giant")->capture_default_str();
