@@ -87,11 +87,23 @@ Layer over(Layer base, Layer top) {
     return result;
 }
 
+// A surface whose style names no material for it (a library may leave a category empty): plain
+// light plaster, never a lookup past the material table.
+Layer plainLayer() {
+    Layer layer;
+    layer.albedo = vec4(0.54, 0.52, 0.49, 1.0);
+    layer.normal = vec3(0.0, 0.0, 1.0);
+    layer.orm = vec3(1.0, 0.8, 0.0);
+    return layer;
+}
+
 // The window or door tile of a wall pixel, if its floor has one: the ground floor has the door in
 // its column and ground windows elsewhere, each full upper floor below the wall top its windows,
 // and what remains (an attic, a floor cut short) the wall alone.
 Layer facadeWall(SceneFacade facade, vec2 uv_m, float windowU, bool openings) {
-    Layer wall = sampleTiled(facadeMaterial(facade, 0u), uv_m);
+    const uint wallMaterial = facadeMaterial(facade, 0u);
+    if (wallMaterial == kNoMaterial) return plainLayer();
+    Layer wall = sampleTiled(wallMaterial, uv_m);
     if (!openings) return wall;
     const float groundFloor_m = facade.floors_m.x, floor_m = facade.floors_m.y, wallTop_m = facade.floors_m.z;
     const vec2 dWindowdx = vec2(dFdx(windowU), dFdx(uv_m.y)), dWindowdy = vec2(dFdy(windowU), dFdy(uv_m.y));
@@ -146,7 +158,8 @@ Layer surfaceLayer(uint surface, vec2 uv_m, float windowU) {
     const SceneFacade facade = uFacades[index];
     if (kind == kSurfaceRoof) {
         const uint roof = facadeMaterial(facade, 4u);
-        return sampleTiled(roof != kNoMaterial ? roof : facadeMaterial(facade, 0u), uv_m);
+        if (roof == kNoMaterial) return facadeWall(facade, uv_m, windowU, false);
+        return sampleTiled(roof, uv_m);
     }
     return facadeWall(facade, uv_m, windowU, kind == kSurfaceWall);
 }

@@ -1,10 +1,12 @@
 #include "SceneBaking.h"
 
+#include <cw/core/Error.h>
 #include <cw/generalization/polygon.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <thread>
 
 #include <glm/gtc/type_ptr.hpp>
@@ -158,6 +160,11 @@ scene::SceneData toSceneData(const generalization::CityModel& city,
                               const generalization::GeneralizedCity& generalized,
                               const std::vector<generalization::FeatureMesh>& meshes,
                               const generalization::CityAsItIs* cityAsItIs, SceneMaterials materials) {
+    // A vertex names its facade in 24 bits (scene::packSurface()).
+    if (materials.facades.size() > std::size_t{scene::kMaxSurfaceIndex} + 1) {
+        throw Error("scene: " + std::to_string(materials.facades.size()) + " buildings, more than the " +
+                    std::to_string(scene::kMaxSurfaceIndex + 1) + " facades a scene file holds");
+    }
     scene::SceneData scene;
     // The facades and materials first: writeMesh() checks a textured mesh's against them.
     scene.facades = std::move(materials.facades);

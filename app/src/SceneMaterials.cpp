@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cstddef>
+#include <optional>
 #include <string>
 
 namespace cw::app {
@@ -85,6 +86,15 @@ SceneMaterials sceneMaterials(const materials::MaterialLibrary& library, materia
         throw Error(library.source, std::to_string(library.materials.size()) + " materials, more than the " +
                                         std::to_string(scene::kNoSceneMaterial - 1) + " a scene holds");
     }
+    // Per layer, not per material: tinted variants share their layers, and each scan reads a layer.
+    std::vector<std::optional<std::array<float, 3>>> meanOfOrmLayer(baked.ormLayers());
+    std::vector<std::optional<std::array<float, 4>>> boxOfAlbedoLayer(baked.albedoLayers());
+    const auto cached = [](auto& cache, std::int32_t layer, auto&& compute) {
+        if (layer < 0 || static_cast<std::size_t>(layer) >= cache.size()) return compute(layer);
+        auto& entry = cache[static_cast<std::size_t>(layer)];
+        if (!entry) entry = compute(layer);
+        return *entry;
+    };
     SceneMaterials scene;
     scene.materials.reserve(library.materials.size());
     for (std::size_t i = 0; i < library.materials.size(); ++i) {
@@ -97,12 +107,14 @@ SceneMaterials sceneMaterials(const materials::MaterialLibrary& library, materia
         entry.category = static_cast<scene::SceneMaterialCategory>(material.category);
         entry.size_m[0] = material.size_m[0];
         entry.size_m[1] = material.size_m[1];
-        const std::array<float, 3> mean = meanOrm(baked, layers.orm);
+        const std::array<float, 3> mean =
+            cached(meanOfOrmLayer, layers.orm, [&](std::int32_t layer) { return meanOrm(baked, layer); });
         entry.meanRoughnessMetalness[0] = mean[1];
         entry.meanRoughnessMetalness[1] = mean[2];
         std::copy_n(material.tint.begin(), 3, entry.tint);
         entry.tint[3] = mean[0];
-        const std::array<float, 4> box = openingBox(baked, layers.albedo);
+        const std::array<float, 4> box =
+            cached(boxOfAlbedoLayer, layers.albedo, [&](std::int32_t layer) { return openingBox(baked, layer); });
         std::copy(box.begin(), box.end(), entry.openingBox);
         scene.materials.push_back(entry);
     }

@@ -1,6 +1,7 @@
 #include <cw/generalization/bake.h>
 
 #include "output/PolygonTriangulation.h"
+#include "output/buildingPrism.h"
 #include "parallel.h"
 
 #include <algorithm>
@@ -21,9 +22,6 @@ namespace {
 constexpr float kRoadZ_m = 0.05f;
 constexpr float kWaterZ_m = 0.02f;
 
-// A block or landmark without a usable height still stands for built-up area; a low prism keeps it
-// visible and closed instead of dropping it.
-constexpr double kMinimumPrismHeight_m = 0.5;
 
 // Baking is about 4 us per feature; two threads halve it (27k features of a 62k-building city:
 // 0.13 s -> 0.065 s measured) and leave the other cores to whatever runs beside it.

@@ -7,7 +7,9 @@
 #include "geometry/Box2.h"
 #include "geometry/UniformGrid.h"
 #include "geometry/distance.h"
+#include "geometry/newellNormal.h"
 #include "output/PolygonTriangulation.h"
+#include "output/buildingPrism.h"
 #include "output/StreetIndex.h"
 #include "parallel.h"
 
@@ -22,7 +24,6 @@ namespace cw::generalization {
 namespace {
 
 constexpr double kDefaultWindowWidth_m = 2.5;
-constexpr double kMinimumPrismHeight_m = 0.5;  // as bakeMeshes(): a building without height stays visible
 // |normal.z| below this is a wall; above, a roof (or the floor).
 constexpr float kWallNormalZ = 0.1f;
 constexpr unsigned kThreads = 2;
@@ -218,11 +219,7 @@ void appendSurface(TriangleMesh& mesh, const BuildingSurface& surface, double ba
     if (n < 3) return;
     std::vector<glm::dvec3> ring(n);
     for (std::size_t i = 0; i < n; ++i) ring[i] = {surface.xy[i].x, surface.xy[i].y, baseZ_m + surface.height_m[i]};
-    glm::dvec3 normal(0.0);
-    for (std::size_t i = 0; i < n; ++i) {
-        const glm::dvec3 a = ring[i], b = ring[(i + 1) % n];
-        normal += glm::dvec3((a.y - b.y) * (a.z + b.z), (a.z - b.z) * (a.x + b.x), (a.x - b.x) * (a.y + b.y));
-    }
+    glm::dvec3 normal = geometry::newellNormal(std::span<const glm::dvec3>(ring));
     if (!(glm::length(normal) > 1e-9) || !std::isfinite(normal.x + normal.y + normal.z)) return;
     normal = glm::normalize(normal);
     // A right-handed basis of the plane, so counter-clockwise about the normal is counter-clockwise in 2D.
@@ -257,22 +254,14 @@ TriangleMesh surfacesMesh(const Building& building, double& wallTop_m) {
     return mesh;
 }
 
-// The mesh of building i: its own surfaces where it has them, else as bakeMeshes() draws a
-// landmark: the roofed prism where its roof is pitched.
+// The mesh of building i: its own surfaces where it has them, else its prism (as bakeMeshes() draws
+// a landmark).
 TriangleMesh buildingMesh(const Building& building, const Roof& roof, double& wallTop_m) {
     if (!building.surfaces.empty()) {
         TriangleMesh own = surfacesMesh(building, wallTop_m);
         if (!own.indices.empty()) return own;
     }
-    if (roof.kind != RoofKind::Flat) {
-        TriangleMesh roofed = roofedPrism(roof, building.baseZ_m, Floor::Omit);
-        if (!roofed.indices.empty()) {
-            wallTop_m = roof.eavesZ_m - building.baseZ_m;
-            return roofed;
-        }
-    }
-    wallTop_m = std::max(building.height_m, kMinimumPrismHeight_m);
-    return extrudePolygon(building.footprint, building.baseZ_m, building.baseZ_m + wallTop_m, Floor::Omit);
+    return buildingPrism(building, roof, wallTop_m);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "geometry/UniformGrid.h"
 #include "geometry/convexHull.h"
 #include "geometry/distance.h"
+#include "geometry/newellNormal.h"
 #include "geometry/predicates.h"
 
 #include <algorithm>
@@ -17,6 +18,7 @@
 #include <limits>
 #include <numbers>
 #include <optional>
+#include <span>
 #include <string>
 #include <unordered_map>
 
@@ -222,12 +224,7 @@ void appendFace(TriangleMesh& mesh, std::initializer_list<glm::dvec3> corners) {
     }
     while (n > 1 && points[n - 1] == points[0]) --n;
     if (n < 3) return;
-    // Newell's normal: robust for any convex polygon, whichever corners are nearly collinear.
-    glm::dvec3 normal(0.0);
-    for (std::size_t i = 0; i < n; ++i) {
-        const glm::dvec3 a(points[i]), b(points[(i + 1) % n]);
-        normal += glm::dvec3((a.y - b.y) * (a.z + b.z), (a.z - b.z) * (a.x + b.x), (a.x - b.x) * (a.y + b.y));
-    }
+    const glm::dvec3 normal = geometry::newellNormal(std::span<const glm::vec3>(points.data(), n));
     if (!(glm::length(normal) > 0.0)) return;
     const glm::vec3 unit(glm::normalize(normal));
     const auto first = static_cast<std::uint32_t>(mesh.positions_m.size());
