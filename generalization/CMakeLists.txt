@@ -44,6 +44,10 @@ cw_add_module(generalization
     src/core/blocks.cpp
     src/core/hierarchy.cpp
     src/core/geometry.cpp
+    # --- salience: what makes a building a landmark (visual, semantic, structural) ---
+    src/salience/SalienceWeights.cpp
+    src/salience/computeSalience.cpp
+    src/salience/structuralSalience.cpp
     # --- meshes and exports (helper: output) ---
     src/output/bake.cpp
     src/output/roofs.cpp

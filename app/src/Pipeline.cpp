@@ -85,7 +85,7 @@ bool outputUpToDate(const PreprocessOptions& options, const std::string& inputKe
 std::string inputKeyFor(const PreprocessOptions& options) {
     std::ostringstream key;
     key.precision(17);
-    key << "citywall-preprocess-3";
+    key << "citywall-preprocess-4";
     for (const std::string& input : options.inputs) {
         key << "|" << input;
         if (isFileInput(input)) {
@@ -114,6 +114,9 @@ std::string inputKeyFor(const PreprocessOptions& options) {
         key << file.string() << ":" << std::filesystem::file_size(file, error) << ":"
             << std::filesystem::last_write_time(file, error).time_since_epoch().count();
     };
+    key << "|salience=";
+    if (options.salience == "height" || options.salience == "default") key << options.salience;
+    else fileStamp(options.salience);
     key << "|materials=";
     if (options.library) {
         key << "memory:" << options.library->source << ":" << options.library->materials.size();
@@ -174,14 +177,18 @@ PreprocessResult runPreprocess(const PreprocessOptions& options) {
         options.materialOverridesFile ? materials::MaterialOverrides::load(*options.materialOverridesFile, library)
                                       : materials::MaterialOverrides{};
 
+    result.salienceWeights = generalization::salienceWeightsFor(options.salience);
+    generalization::ImportOptions import = options.import;
+    import.keptTags = result.salienceWeights.tagKeys();
+
     progress("import: " + std::to_string(options.inputs.size()) + " input(s)");
     Clock::time_point stage = Clock::now();
     if (options.repair) {
         const RepairedInputs repaired(options.inputs, *options.repair);
-        result.city = generalization::importInputs(repaired.inputs(), options.import);
+        result.city = generalization::importInputs(repaired.inputs(), import);
         result.city.warnings.insert(result.city.warnings.end(), repaired.warnings().begin(), repaired.warnings().end());
     } else {
-        result.city = generalization::importInputs(options.inputs, options.import);
+        result.city = generalization::importInputs(options.inputs, import);
     }
     result.seconds.import = secondsSince(stage);
     progress("import: " + std::to_string(result.city.buildings.size()) + " buildings, " +
@@ -199,8 +206,12 @@ PreprocessResult runPreprocess(const PreprocessOptions& options) {
     }
 
     stage = Clock::now();
+    progress("salience: " + result.salienceWeights.source);
+    result.salience = generalization::computeSalience(result.city, result.salienceWeights);
+    generalization::GeneralizationOptions generalization = options.generalization;
+    generalization.salience = generalization::scoresOf(result.salience);
     result.generalized = generalization::generalize(
-        result.city, options.generalization, [&](const std::string& what) { progress(what); });
+        result.city, generalization, [&](const std::string& what) { progress(what); });
     result.seconds.generalize = secondsSince(stage);
 
     progress("bake: meshes");
@@ -250,7 +261,8 @@ PreprocessResult runPreprocess(const PreprocessOptions& options) {
     const generalization::BuildingLooks looks{&library, &drawn};
     if (options.geojsonDirectory) {
         progress("export: GeoJSON to " + options.geojsonDirectory->string());
-        generalization::writeGeoJson(*options.geojsonDirectory, result.city, result.generalized, looks);
+        generalization::writeGeoJson(*options.geojsonDirectory, result.city, result.generalized, looks,
+                                     {&result.salience, &result.salienceWeights});
     }
     if (options.glbFile) {
         progress("export: glTF to " + options.glbFile->string());

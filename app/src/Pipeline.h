@@ -7,6 +7,7 @@
 #include <cw/generalization/import.h>
 #include <cw/generalization/repair.h>
 #include <cw/generalization/roofs.h>
+#include <cw/generalization/salience.h>
 #include <cw/generalization/terrain.h>
 #include <cw/materials/MaterialLibrary.h>
 
@@ -46,8 +47,9 @@ private:
 struct PreprocessOptions {
     std::vector<std::string> inputs;
     std::filesystem::path output;
-    generalization::ImportOptions import;
-    generalization::GeneralizationOptions generalization;
+    generalization::ImportOptions import;  ///< keptTags comes from the salience weights
+    generalization::GeneralizationOptions generalization;  ///< salience comes from the weights
+    std::string salience = "default";      ///< --salience: "height", "default" or a weights file
     generalization::RoofRules roofs;  ///< --roofs none|simple, --roof-pitch
     std::optional<std::filesystem::path> geojsonDirectory;
     std::optional<std::filesystem::path> glbFile;
@@ -82,6 +84,8 @@ struct StageSeconds {
 struct PreprocessResult {
     bool reused = false;   ///< the existing output was up to date; nothing was recomputed
     generalization::CityModel city;
+    generalization::SalienceWeights salienceWeights;
+    std::vector<generalization::BuildingSalience> salience;  ///< per building
     generalization::GeneralizedCity generalized;
     StageSeconds seconds;
     std::size_t sceneBytes = 0;

@@ -23,7 +23,11 @@ CommandRunner addPreprocessCommand(CLI::App& parent) {
     command->add_option("-o,--output", options->output, "The baked scene file to write (.cwscene)")->required();
 
     auto& g = options->generalization;
-    command->add_option("--k", g.k, "Local landmark: height > mean + k sigma of its cell")->capture_default_str();
+    command->add_option("--k", g.k, "Local landmark: salience > mean + k sigma of its cell")->capture_default_str();
+    command->add_option("--salience", options->salience,
+                        "Landmark salience: height (the paper's), default (height, tags, street network; see "
+                        "generalization/README.md) or a weights FILE.json")
+        ->capture_default_str();
     command->add_option("--loas", g.loas, "Number of levels of abstraction")
         ->check(CLI::Range(1, 16))
         ->capture_default_str();

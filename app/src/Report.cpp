@@ -46,10 +46,23 @@ nlohmann::json makeReport(const PreprocessOptions& options, const PreprocessResu
     }
     json hierarchy = json::array();
     for (const auto& level : generalized.hierarchy.levels) hierarchy.push_back(level.size());
+    json spread = json::array();
+    for (const auto& level : generalized.hierarchySpread)
+        spread.push_back({{"landmarks", level.landmarks}, {"reduction", level.reduction}, {"clark_evans", level.clarkEvans}});
+    std::map<std::string, std::size_t> heights;
+    for (const auto& building : city.buildings) ++heights[generalization::toString(building.heightSource)];
     json dynamic = json::array();
     for (const auto& landmark : generalized.dynamicLandmarks) {
+        const auto& building = city.buildings[landmark.building];
+        const bool scored = landmark.building < result.salience.size();
         dynamic.push_back({{"id", landmark.id},
-                           {"name", city.buildings[landmark.building].name},
+                           {"source_id", building.sourceId},
+                           {"name", building.name},
+                           {"salience", scored ? result.salience[landmark.building].score : building.height_m},
+                           {"reasons", scored ? generalization::reasonsOf(result.salience[landmark.building], building,
+                                                                          result.salienceWeights)
+                                              : std::vector<std::string>{}},
+                           {"height_source", generalization::toString(building.heightSource)},
                            {"x", landmark.centre.x},
                            {"y", landmark.centre.y},
                            {"height", landmark.height_m},
@@ -70,7 +83,10 @@ nlohmann::json makeReport(const PreprocessOptions& options, const PreprocessResu
         {"cad_models", city.cadModels.size()},
         {"warnings", {{"count", warningCount}, {"by_reason", byReason}, {"items", listed}}},
         {"loas", loas},
+        {"heights", heights},
+        {"salience", result.salienceWeights.source},
         {"hierarchy", hierarchy},
+        {"hierarchy_spread", spread},
         {"dynamic_landmarks", dynamic},
         {"materials",
          {{"count", result.materials.count}, {"texture_layers", result.materials.textureLayers}, {"per_style", perStyle}}},

@@ -20,6 +20,8 @@ cw_add_test_executable(cw_generalization_tests
     HierarchyTest.cpp
     BlocksTest.cpp
     GeneralizeTest.cpp
+    SalienceTest.cpp
+    SalienceRealDataTest.cpp
     # --- meshes and exports (helper: output) ---
     BakeTest.cpp
     RoofsTest.cpp

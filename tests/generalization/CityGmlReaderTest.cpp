@@ -68,7 +68,7 @@ TEST(CityGmlReader, BerlinMuseumIsland) {
     const Building* marienkirche = named(city, "Marienkirche");
     ASSERT_NE(marienkirche, nullptr);
     EXPECT_NEAR(marienkirche->height_m, 88.04, 0.005);  // 88.03908 in the file
-    EXPECT_EQ(marienkirche->heightSource, HeightSource::Measured);
+    EXPECT_EQ(marienkirche->heightSource, HeightSource::CityGml);
     EXPECT_EQ(marienkirche->sourceId.rfind("citygml:", 0), 0u);
     for (const char* name : {"Altes_Museum", "Neues_Museum", "Alte_Nationalgalerie", "Bodemuseum", "Kolonnaden"}) {
         EXPECT_NE(named(city, name), nullptr) << name;
@@ -76,7 +76,7 @@ TEST(CityGmlReader, BerlinMuseumIsland) {
     // All 56 carry measuredHeight: mean 23.3 m, sd 14.0 m.
     double sum = 0.0;
     for (const Building& b : city.buildings) {
-        EXPECT_EQ(b.heightSource, HeightSource::Measured);
+        EXPECT_EQ(b.heightSource, HeightSource::CityGml);
         sum += b.height_m;
     }
     EXPECT_NEAR(sum / 56.0, 23.3, 0.2);
@@ -132,7 +132,7 @@ TEST(CityGmlReader, MoabitCompoundCrs) {
     EXPECT_EQ(city.frame.crs, "EPSG:25833");  // the horizontal part of EPSG:25833 + EPSG:5783
     ASSERT_EQ(city.buildings.size(), 1u);
     EXPECT_NEAR(city.buildings[0].height_m, 4.09, 0.005);  // 4.08551 in the file
-    EXPECT_EQ(city.buildings[0].heightSource, HeightSource::Measured);
+    EXPECT_EQ(city.buildings[0].heightSource, HeightSource::CityGml);
     EXPECT_GT(outerArea_m2(city.buildings[0]), 10.0);
     expectNearOrigin(city, 100.0);
 }
@@ -145,6 +145,13 @@ TEST(CityGmlReader, BavariaAdvGaussKruegerZone4) {
     const Building& building = city.buildings[0];
     EXPECT_EQ(building.sourceId, "citygml:DEBY_LOD2_5744682");
     EXPECT_EQ(building.name, "DEBY_LOD2_5744682");
+    // The attributes salience reads, the function without its code list prefix ("31001_9998").
+    ASSERT_EQ(building.tags.size(), 2u);
+    EXPECT_EQ(building.tags[0].key, "function");
+    EXPECT_EQ(building.tags[0].value, "9998");
+    EXPECT_EQ(building.tags[1].key, "roofType");
+    EXPECT_EQ(building.tags[1].value, "3100");
+    EXPECT_FALSE(building.detailedModel) << "LoD2";
     // No measuredHeight: the z extent of the envelope, 548.47 to 557.02 m.
     EXPECT_NEAR(building.height_m, 557.02 - 548.47, 0.01);
     EXPECT_EQ(building.baseZ_m, 0.0);

@@ -12,6 +12,7 @@ namespace {
 struct Fixture {
     std::vector<Building> buildings;
     std::vector<Point2> centres;
+    std::vector<double> heights;  // the salience scores: the paper's criterion
     std::vector<std::uint32_t> all() const {
         std::vector<std::uint32_t> indices(buildings.size());
         std::iota(indices.begin(), indices.end(), 0u);
@@ -22,6 +23,7 @@ struct Fixture {
         building.height_m = height_m;
         buildings.push_back(building);
         centres.push_back(centre);
+        heights.push_back(height_m);
     }
 };
 
@@ -40,7 +42,7 @@ Fixture chain() {
 TEST(Hierarchy, ChainVotesForTheTallestNeighbour) {
     const Fixture fixture = chain();
     const LandmarkHierarchy hierarchy =
-        buildLandmarkHierarchy(fixture.all(), fixture.centres, strictSalience(fixture.buildings, lessTall));
+        buildLandmarkHierarchy(fixture.all(), fixture.centres, strictSalience(fixture.heights));
     EXPECT_EQ(hierarchy.levels, (Levels{{0, 1, 2, 3, 4, 5}, {1, 4}, {4}}));
     ASSERT_EQ(hierarchy.edges.size(), 3u);
     EXPECT_EQ(hierarchy.edges[0], (Edges{{0, 1}, {1, 2}, {2, 3}, {3, 4}, {4, 5}}));
@@ -51,9 +53,10 @@ TEST(Hierarchy, ChainVotesForTheTallestNeighbour) {
 TEST(Hierarchy, CustomComparatorChangesTheVote) {
     const Fixture fixture = chain();
     // Shorter is more salient: every vertex votes the shortest of its neighbourhood.
-    const SalienceLess shorterWins = [](const Building& a, const Building& b) { return a.height_m > b.height_m; };
+    std::vector<double> shorterWins;
+    for (double height_m : fixture.heights) shorterWins.push_back(-height_m);
     const LandmarkHierarchy hierarchy =
-        buildLandmarkHierarchy(fixture.all(), fixture.centres, strictSalience(fixture.buildings, shorterWins));
+        buildLandmarkHierarchy(fixture.all(), fixture.centres, strictSalience(shorterWins));
     ASSERT_GE(hierarchy.levels.size(), 2u);
     EXPECT_EQ(hierarchy.levels[1], (std::vector<std::uint32_t>{0, 2, 3, 5}));
     EXPECT_EQ(hierarchy.levels.back(), std::vector<std::uint32_t>{0});
@@ -63,7 +66,7 @@ TEST(Hierarchy, TiesAreBrokenByBuildingIndex) {
     Fixture fixture;
     for (int i = 0; i < 3; ++i) fixture.add({10.0 * i, 0.0}, 7.0);
     const LandmarkHierarchy hierarchy =
-        buildLandmarkHierarchy(fixture.all(), fixture.centres, strictSalience(fixture.buildings, lessTall));
+        buildLandmarkHierarchy(fixture.all(), fixture.centres, strictSalience(fixture.heights));
     EXPECT_EQ(hierarchy.levels, (Levels{{0, 1, 2}, {1, 2}, {2}}));
 }
 
@@ -74,7 +77,7 @@ TEST(Hierarchy, EveryLevelStrictlyShrinksAndIsNested) {
     Fixture fixture;
     for (int i = 0; i < 300; ++i) fixture.add({coordinate(random), coordinate(random)}, height(random));
     const LandmarkHierarchy hierarchy =
-        buildLandmarkHierarchy(fixture.all(), fixture.centres, strictSalience(fixture.buildings, lessTall));
+        buildLandmarkHierarchy(fixture.all(), fixture.centres, strictSalience(fixture.heights));
     ASSERT_GE(hierarchy.levels.size(), 3u);
     EXPECT_EQ(hierarchy.levels.back().size(), 1u);
     for (std::size_t level = 1; level < hierarchy.levels.size(); ++level) {
@@ -88,7 +91,7 @@ TEST(Hierarchy, EveryLevelStrictlyShrinksAndIsNested) {
     EXPECT_LE(hierarchy.edges[0].size(), 3 * n - 6);
     EXPECT_GE(hierarchy.edges[0].size(), n - 1);
     // The top is the tallest (index-tie-broken) landmark: the global maximum always wins its vote.
-    const IndexLess less = strictSalience(fixture.buildings, lessTall);
+    const IndexLess less = strictSalience(fixture.heights);
     const std::vector<std::uint32_t> all = fixture.all();
     EXPECT_EQ(hierarchy.levels.back()[0], *std::max_element(all.begin(), all.end(), less));
 }
@@ -100,29 +103,29 @@ TEST(Hierarchy, DuplicateCentresShareOneVertexWonByTheMostSalient) {
     fixture.add({0.0, 0.0}, 7.0);
     fixture.add({50.0, 0.0}, 8.0);
     const LandmarkHierarchy hierarchy =
-        buildLandmarkHierarchy(fixture.all(), fixture.centres, strictSalience(fixture.buildings, lessTall));
+        buildLandmarkHierarchy(fixture.all(), fixture.centres, strictSalience(fixture.heights));
     EXPECT_EQ(hierarchy.levels, (Levels{{0, 1, 2, 3}, {1}}));
     EXPECT_EQ(hierarchy.edges[0], (Edges{{1, 3}})) << "one edge, from the duplicates' representative";
 }
 
 TEST(Hierarchy, ZeroOneAndTwoLandmarks) {
     Fixture fixture;
-    const IndexLess less = strictSalience(fixture.buildings, lessTall);
+    const IndexLess less = strictSalience(fixture.heights);
     EXPECT_TRUE(buildLandmarkHierarchy({}, fixture.centres, less).levels.empty());
     fixture.add({3.0, 4.0}, 10.0);
-    const LandmarkHierarchy one = buildLandmarkHierarchy({0}, fixture.centres, strictSalience(fixture.buildings, lessTall));
+    const LandmarkHierarchy one = buildLandmarkHierarchy({0}, fixture.centres, strictSalience(fixture.heights));
     EXPECT_EQ(one.levels, (Levels{{0}}));
     ASSERT_EQ(one.edges.size(), 1u);
     EXPECT_TRUE(one.edges[0].empty());
     fixture.add({30.0, 40.0}, 20.0);
-    const LandmarkHierarchy two = buildLandmarkHierarchy({0, 1}, fixture.centres, strictSalience(fixture.buildings, lessTall));
+    const LandmarkHierarchy two = buildLandmarkHierarchy({0, 1}, fixture.centres, strictSalience(fixture.heights));
     EXPECT_EQ(two.levels, (Levels{{0, 1}, {1}}));
 }
 
 TEST(Hierarchy, DynamicLandmarksComeFromTheTopWithTheirNeighbourDistance) {
     const Fixture fixture = chain();
     const LandmarkHierarchy hierarchy =
-        buildLandmarkHierarchy(fixture.all(), fixture.centres, strictSalience(fixture.buildings, lessTall));
+        buildLandmarkHierarchy(fixture.all(), fixture.centres, strictSalience(fixture.heights));
     // At most two: level 1 = {1, 4}; 4 reaches level 2 but has neighbours only up to level 1.
     const std::vector<DynamicPick> picks = pickDynamicLandmarks(hierarchy, fixture.centres, 2);
     ASSERT_EQ(picks.size(), 2u);

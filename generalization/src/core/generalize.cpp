@@ -17,6 +17,7 @@
 // Loa::seconds: each stage time is summed over the workers that ran it (CPU-seconds of that LOA's
 // stage, comparable with the single-core times of seed Table 1); the road buffers, made once and
 // shared by all LOAs, count in LOA1's buffering; total_s adds statistics and assembly.
+#include <cw/core/Error.h>
 #include <cw/generalization/generalize.h>
 
 #include "ClipperConvert.h"
@@ -26,6 +27,8 @@
 #include "core/geometry.h"
 #include "core/hierarchy.h"
 #include "geometry/UniformGrid.h"
+#include "geometry/convexHull.h"
+#include "geometry/predicates.h"
 #include "parallel.h"
 
 #include <algorithm>
@@ -35,10 +38,10 @@
 #include <mutex>
 #include <optional>
 #include <set>
+#include <span>
+#include <string>
 
 namespace cw::generalization {
-
-bool lessTall(const Building& a, const Building& b) { return a.height_m < b.height_m; }
 
 namespace {
 
@@ -270,20 +273,56 @@ std::vector<std::vector<CellStats>> cellStatistics(const CityModel& city, const 
     return stats;
 }
 
-// Local landmarks of LOA1 (eq. 1): taller than the cell's mean by k standard deviations. CAD
-// models are the detailed landmarks and always count.
+// The city's area for the hierarchy's spread: the convex hull of the valid buildings' centres.
+double cityArea_m2(const PreparedInputs& inputs) {
+    std::vector<Point2> points;
+    for (const auto& building : inputs.buildings)
+        if (building.valid) points.push_back(building.centre);
+    const std::vector<Point2> hull = geometry::convexHull(
+        std::move(points), [](Point2 a, Point2 b) { return a.x != b.x ? a.x < b.x : a.y < b.y; },
+        [](Point2 o, Point2 a, Point2 b) { return geometry::orientation(o, a, b); });
+    return hull.size() < 3 ? 0.0 : std::abs(signedArea_m2(hull));
+}
+
+// The salience criterion's score per building: the caller's, or the paper's height.
+std::vector<double> salienceScores(const CityModel& city, const GeneralizationOptions& options) {
+    if (!options.salience.empty()) {
+        if (options.salience.size() != city.buildings.size())
+            throw Error("generalize: " + std::to_string(options.salience.size()) + " salience scores for " +
+                        std::to_string(city.buildings.size()) + " buildings");
+        return options.salience;
+    }
+    std::vector<double> heights(city.buildings.size());
+    for (std::size_t b = 0; b < heights.size(); ++b) heights[b] = city.buildings[b].height_m;
+    return heights;
+}
+
+// Local landmarks of LOA1 (eq. 1): more salient than the cell's mean by k standard deviations of
+// the cell's scores (with height as the score, the paper's test). CAD models are the detailed
+// landmarks and always count.
 std::vector<std::uint32_t> localLandmarks(const CityModel& city, const GeneralizationOptions& options,
-                                          const PreparedInputs& inputs, const LoaWork& loa1,
-                                          const std::vector<CellStats>& stats) {
+                                          const PreparedInputs& inputs, const LoaWork& loa1, std::span<const double> score) {
+    const std::size_t cellCount = loa1.cellStart.empty() ? 0 : loa1.cellStart.size() - 1;
+    std::vector<double> threshold(cellCount, 0.0);
+    for (std::size_t c = 0; c < cellCount; ++c) {
+        const std::uint32_t begin = loa1.cellStart[c], end = loa1.cellStart[c + 1];
+        if (begin == end) continue;
+        double sum = 0.0;
+        for (std::uint32_t i = begin; i < end; ++i) sum += score[loa1.buildingsByCell[i]];
+        const double mean = sum / (end - begin);
+        double squares = 0.0;
+        for (std::uint32_t i = begin; i < end; ++i) {
+            const double d = score[loa1.buildingsByCell[i]] - mean;
+            squares += d * d;
+        }
+        threshold[c] = mean + options.k * std::sqrt(squares / (end - begin));
+    }
     std::vector<std::uint32_t> level0;
     for (std::size_t b = 0; b < inputs.buildings.size(); ++b) {
         if (!inputs.buildings[b].valid) continue;
         bool landmark = city.buildings[b].cadModel >= 0;
         const int cell = loa1.cellOfBuilding[b];
-        if (!landmark && cell >= 0) {
-            const CellStats& s = stats[static_cast<std::size_t>(cell)];
-            landmark = city.buildings[b].height_m > s.meanHeight_m + options.k * std::sqrt(s.heightVariance_m2);
-        }
+        if (!landmark && cell >= 0) landmark = score[b] > threshold[static_cast<std::size_t>(cell)];
         if (landmark) level0.push_back(static_cast<std::uint32_t>(b));
     }
     return level0;
@@ -595,8 +634,9 @@ GeneralizedCity generalize(const CityModel& city, const GeneralizationOptions& o
     run.report("landmarks and hierarchy");
     const std::vector<std::vector<CellStats>> stats = cellStatistics(city, inputs, work);
     const std::vector<Point2> centres = buildingCentres(inputs);
-    result.hierarchy = buildLandmarkHierarchy(localLandmarks(city, options, inputs, work[0], stats[0]), centres,
-                                              strictSalience(city.buildings, options.lessSalient));
+    const std::vector<double> score = salienceScores(city, options);
+    result.hierarchy = buildLandmarkHierarchy(localLandmarks(city, options, inputs, work[0], score), centres,
+                                              strictSalience(score));
     assignLandmarks(result.hierarchy, inputs.buildings.size(), work);
 
     // §4.2: blocks, each cell minus the buffered roads, water and landmarks, sparse cells shrunk,
@@ -610,6 +650,7 @@ GeneralizedCity generalize(const CityModel& city, const GeneralizationOptions& o
     reportTimings(work, result);
 
     result.dynamicLandmarks = dynamicLandmarks(city, options, inputs, centres, result.hierarchy);
+    result.hierarchySpread = measureSpread(result.hierarchy, centres, cityArea_m2(inputs));
     return result;
 }
 

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 
@@ -74,12 +75,10 @@ Level triangulateAndVote(const std::vector<std::uint32_t>& members, const std::v
 
 }  // namespace
 
-IndexLess strictSalience(const std::vector<Building>& buildings, const SalienceLess& lessSalient) {
-    const SalienceLess less = lessSalient ? lessSalient : SalienceLess(lessTall);
-    return [&buildings, less](std::uint32_t a, std::uint32_t b) {
+IndexLess strictSalience(std::span<const double> score) {
+    return [score](std::uint32_t a, std::uint32_t b) {
         if (a == b) return false;
-        if (less(buildings[a], buildings[b])) return true;
-        if (less(buildings[b], buildings[a])) return false;
+        if (score[a] != score[b]) return score[a] < score[b];
         return a < b;
     };
 }
@@ -103,6 +102,30 @@ LandmarkHierarchy buildLandmarkHierarchy(const std::vector<std::uint32_t>& level
         throw std::runtime_error("landmark hierarchy failed in CGAL: " + error.message());
     }
     return hierarchy;
+}
+
+std::vector<LevelSpread> measureSpread(const LandmarkHierarchy& hierarchy, const std::vector<Point2>& centreOfBuilding,
+                                       double area_m2) {
+    std::vector<LevelSpread> spread(hierarchy.levels.size());
+    for (std::size_t level = 0; level < hierarchy.levels.size(); ++level) {
+        const auto& members = hierarchy.levels[level];
+        spread[level].landmarks = members.size();
+        if (level > 0 && !members.empty()) spread[level].reduction = double(hierarchy.levels[level - 1].size()) / members.size();
+        if (members.size() < 2 || !(area_m2 > 0.0)) continue;
+        // Members without an edge share a centre with their level's representative: distance 0.
+        std::vector<double> nearest_m(members.size(), std::numeric_limits<double>::infinity());
+        for (const auto& [a, b] : hierarchy.edges[level]) {
+            const double d = std::hypot(centreOfBuilding[members[a]].x - centreOfBuilding[members[b]].x,
+                                        centreOfBuilding[members[a]].y - centreOfBuilding[members[b]].y);
+            nearest_m[a] = std::min(nearest_m[a], d);
+            nearest_m[b] = std::min(nearest_m[b], d);
+        }
+        double sum_m = 0.0;
+        for (double d : nearest_m) sum_m += std::isfinite(d) ? d : 0.0;
+        const double expected_m = 0.5 * std::sqrt(area_m2 / members.size());
+        spread[level].clarkEvans = sum_m / members.size() / expected_m;
+    }
+    return spread;
 }
 
 std::vector<DynamicPick> pickDynamicLandmarks(const LandmarkHierarchy& hierarchy,

@@ -3,12 +3,13 @@
 // triangulation of a level votes for the most salient of itself and its neighbours; the voted
 // vertices form the next level, until one is left.
 //
-//     LandmarkHierarchy hierarchy = buildLandmarkHierarchy(localLandmarks, centreOfBuilding, less);
+//     LandmarkHierarchy hierarchy = buildLandmarkHierarchy(localLandmarks, centreOfBuilding, strictSalience(score));
 
 #include <cw/generalization/generalize.h>
 
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <vector>
 
 namespace cw::generalization::core {
@@ -16,10 +17,11 @@ namespace cw::generalization::core {
 /// A strict total order on building indices: true when a is less salient than b.
 using IndexLess = std::function<bool(std::uint32_t a, std::uint32_t b)>;
 
-/// The caller's salience (a strict weak order on buildings) made total by breaking ties with the
-/// building index; a strict total order guarantees every level is smaller than the one before
-/// (the least salient vertex of a level can win no vote).
-IndexLess strictSalience(const std::vector<Building>& buildings, const SalienceLess& lessSalient);
+/// Salience scores (indexed by building) as a strict total order: by score, ties broken by the
+/// building index (the larger wins). A strict total order guarantees every level is smaller than
+/// the one before (the least salient vertex of a level can win no vote). Keeps a reference to
+/// `score`, which must outlive the order.
+IndexLess strictSalience(std::span<const double> score);
 
 /// levels[0] = level0 (in the given order); edges[l] are the Delaunay edges of level l as index
 /// pairs into levels[l]. centreOfBuilding is indexed by building and must be finite for the members.
@@ -28,6 +30,12 @@ IndexLess strictSalience(const std::vector<Building>& buildings, const SalienceL
 /// centres triangulate to a chain. No landmarks: no levels; one: one level without edges.
 LandmarkHierarchy buildLandmarkHierarchy(const std::vector<std::uint32_t>& level0,
                                          const std::vector<Point2>& centreOfBuilding, const IndexLess& lessSalient);
+
+/// Each level's size, reduction and Clark-Evans ratio (LevelSpread) in a city of area_m2. A
+/// landmark's nearest neighbour is one of its Delaunay neighbours, so the level's edges give it;
+/// a landmark sharing its centre with another has distance 0.
+std::vector<LevelSpread> measureSpread(const LandmarkHierarchy& hierarchy, const std::vector<Point2>& centreOfBuilding,
+                                       double area_m2);
 
 /// One dynamic landmark candidate (seed §5.1).
 struct DynamicPick {

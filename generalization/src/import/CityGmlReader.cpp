@@ -63,6 +63,7 @@ struct BuildingGeometry {
     std::vector<RawSurface> surfaces;
     double zMin_m = std::numeric_limits<double>::infinity();
     double zMax_m = -std::numeric_limits<double>::infinity();
+    unsigned maxLod = 0;  // the highest LoD of its geometries
 };
 
 // Seen from above, a polygon's outer ring counts counter-clockwise and its holes clockwise,
@@ -104,6 +105,7 @@ SurfaceRole roleOf(citygml::Geometry::GeometryType type, SurfaceRole inherited) 
 
 void collectGeometry(const citygml::Geometry& geometry, SurfaceRole inherited, BuildingGeometry& out) {
     const SurfaceRole role = roleOf(geometry.getType(), inherited);
+    out.maxLod = std::max(out.maxLod, geometry.getLOD());
     for (unsigned i = 0; i < geometry.getPolygonsCount(); ++i) {
         const auto polygon = geometry.getPolygon(i);
         if (!polygon) continue;
@@ -212,7 +214,25 @@ std::string crsFromSrsName(const std::string& srsName) {
     return {};
 }
 
-SourceData readCityGml(const std::string& path, const ImportOptions& /*options*/) {
+namespace {
+
+// The attributes salience reads, where ImportOptions::keptTags asks for them. `function` and `usage`
+// lose a code list prefix ("31001_3041" becomes "3041"): the AdV building function codes are the
+// same with or without it, and the weights name them once.
+void keepAttributes(const citygml::CityObject& object, const ImportOptions& options, Building& building) {
+    for (const char* key : {"function", "usage", "roofType"}) {
+        if (std::find(options.keptTags.begin(), options.keptTags.end(), key) == options.keptTags.end()) continue;
+        std::string value = attributeOf(object, key);
+        if (value.empty()) continue;
+        if (const std::size_t underscore = value.find('_'); key != std::string_view("roofType") && underscore != std::string::npos)
+            value.erase(0, underscore + 1);
+        building.tags.push_back(Tag{key, std::move(value)});
+    }
+}
+
+}  // namespace
+
+SourceData readCityGml(const std::string& path, const ImportOptions& options) {
     SourceData data;
     data.source = path;
     citygml::ParserParams params;
@@ -267,14 +287,16 @@ SourceData readCityGml(const std::string& path, const ImportOptions& /*options*/
         const double measured_m = measured.empty() ? 0.0 : std::strtod(measured.c_str(), &end);
         if (!measured.empty() && measured_m > 0.0) {
             building.height_m = measured_m;
-            building.heightSource = HeightSource::Measured;
+            building.heightSource = HeightSource::CityGml;
         } else if (geometry.zMax_m > geometry.zMin_m) {
             // LoD1+ geometry is a measurement too: the z extent above the lowest vertex.
             building.height_m = geometry.zMax_m - geometry.zMin_m;
-            building.heightSource = HeightSource::Measured;
+            building.heightSource = HeightSource::CityGml;
         } else {
             building.heightSource = HeightSource::Rule;
         }
+        building.detailedModel = geometry.maxLod >= 3;
+        keepAttributes(*object, options, building);
         data.buildings.push_back(std::move(building));
     }
     return data;

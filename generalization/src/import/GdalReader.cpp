@@ -90,6 +90,11 @@ public:
         m_highwayField = fieldIndex(definition, "highway");
         if (m_highwayField < 0) m_highwayField = fieldIndex(definition, "fclass");
         m_nameField = fieldIndex(definition, "name");
+        // Fields named like the salience keys (OSM-derived exports keep "wikidata", "historic", ...).
+        for (const std::string& key : options.keptTags) {
+            const int field = fieldIndex(definition, key);
+            if (field >= 0 && field != m_nameField) m_tagFields.emplace_back(key, field);
+        }
     }
 
     SourceData read() {
@@ -160,6 +165,11 @@ private:
                 building.heightSource = HeightSource::Measured;
             }
         }
+        for (const auto& [key, field] : m_tagFields) {
+            if (!feature.IsFieldSetAndNotNull(field)) continue;
+            std::string value = feature.GetFieldAsString(field);
+            if (!value.empty()) building.tags.push_back(Tag{key, std::move(value)});
+        }
         m_data.buildings.push_back(std::move(building));
     }
 
@@ -193,6 +203,7 @@ private:
     int m_weightField = -1;
     int m_highwayField = -1;
     int m_nameField = -1;
+    std::vector<std::pair<std::string, int>> m_tagFields;  // ImportOptions::keptTags found in the layer
     bool m_warnedGeometryType = false;
 };
 

@@ -107,7 +107,7 @@ namespace {
 using LocationIndex = osmium::index::map::FlexMem<osmium::unsigned_object_id_type, osmium::Location>;
 using LocationHandler = osmium::handler::NodeLocationsForWays<LocationIndex>;
 
-enum class AreaKind { None, Building, Water };
+enum class AreaKind { None, Building, Water, Square };
 
 AreaKind areaKindOf(const osmium::TagList& tags) {
     if (const char* building = tags.get_value_by_key("building"); building && std::strcmp(building, "no") != 0) {
@@ -115,6 +115,9 @@ AreaKind areaKindOf(const osmium::TagList& tags) {
     }
     if (tags.has_tag("natural", "water") || tags.has_tag("waterway", "riverbank") || tags.has_tag("landuse", "reservoir")) {
         return AreaKind::Water;
+    }
+    if (tags.has_tag("place", "square") || (tags.has_tag("highway", "pedestrian") && tags.has_tag("area", "yes"))) {
+        return AreaKind::Square;
     }
     return AreaKind::None;
 }
@@ -157,6 +160,8 @@ public:
         filter.add_rule(true, osmium::TagMatcher("natural", "water"));
         filter.add_rule(true, osmium::TagMatcher("waterway", "riverbank"));
         filter.add_rule(true, osmium::TagMatcher("landuse", "reservoir"));
+        filter.add_rule(true, osmium::TagMatcher("place", "square"));
+        filter.add_rule(true, osmium::TagMatcher("highway", "pedestrian"));  // areaKindOf() wants area=yes too
         osmium::area::Assembler::config_type config;
         config.create_empty_areas = true;  // an empty area marks an invalid geometry, which we report
         osmium::area::MultipolygonManager<osmium::area::Assembler> manager(config, filter);
@@ -393,9 +398,17 @@ private:
                 m_data.water.push_back(WaterArea{partId, std::move(polygons[i])});
                 continue;
             }
+            if (kind == AreaKind::Square) {
+                m_data.squares.push_back(Square{partId, std::move(polygons[i])});
+                continue;
+            }
             Building building;
             building.sourceId = partId;
             if (const char* name = tags.get_value_by_key("name")) building.name = name;
+            for (const osmium::Tag& tag : tags) {
+                const auto& kept = m_options.keptTags;
+                if (std::find(kept.begin(), kept.end(), tag.key()) != kept.end()) building.tags.push_back(Tag{tag.key(), tag.value()});
+            }
             building.footprint = std::move(polygons[i]);
             assignHeight(tags, partId, building);
             m_data.buildings.push_back(std::move(building));

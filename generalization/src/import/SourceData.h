@@ -29,6 +29,7 @@ struct SourceData {
     std::vector<Building> buildings;
     std::vector<Road> roads;
     std::vector<WaterArea> water;
+    std::vector<Square> squares;
     /// Positions in `crs` coordinates (x, y; z in metres); building indices refer to `buildings`.
     std::vector<CadModel> cadModels;
     std::vector<Warning> warnings;

@@ -46,12 +46,13 @@ int roadWeightForHighway(std::string_view highway, bool includeMinorWays) {
 
 namespace {
 
-// The rule is documented field by field in heights.h. Only Measured and Levels heights count as
+// The rule is documented field by field in heights.h. Only measured (Measured, CityGml) and Levels heights count as
 // known neighbours (step 1), never other rule results, and the neighbour passes (step 3) read the
 // floors of the pass before: the result does not depend on the order of the buildings.
 
 bool isKnown(const Building& building) {
-    return (building.heightSource == HeightSource::Measured || building.heightSource == HeightSource::Levels) &&
+    return (building.heightSource == HeightSource::Measured || building.heightSource == HeightSource::CityGml ||
+            building.heightSource == HeightSource::Levels) &&
            building.height_m > 0.0;
 }
 
@@ -164,6 +165,17 @@ void assignMissingHeights(CityModel& city, const HeightRules& rules) {
     for (std::size_t i = 0; i < count; ++i) {
         if (fromArea[i]) city.buildings[i].height_m = floors[i] * rules.metresPerFloor;
     }
+}
+
+const char* toString(HeightSource source) noexcept {
+    switch (source) {
+    case HeightSource::Measured: return "measured";
+    case HeightSource::Levels: return "levels";
+    case HeightSource::Rule: return "rule";
+    case HeightSource::CadModel: return "cad";
+    case HeightSource::CityGml: return "citygml";
+    }
+    return "rule";
 }
 
 }  // namespace cw::generalization

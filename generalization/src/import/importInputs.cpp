@@ -117,9 +117,14 @@ SourceData sourceFromCity(CityModel city, const std::string& input) {
         shift(water.area.outer, origin);
         for (Ring& hole : water.area.holes) shift(hole, origin);
     }
+    for (Square& square : city.squares) {
+        shift(square.area.outer, origin);
+        for (Ring& hole : square.area.holes) shift(hole, origin);
+    }
     data.buildings = std::move(city.buildings);
     data.roads = std::move(city.roads);
     data.water = std::move(city.water);
+    data.squares = std::move(city.squares);
     data.cadModels = std::move(city.cadModels);
     data.warnings = std::move(city.warnings);
     return data;
@@ -271,6 +276,10 @@ private:
         for (WaterArea& water : source.water) {
             ring(water.area.outer);
             for (Ring& hole : water.area.holes) ring(hole);
+        }
+        for (Square& square : source.squares) {
+            ring(square.area.outer);
+            for (Ring& hole : square.area.holes) ring(hole);
         }
         for (CadModel& model : source.cadModels) {
             Point2 position(model.position_m.x, model.position_m.y);
@@ -446,6 +455,11 @@ private:
         for (WaterArea& water : source.water) {
             for (Polygon& piece : cleanPolygon(std::move(water.area), origin, source, water.sourceId)) {
                 m_city.water.push_back(WaterArea{water.sourceId, std::move(piece)});
+            }
+        }
+        for (Square& square : source.squares) {
+            for (Polygon& piece : cleanPolygon(std::move(square.area), origin, source, square.sourceId)) {
+                m_city.squares.push_back(Square{square.sourceId, std::move(piece)});
             }
         }
         if (m_city.buildings.size() == buildingsBefore && m_city.roads.size() == roadsBefore && m_sources.size() > 1) {

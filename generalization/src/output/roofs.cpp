@@ -197,7 +197,7 @@ std::vector<Roof> chooseRoofs(const CityModel& city, const RoofRules& rules, con
         roof.length_m = along ? c.rectangle.length_m : c.rectangle.width_m;
         roof.span_m = along ? c.rectangle.width_m : c.rectangle.length_m;
         double rise_m = 0.5 * roof.span_m * slope;
-        if (building.heightSource == HeightSource::Measured) {
+        if (building.heightSource == HeightSource::Measured || building.heightSource == HeightSource::CityGml) {
             rise_m = std::min(rise_m, rules.maxMeasuredRoofShare * building.height_m);
             roof.ridgeZ_m = building.baseZ_m + building.height_m;
             roof.eavesZ_m = roof.ridgeZ_m - rise_m;

@@ -241,6 +241,22 @@ void writeLook(JsonText& json, const BuildingLooks& looks, std::size_t index) {
     json.raw('}');
 }
 
+void writeSalience(JsonText& json, const SalienceNotes& salience, const Building& building, std::size_t index) {
+    if (!salience.perBuilding || !salience.weights || index >= salience.perBuilding->size()) return;
+    const BuildingSalience& notes = (*salience.perBuilding)[index];
+    json.key("salience");
+    json.number(notes.score);
+    json.key("reasons");
+    json.raw('[');
+    bool first = true;
+    for (const std::string& reason : reasonsOf(notes, building, *salience.weights)) {
+        if (!first) json.raw(',');
+        first = false;
+        json.string(reason);
+    }
+    json.raw(']');
+}
+
 void writeName(JsonText& json, const Building& building) {
     json.key("name");
     if (building.name.empty()) {
@@ -271,7 +287,7 @@ void writeCityAsItIs(GeoJsonWriter& writer, const std::filesystem::path& file, c
 }  // namespace
 
 void writeGeoJson(const std::filesystem::path& directory, const CityModel& city, const GeneralizedCity& generalized,
-                  const BuildingLooks& looks) {
+                  const BuildingLooks& looks, const SalienceNotes& salience) {
     const bool cityAsItIs = looks.library != nullptr && looks.perBuilding != nullptr;
     if (generalized.loas.empty() && !cityAsItIs) return;
     const std::filesystem::path firstFile =
@@ -361,6 +377,7 @@ void writeGeoJson(const std::filesystem::path& directory, const CityModel& city,
             json.key("source_id");
             json.string(building.sourceId);
             writeLook(json, looks, index);
+            writeSalience(json, salience, building, index);
             writer.endFeature();
         }
         for (const Area& road : loa.roads) {

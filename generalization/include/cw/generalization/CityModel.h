@@ -31,12 +31,25 @@ struct Polygon {
     std::vector<Ring> holes;
 };
 
-/// Where a building's height came from; measured values always win over derived ones.
+/// Where a building's height came from; measured values always win over derived ones. The
+/// salience model (salience.h) trusts each as far as its heightConfidence() says.
 enum class HeightSource : std::uint8_t {
-    Measured,  ///< an explicit height (OSM `height`, a GIS attribute, CityGML measuredHeight or geometry)
+    Measured,  ///< an explicit height (OSM `height`, a GIS attribute)
     Levels,    ///< `building:levels` x metres per level
     Rule,      ///< derived by the documented rule in assignMissingHeights()
     CadModel,  ///< the extent of a placed CAD model
+    CityGml,   ///< a CityGML model's measuredHeight or the z extent of its geometry
+};
+
+/// "measured", "levels", "rule", "cad", "citygml": the report's names.
+const char* toString(HeightSource source) noexcept;
+
+/// One thing the data says about a building beyond its shape (an OSM tag, a GIS field, a CityGML
+/// attribute such as `function`), kept for its salience: importers keep only the keys
+/// ImportOptions::keptTags names, so a city of millions of buildings does not carry every tag.
+struct Tag {
+    std::string key;
+    std::string value;
 };
 
 /// One planar wall or roof polygon of a building's own 3D model (CityGML LoD2 and up), so LOA 0
@@ -61,6 +74,8 @@ struct Building {
     HeightSource heightSource = HeightSource::Rule;
     std::int32_t cadModel = -1;  ///< index into CityModel::cadModels, or -1
     std::vector<BuildingSurface> surfaces;  ///< its own walls and roofs (CityGML LoD2+), or empty: a prism
+    std::vector<Tag> tags;       ///< what the data says about it (see Tag), in the data's order
+    bool detailedModel = false;  ///< CityGML LoD3/4 geometry: modelled in detail, hence known
 };
 
 /// A road centre line with a weight class: larger is more important. OSM classes map to
@@ -75,6 +90,13 @@ struct Road {
 
 /// A water area (lake, river bank, reservoir) as a land-use polygon.
 struct WaterArea {
+    std::string sourceId;
+    Polygon area;
+};
+
+/// An open public space a building can front (OSM `place=square`, a pedestrian area): seen from
+/// across it, a building on a square is seen by many (structural salience).
+struct Square {
     std::string sourceId;
     Polygon area;
 };
@@ -131,6 +153,7 @@ struct CityModel {
     std::vector<Building> buildings;
     std::vector<Road> roads;
     std::vector<WaterArea> water;
+    std::vector<Square> squares;
     std::vector<CadModel> cadModels;
     std::vector<Warning> warnings;
     TerrainMesh terrain;  ///< empty without --terrain

@@ -4,6 +4,7 @@
 
 #include <cw/generalization/bake.h>
 #include <cw/generalization/facades.h>
+#include <cw/generalization/salience.h>
 
 #include <cstdint>
 #include <filesystem>
@@ -26,6 +27,12 @@ struct BuildingLooks {
     const std::vector<materials::BuildingMaterials>* perBuilding = nullptr;
 };
 
+/// Why buildings are landmarks, for the GeoJSON: their salience and the weights that explain it.
+struct SalienceNotes {
+    const std::vector<BuildingSalience>* perBuilding = nullptr;  ///< per building (computeSalience())
+    const SalienceWeights* weights = nullptr;
+};
+
 /// LOA 0 for writeGlb: the city as it is and its look, maps scaled to textureSize_px (a power of two
 /// in 16..2048) before they are embedded.
 struct TexturedLoa0 {
@@ -39,10 +46,12 @@ struct TexturedLoa0 {
 /// generalizes_to, height and, for cells, building_count, footprint_area_m2, mean_height_m,
 /// height_variance_m2. With `looks`, landmarks also carry style (its name) and materials (an object
 /// category name -> material name), and DIR/loa0.geojson holds every source building (kind
-/// "building", id = building index, height, name, source_id, style, materials).
+/// "building", id = building index, height, name, source_id, style, materials). With `salience`,
+/// landmarks also carry salience (the score) and reasons (the leading ones, largest first).
 /// \throws std::runtime_error naming the file on failure.
 void writeGeoJson(const std::filesystem::path& directory, const CityModel& city,
-                  const GeneralizedCity& generalized, const BuildingLooks& looks = {});
+                  const GeneralizedCity& generalized, const BuildingLooks& looks = {},
+                  const SalienceNotes& salience = {});
 
 /// Writes one glTF 2.0 binary with a node per LOA ("LOA1", ...) holding its meshes (a landmark
 /// shown in several LOAs is one mesh instanced by several nodes). glTF is y-up: city (x, y, z) maps

@@ -92,6 +92,17 @@ struct LandmarkHierarchy {
     std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> edges;
 };
 
+/// How one hierarchy level is spread (seed 000 §4.3: each level about a third of the one below,
+/// evenly over the city).
+struct LevelSpread {
+    std::size_t landmarks = 0;
+    double reduction = 0.0;   ///< landmarks of the level below / of this one; 0 for level 0
+    /// Clark and Evans' ratio: the mean distance to the nearest other landmark of the level over its
+    /// expectation for as many points at random in the city's area (the convex hull of the building
+    /// centres): about 1 random, above 1 even, below 1 clustered; 0 for fewer than two landmarks.
+    double clarkEvans = 0.0;
+};
+
 /// A landmark the viewer exaggerates by distance (seed §5.1).
 struct DynamicLandmark {
     std::uint32_t building = 0;
@@ -108,23 +119,17 @@ struct DynamicLandmark {
 struct GeneralizedCity {
     std::vector<Loa> loas;
     LandmarkHierarchy hierarchy;
+    std::vector<LevelSpread> hierarchySpread;  ///< per hierarchy level
     std::vector<DynamicLandmark> dynamicLandmarks;
     std::vector<Warning> warnings;
     FeatureId nextFeatureId = 0;   ///< one past the largest id handed out
 };
 
-/// Salience order for the hierarchy vote: true when a is less salient than b. It must be a strict
-/// weak order; ties are broken by building index so the vote is deterministic.
-using SalienceLess = std::function<bool(const Building& a, const Building& b)>;
-
-/// The default salience: height.
-bool lessTall(const Building& a, const Building& b);
-
 /// See GeneralizationOptions::dStart_m.
 inline constexpr double kMinEndToStartRatio = 4.0;
 
 struct GeneralizationOptions {
-    double k = 2.0;                  ///< landmark if height > mean + k sigma of its cell
+    double k = 2.0;                  ///< landmark if salience > mean + k sigma of its cell
     int loas = 4;                    ///< LOA1 uses all streets; each next drops the lowest weight class
     /// Where exaggeration starts (seed §5.1: 2500 m for all of Berlin's landmarks). A landmark whose
     /// d_end (eq. 2) is less than kMinEndToStartRatio times this has a reference region too small
@@ -152,7 +157,12 @@ struct GeneralizationOptions {
     /// Half the buffered road width per weight class (index = weight, clamped to the table).
     std::vector<double> roadHalfWidth_m{2.0, 2.5, 4.0, 5.0, 6.0, 7.5, 9.0, 12.0};
     int threads = 0;                 ///< 0: all hardware threads
-    SalienceLess lessSalient = lessTall;
+    /// The salience criterion, seed 000's lessThan (Fig. 5) made a score: one per building (see
+    /// salience.h, computeSalience()). The local landmark test (§4.2 eq. 1) compares a building's
+    /// score with its cell's mean + k sigma of the scores; the hierarchy votes for the highest score
+    /// (§4.3), ties going to the larger building index so that results are deterministic. Empty:
+    /// height_m, the paper's criterion.
+    std::vector<double> salience;
 };
 
 /// Reports progress per stage ("LOA 2: arrangement"); may be empty.

@@ -5,10 +5,12 @@
 #include <cw/core/Error.h>
 #include <cw/generalization/CityModel.h>
 #include <cw/generalization/heights.h>  // assignMissingHeights(), called by importInputs()
+#include <cw/generalization/salience.h>  // the default keptTags
 
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace cw::generalization {
 
@@ -25,6 +27,9 @@ struct ImportOptions {
     double metresPerLevel = 3.0;         ///< for OSM `building:levels`
     bool includeMinorWays = false;       ///< also take footways, paths, cycleways and tracks (weight 1)
     HeightRules heightRules;             ///< how buildings without heights get theirs
+    /// The building tags (OSM keys, GIS field names, CityGML `function`, `usage`, `roofType`) kept
+    /// in Building::tags: those the salience weights name (SalienceWeights::tagKeys()).
+    std::vector<std::string> keptTags = defaultSalienceWeights().tagKeys();
 };
 
 /// Reads every input and merges them into one model in one city frame. An input is a file path
