@@ -210,6 +210,7 @@ PreprocessResult runPreprocess(const PreprocessOptions& options) {
     result.salience = generalization::computeSalience(result.city, result.salienceWeights);
     generalization::GeneralizationOptions generalization = options.generalization;
     generalization.salience = generalization::scoresOf(result.salience);
+    generalization.localMargin = result.salienceWeights.localMargin_m;
     result.generalized = generalization::generalize(
         result.city, generalization, [&](const std::string& what) { progress(what); });
     result.seconds.generalize = secondsSince(stage);

@@ -143,14 +143,15 @@ TEST(OsmReader, MunichCentre) {
     EXPECT_GT(city.roads.size(), 500u);  // of 2,959 highway ways, most in the core are footways
     expectSaneGeometry(city, 15000.0);
 
-    // The tags salience reads stay with the building, in the data's order; others (height) do not.
+    // The keys salience reads stay with the building (any value), in the data's order; others (height) do not.
     const auto dom = std::find_if(city.buildings.begin(), city.buildings.end(),
                                   [](const Building& b) { return b.name == "Liebfrauendom"; });
     ASSERT_NE(dom, city.buildings.end());
     std::vector<std::string> kept;
     for (const Tag& tag : dom->tags) kept.push_back(tag.key + "=" + tag.value);
     EXPECT_EQ(kept, (std::vector<std::string>{"amenity=place_of_worship", "tourism=attraction", "building=cathedral",
-                                              "wikidata=Q167193", "wikipedia=de:Frauenkirche (München)"}));
+                                              "wikidata=Q167193", "wikipedia=de:Frauenkirche (München)",
+                                              "roof:shape=gabled"}));
     // place=square and pedestrian areas: 3 squares and 62 areas, some of them multipolygons.
     EXPECT_GE(city.squares.size(), 40u);
 }

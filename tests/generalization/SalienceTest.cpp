@@ -134,7 +134,7 @@ TEST(Salience, StreetEndingAtABuildingIsAVista) {
     city.buildings = {square(-10, 608, 12.0, 20.0), square(40, 560, 12.0, 20.0)};
     city.roads = {road({{0, 0}, {0.5, 300}}, 3), road({{0.5, 300}, {0, 600}}, 3)};
     const std::vector<BuildingSalience> salience = computeSalience(city, defaultSalienceWeights());
-    EXPECT_NEAR(salience[0].score, 12.0 + 15.0 * 0.6, 0.01);
+    EXPECT_NEAR(salience[0].score, 12.0 * (1.0 + 0.2 * 0.6), 1e-4) << "a fifth more at 1000 m and beyond";
     EXPECT_DOUBLE_EQ(salience[1].score, 12.0);
     EXPECT_TRUE(contains(reasons(city, 0), "vista 600 m"));
 }
@@ -158,9 +158,9 @@ TEST(Salience, MajorJunctionsAndSquares) {
     plaza.area.outer = {{480, 470}, {530, 470}, {530, 495}, {480, 495}};  // 5 m in front of building 2
     city.squares.push_back(plaza);
     const std::vector<BuildingSalience> salience = computeSalience(city, defaultSalienceWeights());
-    EXPECT_DOUBLE_EQ(salience[0].score, 18.0);
+    EXPECT_NEAR(salience[0].score, 11.0, 1e-5) << "a tenth more";
     EXPECT_DOUBLE_EQ(salience[1].score, 10.0);
-    EXPECT_DOUBLE_EQ(salience[2].score, 18.0);
+    EXPECT_NEAR(salience[2].score, 11.0, 1e-5);
     EXPECT_DOUBLE_EQ(salience[3].score, 10.0);
     EXPECT_TRUE(contains(reasons(city, 0), "at a major junction"));
     EXPECT_TRUE(contains(reasons(city, 2), "on a square"));
@@ -181,6 +181,17 @@ TEST(Salience, TheScoreDecidesTheLocalLandmarksAndTheVote) {
     EXPECT_EQ(bySalience.loas[0].landmarks, std::vector<std::uint32_t>{3});
     ASSERT_EQ(bySalience.dynamicLandmarks.size(), 1u);
     EXPECT_EQ(bySalience.dynamicLandmarks[0].building, 3u);
+
+    // A margin keeps a building out that only a little more than equal neighbours.
+    options.localMargin = 5.0;
+    city.buildings[3].tags.clear();
+    city.buildings[3].name = "Haus";
+    city.buildings[3].height_m = 12.0;  // 12 + 3 m against a mean of 10.5 m: above 2 sigma (3 m), not 5 m
+    options.salience = scoresOf(computeSalience(city, defaultSalienceWeights()));
+    EXPECT_TRUE(generalize(city, options).loas[0].landmarks.empty());
+    options.localMargin = 0.0;
+    EXPECT_EQ(generalize(city, options).loas[0].landmarks, std::vector<std::uint32_t>{3});
+    city.buildings[3].tags = {{"building", "church"}, {"wikidata", "Q9"}};
 
     // With the church 10 m like its neighbours, only the score finds it.
     city.buildings[3].height_m = 10.0;

@@ -298,8 +298,8 @@ std::vector<double> salienceScores(const CityModel& city, const GeneralizationOp
 }
 
 // Local landmarks of LOA1 (eq. 1): more salient than the cell's mean by k standard deviations of
-// the cell's scores (with height as the score, the paper's test). CAD models are the detailed
-// landmarks and always count.
+// the cell's scores and by the margin (with height as the score and no margin, the paper's test).
+// CAD models are the detailed landmarks and always count.
 std::vector<std::uint32_t> localLandmarks(const CityModel& city, const GeneralizationOptions& options,
                                           const PreparedInputs& inputs, const LoaWork& loa1, std::span<const double> score) {
     const std::size_t cellCount = loa1.cellStart.empty() ? 0 : loa1.cellStart.size() - 1;
@@ -315,7 +315,8 @@ std::vector<std::uint32_t> localLandmarks(const CityModel& city, const Generaliz
             const double d = score[loa1.buildingsByCell[i]] - mean;
             squares += d * d;
         }
-        threshold[c] = mean + options.k * std::sqrt(squares / (end - begin));
+        const double kSigma = options.k * std::sqrt(squares / (end - begin));
+        threshold[c] = mean + (options.localMargin > 0.0 ? std::max(kSigma, options.localMargin) : kSigma);
     }
     std::vector<std::uint32_t> level0;
     for (std::size_t b = 0; b < inputs.buildings.size(); ++b) {

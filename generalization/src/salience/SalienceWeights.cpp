@@ -161,7 +161,7 @@ SalienceWeights heightSalienceWeights() {
     SalienceWeights weights;
     weights.criterion = SalienceWeights::Criterion::Height;
     weights.source = "height";
-    weights.size = weights.detailedModel_m = weights.square_m = weights.junction_m = weights.vista_m = 0.0;
+    weights.size = weights.detailedModel_m = weights.localMargin_m = weights.square = weights.junction = weights.vista = 0.0;
     return weights;
 }
 
@@ -181,12 +181,14 @@ SalienceWeights loadSalienceWeights(const std::filesystem::path& file) {
         if (key == "visual") {
             readSection(value, file, key, {std::pair{"height", &weights.height}, {"size", &weights.size},
                                            {"detailed_model", &weights.detailedModel_m}});
+        } else if (key == "local_margin") {
+            weights.localMargin_m = weightAt(value, file, key);
         } else if (key == "structural") {
             double majorRoadWeight = weights.majorRoadWeight;
             readSection(value, file, key,
-                        {std::pair{"square", &weights.square_m}, {"square_distance", &weights.squareDistance_m},
-                         {"major_junction", &weights.junction_m}, {"junction_distance", &weights.junctionDistance_m},
-                         {"major_road_weight", &majorRoadWeight}, {"vista", &weights.vista_m},
+                        {std::pair{"square", &weights.square}, {"square_distance", &weights.squareDistance_m},
+                         {"major_junction", &weights.junction}, {"junction_distance", &weights.junctionDistance_m},
+                         {"major_road_weight", &majorRoadWeight}, {"vista", &weights.vista},
                          {"vista_min_length", &weights.vistaMinLength_m}, {"vista_full_length", &weights.vistaFullLength_m},
                          {"vista_reach", &weights.vistaReach_m}, {"vista_tolerance_deg", &weights.vistaTolerance_deg}});
             if (majorRoadWeight != std::floor(majorRoadWeight) || majorRoadWeight > 64.0)
@@ -200,7 +202,7 @@ SalienceWeights loadSalienceWeights(const std::filesystem::path& file) {
             weights.tags.clear();
             for (std::size_t i = 0; i < value.size(); ++i) weights.tags.push_back(readTag(value[i], file, i));
         } else {
-            fail(file, "unknown key \"" + key + "\" (expected visual, tags, structural)");
+            fail(file, "unknown key \"" + key + "\" (expected visual, tags, structural, local_margin)");
         }
     }
     return weights;

@@ -99,13 +99,15 @@ std::vector<BuildingSalience> computeSalience(const CityModel& city, const Salie
         std::vector<SalienceContribution>& parts = salience[b].contributions;
         addVisual(building, weights, parts);
         addTags(building, weights, table, parts);
-        if (structure.onSquare[b] && weights.square_m > 0.0) parts.push_back({Kind::Square, 0, static_cast<float>(weights.square_m), 0.0f});
-        if (structure.atMajorJunction[b] && weights.junction_m > 0.0)
-            parts.push_back({Kind::Junction, 0, static_cast<float>(weights.junction_m), 0.0f});
-        if (const double run_m = structure.vistaLength_m[b]; run_m > 0.0 && weights.vista_m > 0.0) {
-            const double points = weights.vista_m * std::min(1.0, run_m / weights.vistaFullLength_m);
-            parts.push_back({Kind::Vista, 0, static_cast<float>(points), static_cast<float>(run_m)});
-        }
+        double base_m = 0.0;  // what the structural fractions multiply
+        for (const SalienceContribution& part : parts) base_m += part.points_m;
+        const auto add = [&](Kind kind, double fraction, double measure) {
+            if (fraction > 0.0) parts.push_back({kind, 0, static_cast<float>(fraction * base_m), static_cast<float>(measure)});
+        };
+        if (structure.onSquare[b]) add(Kind::Square, weights.square, 0.0);
+        if (structure.atMajorJunction[b]) add(Kind::Junction, weights.junction, 0.0);
+        if (const double run_m = structure.vistaLength_m[b]; run_m > 0.0)
+            add(Kind::Vista, weights.vista * std::min(1.0, run_m / weights.vistaFullLength_m), run_m);
         std::stable_sort(parts.begin(), parts.end(), [](const SalienceContribution& x, const SalienceContribution& y) {
             return x.points_m > y.points_m;
         });

@@ -195,9 +195,9 @@ StructuralSalience structuralSalience(const CityModel& city, const SalienceWeigh
     result.vistaLength_m.assign(count, 0.0);
     if (count == 0) return result;
     const FootprintIndex index(city.buildings);
-    if (weights.square_m > 0.0) markSquares(city, index, weights, result.onSquare);
-    if (weights.junction_m > 0.0) markJunctions(city, index, weights, result.atMajorJunction);
-    if (weights.vista_m > 0.0) markVistas(city, index, weights, result.vistaLength_m);
+    if (weights.square > 0.0) markSquares(city, index, weights, result.onSquare);
+    if (weights.junction > 0.0) markJunctions(city, index, weights, result.atMajorJunction);
+    if (weights.vista > 0.0) markVistas(city, index, weights, result.vistaLength_m);
     return result;
 }
 

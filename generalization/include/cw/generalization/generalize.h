@@ -130,6 +130,8 @@ inline constexpr double kMinEndToStartRatio = 4.0;
 
 struct GeneralizationOptions {
     double k = 2.0;                  ///< landmark if salience > mean + k sigma of its cell
+    /// ... and > mean + localMargin (SalienceWeights::localMargin_m; 0: the paper's test).
+    double localMargin = 0.0;
     int loas = 4;                    ///< LOA1 uses all streets; each next drops the lowest weight class
     /// Where exaggeration starts (seed §5.1: 2500 m for all of Berlin's landmarks). A landmark whose
     /// d_end (eq. 2) is less than kMinEndToStartRatio times this has a reference region too small

@@ -3,9 +3,11 @@
 /// How salient each building is: the score that seed 000's local landmark test (§4.2, eq. 1) and
 /// hierarchy vote (§4.3, the lessThan of Fig. 5) compare. The paper uses height, "lacking other
 /// measures for salience"; this model adds what the data says, after Winter et al.'s visual,
-/// semantic and structural salience. Every part is in metres of height ("a wikidata entry is worth
-/// 40 m"), so that the height-only criterion is the special case with every other weight 0 and
-/// the k sigma test keeps its meaning. generalization/README.md gives the weights and why.
+/// semantic and structural salience. The visual and semantic parts are in metres of height ("a
+/// wikidata entry is worth 40 m"), so that the height-only criterion is the special case with
+/// every other weight 0 and the k sigma test keeps its meaning; the structural part multiplies
+/// their sum (standing at the end of a long street makes a building seen, not a landmark by
+/// itself). generalization/README.md gives the weights and why.
 ///
 ///     const SalienceWeights weights = salienceWeightsFor("default");  // or "height", or a file
 ///     options.import.keptTags = weights.tagKeys();
@@ -58,16 +60,22 @@ struct SalienceWeights {
 
     std::vector<TagWeight> tags;  ///< semantic tags and roof shapes
 
-    // Structural: where the building stands in the street network.
-    double square_m = 8.0;                ///< within squareDistance_m of a square or pedestrian area
+    /// A local landmark's score exceeds its cell's mean by k sigma and by at least this much: in a
+    /// cell of equal houses (sigma near 0) a name or a corner site alone would otherwise stand out.
+    /// 0 for the height criterion (the paper's test exactly).
+    double localMargin_m = 5.0;
+
+    // Structural: where the building stands in the street network, as fractions of the visual and
+    // semantic score added to it.
+    double square = 0.1;                  ///< within squareDistance_m of a square or pedestrian area
     double squareDistance_m = 10.0;
-    double junction_m = 8.0;              ///< within junctionDistance_m of a junction of major roads
+    double junction = 0.1;                ///< within junctionDistance_m of a junction of major roads
     double junctionDistance_m = 30.0;
     int majorRoadWeight = 4;              ///< secondary and up (Road::weight)
     /// Terminating a straight street of length L (at least vistaMinLength_m) seen from along it:
-    /// vista_m x min(1, L / vistaFullLength_m). The street's axis, continued past its end by at
-    /// most vistaReach_m, meets the building first.
-    double vista_m = 15.0;
+    /// vista x min(1, L / vistaFullLength_m). The street's axis, continued past its end by at most
+    /// vistaReach_m, meets the building first.
+    double vista = 0.2;
     double vistaMinLength_m = 200.0;
     double vistaFullLength_m = 1000.0;
     double vistaReach_m = 60.0;
