@@ -60,6 +60,51 @@ TEST(PreprocessCommand, BadMaterialLibraryIsOneLineNamingTheEntryAndWritesNothin
     EXPECT_FALSE(fs::exists(scratch / "report.json"));
 }
 
+TEST(PreprocessCommand, BadSalienceWeightsAreOneLineAndWriteNothing) {
+    const fs::path scratch = cw::test::scratchDirectory("PreprocessCommand.BadSalience");
+    std::ofstream(scratch / "weights.json") << R"({"tags": [{"tag": "wikidata", "weight": -3}]})";
+    const fs::path scene = scratch / "city.cwscene";
+    const RunResult result = runCitywall("preprocess synthetic:tiny -q -o " + quoted(scene) + " --salience " +
+                                             quoted(scratch / "weights.json") + " --report " + quoted(scratch / "report.json"),
+                                         scratch);
+    EXPECT_NE(result.exitCode, 0);
+    EXPECT_NE(result.output.find("weights.json: tags[0].weight must be a finite number >= 0"), std::string::npos)
+        << result.output;
+    EXPECT_EQ(std::count(result.output.begin(), result.output.end(), '\n'), 1) << result.output;
+    EXPECT_FALSE(fs::exists(scene));
+    EXPECT_FALSE(fs::exists(scratch / "report.json"));
+}
+
+TEST(PreprocessCommand, SalienceWeightsFileDecidesTheLandmarksAndBakesAgain) {
+    // A file that weighs only a name: every dynamic landmark is there for its name alone.
+    const fs::path scratch = cw::test::scratchDirectory("PreprocessCommand.SalienceFile");
+    std::ofstream(scratch / "weights.json") << R"({"visual": {"height": 0, "size": 0}, "local_margin": 0,
+        "structural": {"square": 0, "major_junction": 0, "vista": 0}, "tags": [{"tag": "name", "weight": 10}]})";
+    const fs::path scene = scratch / "city.cwscene";
+    const auto run = [&](const std::string& salience, const fs::path& report) {
+        return runCitywall("preprocess synthetic:tiny -q -o " + quoted(scene) + " --salience " + salience +
+                               " --report " + quoted(report),
+                           scratch);
+    };
+    ASSERT_EQ(run("height", scratch / "height.json").exitCode, 0);
+    const std::string heightKey(openScene(scene).inputKey());
+    const RunResult weighted = run(quoted(scratch / "weights.json"), scratch / "weighted.json");
+    ASSERT_EQ(weighted.exitCode, 0) << weighted.output;
+    EXPECT_NE(openScene(scene).inputKey(), heightKey) << "a new criterion bakes the scene again";
+    const auto height = readJson(scratch / "height.json");
+    const auto byName = readJson(scratch / "weighted.json");
+    EXPECT_EQ(height["salience"], "height");
+    EXPECT_EQ(byName["salience"], (scratch / "weights.json").string());
+    ASSERT_FALSE(byName["dynamic_landmarks"].empty());
+    for (const auto& landmark : byName["dynamic_landmarks"]) {
+        EXPECT_EQ(landmark["reasons"], nlohmann::json::array({"name"})) << landmark.dump();
+        EXPECT_EQ(landmark["salience"], 10.0);
+        EXPECT_FALSE(landmark["name"].get<std::string>().empty());
+    }
+    for (const auto& landmark : height["dynamic_landmarks"])
+        EXPECT_EQ(landmark["salience"], landmark["height"]) << "the paper's criterion: the height";
+}
+
 TEST(PreprocessCommand, MaterialOverridesGiveBuildingsTheirStyle) {
     const fs::path scratch = cw::test::scratchDirectory("PreprocessCommand.Overrides");
     const fs::path plain = scratch / "plain.json", overridden = scratch / "overridden.json";
@@ -111,6 +156,20 @@ TEST(PreprocessCommand, SyntheticCityEndToEndWithEveryOutput) {
         }
     }
     EXPECT_LE(report["dynamic_landmarks"].size(), 10u);
+    // Why each is a landmark, and where the heights came from (the synthetic city's are measured).
+    EXPECT_EQ(report["salience"], "default");
+    EXPECT_EQ(report["heights"]["measured"].get<int>(), report["buildings"].get<int>());
+    ASSERT_FALSE(report["dynamic_landmarks"].empty());
+    for (const auto& landmark : report["dynamic_landmarks"]) {
+        EXPECT_GT(landmark["salience"].get<double>(), 0.0);
+        ASSERT_FALSE(landmark["reasons"].empty()) << landmark.dump();
+        EXPECT_EQ(landmark["height_source"], "measured");
+    }
+    EXPECT_EQ(report["dynamic_landmarks"][0]["name"], "Fernsehturm");
+    EXPECT_EQ(report["dynamic_landmarks"][0]["reasons"][0], "height 250 m");
+    ASSERT_EQ(report["hierarchy_spread"].size(), report["hierarchy"].size());
+    for (std::size_t level = 1; level < report["hierarchy"].size(); ++level)
+        EXPECT_GT(report["hierarchy_spread"][level]["reduction"].get<double>(), 1.0);
 
     const auto file = openScene(scene);
     EXPECT_EQ(file.loas().size(), 5u);  // LOA 0 and the four generalized ones
@@ -158,6 +217,15 @@ TEST(PreprocessCommand, SyntheticCityEndToEndWithEveryOutput) {
         EXPECT_EQ(image["mimeType"], "image/png");
         EXPECT_TRUE(image.contains("bufferView"));
     }
+    std::size_t geojsonLandmarks = 0;
+    const auto loa1 = readJson(scratch / "geojson" / "loa1.geojson");
+    for (const auto& feature : loa1["features"]) {
+        if (feature["properties"]["kind"] != "landmark") continue;
+        ++geojsonLandmarks;
+        EXPECT_GT(feature["properties"]["salience"].get<double>(), 0.0);
+        EXPECT_FALSE(feature["properties"]["reasons"].empty());
+    }
+    EXPECT_GT(geojsonLandmarks, 0u);
     const cw::materials::MaterialLibrary library = cw::materials::builtInMaterialLibrary();
     const auto loa0 = readJson(scratch / "geojson" / "loa0.geojson");
     EXPECT_EQ(loa0["features"].size(), report["buildings"].get<std::size_t>());

@@ -142,6 +142,8 @@ std::vector<std::string> reasonsOf(const BuildingSalience& salience, const Build
             const TagWeight& tag = weights.tags.at(part.tag);
             if (!tag.reason.empty()) {
                 reasons.push_back(tag.reason);
+            } else if (tag.key == "name") {
+                reasons.push_back("name");
             } else if (tag.value != "*") {
                 reasons.push_back(tag.value);
             } else {
