@@ -16,6 +16,7 @@ double axis(const render::InputState& input, int positive, int positiveAlt, int 
 
 DesktopInput mapDesktopInput(const render::InputState& input) {
     DesktopInput out;
+    if (!input.mouseDown[GLFW_MOUSE_BUTTON_LEFT]) out.pointer01 = input.cursorInWindow01;
     render::NavigationInput& nav = out.navigation;
     nav.forward = axis(input, GLFW_KEY_W, GLFW_KEY_UP, GLFW_KEY_S, GLFW_KEY_DOWN);
     nav.right = axis(input, GLFW_KEY_D, GLFW_KEY_RIGHT, GLFW_KEY_A, GLFW_KEY_LEFT);

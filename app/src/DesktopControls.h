@@ -22,6 +22,9 @@ struct ViewerActions {
 struct DesktopInput {
     render::NavigationInput navigation;
     ViewerActions actions;
+    /// The cursor over the window (0..1 from its lower-left corner) while no button turns the view:
+    /// the legend names the dynamic landmark under it.
+    std::optional<glm::dvec2> pointer01;
 };
 
 /// Mouse look radians per pixel of cursor motion while the left button is held.

@@ -80,6 +80,20 @@ bool outputUpToDate(const PreprocessOptions& options, const std::string& inputKe
     }
 }
 
+// What the viewer names a dynamic landmark: its name and why it is one ("Musée Océanographique
+// (wikipedia, museum)"); "Landmark (height 60 m)" without a name.
+std::string landmarkLabel(const PreprocessResult& result, std::uint32_t building) {
+    const generalization::Building& source = result.city.buildings[building];
+    std::string label = source.name.empty() ? "Landmark" : source.name;
+    if (building >= result.salience.size()) return label;
+    std::string why;
+    for (const std::string& reason : generalization::reasonsOf(result.salience[building], source, result.salienceWeights)) {
+        if (reason == "name") continue;
+        why += (why.empty() ? "" : ", ") + reason;
+    }
+    return why.empty() ? label : label + " (" + why + ")";
+}
+
 }  // namespace
 
 std::string inputKeyFor(const PreprocessOptions& options) {
@@ -247,6 +261,8 @@ PreprocessResult runPreprocess(const PreprocessOptions& options) {
     progress("bake: scene buffers");
     scene::SceneData scene = toSceneData(result.city, result.generalized, meshes, &cityAsItIs, std::move(materials));
     scene.inputKey = inputKey;
+    for (const generalization::DynamicLandmark& landmark : result.generalized.dynamicLandmarks)
+        scene.dynamicLandmarkLabels.push_back(landmarkLabel(result, landmark.building));
     result.seconds.bake = secondsSince(stage);
 
     progress("write: " + options.output.string());

@@ -4,6 +4,7 @@
 #include "DesktopControls.h"
 #include "Viewer.h"
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
@@ -50,6 +51,7 @@ CommandRunner addViewCommand(CLI::App& parent) {
         std::string outDirectory;
         std::string statsFile;
         std::string cameraPath;
+        std::string pointer;
         std::string wall;
         std::string record;
         std::string headTarget;
@@ -76,6 +78,9 @@ CommandRunner addViewCommand(CLI::App& parent) {
         ->check(CLI::Range(1.0, 1000.0));
     view->add_option("--out", raw->outDirectory, "Headless: write the composed frames as DIR/000000.png, ...");
     view->add_option("--stats", raw->statsFile, "Headless: write frame times, draw calls and triangles as JSON");
+    view->add_option("--pointer", raw->pointer,
+                     "Headless: the mouse at X,Y pixels of the frame (from its top-left corner); the legend names the "
+                     "dynamic landmark under it, as the window's does under the cursor");
     view->add_option("--camera-path", raw->cameraPath, "Headless: a camera path JSON file ({\"keys\": [{\"t\", \"position\", \"yaw_deg\", \"pitch_deg\"}]})");
     view->add_option("--wall", raw->wall,
                      "Wall file (JSON: screens pa/pb/pc + viewports, eye separation, stereo, trackers, head target; "
@@ -134,8 +139,15 @@ CommandRunner addViewCommand(CLI::App& parent) {
         if (!raw->outDirectory.empty()) options.outDirectory = raw->outDirectory;
         if (!raw->statsFile.empty()) options.statsFile = raw->statsFile;
         if (!raw->cameraPath.empty()) options.cameraPath = raw->cameraPath;
-        if (!options.headless && (options.outDirectory || options.statsFile || options.cameraPath))
-            throw Error("--out, --stats and --camera-path need --headless");
+        if (!raw->pointer.empty()) {
+            double x = 0.0, y = 0.0;
+            char end = '\0';
+            if (std::sscanf(raw->pointer.c_str(), "%lf,%lf%c", &x, &y, &end) != 2 || !std::isfinite(x) || !std::isfinite(y))
+                throw Error("--pointer: expected X,Y pixels, got '" + raw->pointer + "'");
+            options.pointer_px = glm::dvec2(x, y);
+        }
+        if (!options.headless && (options.outDirectory || options.statsFile || options.cameraPath || options.pointer_px))
+            throw Error("--out, --stats, --camera-path and --pointer need --headless");
         if (options.headless && options.view.stereo == render::StereoMode::QuadBuffer)
             throw Error("--stereo quad-buffer needs a stereo display; headless frames take side-by-side or top-bottom");
         if (!(options.view.ipd_m >= 0.0 && options.view.ipd_m < 0.5))

@@ -16,7 +16,9 @@ render::CameraPose overviewPose(const glm::dvec3& centre_m, double radius_m) {
 }
 
 ViewSession::ViewSession(const scene::SceneFile& scene, const ViewSettings& settings, render::GroundHeight ground)
-    : m_settings(settings), m_ground(std::move(ground)), m_landmarks(scene.dynamicLandmarks()) {
+    : m_settings(settings), m_ground(std::move(ground)), m_landmarks(scene.dynamicLandmarks()),
+      m_landmarkTable(scene.dynamicLandmarks().begin(), scene.dynamicLandmarks().end()) {
+    for (const scene::SceneDynamicLandmark& landmark : m_landmarkTable) m_landmarkLabels.emplace_back(scene.label(landmark));
     for (const scene::SceneLoa& loa : scene.loas()) m_levels.push_back(loa.level);
     std::sort(m_levels.begin(), m_levels.end());
     if (m_levels.empty()) m_levels.push_back(1);
@@ -34,6 +36,18 @@ void ViewSession::setWall(std::vector<render::Screen> screens, const render::Hea
 glm::dvec3 ViewSession::eye_city_m() const {
     const glm::dmat4 T_city_wall = glm::inverse(m_navigator.T_wall_city(m_origin));
     return glm::dvec3(T_city_wall * glm::dvec4(m_head.position_wall_m, 1.0));
+}
+
+std::optional<std::size_t> ViewSession::landmarkAt(glm::dvec2 onScreen01) const {
+    const render::Screen& screen = m_screens.front();
+    const glm::dvec3 onScreen_wall = screen.pa_m + onScreen01.x * (screen.pb_m - screen.pa_m) + onScreen01.y * (screen.pc_m - screen.pa_m);
+    const glm::dmat4 T_city_wall = glm::inverse(m_navigator.T_wall_city(m_origin));
+    const glm::dvec3 eye_city = glm::dvec3(T_city_wall * glm::dvec4(m_head.position_wall_m, 1.0));
+    const glm::dvec3 direction_city = glm::dvec3(T_city_wall * glm::dvec4(onScreen_wall - m_head.position_wall_m, 0.0));
+    // At LOA 0 nothing is enlarged or displaced: the table's own sizes.
+    const bool cityAsItIs = m_loaBlend.from() == 0 && m_loaBlend.to() == 0;
+    return render::landmarkOnRay(eye_city, direction_city, m_landmarkTable,
+                                 cityAsItIs ? std::span<const render::LandmarkInstance>{} : m_landmarks.instances());
 }
 
 std::uint32_t ViewSession::wantedLoa() const {
@@ -80,6 +94,9 @@ render::FrameView ViewSession::frameView(std::size_t screen) const {
     view.loaTo = m_loaBlend.to();
     view.loaBlend = m_loaBlend.blending() ? static_cast<float>(m_loaBlend.t()) : 0.0f;
     if (!m_loaBlend.blending()) view.loaFrom = view.loaTo;
+    if (m_pointer && screen == 0) {
+        if (const std::optional<std::size_t> pointed = landmarkAt(*m_pointer)) view.pointedLandmark = m_landmarkLabels[*pointed];
+    }
     // LOA 0 is the city as it is: nothing there is exaggerated, so no landmark grows and no clip
     // zone cuts its buildings open (a blend with LOA 1 shows LOA 1's landmarks growing).
     if (view.loaFrom == 0 && view.loaTo == 0) {

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <cw/render/DynamicLandmarks.h>
@@ -71,6 +72,13 @@ public:
     /// The eye (between the eyes) in the city frame, metres.
     glm::dvec3 eye_city_m() const;
 
+    /// Where a pointer (the mouse) is on screen 0, in 0..1 from its lower-left corner, or nullopt:
+    /// screen 0's frame view then names the dynamic landmark under it (FrameView::pointedLandmark).
+    void setPointer(std::optional<glm::dvec2> onScreen01) noexcept { m_pointer = onScreen01; }
+    /// The dynamic landmark (index into the scene's table) seen at `onScreen01` of screen 0 from
+    /// the current head, as drawn this frame, or nullopt.
+    std::optional<std::size_t> landmarkAt(glm::dvec2 onScreen01) const;
+
 private:
     std::uint32_t wantedLoa() const;
 
@@ -78,6 +86,9 @@ private:
     render::GroundHeight m_ground;
     render::Navigator m_navigator;
     render::LandmarkLayout m_landmarks;
+    std::vector<scene::SceneDynamicLandmark> m_landmarkTable;
+    std::vector<std::string> m_landmarkLabels;  ///< parallel to m_landmarkTable
+    std::optional<glm::dvec2> m_pointer;
     render::LoaBlend m_loaBlend;
     std::vector<std::uint32_t> m_levels;
     std::vector<render::Screen> m_screens{render::desktopScreen(16, 9)};

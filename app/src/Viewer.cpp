@@ -121,6 +121,9 @@ HeadlessResult runHeadless(const ViewOptions& options) {
     ViewSession session(loaded.scene, options.view, groundOf(*renderer));
     session.setWall(screensOf(wall), wall.defaultHead);
     session.jumpTo(path ? path->at(path->startTime_s()) : startPose(options, *renderer));
+    if (options.pointer_px && !options.wall) {
+        session.setPointer(glm::dvec2(options.pointer_px->x / options.size_px.x, 1.0 - options.pointer_px->y / options.size_px.y));
+    }
     std::unique_ptr<WallTracking> tracking = startTracking(options, wall);
 
     // Only now that the scene, the renderer and the trackers stand: a run that fails before leaves
@@ -198,6 +201,8 @@ int runInteractive(const ViewOptions& options) {
         if (input.actions.autoLoa) session.setFixedLoa(std::nullopt);
         if (input.actions.mode) session.setMode(*input.actions.mode);
         if (input.actions.resetCamera) session.jumpTo(start);
+        // On the desktop the window is screen 0; a wall's window spans several.
+        session.setPointer(desktop ? input.pointer01 : std::nullopt);
 
         const glm::ivec2 now = window->framebufferSize();
         if (now != size && now.x > 0 && now.y > 0) {

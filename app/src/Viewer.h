@@ -31,6 +31,7 @@ struct ViewOptions {
     std::optional<std::filesystem::path> outDirectory;
     std::optional<std::filesystem::path> statsFile;
     std::optional<std::filesystem::path> cameraPath;
+    std::optional<glm::dvec2> pointer_px;  ///< headless: the mouse, frame pixels from the top-left corner
     bool quiet = false;
     /// The physical screens and their viewports (--wall); std::nullopt: the desktop monitor,
     /// following the window's size. Its window size is in size_px, its stereo and eye separation

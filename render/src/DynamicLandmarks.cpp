@@ -220,4 +220,63 @@ void LandmarkLayout::publish() noexcept {
     }
 }
 
+namespace {
+
+// The smallest t >= 0 where origin + t direction lies in the upright cylinder (centre xy, radius,
+// z from base to top), or a negative number for none.
+double cylinderHit(const glm::dvec3& origin, const glm::dvec3& direction, glm::dvec2 centre, double radius,
+                   double base, double top) noexcept {
+    const auto inside = [&](double t) {
+        const glm::dvec3 p = origin + t * direction;
+        const glm::dvec2 d(p.x - centre.x, p.y - centre.y);
+        return d.x * d.x + d.y * d.y <= radius * radius * (1.0 + 1e-9) && p.z >= base - 1e-9 && p.z <= top + 1e-9;
+    };
+    if (inside(0.0)) return 0.0;
+    double best = -1.0;
+    const auto consider = [&](double t) {
+        if (t >= 0.0 && std::isfinite(t) && inside(t) && (best < 0.0 || t < best)) best = t;
+    };
+    // The side: |o + t d - c|^2 = r^2 in xy.
+    const glm::dvec2 o(origin.x - centre.x, origin.y - centre.y), d(direction.x, direction.y);
+    const double a = d.x * d.x + d.y * d.y, b = 2.0 * (o.x * d.x + o.y * d.y), c = o.x * o.x + o.y * o.y - radius * radius;
+    if (a > 0.0) {
+        const double discriminant = b * b - 4.0 * a * c;
+        if (discriminant >= 0.0) {
+            const double root = std::sqrt(discriminant);
+            consider((-b - root) / (2.0 * a));
+            consider((-b + root) / (2.0 * a));
+        }
+    }
+    // The caps.
+    if (direction.z != 0.0) {
+        consider((top - origin.z) / direction.z);
+        consider((base - origin.z) / direction.z);
+    }
+    return best;
+}
+
+}  // namespace
+
+std::optional<std::size_t> landmarkOnRay(const glm::dvec3& origin_city_m, const glm::dvec3& direction_city,
+                                         std::span<const scene::SceneDynamicLandmark> landmarks,
+                                         std::span<const LandmarkInstance> instances) noexcept {
+    std::optional<std::size_t> nearest;
+    double nearestT = 0.0;
+    for (std::size_t i = 0; i < landmarks.size(); ++i) {
+        const scene::SceneDynamicLandmark& landmark = landmarks[i];
+        const bool drawn = i < instances.size();
+        const double scale = drawn ? instances[i].scale : 1.0;
+        const glm::dvec2 centre(landmark.centre_m[0] + (drawn ? instances[i].offset_m[0] : 0.0f),
+                                landmark.centre_m[1] + (drawn ? instances[i].offset_m[1] : 0.0f));
+        const double radius = drawn ? instances[i].radius_m : landmark.radius_m;
+        const double base = landmark.centre_m[2];
+        const double t = cylinderHit(origin_city_m, direction_city, centre, radius, base, base + scale * landmark.height_m);
+        if (t >= 0.0 && (!nearest || t < nearestT)) {
+            nearest = i;
+            nearestT = t;
+        }
+    }
+    return nearest;
+}
+
 }  // namespace cw::render

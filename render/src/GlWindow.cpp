@@ -50,6 +50,15 @@ struct GlWindow::Callbacks {
         if (self.m_haveCursor) self.m_input.cursorDelta_px += glm::dvec2(x, y) - self.m_lastCursor_px;
         self.m_lastCursor_px = {x, y};
         self.m_haveCursor = true;
+        int width = 0, height = 0;
+        glfwGetWindowSize(window, &width, &height);
+        if (width > 0 && height > 0 && x >= 0.0 && y >= 0.0 && x < width && y < height)
+            self.m_input.cursorInWindow01 = glm::dvec2(x / width, 1.0 - y / height);
+        else
+            self.m_input.cursorInWindow01.reset();
+    }
+    static void cursorEnter(GLFWwindow* window, int entered) {
+        if (!entered) of(window).m_input.cursorInWindow01.reset();
     }
     static void scroll(GLFWwindow* window, double, double y) { of(window).m_input.scroll += y; }
 };
@@ -110,6 +119,7 @@ std::unique_ptr<GlWindow> GlWindow::create(const WindowOptions& options) {
     glfwSetKeyCallback(window, Callbacks::key);
     glfwSetMouseButtonCallback(window, Callbacks::mouseButton);
     glfwSetCursorPosCallback(window, Callbacks::cursor);
+    glfwSetCursorEnterCallback(window, Callbacks::cursorEnter);
     glfwSetScrollCallback(window, Callbacks::scroll);
     return self;
 }

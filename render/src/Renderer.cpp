@@ -51,8 +51,10 @@ constexpr double kShadowNormalOffset_texels = 1.5;
 constexpr double kSsaoRadius_m = 3.0;
 // Fog: 1 - exp(-0.3) = 26 % at one scene radius, 45 % at two (the far edge of a default view).
 constexpr double kFogOpticalDepthPerRadius = 0.3;
-// The legend shows while a landmark is enlarged by more than this.
+// The legend shows while a landmark is enlarged by more than this, or names the one pointed at.
 constexpr double kLegendMinScale = 1.005;
+
+bool showsLegend(const FrameView& view) { return view.legendMaxScale > kLegendMinScale || !view.pointedLandmark.empty(); }
 
 /// One eye's targets; eyes of one size share them (drawn one after the other).
 struct EyeTargets {
@@ -449,7 +451,7 @@ void Renderer::Impl::finishEye(const EyeFrame& eye, EyeTargets& eyeTargets,
         glViewport(viewport.x_px, viewport.y_px, viewport.width_px, viewport.height_px);
         tonemap.run(gbuffer.hdr(), {viewport.x_px, viewport.y_px});
     }
-    if (legend && settings.stereo != StereoMode::Anaglyph && view.legendMaxScale > kLegendMinScale)
+    if (legend && settings.stereo != StereoMode::Anaglyph && showsLegend(view))
         legend->draw(viewport.x_px, viewport.y_px, viewport.width_px, viewport.height_px);
     if (status && settings.stereo != StereoMode::Anaglyph && !view.statusText.empty())
         status->draw(viewport.x_px, viewport.y_px, viewport.width_px, viewport.height_px);
@@ -530,8 +532,10 @@ FrameStats Renderer::render(const FrameView& view) noexcept {
         }
     }
     if (d.legend) {
-        char text[96];
-        std::snprintf(text, sizeof text, "Landmarks exaggerated up to %.1f\u00d7", view.legendMaxScale);
+        char scaled[96];
+        std::snprintf(scaled, sizeof scaled, "Landmarks exaggerated up to %.1f\u00d7", view.legendMaxScale);
+        std::string text = view.legendMaxScale > kLegendMinScale ? scaled : "";
+        if (!view.pointedLandmark.empty()) text = std::string(view.pointedLandmark) + (text.empty() ? "" : " \u2014 " + text);
         if (d.legendText != text) {
             d.legendText = text;
             d.legend->setText(d.legendText);
@@ -559,7 +563,7 @@ FrameStats Renderer::render(const FrameView& view) noexcept {
         d.finishEye(eye, eyeTargets, d.cascades, shadowFar_m, view);
     }
     d.composer().compose();
-    if (d.legend && d.settings.stereo == StereoMode::Anaglyph && view.legendMaxScale > kLegendMinScale) {
+    if (d.legend && d.settings.stereo == StereoMode::Anaglyph && showsLegend(view)) {
         glBindFramebuffer(GL_DRAW_FRAMEBUFFER, d.composer().composedFramebuffer());
         d.legend->draw(0, 0, d.settings.width_px, d.settings.height_px);
     }

@@ -212,6 +212,11 @@ void encodeScene(const SceneData& data, const std::function<void(std::span<const
     for (std::size_t i = 0; i < cadModels.size(); ++i) {
         cadModels[i].pathOffset = strings.add(i < data.cadModelPaths.size() ? data.cadModelPaths[i] : std::string());
     }
+    std::vector<SceneDynamicLandmark> dynamicLandmarks = data.dynamicLandmarks;
+    for (std::size_t i = 0; i < dynamicLandmarks.size(); ++i) {
+        dynamicLandmarks[i].labelOffset =
+            strings.add(i < data.dynamicLandmarkLabels.size() ? data.dynamicLandmarkLabels[i] : std::string());
+    }
 
     const PendingSection sections[] = {
         section(SectionId::Vertices, std::span(data.vertices)),
@@ -219,7 +224,7 @@ void encodeScene(const SceneData& data, const std::function<void(std::span<const
         section(SectionId::Meshes, std::span(data.meshes)),
         section(SectionId::Features, std::span(data.features)),
         section(SectionId::Loas, std::span(data.loas)),
-        section(SectionId::DynamicLandmarks, std::span(data.dynamicLandmarks)),
+        section(SectionId::DynamicLandmarks, std::span<const SceneDynamicLandmark>(dynamicLandmarks)),
         section(SectionId::Hierarchy, std::span(data.hierarchy)),
         section(SectionId::CadModels, std::span<const SceneCadModel>(cadModels)),
         section(SectionId::Strings, strings.bytes()),
@@ -392,6 +397,10 @@ SceneFile SceneFile::fromStorage(std::span<const std::byte> bytes, std::shared_p
         std::string_view ignored;
         if (!stringAt(model.pathOffset, ignored)) throw Error(source, "corrupted CAD model path");
     }
+    for (const SceneDynamicLandmark& landmark : sections->dynamicLandmarks) {
+        std::string_view ignored;
+        if (!stringAt(landmark.labelOffset, ignored)) throw Error(source, "corrupted dynamic landmark label");
+    }
     checkSurfaces(*sections, source);
 
     SceneFile file;
@@ -426,8 +435,13 @@ std::span<const std::uint8_t> SceneFile::normalTexels() const { return m_section
 std::span<const std::uint8_t> SceneFile::ormTexels() const { return m_sections->ormTexels; }
 
 std::string_view SceneFile::cadModelPath(const SceneCadModel& model) const {
-    const char* begin = m_sections->strings.data() + model.pathOffset;
-    return std::string_view(begin);
+    return std::string_view(m_sections->strings.data() + model.pathOffset);
+}
+
+std::string_view SceneFile::label(const SceneDynamicLandmark& landmark) const {
+    // Validated on open for the file's own landmarks; a landmark from elsewhere gets no label.
+    if (landmark.labelOffset >= m_sections->strings.size()) return {};
+    return std::string_view(m_sections->strings.data() + landmark.labelOffset);
 }
 
 }  // namespace cw::scene

@@ -223,6 +223,42 @@ void expectGolden(const std::string& name, const std::string& arguments, const s
                        << difference->meanAbsolute << "; actual " << actualPath << ", diff " << diffPath;
 }
 
+TEST(ViewCommand, TheLegendNamesTheLandmarkUnderThePointer) {
+    CW_REQUIRE_DISPLAY();
+    const fs::path scratch = scratchDirectory("ViewCommand.Pointer");
+    const auto frame = [&](const std::string& name, const std::string& pointer) {
+        const RunResult result = runCitywall("view " + quoted(tinyScene()) + " --headless -q --size 320x180 --loa 1 " +
+                                                 "--camera 0,-700,260,0,-20 --effects none,legend " + pointer + " --out " +
+                                                 quoted(scratch / name),
+                                             scratch);
+        EXPECT_EQ(result.exitCode, 0) << result.output;
+        return readPng(scratch / name / "000000.png");
+    };
+    // The Fernsehturm stands in the middle of the view, its top near the frame's top edge.
+    const cw::render::Image plain = frame("plain", "");
+    const cw::render::Image tower = frame("tower", "--pointer 163,40");
+    const cw::render::Image sky = frame("sky", "--pointer 20,5");
+    ASSERT_EQ(plain.pixels.size(), tower.pixels.size());
+    EXPECT_EQ(plain.pixels, sky.pixels) << "nothing named over the sky";
+    int changed = 0, top = plain.height, left = plain.width;
+    for (int y = 0; y < plain.height; ++y) {
+        for (int x = 0; x < plain.width; ++x) {
+            const std::size_t i = static_cast<std::size_t>(plain.channels) * (static_cast<std::size_t>(y) * plain.width + x);
+            if (std::abs(plain.pixels[i] - tower.pixels[i]) + std::abs(plain.pixels[i + 1] - tower.pixels[i + 1]) <= 30) continue;
+            ++changed;
+            top = std::min(top, y);
+            left = std::min(left, x);
+        }
+    }
+    EXPECT_GT(changed, 200) << "the legend names it";
+    EXPECT_GT(top, plain.height * 3 / 4) << "in the lower-left panel only";
+    EXPECT_LT(left, plain.width / 10);
+
+    const RunResult bad = runCitywall("view " + quoted(tinyScene()) + " --headless --pointer 10", scratch);
+    EXPECT_NE(bad.exitCode, 0);
+    EXPECT_NE(bad.output.find("--pointer: expected X,Y pixels, got '10'"), std::string::npos) << bad.output;
+}
+
 TEST(ViewCommand, GoldenImageMono) {
     CW_REQUIRE_DISPLAY();
     expectGolden("tiny_mono", "--size 320x180 --loa 1");

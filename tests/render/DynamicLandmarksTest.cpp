@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <numbers>
 #include <vector>
 
@@ -83,6 +84,38 @@ glm::dvec3 eyeAbove(double x_m, double y_m, double distance_m, double fromCentre
 double angleDifference_deg(double a_rad, double b_rad) {
     double difference = std::remainder(a_rad - b_rad, 2.0 * std::numbers::pi);
     return std::abs(difference) * 180.0 / std::numbers::pi;
+}
+
+scene::SceneDynamicLandmark tower(std::uint32_t id, float x, float y, float height_m, float radius_m) {
+    scene::SceneDynamicLandmark landmark{};
+    landmark.featureId = id;
+    landmark.centre_m[0] = x;
+    landmark.centre_m[1] = y;
+    landmark.height_m = height_m;
+    landmark.radius_m = radius_m;
+    return landmark;
+}
+
+TEST(LandmarkOnRay, TheNearestCylinderAsDrawnIsHit) {
+    const std::vector<scene::SceneDynamicLandmark> table{tower(1, 0, 100, 50, 5), tower(2, 0, 200, 150, 5)};
+    const glm::dvec3 eye(0.0, 0.0, 20.0);
+    // Level: the near tower hides the far one; above the near one's top, the far one.
+    EXPECT_EQ(landmarkOnRay(eye, {0.0, 1.0, 0.0}, table, {}), std::optional<std::size_t>(0));
+    EXPECT_EQ(landmarkOnRay(eye, {0.0, 1.0, 0.4}, table, {}), std::optional<std::size_t>(1));  // z 60 at y 100
+    EXPECT_EQ(landmarkOnRay(eye, {0.0, 1.0, 1.0}, table, {}), std::nullopt);                    // z 220 at y 200
+    EXPECT_EQ(landmarkOnRay(eye, {0.0, -1.0, 0.0}, table, {}), std::nullopt) << "behind the eye";
+    EXPECT_EQ(landmarkOnRay(eye, {0.06, 1.0, 0.0}, table, {}), std::nullopt) << "6 m beside the near one";
+    // Through the top cap of the near one, looking down.
+    EXPECT_EQ(landmarkOnRay({0.0, 98.0, 80.0}, {0.0, 0.0, -1.0}, table, {}), std::optional<std::size_t>(0));
+
+    // Enlarged twice and moved 20 m east this frame: hit where it is drawn, not where it stands.
+    std::vector<LandmarkInstance> instances(2);
+    for (LandmarkInstance& instance : instances) instance.scale = 1.0f;
+    instances[0] = {{20.0f, 0.0f}, 2.0f, 10.0f, {20.0f, 100.0f}, 1u, 100.0f};
+    instances[1].radius_m = 5.0f;
+    EXPECT_EQ(landmarkOnRay(eye, {0.0, 1.0, 0.0}, table, instances), std::optional<std::size_t>(1));
+    EXPECT_EQ(landmarkOnRay(eye, {0.2, 1.0, 0.0}, table, instances), std::optional<std::size_t>(0));
+    EXPECT_EQ(landmarkOnRay(eye, {0.2, 1.0, 0.75}, table, instances), std::optional<std::size_t>(0)) << "z 95 of 100";
 }
 
 TEST(LandmarkScale, IsExactlyOneOutsideTheInterval) {

@@ -64,7 +64,7 @@ scene::SceneData gridScene() {
     data.loas.push_back({1u, 1u, 8u, 0u, 64u, 3u, 0u, 0.5f});
     data.loas.push_back({2u, 2u, 4u, 0u, 16u, 3u, 0u, 0.4f});
     // dStart 100, dEnd 500: largest scale 1 + 400 / 400 = 2.
-    data.dynamicLandmarks.push_back({kDynamicLandmark, {1500, 300, 0}, 50.0f, 10.0f, 100.0f, 500.0f, 1u, {}});
+    data.dynamicLandmarks.push_back({kDynamicLandmark, {1500, 300, 0}, 50.0f, 10.0f, 100.0f, 500.0f, 1u, 0u, {}});
     return data;
 }
 

@@ -35,7 +35,7 @@ scene::SceneData oneTowerScene() {
                      scene::kVertexLandmark | scene::kVertexDynamicLandmark);
     data.features.push_back({1, 0xffffffffu, scene::SceneKind::Landmark, 1, kHeight_m, {0.0f, 0.0f}, 1});
     data.loas.push_back({1, 1, 0, 0, 0, 1, 0, 0.0f});
-    data.dynamicLandmarks.push_back({1, {0.0f, 0.0f, 0.0f}, kHeight_m, kHalfWidth_m * std::sqrt(2.0f), kDStart_m, kDEnd_m, 1, {}});
+    data.dynamicLandmarks.push_back({1, {0.0f, 0.0f, 0.0f}, kHeight_m, kHalfWidth_m * std::sqrt(2.0f), kDStart_m, kDEnd_m, 1, 0u, {}});
     return data;
 }
 

@@ -128,7 +128,7 @@ scene::SceneData streetScene() {
     cw::test::addBox(data, 2, scene::SceneKind::Landmark, scene::loaBit(1), {-40.0f, 60.0f, 0.0f}, {-30.0f, 70.0f, 35.0f}, scene::kVertexLandmark);
     cw::test::addBox(data, 3, scene::SceneKind::Landmark, scene::loaBit(1), {30.0f, 60.0f, 0.0f}, {36.0f, 66.0f, 50.0f},
                      scene::kVertexLandmark | scene::kVertexDynamicLandmark);
-    data.dynamicLandmarks.push_back({3, {33.0f, 63.0f, 0.0f}, 50.0f, 4.2f, 100.0f, 400.0f, 1, {}});
+    data.dynamicLandmarks.push_back({3, {33.0f, 63.0f, 0.0f}, 50.0f, 4.2f, 100.0f, 400.0f, 1, 0u, {}});
     return data;
 }
 
@@ -173,6 +173,39 @@ TEST(Renderer, RendersWithEveryEffectAndWithNoneWithoutGlErrors) {
         total += std::abs(images[0].pixels[i] - images[1].pixels[i]);
     EXPECT_GT(static_cast<double>(total) / static_cast<double>(images[0].pixels.size()), 3.0)
         << "effects all and none look the same";
+}
+
+TEST(Renderer, TheLegendNamesThePointedLandmarkWithoutAnyEnlarged) {
+    CW_REQUIRE_GL();
+    const scene::SceneFile scene = cw::test::sceneFileOf(streetScene());
+    for (const StereoMode mode : {StereoMode::Mono, StereoMode::Anaglyph}) {
+        auto renderer = makeRenderer(scene, mode, effects("none,legend"));
+        ASSERT_TRUE(renderer);
+        FrameView view = frameOf(mode, lookingNorth({0.0, -20.0, 12.0}));
+        renderer->render(view);
+        const Image plain = renderer->readComposed();
+        view.pointedLandmark = "Funkturm (height 147 m)";
+        renderer->render(view);
+        const Image named = renderer->readComposed();
+        expectNoGlError();
+        // The panel sits in the lower-left corner (rows top first): the frames differ only there.
+        int changed = 0, left = plain.width, right = -1, top = plain.height, bottom = -1;
+        for (int y = 0; y < plain.height; ++y) {
+            for (int x = 0; x < plain.width; ++x) {
+                const std::size_t i = static_cast<std::size_t>(plain.channels) * (static_cast<std::size_t>(y) * plain.width + x);
+                int difference = 0;
+                for (std::size_t c = 0; c < 3; ++c) difference += std::abs(plain.pixels[i + c] - named.pixels[i + c]);
+                if (difference <= 30) continue;
+                ++changed;
+                left = std::min(left, x), right = std::max(right, x), top = std::min(top, y), bottom = std::max(bottom, y);
+            }
+        }
+        EXPECT_GT(changed, 50) << toString(mode);
+        EXPECT_LT(left, plain.width / 10) << toString(mode);
+        EXPECT_GT(top, plain.height / 2) << toString(mode);
+        EXPECT_GT(bottom, plain.height * 9 / 10) << toString(mode);
+        EXPECT_GT(right, plain.width / 4) << "a line of text: " << toString(mode);
+    }
 }
 
 TEST(Renderer, AnEmptySceneRendersTheSkyWithoutGlErrors) {
@@ -254,7 +287,7 @@ TEST(Renderer, ADynamicLandmarkScaledTwiceIsTwiceAsTall) {
     scene::SceneData data = oneLoa();
     cw::test::addBox(data, 5, scene::SceneKind::Landmark, scene::loaBit(1), {-5.0f, 0.0f, 0.0f}, {5.0f, 10.0f, 48.0f},
                      scene::kVertexLandmark | scene::kVertexDynamicLandmark);
-    data.dynamicLandmarks.push_back({5, {0.0f, 0.0f, 0.0f}, 48.0f, 7.0f, 50.0f, 500.0f, 1, {}});
+    data.dynamicLandmarks.push_back({5, {0.0f, 0.0f, 0.0f}, 48.0f, 7.0f, 50.0f, 500.0f, 1, 0u, {}});
     const scene::SceneFile scene = cw::test::sceneFileOf(data);
     constexpr int width_px = 160, height_px = 240;
     auto renderer = makeRenderer(scene, StereoMode::Mono, effects("none"), width_px, height_px);
@@ -283,7 +316,7 @@ TEST(Renderer, BlocksInsideAnEnlargedLandmarksClipZoneAreDiscarded) {
     cw::test::addBox(data, 2, scene::SceneKind::Block, scene::loaBit(1), {-35.0f, -6.0f, 0.0f}, {-15.0f, 6.0f, 12.0f});
     cw::test::addBox(data, 3, scene::SceneKind::Landmark, scene::loaBit(1), {-2.0f, -2.0f, 0.0f}, {2.0f, 2.0f, 30.0f},
                      scene::kVertexLandmark | scene::kVertexDynamicLandmark);
-    data.dynamicLandmarks.push_back({3, {0.0f, 0.0f, 0.0f}, 30.0f, 2.8f, 100.0f, 400.0f, 1, {}});
+    data.dynamicLandmarks.push_back({3, {0.0f, 0.0f, 0.0f}, 30.0f, 2.8f, 100.0f, 400.0f, 1, 0u, {}});
     const scene::SceneFile scene = cw::test::sceneFileOf(data);
     auto renderer = makeRenderer(scene, StereoMode::Mono, effects("none"));
     ASSERT_TRUE(renderer);

@@ -28,7 +28,8 @@ scene::SceneData smallScene() {
     data.meshes.push_back({7u, scene::SceneKind::Landmark, 0b11u, 0u, 6u, 0, {0, 0, 0}, {3, 1, 0}, scene::SceneGroundClass::Open});
     data.features.push_back({7u, 0xffffffffu, scene::SceneKind::Landmark, 1u, 42.0f, {1.5f, 0.5f}, 2u});
     data.loas.push_back({1u, 1u, 10u, 4u, 3u, 1u, 0u, 0.5f});
-    data.dynamicLandmarks.push_back({7u, {1.5f, 0.5f, 0.0f}, 42.0f, 2.0f, 2500.0f, 6000.0f, 2u, {}});
+    data.dynamicLandmarks.push_back({7u, {1.5f, 0.5f, 0.0f}, 42.0f, 2.0f, 2500.0f, 6000.0f, 2u, 0u, {}});
+    data.dynamicLandmarkLabels.push_back("Musée Océanographique (wikipedia, museum)");
     data.hierarchy.push_back({0u, 7u});
     scene::SceneCadModel model{};
     model.featureId = 7u;
@@ -64,9 +65,22 @@ TEST(SceneFile, RoundTripKeepsEverySection) {
     EXPECT_EQ(file.loas()[0].streets, 10u);
     ASSERT_EQ(file.dynamicLandmarks().size(), 1u);
     EXPECT_EQ(file.dynamicLandmarks()[0].dEnd_m, 6000.0f);
+    EXPECT_EQ(file.label(file.dynamicLandmarks()[0]), "Musée Océanographique (wikipedia, museum)");
     ASSERT_EQ(file.hierarchy().size(), 1u);
     ASSERT_EQ(file.cadModels().size(), 1u);
     EXPECT_EQ(file.cadModelPath(file.cadModels()[0]), "/data/models/castle.obj");
+}
+
+TEST(SceneFile, ALandmarkWithoutALabelHasAnEmptyOne) {
+    scene::SceneData data = smallScene();
+    data.dynamicLandmarkLabels.clear();
+    data.dynamicLandmarks.push_back(data.dynamicLandmarks[0]);
+    const auto file = scene::SceneFile::fromBytes(scene::encodeScene(data), "memory");
+    ASSERT_EQ(file.dynamicLandmarks().size(), 2u);
+    EXPECT_EQ(file.label(file.dynamicLandmarks()[1]), "");
+    scene::SceneDynamicLandmark foreign = file.dynamicLandmarks()[0];
+    foreign.labelOffset = 0xffffffffu;
+    EXPECT_EQ(file.label(foreign), "") << "an offset past the table names nothing";
 }
 
 TEST(SceneFile, SectionsAreAlignedForDirectUse) {
@@ -210,12 +224,12 @@ TEST(SceneFile, RejectsUnknownKindsAndGroundClasses) {
 
 TEST(SceneFile, RejectsVersionThreeFilesWithAVersionError) {
     // Version 3 vertices were 20 bytes and its LOA masks started at LOA 1: such a file must be baked again.
-    static_assert(scene::kSceneVersionMajor == 4);
+    static_assert(scene::kSceneVersionMajor == 5);
     std::vector<std::byte> bytes = scene::encodeScene(smallScene());
     const std::uint32_t version = 3;
     std::memcpy(bytes.data() + 8, &version, sizeof(version));
     const std::string error = thrownMessage([&] { scene::SceneFile::fromBytes(std::move(bytes), "old.cwscene"); });
-    EXPECT_NE(error.find("old.cwscene: scene file version 3 is not supported (expected 4)"), std::string::npos) << error;
+    EXPECT_NE(error.find("old.cwscene: scene file version 3 is not supported (expected 5)"), std::string::npos) << error;
     EXPECT_EQ(error.find('\n'), std::string::npos);
 }
 

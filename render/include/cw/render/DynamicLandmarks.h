@@ -13,6 +13,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -135,5 +136,13 @@ private:
     std::vector<std::size_t> m_component;
     std::vector<std::size_t> m_members;
 };
+
+/// The dynamic landmark a ray (city frame, metres) meets first as it is drawn this frame: an upright
+/// cylinder about its displaced centre, of its enlarged radius and height (what a pointer is over),
+/// or nullopt. `instances` follow `landmarks` (LandmarkLayout::instances()); without them (LOA 0,
+/// where nothing is enlarged) the table's own sizes count. Rays from inside a cylinder hit it.
+std::optional<std::size_t> landmarkOnRay(const glm::dvec3& origin_city_m, const glm::dvec3& direction_city,
+                                         std::span<const scene::SceneDynamicLandmark> landmarks,
+                                         std::span<const LandmarkInstance> instances) noexcept;
 
 }  // namespace cw::render

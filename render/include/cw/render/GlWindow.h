@@ -17,6 +17,7 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,9 @@ struct InputState {
     std::vector<int> keysPressed;           ///< pressed since the last takeInput (GLFW key codes, in order)
     std::array<bool, 8> mouseDown{};        ///< GLFW_MOUSE_BUTTON_1..8, held now
     glm::dvec2 cursorDelta_px{0.0};         ///< cursor motion, x right, y down
+    /// Where the cursor is, 0..1 from the window's lower-left corner; nullopt while it is outside
+    /// (or has not moved since the window opened).
+    std::optional<glm::dvec2> cursorInWindow01;
     double scroll = 0.0;                    ///< wheel steps, positive away from the user
     bool shiftDown = false;
 

@@ -88,6 +88,9 @@ struct FrameView {
     /// every landmark unscaled. At most kMaxDynamicLandmarks are used.
     std::span<const LandmarkInstance> landmarks;
     double legendMaxScale = 1.0;            ///< the legend shows "... up to 1.6x" while above 1
+    /// The label of the dynamic landmark under the pointer (scene::SceneFile::label()): the legend
+    /// names it ("Palais Princier de Monaco (wikipedia, attraction)"), before the scale note if any.
+    std::string_view pointedLandmark;
     /// One line shown in the upper-left corner of each eye while not empty (a tracking fault:
     /// "Head tracking lost (1.2 s): holding the last pose"). Drawn whatever the effects.
     std::string_view statusText;

@@ -32,7 +32,8 @@ inline constexpr std::array<char, 8> kSceneMagic{'C', 'W', 'S', 'C', 'E', 'N', '
 /// 3: SceneMesh::groundClass and SceneKind::Terrain.
 /// 4: LOA 0 (the city as it is), so loaMask is bit `level`; SceneVertex gains texture coordinates and
 ///    a surface; facades, materials and texture layers (version 3 files must be baked again).
-inline constexpr std::uint32_t kSceneVersionMajor = 4;
+/// 5: dynamic landmarks carry a label (name and reasons) in the string table.
+inline constexpr std::uint32_t kSceneVersionMajor = 5;
 inline constexpr std::uint32_t kSceneVersionMinor = 0;
 
 /// What a mesh or feature is (values are stable: they are stored in files).
@@ -167,7 +168,8 @@ struct SceneDynamicLandmark {
     float dStart_m;
     float dEnd_m;
     std::uint32_t topLevel;
-    std::uint32_t reserved[3];
+    std::uint32_t labelOffset;  ///< into the string table (encodeScene fills it): see SceneFile::label()
+    std::uint32_t reserved[2];
 };
 static_assert(sizeof(SceneDynamicLandmark) == 48);
 
@@ -273,6 +275,8 @@ struct SceneData {
     std::vector<SceneFeature> features;
     std::vector<SceneLoa> loas;
     std::vector<SceneDynamicLandmark> dynamicLandmarks;
+    /// Parallel to dynamicLandmarks: what the viewer names it ("Palais Princier (wikipedia, castle)"), or empty.
+    std::vector<std::string> dynamicLandmarkLabels;
     std::vector<SceneHierarchyNode> hierarchy;
     std::vector<SceneCadModel> cadModels;
     std::vector<std::string> cadModelPaths;   ///< parallel to cadModels (encodeScene fills pathOffset)
@@ -327,6 +331,8 @@ public:
     std::span<const std::uint8_t> ormTexels() const;
     /// The path of a CAD model, from the string table.
     std::string_view cadModelPath(const SceneCadModel& model) const;
+    /// A dynamic landmark's label (its name and why it is a landmark), from the string table; may be empty.
+    std::string_view label(const SceneDynamicLandmark& landmark) const;
 
 private:
     struct Sections;
