@@ -30,13 +30,19 @@ std::size_t enlarged(const render::FrameView& view) {
     return count;
 }
 
+// At a fixed LOA, 30 m above the origin, looking north at the landmark.
+ViewSession sessionAtTheOrigin(const scene::SceneFile& scene, std::uint32_t level) {
+    ViewSettings settings;
+    settings.fixedLoa = level;
+    ViewSession session(scene, settings, [](double, double) { return 0.0; });
+    session.jumpTo({.position_city_m = {0.0, 0.0, 30.0}, .yaw_rad = 0.0, .pitch_rad = 0.0});
+    return session;
+}
+
 TEST(ViewSession, NothingIsExaggeratedInTheCityAsItIs) {
     const scene::SceneFile scene = test::sceneFileOf(sceneWithALandmark());
     for (const std::uint32_t level : {0u, 1u}) {
-        ViewSettings settings;
-        settings.fixedLoa = level;
-        ViewSession session(scene, settings, [](double, double) { return 0.0; });
-        session.jumpTo({.position_city_m = {0.0, 0.0, 30.0}, .yaw_rad = 0.0, .pitch_rad = 0.0});
+        ViewSession session = sessionAtTheOrigin(scene, level);
         const render::FrameView view = session.advance(render::NavigationInput{}, 1.0 / 60.0);
         EXPECT_EQ(view.loaTo, level);
         if (level == 0) {
@@ -52,10 +58,7 @@ TEST(ViewSession, NothingIsExaggeratedInTheCityAsItIs) {
 TEST(ViewSession, TheLegendNamesTheDynamicLandmarkUnderThePointer) {
     const scene::SceneFile scene = test::sceneFileOf(sceneWithALandmark());
     for (const std::uint32_t level : {0u, 1u}) {
-        ViewSettings settings;
-        settings.fixedLoa = level;
-        ViewSession session(scene, settings, [](double, double) { return 0.0; });
-        session.jumpTo({.position_city_m = {0.0, 0.0, 30.0}, .yaw_rad = 0.0, .pitch_rad = 0.0});
+        ViewSession session = sessionAtTheOrigin(scene, level);
         EXPECT_TRUE(session.advance(render::NavigationInput{}, 1.0 / 60.0).pointedLandmark.empty()) << "no pointer";
         // The screen's centre looks straight north, at the landmark 3 km ahead.
         session.setPointer(glm::dvec2(0.5, 0.5));
