@@ -59,8 +59,9 @@ bool printTable(const PreprocessOptions& options, const PreprocessResult& best) 
         std::printf("\n");
     }
     std::printf("LOA work runs in parallel, so the per-LOA figures add up to more than the wall time below.\n");
-    std::printf("stages: import %.3f s, generalize %.3f s, bake %.3f s, write %.3f s\n", best.seconds.import,
-                best.seconds.generalize, best.seconds.bake, best.seconds.write);
+    std::printf("stages: import %.3f s, salience (%s) %.3f s, generalize %.3f s, bake %.3f s, write %.3f s\n",
+                best.seconds.import, options.salience.c_str(), best.seconds.salience, best.seconds.generalize,
+                best.seconds.bake, best.seconds.write);
     std::printf("input to baked file: %.3f s (target < %.1f s; paper %.2f s for LOA1-4)\n", best.seconds.total,
                 kPipelineTarget_s, 404.80 + 67.91 + 32.92 + 22.91);
     std::printf("peak RSS: %.0f MiB (target < %.0f MiB)\n", peakRss_mb(), kPeakRssTarget_mb);
@@ -82,6 +83,8 @@ CommandRunner addBenchCommand(CLI::App& parent) {
         bench->add_subcommand("preprocess", "Input to baked file through LOA1-4, beside the paper's Table 1");
     preprocess->add_option("--input", options->inputs, "Inputs to preprocess")->capture_default_str();
     preprocess->add_option("--loas", options->generalization.loas, "Levels of abstraction")->capture_default_str();
+    preprocess->add_option("--salience", options->salience, "Landmark salience: height, default or a weights FILE.json")
+        ->capture_default_str();
     preprocess->add_option("--threads", options->generalization.threads, "Worker threads (0: all cores)")
         ->capture_default_str();
     preprocess->add_option("--runs", *runs, "Runs; the fastest is reported")->check(CLI::Range(1, 100))->capture_default_str();

@@ -222,6 +222,8 @@ PreprocessResult runPreprocess(const PreprocessOptions& options) {
     stage = Clock::now();
     progress("salience: " + result.salienceWeights.source);
     result.salience = generalization::computeSalience(result.city, result.salienceWeights);
+    result.seconds.salience = secondsSince(stage);
+    stage = Clock::now();
     generalization::GeneralizationOptions generalization = options.generalization;
     generalization.salience = generalization::scoresOf(result.salience);
     generalization.localMargin = result.salienceWeights.localMargin_m;

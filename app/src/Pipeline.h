@@ -74,6 +74,7 @@ struct PreprocessOptions {
 struct StageSeconds {
     double import = 0.0;
     double terrain = 0.0;
+    double salience = 0.0;
     double generalize = 0.0;
     double bake = 0.0;
     double write = 0.0;

@@ -93,6 +93,7 @@ nlohmann::json makeReport(const PreprocessOptions& options, const PreprocessResu
         {"scene_bytes", result.sceneBytes},
         {"stage_seconds",
          {{"import", result.seconds.import},
+          {"salience", result.seconds.salience},
           {"generalize", result.seconds.generalize},
           {"bake", result.seconds.bake},
           {"write", result.seconds.write},
