@@ -43,6 +43,7 @@ cw_add_module(generalization
     src/core/RoadArrangement.cpp
     src/core/blocks.cpp
     src/core/hierarchy.cpp
+    src/core/landmarks.cpp
     src/core/geometry.cpp
     # --- salience: what makes a building a landmark (visual, semantic, structural) ---
     src/salience/SalienceWeights.cpp

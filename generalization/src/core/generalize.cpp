@@ -17,7 +17,6 @@
 // Loa::seconds: each stage time is summed over the workers that ran it (CPU-seconds of that LOA's
 // stage, comparable with the single-core times of seed Table 1); the road buffers, made once and
 // shared by all LOAs, count in LOA1's buffering; total_s adds statistics and assembly.
-#include <cw/core/Error.h>
 #include <cw/generalization/generalize.h>
 
 #include "ClipperConvert.h"
@@ -26,9 +25,8 @@
 #include "core/blocks.h"
 #include "core/geometry.h"
 #include "core/hierarchy.h"
+#include "core/landmarks.h"
 #include "geometry/UniformGrid.h"
-#include "geometry/convexHull.h"
-#include "geometry/predicates.h"
 #include "parallel.h"
 
 #include <algorithm>
@@ -271,68 +269,6 @@ std::vector<std::vector<CellStats>> cellStatistics(const CityModel& city, const 
         w.seconds.total_s += secondsSince(start);
     }
     return stats;
-}
-
-// The city's area for the hierarchy's spread: the convex hull of the valid buildings' centres.
-double cityArea_m2(const PreparedInputs& inputs) {
-    std::vector<Point2> points;
-    for (const auto& building : inputs.buildings)
-        if (building.valid) points.push_back(building.centre);
-    const std::vector<Point2> hull = geometry::convexHull(
-        std::move(points), [](Point2 a, Point2 b) { return a.x != b.x ? a.x < b.x : a.y < b.y; },
-        [](Point2 o, Point2 a, Point2 b) { return geometry::orientation(o, a, b); });
-    return hull.size() < 3 ? 0.0 : std::abs(signedArea_m2(hull));
-}
-
-// The salience criterion's score per building: the caller's, or the paper's height.
-std::vector<double> salienceScores(const CityModel& city, const GeneralizationOptions& options) {
-    if (!options.salience.empty()) {
-        if (options.salience.size() != city.buildings.size())
-            throw Error("generalize: " + std::to_string(options.salience.size()) + " salience scores for " +
-                        std::to_string(city.buildings.size()) + " buildings");
-        return options.salience;
-    }
-    std::vector<double> heights(city.buildings.size());
-    for (std::size_t b = 0; b < heights.size(); ++b) heights[b] = city.buildings[b].height_m;
-    return heights;
-}
-
-// Local landmarks of LOA1 (eq. 1): more salient than the cell's mean by k standard deviations of
-// the cell's scores and by the margin (with height as the score and no margin, the paper's test).
-// CAD models are the detailed landmarks and always count.
-std::vector<std::uint32_t> localLandmarks(const CityModel& city, const GeneralizationOptions& options,
-                                          const PreparedInputs& inputs, const LoaWork& loa1, std::span<const double> score) {
-    const std::size_t cellCount = loa1.cellStart.empty() ? 0 : loa1.cellStart.size() - 1;
-    std::vector<double> threshold(cellCount, 0.0);
-    for (std::size_t c = 0; c < cellCount; ++c) {
-        const std::uint32_t begin = loa1.cellStart[c], end = loa1.cellStart[c + 1];
-        if (begin == end) continue;
-        double sum = 0.0;
-        for (std::uint32_t i = begin; i < end; ++i) sum += score[loa1.buildingsByCell[i]];
-        const double mean = sum / (end - begin);
-        double squares = 0.0;
-        for (std::uint32_t i = begin; i < end; ++i) {
-            const double d = score[loa1.buildingsByCell[i]] - mean;
-            squares += d * d;
-        }
-        const double kSigma = options.k * std::sqrt(squares / (end - begin));
-        threshold[c] = mean + (options.localMargin > 0.0 ? std::max(kSigma, options.localMargin) : kSigma);
-    }
-    std::vector<std::uint32_t> level0;
-    for (std::size_t b = 0; b < inputs.buildings.size(); ++b) {
-        if (!inputs.buildings[b].valid) continue;
-        bool landmark = city.buildings[b].cadModel >= 0;
-        const int cell = loa1.cellOfBuilding[b];
-        if (!landmark && cell >= 0) landmark = score[b] > threshold[static_cast<std::size_t>(cell)];
-        if (landmark) level0.push_back(static_cast<std::uint32_t>(b));
-    }
-    return level0;
-}
-
-std::vector<Point2> buildingCentres(const PreparedInputs& inputs) {
-    std::vector<Point2> centres(inputs.buildings.size(), Point2{0.0});
-    for (std::size_t b = 0; b < inputs.buildings.size(); ++b) centres[b] = inputs.buildings[b].centre;
-    return centres;
 }
 
 // §4.3: LOA i shows level i - 1 of the hierarchy (its top level beyond).
@@ -591,32 +527,6 @@ void reportTimings(std::vector<LoaWork>& work, GeneralizedCity& result) {
     }
 }
 
-// §5.1: the landmarks that stay visible over a distance range of their own.
-std::vector<DynamicLandmark> dynamicLandmarks(const CityModel& city, const GeneralizationOptions& options,
-                                              const PreparedInputs& inputs, const std::vector<Point2>& centres,
-                                              const LandmarkHierarchy& hierarchy) {
-    const Box2& frame = inputs.frame;
-    const double frameDiagonal_m = frame.empty() ? 0.0 : std::hypot(frame.max.x - frame.min.x, frame.max.y - frame.min.y);
-    std::vector<DynamicLandmark> landmarks;
-    for (const DynamicPick& pick : pickDynamicLandmarks(hierarchy, centres, options.maxDynamicLandmarks)) {
-        const Building& building = city.buildings[pick.building];
-        DynamicLandmark landmark;
-        landmark.building = pick.building;
-        landmark.id = pick.building;
-        landmark.centre = inputs.buildings[pick.building].centre;
-        landmark.baseZ_m = building.baseZ_m;
-        landmark.height_m = building.height_m;
-        for (const Point2& vertex : building.footprint.outer)
-            landmark.radius_m = std::max(landmark.radius_m, std::hypot(vertex.x - landmark.centre.x, vertex.y - landmark.centre.y));
-        // A landmark without neighbours at any level is the only one: its reference region is the city.
-        landmark.dEnd_m = pick.dEnd_m > 0.0 ? pick.dEnd_m : frameDiagonal_m;
-        landmark.dStart_m = std::min(options.dStart_m, landmark.dEnd_m / kMinEndToStartRatio);
-        landmark.topLevel = pick.topLevel;
-        landmarks.push_back(landmark);
-    }
-    return landmarks;
-}
-
 }  // namespace
 
 GeneralizedCity generalize(const CityModel& city, const GeneralizationOptions& options, const ProgressSink& progress) {
@@ -636,7 +546,8 @@ GeneralizedCity generalize(const CityModel& city, const GeneralizationOptions& o
     const std::vector<std::vector<CellStats>> stats = cellStatistics(city, inputs, work);
     const std::vector<Point2> centres = buildingCentres(inputs);
     const std::vector<double> score = salienceScores(city, options);
-    result.hierarchy = buildLandmarkHierarchy(localLandmarks(city, options, inputs, work[0], score), centres,
+    const CellMembers loa1{work[0].cellStart, work[0].buildingsByCell, work[0].cellOfBuilding};
+    result.hierarchy = buildLandmarkHierarchy(localLandmarks(city, options, inputs, loa1, score), centres,
                                               strictSalience(score));
     assignLandmarks(result.hierarchy, inputs.buildings.size(), work);
 
