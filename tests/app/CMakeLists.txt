@@ -19,6 +19,6 @@ cw_add_test_executable(cw_wall_simulation_tests
   LABELS gl
 )
 cw_add_test_executable(cw_hand_navigation_tests
-  SOURCES HandNavigationTest.cpp ViewSessionTest.cpp
+  SOURCES HandNavigationTest.cpp ViewSessionTest.cpp DesktopControlsTest.cpp
   DEPS cw_app
 )
