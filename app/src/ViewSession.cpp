@@ -17,8 +17,8 @@ render::CameraPose overviewPose(const glm::dvec3& centre_m, double radius_m) {
 
 ViewSession::ViewSession(const scene::SceneFile& scene, const ViewSettings& settings, render::GroundHeight ground)
     : m_settings(settings), m_ground(std::move(ground)), m_landmarks(scene.dynamicLandmarks()),
-      m_landmarkTable(scene.dynamicLandmarks().begin(), scene.dynamicLandmarks().end()) {
-    for (const scene::SceneDynamicLandmark& landmark : m_landmarkTable) m_landmarkLabels.emplace_back(scene.label(landmark));
+      m_landmarkTable(scene.dynamicLandmarks()) {
+    for (const scene::SceneDynamicLandmark& landmark : m_landmarkTable) m_landmarkLabels.push_back(scene.label(landmark));
     for (const scene::SceneLoa& loa : scene.loas()) m_levels.push_back(loa.level);
     std::sort(m_levels.begin(), m_levels.end());
     if (m_levels.empty()) m_levels.push_back(1);

@@ -6,7 +6,8 @@
 
 #include <cstdint>
 #include <optional>
-#include <string>
+#include <span>
+#include <string_view>
 #include <vector>
 
 #include <cw/render/DynamicLandmarks.h>
@@ -34,7 +35,7 @@ render::CameraPose overviewPose(const glm::dvec3& centre_m, double radius_m);
 
 class ViewSession {
 public:
-    /// scene must outlive the session (the landmark table is copied, the LOA list read once).
+    /// scene must outlive the session (its landmark table and labels are read from it, the LOA list once).
     ViewSession(const scene::SceneFile& scene, const ViewSettings& settings, render::GroundHeight ground);
 
     /// The physical screens (wall frame) and the tracking origin: the head pose that navigation
@@ -86,8 +87,8 @@ private:
     render::GroundHeight m_ground;
     render::Navigator m_navigator;
     render::LandmarkLayout m_landmarks;
-    std::vector<scene::SceneDynamicLandmark> m_landmarkTable;
-    std::vector<std::string> m_landmarkLabels;  ///< parallel to m_landmarkTable
+    std::span<const scene::SceneDynamicLandmark> m_landmarkTable;  ///< the scene's, which outlives the session
+    std::vector<std::string_view> m_landmarkLabels;                ///< parallel to it, into the scene's strings
     std::optional<glm::dvec2> m_pointer;
     render::LoaBlend m_loaBlend;
     std::vector<std::uint32_t> m_levels;

@@ -153,7 +153,9 @@ void markVistas(const CityModel& city, const FootprintIndex& index, const Salien
     const auto onward = [&](std::uint32_t from, Point2 vertex, Point2 direction) {
         std::int64_t best = -1;
         double bestDot = straight;
-        for (std::uint32_t s : incident[vertex]) {
+        const auto at = incident.find(vertex);
+        if (at == incident.end()) return best;
+        for (std::uint32_t s : at->second) {
             if (s == from) continue;
             Point2 far;
             const double dot = glm::dot(away(s, vertex, far), direction);
