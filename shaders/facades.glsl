@@ -47,8 +47,7 @@ const float kDetailTexels2 = 3.0 * 3.0;
 
 // One material at `uv` (in its repeats) with explicit gradients, so tiles restarted by fract()
 // keep the mip level of the continuous coordinate and show no seam.
-Layer sampleMaterial(uint index, vec2 uv, vec2 dUvdx, vec2 dUvdy) {
-    const SceneMaterial m = uMaterials[index];
+Layer sampleMaterial(SceneMaterial m, vec2 uv, vec2 dUvdx, vec2 dUvdy) {
     Layer layer;
     layer.albedo = textureGrad(uAlbedoMaps, vec3(uv, float(m.layersCategory.x)), dUvdx, dUvdy) * vec4(m.tint.rgb, 1.0);
     layer.normal = vec3(0.0, 0.0, 1.0);
@@ -63,14 +62,6 @@ Layer sampleMaterial(uint index, vec2 uv, vec2 dUvdx, vec2 dUvdy) {
         }
     }
     return layer;
-}
-
-// A material tiled by its real size over metres. Layers are stored as images are, top row first,
-// so t = 0 is an image's top: up the wall (V) is down the image (-t), which keeps windows upright
-// and normal maps' green (image up) pointing up the wall.
-Layer sampleTiled(uint index, vec2 uv_m) {
-    const vec2 uv = vec2(uv_m.x, -uv_m.y) / uMaterials[index].size_m.xy;
-    return sampleMaterial(index, uv, dFdx(uv), dFdy(uv));
 }
 
 uint facadeMaterial(SceneFacade facade, uint category) {
@@ -97,71 +88,76 @@ Layer plainLayer() {
     return layer;
 }
 
-// The window or door tile of a wall pixel, if its floor has one: the ground floor has the door in
-// its column and ground windows elsewhere, each full upper floor below the wall top its windows,
-// and what remains (an attic, a floor cut short) the wall alone.
-Layer facadeWall(SceneFacade facade, vec2 uv_m, float windowU, bool openings) {
-    const uint wallMaterial = facadeMaterial(facade, 0u);
-    if (wallMaterial == kNoMaterial) return plainLayer();
-    Layer wall = sampleTiled(wallMaterial, uv_m);
-    if (!openings) return wall;
+// The window or door tile over a wall pixel, if its floor has one: the ground floor has the door
+// in its column and ground windows elsewhere, each full upper floor below the wall top its
+// windows, and what remains (an attic, a floor cut short) the wall alone. `tileUv` and `tileScale`
+// (the tile's repeats per window column and per metre up the wall) are set where it returns a
+// material other than kNoMaterial.
+uint facadeOpening(SceneFacade facade, vec2 uv_m, float windowU, out vec2 tileUv, out vec2 tileScale) {
     const float groundFloor_m = facade.floors_m.x, floor_m = facade.floors_m.y, wallTop_m = facade.floors_m.z;
-    const vec2 dWindowdx = vec2(dFdx(windowU), dFdx(uv_m.y)), dWindowdy = vec2(dFdy(windowU), dFdy(uv_m.y));
-    uint tile = kNoMaterial;
-    vec2 tileUv = vec2(fract(windowU), 0.0);
-    vec2 tileScale = vec2(1.0, 1.0 / groundFloor_m);
+    tileUv = vec2(fract(windowU), 0.0);
+    tileScale = vec2(1.0, 1.0 / groundFloor_m);
     if (uv_m.y < groundFloor_m) {
         const uint doorMaterial = facadeMaterial(facade, 3u);
-        if (uint(floor(windowU)) == facade.materialsDoor.w && doorMaterial != kNoMaterial) {
-            // The door keeps its own width in the middle of its column (about a window wide): wall
-            // on both sides of it.
-            const uint window = facadeMaterial(facade, 2u);
-            const float columnWidth_m = window != kNoMaterial ? uMaterials[window].size_m.x : 2.5;
-            const float widen = columnWidth_m / uMaterials[doorMaterial].size_m.x;
-            tileUv.x = (tileUv.x - 0.5) * widen + 0.5;
-            if (tileUv.x < 0.0 || tileUv.x > 1.0) return wall;
-            tile = doorMaterial;
-            tileScale.x = widen;
-            tileScale.y = 1.0 / uMaterials[doorMaterial].size_m.y;
-            tileUv.y = uv_m.y / uMaterials[doorMaterial].size_m.y;
-            if (tileUv.y > 1.0) return wall;
-        } else {
-            tile = facadeMaterial(facade, 1u);
+        if (uint(floor(windowU)) != facade.materialsDoor.w || doorMaterial == kNoMaterial) {
             tileUv.y = uv_m.y / groundFloor_m;
+            return facadeMaterial(facade, 1u);
         }
-    } else {
-        const float above_m = uv_m.y - groundFloor_m;
-        const float level = floor(above_m / floor_m);
-        if (groundFloor_m + (level + 1.0) * floor_m <= wallTop_m + 0.01) {
-            tile = facadeMaterial(facade, 2u);
-            tileUv.y = above_m / floor_m - level;
-            tileScale.y = 1.0 / floor_m;
-        }
+        // The door keeps its own width in the middle of its column (about a window wide): wall
+        // on both sides of it, and above it.
+        const uint window = facadeMaterial(facade, 2u);
+        const float columnWidth_m = window != kNoMaterial ? uMaterials[window].size_m.x : 2.5;
+        const vec2 doorSize_m = uMaterials[doorMaterial].size_m.xy;
+        const float widen = columnWidth_m / doorSize_m.x;
+        tileUv = vec2((tileUv.x - 0.5) * widen + 0.5, uv_m.y / doorSize_m.y);
+        tileScale = vec2(widen, 1.0 / doorSize_m.y);
+        return tileUv.x < 0.0 || tileUv.x > 1.0 || tileUv.y > 1.0 ? kNoMaterial : doorMaterial;
     }
-    if (tile == kNoMaterial) return wall;
-    // Tiles run up the wall from their bottom row (see sampleTiled()).
-    tileUv.y = 1.0 - tileUv.y;
-    tileScale.y = -tileScale.y;
-    // Most of a window tile is the wall around the opening: fetch the tile only where it is not clear.
-    const vec4 box = uMaterials[tile].openingBox;
-    if (any(lessThan(tileUv, box.xy)) || any(greaterThan(tileUv, box.zw))) return wall;
-    const Layer opening = sampleMaterial(tile, tileUv, dWindowdx * tileScale, dWindowdy * tileScale);
-    return over(wall, opening);
+    const float above_m = uv_m.y - groundFloor_m;
+    const float level = floor(above_m / floor_m);
+    tileUv.y = above_m / floor_m - level;
+    tileScale.y = 1.0 / floor_m;
+    return groundFloor_m + (level + 1.0) * floor_m <= wallTop_m + 0.01 ? facadeMaterial(facade, 2u) : kNoMaterial;
 }
 
-// The layer of a textured surface (not Abstract).
+// The layer of a textured surface (not Abstract): one base material (the wall's, the roof's or a
+// CAD model's own) and over a wall's floors its window or door tile. Each is fetched at one place
+// only: software rasterizers (llvmpipe) run every branch of a shader under a lane mask, so the cost
+// of a pixel is all the fetches written, taken or not; a GPU is spared the divergence. The
+// gradients are taken here, in uniform control flow, where they are defined.
 Layer surfaceLayer(uint surface, vec2 uv_m, float windowU) {
     const uint kind = surface >> 24, index = surface & 0xffffffu;
-    if (kind == kSurfaceTextured) {
-        return sampleMaterial(index, uv_m, dFdx(uv_m), dFdy(uv_m));
+    const vec2 dWindowdx = vec2(dFdx(windowU), dFdx(uv_m.y)), dWindowdy = vec2(dFdy(windowU), dFdy(uv_m.y));
+    const bool textured = kind == kSurfaceTextured;
+    const SceneFacade facade = uFacades[textured ? 0u : index];
+    uint base = index;
+    if (!textured) {
+        // A roof without a roof material wears the wall's, without openings.
+        const uint roof = kind == kSurfaceRoof ? facadeMaterial(facade, 4u) : kNoMaterial;
+        base = roof != kNoMaterial ? roof : facadeMaterial(facade, 0u);
     }
-    const SceneFacade facade = uFacades[index];
-    if (kind == kSurfaceRoof) {
-        const uint roof = facadeMaterial(facade, 4u);
-        if (roof == kNoMaterial) return facadeWall(facade, uv_m, windowU, false);
-        return sampleTiled(roof, uv_m);
-    }
-    return facadeWall(facade, uv_m, windowU, kind == kSurfaceWall);
+    const bool plain = base == kNoMaterial;
+    const SceneMaterial material = uMaterials[plain ? 0u : base];
+    // Facade materials tile by their real size; layers are stored as images are, top row first,
+    // so t = 0 is an image's top: up the wall (V) is down the image (-t), which keeps windows
+    // upright and normal maps' green (image up) pointing up the wall. CAD models bring their own.
+    const vec2 uv = textured ? uv_m : vec2(uv_m.x, -uv_m.y) / material.size_m.xy;
+    const vec2 dUvdx = dFdx(uv), dUvdy = dFdy(uv);
+    if (plain) return plainLayer();
+    const Layer layer = sampleMaterial(material, uv, dUvdx, dUvdy);
+    if (kind != kSurfaceWall) return layer;
+
+    vec2 tileUv, tileScale;
+    const uint tile = facadeOpening(facade, uv_m, windowU, tileUv, tileScale);
+    if (tile == kNoMaterial) return layer;
+    const SceneMaterial opening = uMaterials[tile];
+    // Tiles run up the wall from their bottom row (as the base material).
+    tileUv.y = 1.0 - tileUv.y;
+    tileScale.y = -tileScale.y;
+    // Most of a window tile is the wall around the opening: compose the tile only where it is not clear.
+    const vec4 box = opening.openingBox;
+    if (any(lessThan(tileUv, box.xy)) || any(greaterThan(tileUv, box.zw))) return layer;
+    return over(layer, sampleMaterial(opening, tileUv, dWindowdx * tileScale, dWindowdy * tileScale));
 }
 
 // The G-buffer's specular level from a roughness: glossy glass and metal high, rough brick low
