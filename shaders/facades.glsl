@@ -4,10 +4,12 @@
 // windowU in window columns) and the facade's floor layout, so a whole city's hundreds of
 // materials cost three texture arrays and a few table lookups.
 //
-// The tables are std430 mirrors of scene::SceneMaterial and scene::SceneFacade (GpuScene fills them).
+// The tables are std430 mirrors of scene::SceneMaterial and scene::SceneFacade; SceneTextures
+// combines each material's normal and ORM maps into one detail layer (normal x, y, roughness,
+// occlusion) and points the material's normal layer at it.
 
 struct SceneMaterial {
-    ivec4 layersCategory;   // albedo, normal, orm layer (-1: none), category
+    ivec4 layersCategory;   // albedo layer, detail layer (-1: none), unused, category
     vec4 size_m;            // xy: one repeat, zw: the ORM map's mean roughness and metalness
     vec4 tint;              // rgb: tint, a: the ORM map's mean occlusion
     vec4 openingBox;        // s0, t0, s1, t1: where the albedo's alpha is above zero
@@ -22,8 +24,7 @@ struct SceneFacade {
 layout(std430, binding = 2) readonly buffer MaterialTable { SceneMaterial uMaterials[]; };
 layout(std430, binding = 3) readonly buffer FacadeTable { SceneFacade uFacades[]; };
 layout(binding = 8) uniform sampler2DArray uAlbedoMaps;   // sRGB: read as linear
-layout(binding = 9) uniform sampler2DArray uNormalMaps;
-layout(binding = 10) uniform sampler2DArray uOrmMaps;
+layout(binding = 9) uniform sampler2DArray uDetailMaps;
 
 const uint kSurfaceAbstract = 0u;
 const uint kSurfaceWall = 1u;
@@ -41,8 +42,7 @@ struct Layer {
 
 // Where a pixel covers more texels than this (squared, along its longer axis), a normal map's relief
 // and an ORM map's variation are below the pixel: the material's mean roughness and metalness
-// stand in, and only the albedo is fetched. That is most of a city seen from above the street,
-// and two fetches of three saved where every fetch is CPU time (llvmpipe).
+// stand in, and only the albedo is fetched. That is most of a city seen from above the street.
 const float kDetailTexels2 = 3.0 * 3.0;
 
 // One material at `uv` (in its repeats) with explicit gradients, so tiles restarted by fract()
@@ -55,10 +55,10 @@ Layer sampleMaterial(SceneMaterial m, vec2 uv, vec2 dUvdx, vec2 dUvdy) {
     const float layerSize = float(textureSize(uAlbedoMaps, 0).x);
     if (max(dot(dUvdx, dUvdx), dot(dUvdy, dUvdy)) * layerSize * layerSize < kDetailTexels2) {
         if (m.layersCategory.y >= 0) {
-            layer.normal = textureGrad(uNormalMaps, vec3(uv, float(m.layersCategory.y)), dUvdx, dUvdy).xyz * 2.0 - 1.0;
-        }
-        if (m.layersCategory.z >= 0) {
-            layer.orm = textureGrad(uOrmMaps, vec3(uv, float(m.layersCategory.z)), dUvdx, dUvdy).rgb;
+            const vec4 detail = textureGrad(uDetailMaps, vec3(uv, float(m.layersCategory.y)), dUvdx, dUvdy);
+            const vec2 slope = detail.xy * 2.0 - 1.0;
+            layer.normal = vec3(slope, sqrt(max(1.0 - dot(slope, slope), 0.0)));
+            layer.orm = vec3(detail.a, detail.b, m.size_m.w);
         }
     }
     return layer;

@@ -13,8 +13,7 @@ namespace {
 constexpr GLuint kMaterialTableBinding = 2;
 constexpr GLuint kFacadeTableBinding = 3;
 constexpr GLuint kAlbedoUnit = 8;
-constexpr GLuint kNormalUnit = 9;
-constexpr GLuint kOrmUnit = 10;
+constexpr GLuint kDetailUnit = 9;
 // Anisotropic filtering keeps facades seen at a grazing angle from a street sharp; 8 is where the
 // gain flattens out.
 constexpr float kWantedAnisotropy = 8.0f;
@@ -74,6 +73,53 @@ gl::Texture layerArray(GLenum internalFormat, std::uint32_t size, std::uint32_t 
     return texture;
 }
 
+// The detail array: one layer per pair of normal and ORM layers the materials use, normal x and y
+// in R and G (z follows from a unit normal), roughness in B, occlusion in A. One fetch gives a
+// pixel both maps: on llvmpipe every fetch site costs on every pixel, taken or not. Metalness is
+// the material's mean (SceneMaterial::meanRoughnessMetalness): facade materials are metal or not
+// as a whole. Combined here, not in the file, so scene files stay in the glTF convention the
+// library and the exports use. Rewrites each material's normal layer to its detail layer (-1:
+// neither map) and its ORM layer to -1.
+struct DetailLayers {
+    std::vector<scene::SceneMaterial> materials;
+    std::vector<std::uint8_t> texels;
+    std::uint32_t layers = 0;
+};
+
+DetailLayers combineDetailLayers(const scene::SceneFile& scene, std::uint32_t layerSize) {
+    DetailLayers detail;
+    const auto sceneMaterials = scene.materials();
+    detail.materials.assign(sceneMaterials.begin(), sceneMaterials.end());
+    const std::size_t texels = std::size_t{layerSize} * layerSize;
+    const std::span<const std::uint8_t> normals = scene.normalTexels(), orms = scene.ormTexels();
+    std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
+    for (scene::SceneMaterial& material : detail.materials) {
+        const std::pair<std::int32_t, std::int32_t> pair{material.normalLayer, material.ormLayer};
+        material.ormLayer = -1;
+        if (pair.first < 0 && pair.second < 0) continue;
+        auto found = std::find(pairs.begin(), pairs.end(), pair);
+        if (found == pairs.end()) {
+            pairs.push_back(pair);
+            found = pairs.end() - 1;
+        }
+        material.normalLayer = static_cast<std::int32_t>(found - pairs.begin());
+    }
+    detail.layers = static_cast<std::uint32_t>(pairs.size());
+    detail.texels.resize(texels * 4u * pairs.size());
+    std::uint8_t* out = detail.texels.data();
+    for (const auto& [normalLayer, ormLayer] : pairs) {
+        const std::uint8_t* normal = normalLayer >= 0 ? normals.data() + texels * 4u * static_cast<std::size_t>(normalLayer) : nullptr;
+        const std::uint8_t* orm = ormLayer >= 0 ? orms.data() + texels * 4u * static_cast<std::size_t>(ormLayer) : nullptr;
+        for (std::size_t t = 0; t < texels; ++t, out += 4) {
+            out[0] = normal ? normal[4 * t] : 128u;
+            out[1] = normal ? normal[4 * t + 1] : 128u;
+            out[2] = orm ? orm[4 * t + 1] : 204u;  // roughness 0.8 without a map
+            out[3] = orm ? orm[4 * t] : 255u;      // occlusion 1
+        }
+    }
+    return detail;
+}
+
 template <typename T>
 gl::Buffer tableBuffer(std::span<const T> entries) {
     if (entries.empty()) {
@@ -95,16 +141,12 @@ SceneTextures SceneTextures::create(const scene::SceneFile& scene) {
     textures.m_albedo = layerArray(GL_SRGB8_ALPHA8, size, layersOr1(info.albedoLayers),
                                    info.albedoLayers > 0 ? scene.albedoTexels() : std::span<const std::uint8_t>{},
                                    filtering, textures.m_bytes);
-    textures.m_normal = layerArray(GL_RGBA8, size, layersOr1(info.normalLayers),
-                                   info.normalLayers > 0 ? scene.normalTexels() : std::span<const std::uint8_t>{},
-                                   filtering, textures.m_bytes);
-    textures.m_orm = layerArray(GL_RGBA8, size, layersOr1(info.ormLayers),
-                                info.ormLayers > 0 ? scene.ormTexels() : std::span<const std::uint8_t>{}, filtering,
-                                textures.m_bytes);
+    const DetailLayers detail = combineDetailLayers(scene, size);
+    textures.m_detail = layerArray(GL_RGBA8, size, layersOr1(detail.layers), detail.texels, filtering, textures.m_bytes);
     if (!any) textures.m_bytes = 0;
     textures.m_layers = info.albedoLayers + info.normalLayers + info.ormLayers;
-    textures.m_materialCount = static_cast<std::uint32_t>(scene.materials().size());
-    textures.m_materialTable = tableBuffer(scene.materials());
+    textures.m_materialCount = static_cast<std::uint32_t>(detail.materials.size());
+    textures.m_materialTable = tableBuffer(std::span<const scene::SceneMaterial>(detail.materials));
     textures.m_facadeTable = tableBuffer(scene.facades());
     return textures;
 }
@@ -113,8 +155,7 @@ void SceneTextures::bind() const noexcept {
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kMaterialTableBinding, m_materialTable.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kFacadeTableBinding, m_facadeTable.id());
     glBindTextureUnit(kAlbedoUnit, m_albedo.id());
-    glBindTextureUnit(kNormalUnit, m_normal.id());
-    glBindTextureUnit(kOrmUnit, m_orm.id());
+    glBindTextureUnit(kDetailUnit, m_detail.id());
 }
 
 }  // namespace cw::render::detail

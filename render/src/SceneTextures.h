@@ -1,9 +1,9 @@
 #pragma once
 /// \file
-/// A scene's materials on the GPU (seed 001 §5): one mipmapped texture array per map kind (albedo
-/// in sRGB, tangent-space normals, occlusion/roughness/metalness), and the material and facade
-/// tables as storage buffers the G-buffer shader indexes per pixel. So hundreds of materials cost
-/// three textures and no draw call of their own.
+/// A scene's materials on the GPU (seed 001 §5): two mipmapped texture arrays (albedo in sRGB, and
+/// the detail of the normal and ORM maps combined, one layer per pair the materials use), and the
+/// material and facade tables as storage buffers the G-buffer shader indexes per pixel. So
+/// hundreds of materials cost two textures and no draw call of their own.
 
 #include <cstdint>
 
@@ -19,12 +19,12 @@ public:
     /// empty entry each, so the shaders' bindings always hold something valid).
     static SceneTextures create(const scene::SceneFile& scene);
 
-    /// Binds the tables (storage buffers 2 and 3) and the arrays (texture units 8, 9, 10), as
-    /// gbuffer.frag.glsl declares them.
+    /// Binds the tables (storage buffers 2 and 3) and the arrays (texture units 8 and 9), as
+    /// facades.glsl declares them.
     void bind() const noexcept;
 
     std::uint32_t materials() const noexcept { return m_materialCount; }
-    /// Layers of all three arrays, as the scene holds them.
+    /// Layers of the scene's three map kinds, as the file holds them.
     std::uint32_t layers() const noexcept { return m_layers; }
     /// GPU memory of the arrays with their mipmaps, bytes.
     std::uint64_t bytes() const noexcept { return m_bytes; }
@@ -33,8 +33,7 @@ private:
     SceneTextures() = default;
 
     gl::Texture m_albedo;
-    gl::Texture m_normal;
-    gl::Texture m_orm;
+    gl::Texture m_detail;
     gl::Buffer m_materialTable;
     gl::Buffer m_facadeTable;
     std::uint32_t m_materialCount = 0;
