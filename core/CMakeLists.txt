@@ -6,4 +6,5 @@ cw_add_module(core
     src/Clock.cpp
     src/Contract.cpp
     src/Error.cpp
+    src/Srgb.cpp
 )

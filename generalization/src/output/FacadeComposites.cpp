@@ -3,10 +3,10 @@
 
 #include "output/FacadeComposites.h"
 
+#include <cw/core/Srgb.h>
 #include <cw/materials/MaterialMaps.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 
 #include <glm/geometric.hpp>
@@ -19,27 +19,6 @@ namespace {
 // What a material without an ORM map has (MaterialLibrary.h).
 constexpr glm::vec3 kDefaultOrm{1.0f, 0.8f, 0.0f};
 
-// sRGB <-> linear through tables: a composite converts every texel of two layers both ways, and
-// std::pow per channel dominated it. 4096 steps keep the error below one 8-bit step.
-constexpr int kCurveSteps = 4096;
-
-struct TransferCurves {
-    std::array<float, kCurveSteps + 1> toLinear{}, toSrgb{};
-    TransferCurves() {
-        for (int i = 0; i <= kCurveSteps; ++i) {
-            const float c = static_cast<float>(i) / kCurveSteps;
-            toLinear[static_cast<std::size_t>(i)] = c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
-            toSrgb[static_cast<std::size_t>(i)] = c <= 0.0031308f ? c * 12.92f : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
-        }
-    }
-    static float lookUp(const std::array<float, kCurveSteps + 1>& table, float c) {
-        return table[static_cast<std::size_t>(std::lround(std::clamp(c, 0.0f, 1.0f) * kCurveSteps))];
-    }
-};
-const TransferCurves kCurves;
-
-float srgbToLinear(float c) { return TransferCurves::lookUp(kCurves.toLinear, c); }
-float linearToSrgb(float c) { return TransferCurves::lookUp(kCurves.toSrgb, c); }
 std::uint8_t toByte(float value) { return static_cast<std::uint8_t>(std::lround(std::clamp(value, 0.0f, 1.0f) * 255.0f)); }
 
 // Bilinear sample at (x, y) in image fractions (row 0 at y = 0), repeating or clamped at the edges.
