@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
-#include <filesystem>
 #include <numbers>
 #include <span>
 #include <string>
@@ -21,16 +20,20 @@
 #include <gtest/gtest.h>
 
 #include "GlTestContext.h"
+#include "RendererTestViews.h"
 #include "TestScenes.h"
 #include "ThrownError.h"
 
 namespace {
 
 using namespace cw::render;
+using cw::test::dumpImage;
+using cw::test::frameOf;
+using cw::test::kHeight_px;
+using cw::test::kWidth_px;
+using cw::test::lookingNorth;
+using cw::test::makeRenderer;
 namespace scene = cw::scene;
-
-constexpr int kWidth_px = 160;
-constexpr int kHeight_px = 120;
 
 struct Rgb {
     int r = 0, g = 0, b = 0;
@@ -56,28 +59,9 @@ bool isSky(const Rgb& c) { return c.b > c.r + 15 && c.b > 150; }
 
 Effects effects(const char* text) { return parseEffects(text); }
 
-/// City to wall for an eye at eye_city looking north, level: city x -> wall x, city z -> wall y,
-/// city y -> wall -z, with eye_city at the desktop head.
-glm::dmat4 lookingNorth(const glm::dvec3& eye_city) {
-    glm::dmat4 R_wall_city(1.0);
-    R_wall_city[1] = {0.0, 0.0, -1.0, 0.0};
-    R_wall_city[2] = {0.0, 1.0, 0.0, 0.0};
-    return glm::translate(glm::dmat4(1.0), desktopHead().position_wall_m) * R_wall_city *
-           glm::translate(glm::dmat4(1.0), -eye_city);
-}
-
 /// City to wall for an eye at eye_city looking straight down, north up on the screen.
 glm::dmat4 lookingDown(const glm::dvec3& eye_city) {
     return glm::translate(glm::dmat4(1.0), desktopHead().position_wall_m) * glm::translate(glm::dmat4(1.0), -eye_city);
-}
-
-FrameView frameOf(StereoMode mode, const glm::dmat4& T_wall_city, int width_px = kWidth_px, int height_px = kHeight_px,
-                  const Screen* screen = nullptr) {
-    FrameView view;
-    view.eyes = stereoViews(screen ? *screen : desktopScreen(width_px, height_px), desktopHead(), kDefaultIpd_m, mode,
-                            0.05, 1e4);
-    view.T_wall_city = T_wall_city;
-    return view;
 }
 
 /// Where a city point lands in the composed image of `eye` (x right, y down from the top row).
@@ -88,24 +72,6 @@ glm::dvec2 pixelOf(const EyeView& eye, const glm::dmat4& T_wall_city, const glm:
     const double x = viewport.x_px + (0.5 * ndc.x + 0.5) * viewport.width_px;
     const double yUp = viewport.y_px + (0.5 * ndc.y + 0.5) * viewport.height_px;
     return {x, imageHeight_px - yUp};
-}
-
-std::unique_ptr<Renderer> makeRenderer(const scene::SceneFile& scene, StereoMode mode, const Effects& fx,
-                                       int width_px = kWidth_px, int height_px = kHeight_px) {
-    RendererSettings settings;
-    settings.stereo = mode;
-    settings.width_px = width_px;
-    settings.height_px = height_px;
-    settings.effects = fx;
-    settings.shadowMapSize_px = 512;
-    return Renderer::create(scene, settings);
-}
-
-/// With CW_RENDERER_TEST_DUMP set, writes `image` as <that directory>/<name>.png for a human to look at.
-void dump(const char* name, const Image& image) {
-    const char* directory = std::getenv("CW_RENDERER_TEST_DUMP");
-    if (!directory || !*directory) return;
-    writeImage(std::filesystem::path(directory) / (std::string(name) + ".png"), image);
 }
 
 void expectNoGlError() {
@@ -163,7 +129,7 @@ TEST(Renderer, RendersWithEveryEffectAndWithNoneWithoutGlErrors) {
             const Image image = renderer->readComposed();
             EXPECT_EQ(image.width, kWidth_px) << "quad buffer: the left eye, full size";
             EXPECT_EQ(image.height, kHeight_px);
-            dump((std::string(fx) + "_" + std::string(toString(mode))).c_str(), image);
+            dumpImage((std::string(fx) + "_" + std::string(toString(mode))).c_str(), image);
             if (mode == StereoMode::Mono) images.push_back(image);
         }
     }
@@ -376,7 +342,7 @@ TEST(Renderer, SideBySideHasZeroDisparityOnTheScreenAndTheGeometricDisparityBehi
     ASSERT_TRUE(renderer);
     renderer->render(frameOf(StereoMode::SideBySide, lookingNorth(eye_city), width_px, height_px));
     const Image image = renderer->readComposed();
-    dump("side_by_side", image);
+    dumpImage("side_by_side", image);
 
     const double nearLeft = meanColumn(image, 0, 160, isBrick), nearRight = meanColumn(image, 160, 320, isBrick);
     const double farLeft = meanColumn(image, 0, 160, isGold), farRight = meanColumn(image, 160, 320, isGold);
@@ -404,7 +370,7 @@ TEST(Renderer, SideBySideWithAnOddWidthGivesTheRightEyeTheExtraColumn) {
     ASSERT_TRUE(renderer);
     renderer->render(frameOf(StereoMode::SideBySide, lookingNorth({0.0, -20.0, 10.0}), 161, 60));
     const Image image = renderer->readComposed();
-    dump("side_by_side_odd", image);
+    dumpImage("side_by_side_odd", image);
     ASSERT_EQ(image.width, 161);
     // Both halves (80 and 81 columns wide) show the block in their middle and the sky at their
     // upper left and right corners.
@@ -430,7 +396,7 @@ TEST(Renderer, AnaglyphPutsLeftEyeContentIntoRedOnlyAndFollowsDubois) {
     ASSERT_TRUE(anaglyph);
     anaglyph->render(view);
     const Image composed = anaglyph->readComposed();
-    dump("anaglyph", composed);
+    dumpImage("anaglyph", composed);
     const Rgb block = at(composed, kWidth_px / 2, kHeight_px / 2 - 5);
     const Rgb sky = at(composed, kWidth_px / 2, 0);
     EXPECT_GT(std::abs(block.r - sky.r), 20);
@@ -496,7 +462,7 @@ TEST(Renderer, LoaBlendShowsOnlyLoaFromAtZeroAndOnlyLoaToAtOne) {
         view.loaBlend = blend;
         const FrameStats stats = renderer->render(view);
         const Image image = renderer->readComposed();
-        dump(blend == 0.0f ? "loa_blend_0" : blend == 1.0f ? "loa_blend_1" : "loa_blend_half", image);
+        dumpImage(blend == 0.0f ? "loa_blend_0" : blend == 1.0f ? "loa_blend_1" : "loa_blend_half", image);
         if (blend == 0.0f) {
             EXPECT_EQ(skyShare(image, a), 0.0);
             EXPECT_EQ(skyShare(image, b), 1.0);
@@ -524,7 +490,7 @@ TEST(Renderer, ATallBlockCastsItsShadowAwayFromTheSun) {
     EXPECT_EQ(stats.shadowCascades, 2u);
     EXPECT_GT(stats.shadowTriangles, 0u);
     const Image image = renderer->readComposed();
-    dump("shadow", image);
+    dumpImage("shadow", image);
     const Viewport viewport{0, 0, kWidth_px, kHeight_px};
     // The default sun is toward (-0.4, -0.6, 0.7): the block's shadow runs north-east from it, half
     // way along the roof's offset of 60 m * (0.4, 0.6) / 0.7.
@@ -644,7 +610,7 @@ TEST(Renderer, TerrainShowsItsStreetsInTheStreetColour) {
     const FrameStats stats = renderer->render(view);
     EXPECT_GT(stats.gbufferTriangles, 700u);
     const Image image = renderer->readComposed();
-    dump("terrain", image);
+    dumpImage("terrain", image);
     const Viewport viewport{0, 0, kWidth_px, kHeight_px};
     const auto pixel = [&](double x, double y) {
         const glm::dvec2 p = pixelOf(view.eyes[0], view.T_wall_city, {x, y, hillMeshZ_m(x, y)}, viewport, kHeight_px);
