@@ -22,6 +22,7 @@ cw_add_module(render
     src/Effects.cpp
     src/ShadowCascades.cpp
     src/GpuScene.cpp
+    src/GpuMaterials.cpp
     src/SceneTextures.cpp
     src/TerrainHeights.cpp
     src/GBuffer.cpp

@@ -4,15 +4,19 @@
 // windowU in window columns) and the facade's floor layout, so a whole city's hundreds of
 // materials cost three texture arrays and a few table lookups.
 //
-// The tables are std430 mirrors of scene::SceneMaterial and scene::SceneFacade; SceneTextures
-// combines each material's normal and ORM maps into one detail layer (normal x, y, roughness,
-// occlusion) and points the material's normal layer at it.
+// The tables are std430 mirrors of render::detail::GpuMaterial (GpuMaterials.h: the scene's
+// material with its normal and ORM maps combined into one detail layer) and scene::SceneFacade.
+//
+// CW_FAR_FIELD compiles the variant for geometry so far that a window is a few pixels (Renderer
+// draws it as a range of its own): the opening tiles' mean colours instead of their fetch, and no
+// detail maps.
 
-struct SceneMaterial {
+struct GpuMaterial {
     ivec4 layersCategory;   // albedo layer, detail layer (-1: none), unused, category
     vec4 size_m;            // xy: one repeat, zw: the ORM map's mean roughness and metalness
     vec4 tint;              // rgb: tint, a: the ORM map's mean occlusion
     vec4 openingBox;        // s0, t0, s1, t1: where the albedo's alpha is above zero
+    vec4 openingMean;       // the tile inside its box: linear tinted rgb, a: mean alpha
 };
 
 struct SceneFacade {
@@ -21,7 +25,7 @@ struct SceneFacade {
     vec4 floors_m;          // ground floor height, upper floor height, wall top
 };
 
-layout(std430, binding = 2) readonly buffer MaterialTable { SceneMaterial uMaterials[]; };
+layout(std430, binding = 2) readonly buffer MaterialTable { GpuMaterial uMaterials[]; };
 layout(std430, binding = 3) readonly buffer FacadeTable { SceneFacade uFacades[]; };
 layout(binding = 8) uniform sampler2DArray uAlbedoMaps;   // sRGB: read as linear
 layout(binding = 9) uniform sampler2DArray uDetailMaps;
@@ -47,11 +51,12 @@ const float kDetailTexels2 = 3.0 * 3.0;
 
 // One material at `uv` (in its repeats) with explicit gradients, so tiles restarted by fract()
 // keep the mip level of the continuous coordinate and show no seam.
-Layer sampleMaterial(SceneMaterial m, vec2 uv, vec2 dUvdx, vec2 dUvdy) {
+Layer sampleMaterial(GpuMaterial m, vec2 uv, vec2 dUvdx, vec2 dUvdy) {
     Layer layer;
     layer.albedo = textureGrad(uAlbedoMaps, vec3(uv, float(m.layersCategory.x)), dUvdx, dUvdy) * vec4(m.tint.rgb, 1.0);
     layer.normal = vec3(0.0, 0.0, 1.0);
     layer.orm = vec3(m.tint.a, m.size_m.zw);
+#ifndef CW_FAR_FIELD
     const float layerSize = float(textureSize(uAlbedoMaps, 0).x);
     if (max(dot(dUvdx, dUvdx), dot(dUvdy, dUvdy)) * layerSize * layerSize < kDetailTexels2) {
         if (m.layersCategory.y >= 0) {
@@ -61,6 +66,7 @@ Layer sampleMaterial(SceneMaterial m, vec2 uv, vec2 dUvdx, vec2 dUvdy) {
             layer.orm = vec3(detail.a, detail.b, m.size_m.w);
         }
     }
+#endif
     return layer;
 }
 
@@ -124,10 +130,11 @@ uint facadeOpening(SceneFacade facade, vec2 uv_m, float windowU, out vec2 tileUv
 // CAD model's own) and over a wall's floors its window or door tile. Each is fetched at one place
 // only: software rasterizers (llvmpipe) run every branch of a shader under a lane mask, so the cost
 // of a pixel is all the fetches written, taken or not; a GPU is spared the divergence. The
-// gradients are taken here, in uniform control flow, where they are defined.
+// gradients are taken first, before any branch of this function.
 Layer surfaceLayer(uint surface, vec2 uv_m, float windowU) {
     const uint kind = surface >> 24, index = surface & 0xffffffu;
-    const vec2 dWindowdx = vec2(dFdx(windowU), dFdx(uv_m.y)), dWindowdy = vec2(dFdy(windowU), dFdy(uv_m.y));
+    const vec2 dUvdx_m = dFdx(uv_m), dUvdy_m = dFdy(uv_m);
+    const vec2 dWindowdx = vec2(dFdx(windowU), dUvdx_m.y), dWindowdy = vec2(dFdy(windowU), dUvdy_m.y);
     const bool textured = kind == kSurfaceTextured;
     const SceneFacade facade = uFacades[textured ? 0u : index];
     uint base = index;
@@ -137,27 +144,36 @@ Layer surfaceLayer(uint surface, vec2 uv_m, float windowU) {
         base = roof != kNoMaterial ? roof : facadeMaterial(facade, 0u);
     }
     const bool plain = base == kNoMaterial;
-    const SceneMaterial material = uMaterials[plain ? 0u : base];
+    const GpuMaterial material = uMaterials[plain ? 0u : base];
     // Facade materials tile by their real size; layers are stored as images are, top row first,
     // so t = 0 is an image's top: up the wall (V) is down the image (-t), which keeps windows
     // upright and normal maps' green (image up) pointing up the wall. CAD models bring their own.
-    const vec2 uv = textured ? uv_m : vec2(uv_m.x, -uv_m.y) / material.size_m.xy;
-    const vec2 dUvdx = dFdx(uv), dUvdy = dFdy(uv);
+    // The gradients scale with the coordinates: derivatives are taken of interpolated inputs only,
+    // never of values read from a table, which a quad's helper lanes need not load.
+    const vec2 scale = textured ? vec2(1.0) : vec2(1.0, -1.0) / material.size_m.xy;
     if (plain) return plainLayer();
-    const Layer layer = sampleMaterial(material, uv, dUvdx, dUvdy);
+    const Layer layer = sampleMaterial(material, uv_m * scale, dUvdx_m * scale, dUvdy_m * scale);
     if (kind != kSurfaceWall) return layer;
 
     vec2 tileUv, tileScale;
     const uint tile = facadeOpening(facade, uv_m, windowU, tileUv, tileScale);
     if (tile == kNoMaterial) return layer;
-    const SceneMaterial opening = uMaterials[tile];
+    const GpuMaterial opening = uMaterials[tile];
     // Tiles run up the wall from their bottom row (as the base material).
     tileUv.y = 1.0 - tileUv.y;
     tileScale.y = -tileScale.y;
     // Most of a window tile is the wall around the opening: compose the tile only where it is not clear.
     const vec4 box = opening.openingBox;
     if (any(lessThan(tileUv, box.xy)) || any(greaterThan(tileUv, box.zw))) return layer;
+#ifdef CW_FAR_FIELD
+    Layer mean;
+    mean.albedo = opening.openingMean;
+    mean.normal = vec3(0.0, 0.0, 1.0);
+    mean.orm = vec3(opening.tint.a, opening.size_m.zw);
+    return over(layer, mean);
+#else
     return over(layer, sampleMaterial(opening, tileUv, dWindowdx * tileScale, dWindowdy * tileScale));
+#endif
 }
 
 // The G-buffer's specular level from a roughness: glossy glass and metal high, rough brick low

@@ -10,7 +10,7 @@ namespace {
 
 using EffectFlag = bool Effects::*;
 
-constexpr std::array<std::pair<std::string_view, EffectFlag>, 9> kEffectNames{{
+constexpr std::array<std::pair<std::string_view, EffectFlag>, 10> kEffectNames{{
     {"shadows", &Effects::shadows},
     {"ssao", &Effects::ssao},
     {"sky", &Effects::sky},
@@ -20,6 +20,7 @@ constexpr std::array<std::pair<std::string_view, EffectFlag>, 9> kEffectNames{{
     {"fxaa", &Effects::fxaa},
     {"legend", &Effects::legend},
     {"textures", &Effects::textures},
+    {"farfield", &Effects::farField},
 }};
 
 Effects allEffects(bool on) {
@@ -72,7 +73,7 @@ Effects parseEffects(std::string_view text) {
         if (!known) {
             throw Error("effects '" + std::string(text) + "'",
                         "unknown effect '" + std::string(words[i]) +
-                            "' (expected all, none or a comma list of shadows, ssao, sky, fog, bloom, tonemap, fxaa, legend, textures, "
+                            "' (expected all, none or a comma list of shadows, ssao, sky, fog, bloom, tonemap, fxaa, legend, textures, farfield, "
                             "each optionally prefixed with -)");
         }
     }

@@ -159,7 +159,8 @@ void GpuScene::setLandmarks(std::span<const LandmarkInstance> instances) noexcep
 }
 
 void GpuScene::addCommands(std::span<const DrawCommand> commands, MaterialMask materials,
-                           const glm::vec3* sortFrom_city_m, DrawRange& plain, DrawRange& clipped) {
+                           const glm::vec3* sortFrom_city_m, DrawRange& plain, DrawRange& clipped, DrawRange* far,
+                           float farFrom_m) {
     const std::span<const Cluster> clusters = m_layout.clusters();
     for (auto& list : m_sortScratch) list.clear();
     const auto touchesClipZone = [&](const Aabb& box) {
@@ -195,28 +196,35 @@ void GpuScene::addCommands(std::span<const DrawCommand> commands, MaterialMask m
                                  command.baseInstance});
         }
     }
+    const bool splitFar = far != nullptr && sortFrom_city_m != nullptr;
+    const float farKey = farFrom_m * farFrom_m;
+    if (far) *far = DrawRange{};
     DrawRange* ranges[2] = {&plain, &clipped};
     for (int list = 0; list < 2; ++list) {
         auto& entries = m_sortScratch[list];
         if (sortFrom_city_m)
             std::stable_sort(entries.begin(), entries.end(),
                              [](const auto& a, const auto& b) { return a.first < b.first; });
-        DrawRange& range = *ranges[list];
-        range = DrawRange{};
-        range.first = static_cast<std::uint32_t>(m_commands.size());
+        DrawRange* range = ranges[list];
+        *range = DrawRange{};
+        range->first = static_cast<std::uint32_t>(m_commands.size());
         for (const auto& [key, command] : entries) {
-            if (range.count > 0) {
+            if (list == 0 && splitFar && range != far && key >= farKey) {
+                range = far;
+                range->first = static_cast<std::uint32_t>(m_commands.size());
+            }
+            if (range->count > 0) {
                 DrawCommand& last = m_commands.back();
                 if (last.firstIndex + last.count == command.firstIndex && last.baseInstance == command.baseInstance &&
                     last.instanceCount == command.instanceCount) {
                     last.count += command.count;
-                    range.triangles += command.count / 3 * command.instanceCount;
+                    range->triangles += command.count / 3 * command.instanceCount;
                     continue;
                 }
             }
             m_commands.push_back(command);
-            ++range.count;
-            range.triangles += command.count / 3 * command.instanceCount;
+            ++range->count;
+            range->triangles += command.count / 3 * command.instanceCount;
         }
     }
 }

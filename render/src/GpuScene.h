@@ -6,6 +6,7 @@
 /// command buffer every geometry pass draws from.
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string>
@@ -78,9 +79,13 @@ public:
     /// into one go to `clipped` (to be drawn with a discarding program: only they pay for it), all
     /// others to `plain`. With `sortFrom_city_m`, each range is ordered front to back from that
     /// point, so the depth test rejects hidden fragments before they are shaded; without, index
-    /// order is kept. Neighbouring clusters that stay neighbours are merged into one command.
+    /// order is kept. With `far` as well, the plain clusters whose nearest point lies `farFrom_m` or
+    /// more from that point go to `far` instead (after `plain` in the order: still front to back),
+    /// for the G-buffer's far-field program. Neighbouring clusters that stay neighbours are merged
+    /// into one command.
     void addCommands(std::span<const DrawCommand> commands, MaterialMask materials, const glm::vec3* sortFrom_city_m,
-                     DrawRange& plain, DrawRange& clipped);
+                     DrawRange& plain, DrawRange& clipped, DrawRange* far = nullptr,
+                     float farFrom_m = std::numeric_limits<float>::infinity());
     /// Uploads the frame's command list (one orphaning upload per frame).
     void uploadCommands() noexcept;
 

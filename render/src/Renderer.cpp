@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
+#include <span>
 
 #include <epoxy/gl.h>
 #include <glm/gtc/type_ptr.hpp>
@@ -76,6 +78,7 @@ struct LoaPass {
     std::uint32_t level = 1;
     int ditherMode = 0;       // gbuffer.frag.glsl uDitherMode
     DrawRange singleSided;    // back faces culled, no clip zone reached
+    DrawRange farField;       // as singleSided, beyond farFieldFrom_m(): the far-field program
     DrawRange doubleSided;    // clusters of clipped materials reaching into a clip zone
 };
 
@@ -89,6 +92,27 @@ struct EyeFrame {
 };
 
 glm::mat3 rotationOf(const glm::dmat4& T, double scale) { return glm::mat3(glm::dmat3(T) / scale); }
+
+// Where a metre of facade covers fewer pixels than this, a window column (2.5 m) is two or three:
+// a tile's mean colour is then what its mipmap would show, and the far-field program (facades.glsl
+// CW_FAR_FIELD) saves the tile's fetch and the detail maps. The overview of LOA 0 at 1920x1080
+// costs 1.18x the untextured frame with it, 1.52x without (synthetic:berlin, llvmpipe).
+constexpr double kFarFieldPixelsPerMetre = 1.0;
+
+// The distance from the head (city metres) where the far field starts for all `eyes`: set by the
+// sharpest eye (the most pixels per radian). A metre at distance d subtends 1/d radians whatever
+// the wall's scale.
+double farFieldFrom_m(std::span<const EyeFrame> eyes, const RendererSettings& settings) {
+    double pixelsPerRadian = 0.0;
+    for (const EyeFrame& eye : eyes) {
+        const Frustum& frustum = eye.view->frustum;
+        const double height_m = frustum.top_m - frustum.bottom_m;
+        const Viewport viewport = eyeViewport(settings.stereo, eye.eye, settings.width_px, settings.height_px);
+        if (height_m > 0.0 && frustum.near_m > 0.0)
+            pixelsPerRadian = std::max(pixelsPerRadian, viewport.height_px * frustum.near_m / height_m);
+    }
+    return pixelsPerRadian > 0.0 ? pixelsPerRadian / kFarFieldPixelsPerMetre : std::numeric_limits<double>::infinity();
+}
 
 // `settings` checked (throws cw::Error naming what is wrong), with the cascades clamped to 2..max.
 RendererSettings checkedSettings(RendererSettings settings) {
@@ -129,6 +153,7 @@ struct Renderer::Impl {
     bool statusFailed = false;                    // ... and not tried again after a failure
     gl::Program gbufferProgram;
     gl::Program gbufferDiscardProgram;
+    gl::Program gbufferFarProgram;
     detail::GpuTimer timer;
     glm::dvec3 sun_city{0.0, 0.0, 1.0};
     double fogDensity_perCity_m = 0.0;
@@ -220,7 +245,9 @@ std::unique_ptr<Renderer> Renderer::create(const scene::SceneFile& scene, const 
     std::vector<std::string> defines;
     if (!settings.effects.textures) defines.emplace_back("CW_NO_TEXTURES");
     impl->gbufferProgram = gl::buildProgram("gbuffer.vert.glsl", "gbuffer.frag.glsl", defines);
-    defines.emplace_back("CW_DISCARD");
+    defines.emplace_back("CW_FAR_FIELD");
+    impl->gbufferFarProgram = gl::buildProgram("gbuffer.vert.glsl", "gbuffer.frag.glsl", defines);
+    defines.back() = "CW_DISCARD";
     impl->gbufferDiscardProgram = gl::buildProgram("gbuffer.vert.glsl", "gbuffer.frag.glsl", defines);
 
     if (settings.effects.shadows) {
@@ -357,7 +384,7 @@ double Renderer::Impl::prepareShadows(const FrameView& view, const glm::dvec3& h
 void Renderer::Impl::drawGeometry(const EyeFrame& eye, FrameStats& stats) {
     const glm::mat4 clip(eye.clip_city);
     const glm::mat3 normalMatrix = rotationOf(eye.T_eye_city, eye.scale);
-    for (const gl::Program* program : {&gbufferProgram, &gbufferDiscardProgram}) {
+    for (const gl::Program* program : {&gbufferProgram, &gbufferDiscardProgram, &gbufferFarProgram}) {
         glProgramUniformMatrix4fv(program->id(), kClipFromCity, 1, GL_FALSE, glm::value_ptr(clip));
         glProgramUniformMatrix3fv(program->id(), kViewFromCityNormal, 1, GL_FALSE, glm::value_ptr(normalMatrix));
     }
@@ -376,6 +403,12 @@ void Renderer::Impl::drawGeometry(const EyeFrame& eye, FrameStats& stats) {
             scene.draw(pass.singleSided);
             ++stats.gbufferDrawCalls;
             stats.gbufferTriangles += static_cast<std::uint32_t>(pass.singleSided.triangles);
+        }
+        if (!pass.farField.empty()) {
+            glUseProgram(gbufferFarProgram.id());
+            scene.draw(pass.farField);
+            ++stats.gbufferDrawCalls;
+            stats.gbufferTriangles += static_cast<std::uint32_t>(pass.farField.triangles);
         }
         if (!pass.doubleSided.empty()) {
             glProgramUniform1i(discard, kClip, 1);
@@ -507,6 +540,8 @@ FrameStats Renderer::render(const FrameView& view) noexcept {
     }
     glProgramUniform1f(d.gbufferDiscardProgram.id(), kLoaBlend, blend);
 
+    const auto farFrom_m = d.settings.effects.farField ? static_cast<float>(farFieldFrom_m(d.eyes, d.settings))
+                                                       : std::numeric_limits<float>::infinity();
     // Cull once per LOA with every eye's view: one command list draws all eyes.
     d.scene.beginCommands();
     const SceneLayout& layout = d.scene.layout();
@@ -515,7 +550,9 @@ FrameStats Renderer::render(const FrameView& view) noexcept {
         stats.nodesVisible += cull.clustersVisible;
         stats.nodesCulled += cull.clustersCulled;
         const glm::vec3 sortFrom(head_city);
-        d.scene.addCommands(d.culled, detail::kAllMaterials, &sortFrom, pass.singleSided, pass.doubleSided);
+        // A cross-fade's passes dither with the discarding program: they stay whole.
+        d.scene.addCommands(d.culled, detail::kAllMaterials, &sortFrom, pass.singleSided, pass.doubleSided,
+                            pass.ditherMode == 0 ? &pass.farField : nullptr, farFrom_m);
     }
 
     // Shadows: cascades fitted to the eyes' views, each culled with its light volume.

@@ -1,5 +1,7 @@
 #include "SceneTextures.h"
 
+#include "GpuMaterials.h"
+
 #include <algorithm>
 #include <bit>
 #include <cstring>
@@ -73,53 +75,6 @@ gl::Texture layerArray(GLenum internalFormat, std::uint32_t size, std::uint32_t 
     return texture;
 }
 
-// The detail array: one layer per pair of normal and ORM layers the materials use, normal x and y
-// in R and G (z follows from a unit normal), roughness in B, occlusion in A. One fetch gives a
-// pixel both maps: on llvmpipe every fetch site costs on every pixel, taken or not. Metalness is
-// the material's mean (SceneMaterial::meanRoughnessMetalness): facade materials are metal or not
-// as a whole. Combined here, not in the file, so scene files stay in the glTF convention the
-// library and the exports use. Rewrites each material's normal layer to its detail layer (-1:
-// neither map) and its ORM layer to -1.
-struct DetailLayers {
-    std::vector<scene::SceneMaterial> materials;
-    std::vector<std::uint8_t> texels;
-    std::uint32_t layers = 0;
-};
-
-DetailLayers combineDetailLayers(const scene::SceneFile& scene, std::uint32_t layerSize) {
-    DetailLayers detail;
-    const auto sceneMaterials = scene.materials();
-    detail.materials.assign(sceneMaterials.begin(), sceneMaterials.end());
-    const std::size_t texels = std::size_t{layerSize} * layerSize;
-    const std::span<const std::uint8_t> normals = scene.normalTexels(), orms = scene.ormTexels();
-    std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
-    for (scene::SceneMaterial& material : detail.materials) {
-        const std::pair<std::int32_t, std::int32_t> pair{material.normalLayer, material.ormLayer};
-        material.ormLayer = -1;
-        if (pair.first < 0 && pair.second < 0) continue;
-        auto found = std::find(pairs.begin(), pairs.end(), pair);
-        if (found == pairs.end()) {
-            pairs.push_back(pair);
-            found = pairs.end() - 1;
-        }
-        material.normalLayer = static_cast<std::int32_t>(found - pairs.begin());
-    }
-    detail.layers = static_cast<std::uint32_t>(pairs.size());
-    detail.texels.resize(texels * 4u * pairs.size());
-    std::uint8_t* out = detail.texels.data();
-    for (const auto& [normalLayer, ormLayer] : pairs) {
-        const std::uint8_t* normal = normalLayer >= 0 ? normals.data() + texels * 4u * static_cast<std::size_t>(normalLayer) : nullptr;
-        const std::uint8_t* orm = ormLayer >= 0 ? orms.data() + texels * 4u * static_cast<std::size_t>(ormLayer) : nullptr;
-        for (std::size_t t = 0; t < texels; ++t, out += 4) {
-            out[0] = normal ? normal[4 * t] : 128u;
-            out[1] = normal ? normal[4 * t + 1] : 128u;
-            out[2] = orm ? orm[4 * t + 1] : 204u;  // roughness 0.8 without a map
-            out[3] = orm ? orm[4 * t] : 255u;      // occlusion 1
-        }
-    }
-    return detail;
-}
-
 template <typename T>
 gl::Buffer tableBuffer(std::span<const T> entries) {
     if (entries.empty()) {
@@ -141,12 +96,13 @@ SceneTextures SceneTextures::create(const scene::SceneFile& scene) {
     textures.m_albedo = layerArray(GL_SRGB8_ALPHA8, size, layersOr1(info.albedoLayers),
                                    info.albedoLayers > 0 ? scene.albedoTexels() : std::span<const std::uint8_t>{},
                                    filtering, textures.m_bytes);
-    const DetailLayers detail = combineDetailLayers(scene, size);
-    textures.m_detail = layerArray(GL_RGBA8, size, layersOr1(detail.layers), detail.texels, filtering, textures.m_bytes);
+    const GpuMaterials materials = gpuMaterials(scene);
+    textures.m_detail =
+        layerArray(GL_RGBA8, size, layersOr1(materials.detailLayers), materials.detailTexels, filtering, textures.m_bytes);
     if (!any) textures.m_bytes = 0;
     textures.m_layers = info.albedoLayers + info.normalLayers + info.ormLayers;
-    textures.m_materialCount = static_cast<std::uint32_t>(detail.materials.size());
-    textures.m_materialTable = tableBuffer(std::span<const scene::SceneMaterial>(detail.materials));
+    textures.m_materialCount = static_cast<std::uint32_t>(materials.materials.size());
+    textures.m_materialTable = tableBuffer(std::span<const GpuMaterial>(materials.materials));
     textures.m_facadeTable = tableBuffer(scene.facades());
     return textures;
 }

@@ -324,6 +324,32 @@ TEST(ViewCommand, GoldenImageMunichAtLoa0WithTheCc0Library) {
     expectGolden("munich_loa0_cc0", "--size 320x180 --loa 0", "-180,480,45,-10,-10", scene);
 }
 
+TEST(ViewCommand, TheFarFieldLooksLikeTheFullFacadesInOneMoreDraw) {
+    // From 30 m over a street of the tiny city at 320x180 the far field starts about 150 m away
+    // (a metre below a pixel): the houses down the street show their windows' mean colours instead
+    // of the tiles, which is what the tiles' mipmaps show there, in a draw call of its own.
+    CW_REQUIRE_DISPLAY();
+    const fs::path scratch = scratchDirectory("ViewCommand.FarField");
+    const auto render = [&](const std::string& name, const std::string& effects) {
+        const fs::path out = scratch / name;
+        const RunResult result =
+            runCitywall("view " + quoted(tinyScene()) + " --headless --camera 0,-420,30,0,-10 --size 320x180 --loa 0 " +
+                            "--effects " + effects + " --out " + quoted(out) + " --stats " + quoted(out / "stats.json"),
+                        scratch);
+        EXPECT_EQ(result.exitCode, 0) << result.output;
+        std::ifstream in(out / "stats.json");
+        return std::pair{readPng(out / "000000.png"), nlohmann::json::parse(in)["draw_calls"].get<int>()};
+    };
+    const auto [withFarField, drawsWith] = render("far", "all");
+    const auto [withoutFarField, drawsWithout] = render("near", "all,-farfield");
+    EXPECT_EQ(drawsWith, drawsWithout + 1);
+    const auto difference = cw::render::compareImages(withFarField, withoutFarField, 32);
+    ASSERT_TRUE(difference);
+    EXPECT_GT(difference->meanAbsolute, 0.0) << "the far-field program drew nothing";
+    EXPECT_LT(difference->fractionAbove, 0.01);
+    EXPECT_LT(difference->meanAbsolute, 1.5);
+}
+
 TEST(ViewCommand, StatsCountTheMaterials) {
     CW_REQUIRE_DISPLAY();
     const fs::path scratch = scratchDirectory("ViewCommand.MaterialStats");

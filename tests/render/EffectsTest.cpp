@@ -14,7 +14,7 @@ TEST(Effects, AllAndNone) {
     EXPECT_EQ(all, Effects{});
     const Effects none = parseEffects("none");
     EXPECT_FALSE(none.shadows || none.ssao || none.sky || none.fog || none.tonemap || none.fxaa || none.legend || none.bloom ||
-                 none.textures);
+                 none.textures || none.farField);
     EXPECT_EQ(toString(all), "all");
     EXPECT_EQ(toString(none), "none");
 }
@@ -24,7 +24,7 @@ TEST(Effects, PlainNamesSwitchOnJustThose) {
     EXPECT_TRUE(effects.sky);
     EXPECT_TRUE(effects.fog);
     EXPECT_FALSE(effects.shadows || effects.ssao || effects.tonemap || effects.fxaa || effects.legend ||
-                 effects.bloom || effects.textures);
+                 effects.bloom || effects.textures || effects.farField);
     EXPECT_EQ(toString(effects), "sky,fog");
 }
 
@@ -34,7 +34,7 @@ TEST(Effects, RemovalsStartFromAll) {
     EXPECT_FALSE(effects.legend);
     EXPECT_TRUE(effects.shadows && effects.ssao && effects.sky && effects.fog && effects.tonemap);
     EXPECT_EQ(toString(parseEffects("none,shadows")), "shadows");
-    EXPECT_EQ(toString(parseEffects("all,-ssao")), "shadows,sky,fog,bloom,tonemap,fxaa,legend,textures");
+    EXPECT_EQ(toString(parseEffects("all,-ssao")), "shadows,sky,fog,bloom,tonemap,fxaa,legend,textures,farfield");
 }
 
 TEST(Effects, BloomAndTexturesAreNamedLikeTheOthers) {
@@ -49,7 +49,10 @@ TEST(Effects, BloomAndTexturesAreNamedLikeTheOthers) {
     const Effects untextured = parseEffects("-textures");
     EXPECT_FALSE(untextured.textures);
     EXPECT_TRUE(untextured.bloom && untextured.shadows && untextured.fxaa);
-    EXPECT_EQ(toString(untextured), "shadows,ssao,sky,fog,bloom,tonemap,fxaa,legend");
+    EXPECT_EQ(toString(untextured), "shadows,ssao,sky,fog,bloom,tonemap,fxaa,legend,farfield");
+    const Effects nearOnly = parseEffects("-farfield");
+    EXPECT_FALSE(nearOnly.farField);
+    EXPECT_TRUE(nearOnly.textures);
     EXPECT_EQ(parseEffects(toString(parseEffects("none,textures,bloom"))), parseEffects("bloom,textures"));
 }
 

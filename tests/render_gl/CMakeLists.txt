@@ -7,6 +7,7 @@ cw_add_test_executable(cw_render_gl_tests
     PassesGLTest.cpp
     LandmarkDepictionGLTest.cpp
     RendererGLTest.cpp
+    FarFieldGLTest.cpp
     ImageWallGLTest.cpp
     RendererSurfacesGLTest.cpp
   DEPS cw::render cw::shaders

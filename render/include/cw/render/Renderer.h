@@ -47,11 +47,15 @@ struct Effects {
     /// Material textures on textured surfaces (LOA 0 facades, roofs, CAD models); off: every surface
     /// takes its abstract colour (a G-buffer shader variant, no per-pixel branch), for comparisons.
     bool textures = true;
+    /// Far-field shading: clusters so far that a metre of facade is below a pixel draw their window
+    /// and door tiles as the tiles' mean colours and skip the normal and ORM maps (a G-buffer
+    /// variant, one more draw per eye); off: every pixel fetches its tiles, for comparisons.
+    bool farField = true;
 
     friend bool operator==(const Effects&, const Effects&) = default;
 };
 
-/// "all", "none", or a comma list of names ("shadows,ssao,sky,fog,bloom,tonemap,fxaa,legend,textures"). A list of
+/// "all", "none", or a comma list of names ("shadows,ssao,sky,fog,bloom,tonemap,fxaa,legend,textures,farfield"). A list of
 /// plain names switches on just those; a list whose words all start with "-" switches those off
 /// from "all" ("-fxaa,-legend"); "all" or "none" may start a list that then adds or removes names
 /// ("none,sky,fog", "all,-ssao"). Spaces around words are ignored. Throws cw::Error naming the bad
