@@ -35,7 +35,8 @@ include(CitywallDependencies)
 #   shaders        -> (nothing: the GLSL sources, embedded)
 #   render         -> scene, shaders
 #   tracking, calibration: their own issues
-#   app            -> generalization, render
+#   textures       -> core, materials, tracking (OpenCV): photos into textures and library entries
+#   app            -> generalization, render, textures
 add_subdirectory(core)
 add_subdirectory(materials)
 add_subdirectory(generalization)
@@ -44,6 +45,7 @@ add_subdirectory(shaders)
 add_subdirectory(render)
 add_subdirectory(tracking)
 add_subdirectory(calibration)
+add_subdirectory(textures)
 add_subdirectory(app)
 
 if(CW_BUILD_TESTS)

@@ -31,5 +31,7 @@ CommandRunner addTrackingBenchCommand(CLI::App& bench);
 CommandRunner addRepairBenchCommand(CLI::App& bench);
 /// `repair`: loose line data to footprints and a repaired street network in a GeoPackage.
 CommandRunner addRepairCommand(CLI::App& parent);
+/// `texture run`: photos into textures and material library entries through a processing graph.
+CommandRunner addTextureCommand(CLI::App& parent);
 
 }  // namespace cw::app

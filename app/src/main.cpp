@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
     add("track", cw::app::addTrackCommand);
     add("calibrate", cw::app::addCalibrateCommand);
     add("repair", cw::app::addRepairCommand);
+    add("texture", cw::app::addTextureCommand);
 
     try {
         app.parse(argc, argv);

@@ -5,6 +5,7 @@ set(cw_public_headers
   core/include/cw/core/Clock.h
   core/include/cw/core/Contract.h
   core/include/cw/core/Error.h
+  core/include/cw/core/Srgb.h
   materials/include/cw/materials/Category.h
   materials/include/cw/materials/FacadeDraw.h
   materials/include/cw/materials/Image.h
@@ -62,6 +63,7 @@ set(cw_public_headers
   tracking/include/cw/tracking/TrackerDevice.h
   tracking/include/cw/tracking/TrackerSpec.h
   tracking/include/cw/tracking/UdpTrackerDevice.h
+  textures/include/cw/textures/TextureGraph.h
 )
 set(cw_header_sources)
 foreach(header IN LISTS cw_public_headers)
@@ -72,5 +74,5 @@ foreach(header IN LISTS cw_public_headers)
   list(APPEND cw_header_sources ${source})
 endforeach()
 add_library(cw_headers_compile_alone OBJECT ${cw_header_sources})
-target_link_libraries(cw_headers_compile_alone PRIVATE cw::materials cw::generalization cw::render cw::shaders cw::tracking cw::calibration)
+target_link_libraries(cw_headers_compile_alone PRIVATE cw::materials cw::generalization cw::render cw::shaders cw::tracking cw::calibration cw::textures)
 cw_set_warnings(cw_headers_compile_alone)

@@ -1,0 +1,32 @@
+#pragma once
+// The texture graph file (TextureGraph.h): parsed, every node's op and settings checked, inputs
+// resolved and ordered so that each node comes after its inputs.
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace cw::textures::detail {
+
+struct GraphNode {
+    std::string id;
+    std::string op;
+    std::vector<std::size_t> inputs;  ///< indices into TextureGraph::nodes, each before this node
+    nlohmann::json settings;          ///< the node's object without "id", "op" and the input keys
+};
+
+struct TextureGraph {
+    std::filesystem::path file;
+    std::vector<GraphNode> nodes;  ///< inputs first (a topological order, stable for independent nodes)
+};
+
+/// Reads and checks `file`. \throws cw::Error "FILE: node 'ID' (OP): what" or "FILE: what".
+TextureGraph readTextureGraph(const std::filesystem::path& file);
+
+/// "FILE: node 'ID' (OP)", the start of every message about a node.
+std::string nodeLabel(const TextureGraph& graph, const GraphNode& node);
+
+}  // namespace cw::textures::detail

@@ -1,0 +1,310 @@
+// Running a texture graph: each node in order, from the cache where its hash is known, outputs
+// collected and written together at the end (libraries last).
+
+#include <cw/textures/TextureGraph.h>
+
+#include <chrono>
+#include <cmath>
+#include <new>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <sstream>
+
+#include <cw/core/AtomicFile.h>
+#include <cw/core/Error.h>
+#include <cw/tracking/CameraModel.h>
+
+#include "GraphFile.h"
+#include "ImageOps.h"
+#include "LibraryEntry.h"
+#include "NodeCache.h"
+
+namespace cw::textures {
+namespace {
+
+using detail::GraphNode;
+using detail::Raster;
+using detail::TextureGraph;
+
+// Part of every key: results of an older version of an op are not taken for this one's.
+constexpr std::string_view kOpsVersion = "citywall-texture-ops-1";
+
+std::vector<unsigned char> readBytes(const std::filesystem::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw Error(file.string(), "cannot open");
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::string_view viewOf(const std::vector<unsigned char>& bytes) {
+    return {reinterpret_cast<const char*>(bytes.data()), bytes.size()};
+}
+
+// Typed reads of a node's settings; each failure says which setting and what it must be.
+double number(const nlohmann::json& settings, const char* key, double fallback) {
+    if (!settings.contains(key)) return fallback;
+    const nlohmann::json& value = settings[key];
+    if (!value.is_number() || !std::isfinite(value.get<double>())) throw Error(std::string(key) + " must be a number");
+    return value.get<double>();
+}
+
+double positive(const nlohmann::json& settings, const char* key) {
+    const double value = number(settings, key, 0.0);
+    if (!(value > 0.0)) throw Error(std::string(key) + " must be a positive number");
+    return value;
+}
+
+std::vector<double> numbers(const nlohmann::json& settings, const char* key, std::size_t count) {
+    const nlohmann::json& value = settings[key];
+    std::vector<double> out;
+    if (value.is_array() && value.size() == count)
+        for (const nlohmann::json& item : value)
+            if (item.is_number() && std::isfinite(item.get<double>())) out.push_back(item.get<double>());
+    if (out.size() != count) throw Error(std::string(key) + " must be " + std::to_string(count) + " numbers");
+    return out;
+}
+
+std::array<double, 2> positivePair(const nlohmann::json& settings, const char* key) {
+    const std::vector<double> v = numbers(settings, key, 2);
+    if (!(v[0] > 0.0 && v[1] > 0.0)) throw Error(std::string(key) + " must be two positive numbers");
+    return {v[0], v[1]};
+}
+
+std::string text(const nlohmann::json& settings, const char* key) {
+    const nlohmann::json& value = settings[key];
+    if (!value.is_string() || value.get<std::string>().empty()) throw Error(std::string(key) + " must be a non-empty string");
+    return value.get<std::string>();
+}
+
+std::array<cv::Point2d, 4> corners(const nlohmann::json& settings) {
+    const nlohmann::json& value = settings["corners_px"];
+    std::array<cv::Point2d, 4> out;
+    const bool shaped = value.is_array() && value.size() == 4;
+    for (std::size_t i = 0; shaped && i < 4; ++i) {
+        const nlohmann::json& pair = value[i];
+        if (!pair.is_array() || pair.size() != 2 || !pair[0].is_number() || !pair[1].is_number())
+            throw Error("corners_px must be four [x, y] pairs");
+        out[i] = {pair[0].get<double>(), pair[1].get<double>()};
+    }
+    if (!shaped) throw Error("corners_px must be four [x, y] pairs");
+    // A convex quad in the order upper-left, upper-right, lower-right, lower-left (clockwise on
+    // screen, y down): every turn the same way.
+    for (std::size_t i = 0; i < 4; ++i) {
+        const cv::Point2d a = out[(i + 1) % 4] - out[i], b = out[(i + 2) % 4] - out[(i + 1) % 4];
+        if (a.x * b.y - a.y * b.x <= 0.0)
+            throw Error("corners_px must be a convex quad given upper-left, upper-right, lower-right, lower-left");
+    }
+    return out;
+}
+
+struct PendingFile {
+    std::filesystem::path path;
+    std::string bytes;
+};
+
+bool sameContent(const std::filesystem::path& file, std::string_view bytes) {
+    std::error_code error;
+    if (!std::filesystem::is_regular_file(file, error) || std::filesystem::file_size(file, error) != bytes.size()) return false;
+    const std::vector<unsigned char> existing = readBytes(file);
+    return viewOf(existing) == bytes;
+}
+
+class GraphRun {
+public:
+    GraphRun(const TextureGraph& graph, const TextureGraphOptions& options)
+        : m_graph(graph), m_graphDir(graph.file.parent_path()),
+          m_outDir(options.outDir.empty() ? m_graphDir : options.outDir),
+          m_cache(options.cacheDir.empty() ? m_outDir / ".citywall-texture-cache" : options.cacheDir) {}
+
+    TextureGraphRun run() {
+        m_results.resize(m_graph.nodes.size());
+        m_keys.resize(m_graph.nodes.size());
+        for (std::size_t i = 0; i < m_graph.nodes.size(); ++i) {
+            const GraphNode& node = m_graph.nodes[i];
+            const std::string label = detail::nodeLabel(m_graph, node);
+            try {
+                runNode(i);
+            } catch (const Error& error) {
+                throw Error(label, error.what());
+            } catch (const cv::Exception& error) {
+                throw Error(label, "OpenCV: " + error.msg);
+            } catch (const std::bad_alloc&) {
+                throw Error(label, "out of memory");
+            }
+        }
+        writeOutputs();
+        return std::move(m_report);
+    }
+
+private:
+    std::filesystem::path inGraphDir(const std::string& path) const {
+        const std::filesystem::path p(path);
+        return p.is_absolute() ? p : m_graphDir / p;
+    }
+    std::filesystem::path inOutDir(const std::string& path) const {
+        const std::filesystem::path p(path);
+        return p.is_absolute() ? p : m_outDir / p;
+    }
+
+    void runNode(std::size_t index) {
+        const GraphNode& node = m_graph.nodes[index];
+        const auto start = std::chrono::steady_clock::now();
+        TextureNodeRun entry{node.id, node.op, false, 0.0, 0, 0};
+        detail::Hash hash;
+        hash.add(kOpsVersion).add(node.op).add(node.settings.dump());
+        for (const std::size_t input : node.inputs) hash.add(m_keys[input]);
+
+        if (node.op == "save" || node.op == "material") {
+            const Raster& image = *m_results[node.inputs.front()];
+            entry.cached = queueOutput(node, image);
+            entry.width_px = image.rgba.cols;
+            entry.height_px = image.rgba.rows;
+        } else {
+            // The files an op reads are part of its key, by content: a photo replaced under the
+            // same name is a new input.
+            std::vector<unsigned char> fileBytes;
+            if (node.op == "load") fileBytes = readBytes(inGraphDir(text(node.settings, "file")));
+            if (node.op == "undistort") fileBytes = readBytes(inGraphDir(text(node.settings, "camera")));
+            hash.add(viewOf(fileBytes));
+            m_keys[index] = hash.hex();
+            if (std::optional<Raster> cached = m_cache.find(m_keys[index])) {
+                m_results[index] = std::move(*cached);
+                entry.cached = true;
+            } else {
+                m_results[index] = m_cache.store(m_keys[index], compute(node, fileBytes));
+            }
+            entry.width_px = m_results[index]->rgba.cols;
+            entry.height_px = m_results[index]->rgba.rows;
+        }
+        entry.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        m_report.nodes.push_back(entry);
+    }
+
+    Raster compute(const GraphNode& node, const std::vector<unsigned char>& fileBytes) const {
+        const nlohmann::json& s = node.settings;
+        if (node.op == "load") return detail::decodeImage(fileBytes, inGraphDir(text(s, "file")).string());
+        const Raster& input = *m_results[node.inputs.front()];
+        if (node.op == "undistort") {
+            const std::filesystem::path cameraFile = inGraphDir(text(s, "camera"));
+            const tracking::CameraIntrinsics camera = tracking::parseCameraJson(viewOf(fileBytes), cameraFile.string());
+            return detail::undistort(input, detail::cameraForImage(camera, input.rgba.cols, input.rgba.rows));
+        }
+        if (node.op == "rectify") {
+            const std::array<cv::Point2d, 4> quad = corners(s);
+            for (const cv::Point2d& corner : quad)
+                if (corner.x < -0.5 || corner.y < -0.5 || corner.x > input.rgba.cols - 0.5 || corner.y > input.rgba.rows - 0.5)
+                    throw Error("corners_px (" + std::to_string(corner.x) + ", " + std::to_string(corner.y) +
+                                ") lies outside the " + std::to_string(input.rgba.cols) + "x" +
+                                std::to_string(input.rgba.rows) + " input");
+            return detail::rectify(input, quad, positivePair(s, "size_m"), positive(s, "px_per_m"));
+        }
+        if (node.op == "colour") {
+            detail::ColourSettings colour;
+            colour.brightness = number(s, "brightness", 0.0);
+            colour.contrast = number(s, "contrast", 1.0);
+            colour.gamma = s.contains("gamma") ? positive(s, "gamma") : 1.0;
+            if (colour.contrast < 0.0) throw Error("contrast must not be negative");
+            if (s.contains("grey_patch_px")) {
+                const std::vector<double> patch = numbers(s, "grey_patch_px", 4);
+                for (std::size_t i = 0; i < 4; ++i) colour.greyPatch_px[i] = static_cast<int>(std::lround(patch[i]));
+                if (colour.greyPatch_px[2] <= colour.greyPatch_px[0] || colour.greyPatch_px[3] <= colour.greyPatch_px[1])
+                    throw Error("grey_patch_px must be x0, y0, x1, y1 with x1 > x0 and y1 > y0");
+            }
+            return detail::adjustColour(input, colour);
+        }
+        if (node.op == "crop") {
+            if (s.contains("rect_m") == s.contains("rect_px")) throw Error("needs one of rect_m and rect_px");
+            cv::Rect rect;
+            if (s.contains("rect_m")) {
+                if (input.px_per_m <= 0.0) throw Error("rect_m needs a rectified input (px_per_m); use rect_px");
+                const std::vector<double> r = numbers(s, "rect_m", 4);
+                const auto px = [&](double m) { return static_cast<int>(std::lround(m * input.px_per_m)); };
+                rect = {px(r[0]), px(r[1]), px(r[0] + r[2]) - px(r[0]), px(r[1] + r[3]) - px(r[1])};
+            } else {
+                const std::vector<double> r = numbers(s, "rect_px", 4);
+                rect = {static_cast<int>(r[0]), static_cast<int>(r[1]), static_cast<int>(r[2]), static_cast<int>(r[3])};
+            }
+            return detail::crop(input, rect);
+        }
+        throw Error("no implementation");  // readTextureGraph admits only the ops above
+    }
+
+    // Encodes the node's output now (so a bad name fails before anything is written) and queues
+    // it; returns whether the file(s) already hold exactly that.
+    bool queueOutput(const GraphNode& node, const Raster& image) {
+        const nlohmann::json& s = node.settings;
+        if (node.op == "save") {
+            const std::filesystem::path file = inOutDir(text(s, "file"));
+            const std::vector<unsigned char> bytes = detail::encodeImage(image, file);
+            return queue(file, std::string(viewOf(bytes)));
+        }
+        detail::LibraryEntry entry;
+        entry.library = inOutDir(text(s, "library"));
+        entry.name = text(s, "name");
+        if (entry.name.find_first_of("/\\") != std::string::npos || entry.name == "." || entry.name == "..")
+            throw Error("name '" + entry.name + "' must be usable as a file name");
+        const std::string category = text(s, "category");
+        const auto parsed = materials::categoryFromName(category);
+        if (!parsed) throw Error("unknown category '" + category + "' (expected wall, ground_window, upper_window, door, roof, glass)");
+        entry.category = *parsed;
+        entry.size_m = positivePair(s, "size_m");
+        if (s.contains("tint")) {
+            const std::vector<double> tint = numbers(s, "tint", 3);
+            for (std::size_t c = 0; c < 3; ++c) {
+                if (tint[c] < 0.0) throw Error("tint must be three non-negative numbers");
+                entry.tint[c] = tint[c];
+            }
+        }
+        const std::filesystem::path albedo = entry.library / detail::albedoFileOf(entry);
+        const std::vector<unsigned char> bytes = detail::encodeImage(image, albedo);
+        const bool unchanged = queue(albedo, std::string(viewOf(bytes)));
+        m_libraryEntries[entry.library].push_back(entry);
+        return unchanged;
+    }
+
+    bool queue(const std::filesystem::path& file, std::string bytes) {
+        for (const PendingFile& pending : m_files)
+            if (std::filesystem::weakly_canonical(pending.path) == std::filesystem::weakly_canonical(file))
+                throw Error(file.string() + " is written by another node too");
+        const bool unchanged = sameContent(file, bytes);
+        if (!unchanged) m_files.push_back({file, std::move(bytes)});
+        return unchanged;
+    }
+
+    void writeOutputs() {
+        // Libraries last: they name the images, which must be there first.
+        for (const auto& [library, entries] : m_libraryEntries) {
+            const std::filesystem::path file = library / "library.json";
+            std::string json = withContext(file.string(), [&] { return detail::updatedLibraryJson(library, entries); });
+            if (!sameContent(file, json)) m_files.push_back({file, std::move(json)});
+        }
+        if (m_files.empty()) return;
+        std::vector<FileContent> contents;
+        for (const PendingFile& file : m_files) {
+            std::error_code error;
+            std::filesystem::create_directories(file.path.parent_path(), error);
+            if (error) throw Error(file.path.parent_path().string(), "cannot create the folder: " + error.message());
+            contents.push_back({file.path, file.bytes});
+            m_report.written.push_back(file.path);
+        }
+        writeFilesAtomically(contents);
+    }
+
+    const TextureGraph& m_graph;
+    std::filesystem::path m_graphDir, m_outDir;
+    detail::NodeCache m_cache;
+    std::vector<std::optional<Raster>> m_results;
+    std::vector<std::string> m_keys;
+    std::vector<PendingFile> m_files;
+    std::map<std::filesystem::path, std::vector<detail::LibraryEntry>> m_libraryEntries;
+    TextureGraphRun m_report;
+};
+
+}  // namespace
+
+TextureGraphRun runTextureGraph(const std::filesystem::path& graphFile, const TextureGraphOptions& options) {
+    const TextureGraph graph = detail::readTextureGraph(graphFile);
+    return GraphRun(graph, options).run();
+}
+
+}  // namespace cw::textures
