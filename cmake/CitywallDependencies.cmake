@@ -43,7 +43,8 @@ pkg_check_modules(HIDAPI REQUIRED IMPORTED_TARGET hidapi-hidraw)
 # libusb only for its hot-plug notifications, which wake the SpaceMouse driver when a device is
 # plugged in or pulled (tracking/src/UsbHotplug.cpp); it never opens a device.
 pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)
+# The texture graph's merge registers views with ECC (video).
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d video)
 # clang's libFuzzer builds the protocol parsers' fuzz targets when clang++ is there (ctest runs
 # each for a few seconds); without it they are left out and say so.
 find_program(CW_CLANGXX NAMES clang++-14 clang++)

@@ -118,6 +118,12 @@ TEST(TextureGraph, MalformedGraphsAreOneLineNamingTheNodeAndWriteNothing) {
                                           "category": "walls", "size_m": [1, 1]})"))
                   .find("node 'm' (material): unknown category 'walls'"),
               std::string::npos);
+    EXPECT_NE(errorOf(graphOf(load + R"(, {"id": "m", "op": "merge", "inputs": ["a"]})")).find("node 'm' (merge): \"inputs\" must list two or more"),
+              std::string::npos);
+    EXPECT_NE(errorOf(graphOf(load + R"(, {"id": "c", "op": "crop", "input": "a", "rect_px": [0, 0, 20, 10]},
+                                        {"id": "m", "op": "merge", "inputs": ["a", "c"]}, {"id": "s", "op": "save", "input": "m", "file": "x.png"})"))
+                  .find("node 'm' (merge): the views differ in size (200x100 and 20x10)"),
+              std::string::npos);
     // A failure in the last node: the earlier save is not written either.
     EXPECT_NE(errorOf(graphOf(load + ", " + save + R"(, {"id": "t", "op": "save", "input": "a", "file": "y.bmp"})"))
                   .find("node 't' (save)"),

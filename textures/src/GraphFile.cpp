@@ -15,7 +15,7 @@ namespace {
 
 struct OpSpec {
     std::string_view name;
-    int inputs;  // 0: none, 1: "input"
+    int inputs;  // 0: none, 1: "input", 2: "inputs" (two or more)
     std::vector<std::string_view> required;
     std::vector<std::string_view> optional;
 };
@@ -25,6 +25,7 @@ const std::vector<OpSpec>& opSpecs() {
         {"load", 0, {"file"}, {}},
         {"undistort", 1, {"camera"}, {}},
         {"rectify", 1, {"corners_px", "size_m", "px_per_m"}, {}},
+        {"merge", 2, {}, {"masks"}},
         {"colour", 1, {}, {"brightness", "contrast", "gamma", "grey_patch_px"}},
         {"crop", 1, {}, {"rect_m", "rect_px"}},
         {"save", 1, {"file"}, {}},
@@ -87,9 +88,18 @@ TextureGraph readTextureGraph(const std::filesystem::path& file) {
         for (const auto& [key, value] : object.items()) {
             if (key == "id" || key == "op" || key == "comment") continue;
             if (key == "input") {
-                if (spec->inputs != 1) fail(label + ": takes no input");
+                if (spec->inputs != 1) fail(label + (spec->inputs == 2 ? ": takes \"inputs\", a list" : ": takes no input"));
                 if (!value.is_string()) fail(label + ": \"input\" must be a node id");
                 ids.push_back(value.get<std::string>());
+                continue;
+            }
+            if (key == "inputs") {
+                if (spec->inputs != 2) fail(label + ": takes no \"inputs\" list");
+                if (!value.is_array() || value.size() < 2) fail(label + ": \"inputs\" must list two or more node ids");
+                for (const nlohmann::json& id : value) {
+                    if (!id.is_string()) fail(label + ": \"inputs\" must list two or more node ids");
+                    ids.push_back(id.get<std::string>());
+                }
                 continue;
             }
             const bool known = std::find(spec->required.begin(), spec->required.end(), key) != spec->required.end() ||
@@ -98,6 +108,7 @@ TextureGraph readTextureGraph(const std::filesystem::path& file) {
             node.settings[key] = value;
         }
         if (spec->inputs == 1 && ids.empty()) fail(label + ": no \"input\"");
+        if (spec->inputs == 2 && ids.empty()) fail(label + ": no \"inputs\"");
         for (std::string_view key : spec->required)
             if (!node.settings.contains(std::string(key))) fail(label + ": missing \"" + std::string(key) + "\"");
         parsed.push_back(std::move(node));

@@ -18,6 +18,7 @@
 #include "GraphFile.h"
 #include "ImageOps.h"
 #include "LibraryEntry.h"
+#include "MergeViews.h"
 #include "NodeCache.h"
 
 namespace cw::textures {
@@ -166,6 +167,8 @@ private:
             if (node.op == "load") fileBytes = readBytes(inGraphDir(text(node.settings, "file")));
             if (node.op == "undistort") fileBytes = readBytes(inGraphDir(text(node.settings, "camera")));
             hash.add(viewOf(fileBytes));
+            for (const std::filesystem::path& mask : maskFiles(node))
+                hash.add(mask.empty() ? std::string_view("no mask") : viewOf(readBytes(mask)));
             m_keys[index] = hash.hex();
             if (std::optional<Raster> cached = m_cache.find(m_keys[index])) {
                 m_results[index] = std::move(*cached);
@@ -183,6 +186,22 @@ private:
     Raster compute(const GraphNode& node, const std::vector<unsigned char>& fileBytes) const {
         const nlohmann::json& s = node.settings;
         if (node.op == "load") return detail::decodeImage(fileBytes, inGraphDir(text(s, "file")).string());
+        if (node.op == "merge") {
+            std::vector<const Raster*> views;
+            for (const std::size_t input : node.inputs) views.push_back(&*m_results[input]);
+            std::vector<cv::Mat> masks;
+            for (const std::filesystem::path& file : maskFiles(node)) {
+                if (file.empty()) {
+                    masks.emplace_back();
+                    continue;
+                }
+                const Raster mask = detail::decodeImage(readBytes(file), file.string());
+                cv::Mat grey;
+                cv::extractChannel(mask.rgba, grey, 0);
+                masks.push_back(grey > 0.5);
+            }
+            return detail::mergeViews(views, masks);
+        }
         const Raster& input = *m_results[node.inputs.front()];
         if (node.op == "undistort") {
             const std::filesystem::path cameraFile = inGraphDir(text(s, "camera"));
@@ -227,6 +246,21 @@ private:
             return detail::crop(input, rect);
         }
         throw Error("no implementation");  // readTextureGraph admits only the ops above
+    }
+
+    // A merge node's hand-drawn occluder masks, one per input ("" for none; white: occluded).
+    std::vector<std::filesystem::path> maskFiles(const GraphNode& node) const {
+        std::vector<std::filesystem::path> files;
+        if (!node.settings.contains("masks")) return files;
+        const nlohmann::json& masks = node.settings["masks"];
+        if (!masks.is_array() || masks.size() != node.inputs.size())
+            throw Error("masks must list one file (or null) per input");
+        for (const nlohmann::json& mask : masks) {
+            if (mask.is_null()) files.emplace_back();
+            else if (mask.is_string() && !mask.get<std::string>().empty()) files.push_back(inGraphDir(mask.get<std::string>()));
+            else throw Error("masks must list one file (or null) per input");
+        }
+        return files;
     }
 
     // Encodes the node's output now (so a bad name fails before anything is written) and queues

@@ -23,6 +23,11 @@
 ///   `px_per_m`: a round(w·px_per_m) × round(h·px_per_m) image whose pixel (i, j) shows the point
 ///   ((i + 0.5)/px_per_m, (j + 0.5)/px_per_m) metres right of and below the upper-left corner.
 ///   Outside the photo it is transparent.
+/// - `merge` `inputs` (two or more rectified views of the same region, the same size), optionally
+///   `masks` (one file or null per input; white marks an occluder by hand): registered onto the
+///   first view (ECC, a homography, sub-pixel), matched in exposure, and blended so that each region
+///   comes from the views that show the facade rather than an occluder (with three or more, the
+///   per-pixel median's consensus; with two, the view that continues the facade around the region).
 /// - `colour` `input`, `brightness` (added, 0), `contrast` (about mid-grey, 1), `gamma` (1), and
 ///   optionally `grey_patch_px` [x0, y0, x1, y1]: that patch is made neutral grey (white balance).
 /// - `crop` `input`, `rect_m` [x, y, w, h] on a rectified image, or `rect_px` [x, y, w, h].
