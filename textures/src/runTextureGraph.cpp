@@ -113,7 +113,7 @@ bool sameContent(const std::filesystem::path& file, std::string_view bytes) {
 class GraphRun {
 public:
     GraphRun(const TextureGraph& graph, const TextureGraphOptions& options)
-        : m_graph(graph), m_graphDir(graph.file.parent_path()),
+        : m_graph(graph), m_graphDir(std::filesystem::absolute(graph.file).parent_path()),
           m_outDir(options.outDir.empty() ? m_graphDir : options.outDir),
           m_cache(options.cacheDir.empty() ? m_outDir / ".citywall-texture-cache" : options.cacheDir) {}
 
