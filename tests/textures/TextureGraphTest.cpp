@@ -65,6 +65,26 @@ TEST(TextureGraph, RunsAChainAndRecomputesOnlyWhatChanged) {
     EXPECT_EQ(cachedCount(second), 4u) << "a second run does no work";
     EXPECT_TRUE(second.written.empty());
 
+    // Nor does it read the intermediate results: with them gone from the cache, the outputs
+    // (stamped with what they were written from) are still up to date, and nothing is recomputed.
+    const auto cachedImages = [&] {
+        std::size_t images = 0;
+        for (const auto& entry : fs::directory_iterator(dir / ".citywall-texture-cache"))
+            images += entry.path().extension() == ".cwraster" ? 1 : 0;
+        return images;
+    };
+    EXPECT_EQ(cachedImages(), 3u);
+    for (const auto& entry : fs::directory_iterator(dir / ".citywall-texture-cache"))
+        if (entry.path().extension() == ".cwraster") fs::remove(entry.path());
+    const TextureGraphRun lazy = runTextureGraph(dir / "graph.json");
+    EXPECT_EQ(cachedCount(lazy), 4u);
+    EXPECT_TRUE(lazy.written.empty());
+    EXPECT_EQ(cachedImages(), 0u) << "nothing was recomputed";
+    // The output changed by hand: it is written again, from everything recomputed.
+    fs::remove(dir / "out" / "facade.png");
+    EXPECT_EQ(runTextureGraph(dir / "graph.json").written.size(), 1u);
+    EXPECT_EQ(cachedImages(), 3u);
+
     // A changed colour step: the load and the rectification come from the cache.
     std::string changed = kChain;
     changed.replace(changed.find("-0.1"), 4, "-0.2");

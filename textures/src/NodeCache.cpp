@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <string>
 #include <vector>
 
 #include <cw/core/AtomicFile.h>
@@ -45,6 +46,30 @@ std::string Hash::hex() const {
     char text[17];
     std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(m_state));
     return text;
+}
+
+std::optional<cv::Size> NodeCache::sizeOf(const std::string& key) const {
+    std::ifstream in(pathOf(key), std::ios::binary);
+    Header header{};
+    if (!in || !in.read(reinterpret_cast<char*>(&header), sizeof header) ||
+        std::memcmp(header.magic, kMagic, sizeof kMagic) != 0)
+        return std::nullopt;
+    return cv::Size(static_cast<int>(header.width), static_cast<int>(header.height));
+}
+
+std::optional<NodeCache::Stamp> NodeCache::findStamp(const std::string& key) const {
+    std::ifstream in(m_directory / (key + ".stamp"));
+    Stamp stamp;
+    if (!(in >> stamp.bytesHash >> stamp.size.width >> stamp.size.height)) return std::nullopt;
+    return stamp;
+}
+
+void NodeCache::storeStamp(const std::string& key, const Stamp& stamp) const {
+    std::error_code error;
+    std::filesystem::create_directories(m_directory, error);
+    if (error) throw Error(m_directory.string(), "cannot create the cache folder: " + error.message());
+    writeFileAtomically(m_directory / (key + ".stamp"), stamp.bytesHash + " " + std::to_string(stamp.size.width) + " " +
+                                                        std::to_string(stamp.size.height) + "\n");
 }
 
 std::optional<Raster> NodeCache::find(const std::string& key) const {

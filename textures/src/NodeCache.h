@@ -30,6 +30,16 @@ public:
     explicit NodeCache(std::filesystem::path directory) : m_directory(std::move(directory)) {}
     /// The cached result for `key`, or nothing (also for an unreadable or truncated entry).
     std::optional<Raster> find(const std::string& key) const;
+    /// The size of the cached result for `key` from its header alone, or nothing.
+    std::optional<cv::Size> sizeOf(const std::string& key) const;
+    /// What an output node wrote last for `key`: the hash of the bytes and the image's size.
+    struct Stamp {
+        std::string bytesHash;
+        cv::Size size;
+    };
+    std::optional<Stamp> findStamp(const std::string& key) const;
+    /// \throws cw::Error naming the file.
+    void storeStamp(const std::string& key, const Stamp& stamp) const;
     /// Stores `raster` for `key` atomically and returns it as stored (16 bits per channel), so a
     /// result computed now and one read back later are the same to the bit.
     /// \throws cw::Error naming the file.

@@ -118,21 +118,28 @@ public:
           m_cache(options.cacheDir.empty() ? m_outDir / ".citywall-texture-cache" : options.cacheDir) {}
 
     TextureGraphRun run() {
-        m_results.resize(m_graph.nodes.size());
-        m_keys.resize(m_graph.nodes.size());
-        for (std::size_t i = 0; i < m_graph.nodes.size(); ++i) {
+        const std::size_t count = m_graph.nodes.size();
+        m_results.resize(count);
+        m_keys.resize(count);
+        m_fileBytes.resize(count);
+        m_upToDate.assign(count, false);
+        // Keys first (they need only settings and file bytes), then which results are needed at
+        // all: an output whose file still holds what it wrote for the same key needs nothing, and
+        // a cached result needs no inputs. So a re-run with nothing changed decodes nothing.
+        forEachNode([&](std::size_t i) {
+            computeKey(i);
+            if (isOutput(m_graph.nodes[i])) m_upToDate[i] = outputUpToDate(i);
+        });
+        std::vector<bool> needed(count, false);
+        for (std::size_t i = count; i-- > 0;) {
             const GraphNode& node = m_graph.nodes[i];
-            const std::string label = detail::nodeLabel(m_graph, node);
-            try {
-                runNode(i);
-            } catch (const Error& error) {
-                throw Error(label, error.what());
-            } catch (const cv::Exception& error) {
-                throw Error(label, "OpenCV: " + error.msg);
-            } catch (const std::bad_alloc&) {
-                throw Error(label, "out of memory");
+            if (isOutput(node)) {
+                if (!m_upToDate[i]) needed[node.inputs.front()] = true;
+            } else if (needed[i] && !m_cache.sizeOf(m_keys[i])) {
+                for (const std::size_t input : node.inputs) needed[input] = true;
             }
         }
+        forEachNode([&](std::size_t i) { runNode(i, needed[i]); });
         writeOutputs();
         return std::move(m_report);
     }
@@ -147,38 +154,98 @@ private:
         return p.is_absolute() ? p : m_outDir / p;
     }
 
-    void runNode(std::size_t index) {
+    static bool isOutput(const GraphNode& node) { return node.op == "save" || node.op == "material"; }
+
+    // Runs `body` for every node in order, putting the node's label before what it throws.
+    template <typename Body>
+    void forEachNode(Body&& body) {
+        for (std::size_t i = 0; i < m_graph.nodes.size(); ++i) {
+            const std::string label = detail::nodeLabel(m_graph, m_graph.nodes[i]);
+            try {
+                body(i);
+            } catch (const Error& error) {
+                throw Error(label, error.what());
+            } catch (const cv::Exception& error) {
+                throw Error(label, "OpenCV: " + error.msg);
+            } catch (const std::bad_alloc&) {
+                throw Error(label, "out of memory");
+            }
+        }
+    }
+
+    // The node's key: its op and settings, its inputs' keys and, by content, the files it reads
+    // (a photo replaced under the same name is a new input).
+    void computeKey(std::size_t index) {
         const GraphNode& node = m_graph.nodes[index];
-        const auto start = std::chrono::steady_clock::now();
-        TextureNodeRun entry{node.id, node.op, false, 0.0, 0, 0};
         detail::Hash hash;
         hash.add(kOpsVersion).add(node.op).add(node.settings.dump());
         for (const std::size_t input : node.inputs) hash.add(m_keys[input]);
+        if (node.op == "load") m_fileBytes[index] = readBytes(inGraphDir(text(node.settings, "file")));
+        if (node.op == "undistort") m_fileBytes[index] = readBytes(inGraphDir(text(node.settings, "camera")));
+        hash.add(viewOf(m_fileBytes[index]));
+        for (const std::filesystem::path& mask : maskFiles(node))
+            hash.add(mask.empty() ? std::string_view("no mask") : viewOf(readBytes(mask)));
+        m_keys[index] = hash.hex();
+    }
 
-        if (node.op == "save" || node.op == "material") {
-            const Raster& image = *m_results[node.inputs.front()];
-            entry.cached = queueOutput(node, image);
-            entry.width_px = image.rgba.cols;
-            entry.height_px = image.rgba.rows;
-        } else {
-            // The files an op reads are part of its key, by content: a photo replaced under the
-            // same name is a new input.
-            std::vector<unsigned char> fileBytes;
-            if (node.op == "load") fileBytes = readBytes(inGraphDir(text(node.settings, "file")));
-            if (node.op == "undistort") fileBytes = readBytes(inGraphDir(text(node.settings, "camera")));
-            hash.add(viewOf(fileBytes));
-            for (const std::filesystem::path& mask : maskFiles(node))
-                hash.add(mask.empty() ? std::string_view("no mask") : viewOf(readBytes(mask)));
-            m_keys[index] = hash.hex();
-            if (std::optional<Raster> cached = m_cache.find(m_keys[index])) {
-                m_results[index] = std::move(*cached);
-                entry.cached = true;
-            } else {
-                m_results[index] = m_cache.store(m_keys[index], compute(node, fileBytes));
+    // The file an output node writes (a material node: its albedo).
+    std::filesystem::path outputFile(const GraphNode& node) const {
+        if (node.op == "save") return inOutDir(text(node.settings, "file"));
+        return inOutDir(text(node.settings, "library")) / detail::albedoFileOf(libraryEntry(node));
+    }
+
+    bool outputUpToDate(std::size_t index) const {
+        const std::optional<detail::NodeCache::Stamp> stamp = m_cache.findStamp(m_keys[index]);
+        if (!stamp) return false;
+        std::error_code error;
+        const std::filesystem::path file = outputFile(m_graph.nodes[index]);
+        if (!std::filesystem::is_regular_file(file, error)) return false;
+        const std::vector<unsigned char> bytes = readBytes(file);
+        return detail::Hash().add(viewOf(bytes)).hex() == stamp->bytesHash;
+    }
+
+    void runNode(std::size_t index, bool needed) {
+        const GraphNode& node = m_graph.nodes[index];
+        const auto start = std::chrono::steady_clock::now();
+        TextureNodeRun entry{node.id, node.op, true, 0.0, 0, 0};
+        if (isOutput(node)) {
+            if (node.op == "material") {
+                const detail::LibraryEntry library = libraryEntry(node);
+                m_libraryEntries[library.library].push_back(library);
             }
+            if (m_upToDate[index]) {
+                const auto stamp = m_cache.findStamp(m_keys[index]);
+                entry.width_px = stamp->size.width;
+                entry.height_px = stamp->size.height;
+            } else {
+                const Raster& image = *m_results[node.inputs.front()];
+                const std::filesystem::path file = outputFile(node);
+                const std::vector<unsigned char> bytes = detail::encodeImage(image, file);
+                std::string content(viewOf(bytes));
+                m_stamps.push_back({m_keys[index], {detail::Hash().add(content).hex(), image.rgba.size()}});
+                entry.cached = queue(file, std::move(content));
+                entry.width_px = image.rgba.cols;
+                entry.height_px = image.rgba.rows;
+            }
+        } else if (!needed) {
+            // Nothing downstream needs it this run: its cached result stays where it is.
+            if (const std::optional<cv::Size> size = m_cache.sizeOf(m_keys[index])) {
+                entry.width_px = size->width;
+                entry.height_px = size->height;
+            }
+        } else if (std::optional<Raster> cached = m_cache.find(m_keys[index])) {
+            m_results[index] = std::move(*cached);
+        } else {
+            m_results[index] = m_cache.store(m_keys[index], compute(node, m_fileBytes[index]));
+            entry.cached = false;
+        }
+        if (m_results[index]) {
             entry.width_px = m_results[index]->rgba.cols;
             entry.height_px = m_results[index]->rgba.rows;
         }
+        // A photo's bytes are needed once, to decode it.
+        m_fileBytes[index].clear();
+        m_fileBytes[index].shrink_to_fit();
         entry.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         m_report.nodes.push_back(entry);
     }
@@ -263,15 +330,9 @@ private:
         return files;
     }
 
-    // Encodes the node's output now (so a bad name fails before anything is written) and queues
-    // it; returns whether the file(s) already hold exactly that.
-    bool queueOutput(const GraphNode& node, const Raster& image) {
+    // A material node's entry, checked.
+    detail::LibraryEntry libraryEntry(const GraphNode& node) const {
         const nlohmann::json& s = node.settings;
-        if (node.op == "save") {
-            const std::filesystem::path file = inOutDir(text(s, "file"));
-            const std::vector<unsigned char> bytes = detail::encodeImage(image, file);
-            return queue(file, std::string(viewOf(bytes)));
-        }
         detail::LibraryEntry entry;
         entry.library = inOutDir(text(s, "library"));
         entry.name = text(s, "name");
@@ -289,11 +350,7 @@ private:
                 entry.tint[c] = tint[c];
             }
         }
-        const std::filesystem::path albedo = entry.library / detail::albedoFileOf(entry);
-        const std::vector<unsigned char> bytes = detail::encodeImage(image, albedo);
-        const bool unchanged = queue(albedo, std::string(viewOf(bytes)));
-        m_libraryEntries[entry.library].push_back(entry);
-        return unchanged;
+        return entry;
     }
 
     bool queue(const std::filesystem::path& file, std::string bytes) {
@@ -312,7 +369,7 @@ private:
             std::string json = withContext(file.string(), [&] { return detail::updatedLibraryJson(library, entries); });
             if (!sameContent(file, json)) m_files.push_back({file, std::move(json)});
         }
-        if (m_files.empty()) return;
+        if (m_files.empty()) return storeStamps();
         std::vector<FileContent> contents;
         for (const PendingFile& file : m_files) {
             std::error_code error;
@@ -322,6 +379,11 @@ private:
             m_report.written.push_back(file.path);
         }
         writeFilesAtomically(contents);
+        storeStamps();
+    }
+
+    void storeStamps() const {
+        for (const auto& [key, stamp] : m_stamps) m_cache.storeStamp(key, stamp);
     }
 
     const TextureGraph& m_graph;
@@ -329,6 +391,9 @@ private:
     detail::NodeCache m_cache;
     std::vector<std::optional<Raster>> m_results;
     std::vector<std::string> m_keys;
+    std::vector<std::vector<unsigned char>> m_fileBytes;
+    std::vector<bool> m_upToDate;
+    std::vector<std::pair<std::string, detail::NodeCache::Stamp>> m_stamps;
     std::vector<PendingFile> m_files;
     std::map<std::filesystem::path, std::vector<detail::LibraryEntry>> m_libraryEntries;
     TextureGraphRun m_report;
