@@ -111,7 +111,7 @@ cv::Matx33d registerOnto(const cv::Mat& reference, const cv::Mat& view, const cv
     const float threshold = std::max(0.03f, 3.0f * median(typical));
     cv::Mat robust = mask & (difference < threshold);
     cv::erode(robust, robust, cv::Mat(), cv::Point(-1, -1), 2);
-    if (cv::countNonZero(robust) < robust.total() / 4) robust = mask;
+    if (static_cast<std::size_t>(cv::countNonZero(robust)) < robust.total() / 4) robust = mask;
     const cv::Matx33d second = registerPyramid(reference, view, robust, first, correlation);
     if (!(correlation > 0.5))
         throw Error("the views do not register onto the first (correlation " + std::to_string(correlation) +
@@ -119,22 +119,20 @@ cv::Matx33d registerOnto(const cv::Mat& reference, const cv::Mat& view, const cv
     return second;
 }
 
-}  // namespace
+// The views, registered onto the first and in linear light, with what each shows (alpha).
+struct RegisteredViews {
+    std::vector<cv::Mat> rgb;    // CV_32FC3, linear
+    std::vector<cv::Mat> valid;  // CV_8U: the view shows the region there
+};
 
-Raster mergeViews(const std::vector<const Raster*>& views, const std::vector<cv::Mat>& masks, MergeReport* report) {
-    if (views.size() < 2) throw Error("merge needs two or more inputs");
-    if (views.size() > kMaxViews) throw Error("merge takes at most " + std::to_string(kMaxViews) + " views");
+RegisteredViews registerViews(const std::vector<const Raster*>& views, const std::vector<cv::Mat>& masks, MergeReport* report) {
     const cv::Size size = views.front()->rgba.size();
-    for (const Raster* view : views)
-        if (view->rgba.size() != size)
-            throw Error("the views differ in size (" + std::to_string(size.width) + "x" + std::to_string(size.height) + " and " +
-                        std::to_string(view->rgba.cols) + "x" + std::to_string(view->rgba.rows) +
-                        "): rectify them to the same size_m and px_per_m");
     const std::size_t count = views.size();
-    std::vector<cv::Mat> rgb(count), valid(count);
+    RegisteredViews out{std::vector<cv::Mat>(count), std::vector<cv::Mat>(count)};
+    std::vector<cv::Mat>& rgb = out.rgb;
+    std::vector<cv::Mat>& valid = out.valid;
     rgb[0] = linearRgb(views[0]->rgba);
     valid[0] = validMask(views[0]->rgba);
-    if (report) *report = {};
     for (std::size_t k = 1; k < count; ++k) {
         double correlation = 0.0;
         cv::Mat mask = valid[0] & validMask(views[k]->rgba);
@@ -152,7 +150,6 @@ Raster mergeViews(const std::vector<const Raster*>& views, const std::vector<cv:
             valid[k] &= (masks[k] == 0);
         }
     }
-
     // Exposure: a gain per channel and view, the median ratio to the first over shared pixels.
     for (std::size_t k = 1; k < count; ++k) {
         std::array<std::vector<float>, 3> ratios;
@@ -169,77 +166,90 @@ Raster mergeViews(const std::vector<const Raster*>& views, const std::vector<cv:
         if (report) report->exposureGain.push_back((gain[0] + gain[1] + gain[2]) / 3.0);
     }
     if (report) report->exposureGain.insert(report->exposureGain.begin(), 1.0);
+    return out;
+}
 
-    // Per view and pixel, whether it shows the facade (not an occluder).
-    std::vector<cv::Mat> weight(count);
-    for (std::size_t k = 0; k < count; ++k) valid[k].convertTo(weight[k], CV_32F, 1.0 / 255.0);
-    if (count >= 3) {
-        // The per-pixel median of the valid views is the consensus; a view more than the
-        // threshold from it shows something else there.
-        weight[0].forEach<float>([&](float&, const int* at) {
-            const int y = at[0], x = at[1];
-            std::array<std::array<float, kMaxViews>, 3> values;
-            std::size_t shown = 0;
-            for (std::size_t k = 0; k < count; ++k) {
-                if (!valid[k].at<uchar>(y, x)) continue;
-                const cv::Vec3f& p = rgb[k].at<cv::Vec3f>(y, x);
-                for (std::size_t c = 0; c < 3; ++c) values[c][shown] = p[static_cast<int>(c)];
-                ++shown;
-            }
-            if (shown < 3) return;
-            cv::Vec3f consensus;
-            for (std::size_t c = 0; c < 3; ++c) {
-                std::nth_element(values[c].begin(), values[c].begin() + static_cast<std::ptrdiff_t>(shown / 2),
-                                 values[c].begin() + static_cast<std::ptrdiff_t>(shown));
-                consensus[static_cast<int>(c)] = values[c][shown / 2];
-            }
-            for (std::size_t k = 0; k < count; ++k) {
-                if (!valid[k].at<uchar>(y, x)) continue;
-                const cv::Vec3f d = rgb[k].at<cv::Vec3f>(y, x) - consensus;
-                if (std::max({std::abs(d[0]), std::abs(d[1]), std::abs(d[2])}) > kOccluderDifference) weight[k].at<float>(y, x) = 0.0f;
-            }
-        });
-    } else {
-        // Two views: where they differ, one shows an occluder. Per region of difference, the view
-        // whose pixels just inside its border match the agreed facade just outside it continues
-        // the facade; the other has an edge there.
-        cv::Mat difference(size, CV_32F);
-        difference.forEach<float>([&](float& d, const int* at) {
-            const cv::Vec3f e = rgb[0].at<cv::Vec3f>(at[0], at[1]) - rgb[1].at<cv::Vec3f>(at[0], at[1]);
-            d = std::max({std::abs(e[0]), std::abs(e[1]), std::abs(e[2])});
-        });
-        const cv::Mat both = valid[0] & valid[1];
-        std::vector<float> shared;
-        for (int y = 0; y < size.height; y += 3)
-            for (int x = 0; x < size.width; x += 3)
-                if (both.at<uchar>(y, x)) shared.push_back(difference.at<float>(y, x));
-        const float threshold = std::max(kOccluderDifference, kOccluderNoiseFactor * median(shared));
-        cv::Mat differs = (difference > threshold) & both;
-        const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5));
-        cv::morphologyEx(differs, differs, cv::MORPH_OPEN, kernel);
-        cv::morphologyEx(differs, differs, cv::MORPH_CLOSE, kernel, cv::Point(-1, -1), 2);
-        cv::dilate(differs, differs, kernel);  // an occluder's soft edge with it
-        cv::Mat labels;
-        const int regions = cv::connectedComponents(differs, labels, 8, CV_32S);
-        for (int region = 1; region < regions; ++region) {
-            const cv::Mat inside = labels == region;
-            cv::Mat grown, shrunk;
-            cv::dilate(inside, grown, kernel, cv::Point(-1, -1), 2);
-            cv::erode(inside, shrunk, kernel, cv::Point(-1, -1), 1);
-            const cv::Mat outerRing = grown & ~inside & both & ~differs, innerRing = inside & ~shrunk;
-            if (cv::countNonZero(outerRing) == 0 || cv::countNonZero(innerRing) == 0) continue;
-            const cv::Scalar agreed = (cv::mean(rgb[0], outerRing) + cv::mean(rgb[1], outerRing)) * 0.5;
-            double mismatch[2];
-            for (int k = 0; k < 2; ++k) {
-                const cv::Scalar inner = cv::mean(rgb[static_cast<std::size_t>(k)], innerRing);
-                mismatch[k] = std::abs(inner[0] - agreed[0]) + std::abs(inner[1] - agreed[1]) + std::abs(inner[2] - agreed[2]);
-            }
-            const std::size_t occluded = mismatch[0] > mismatch[1] ? 0 : 1;
-            weight[occluded].setTo(0.0f, inside);
+// With three or more views: the per-pixel median of the valid views is the consensus; a view more
+// than the threshold from it shows something else there.
+void dropOutliersOfTheMedian(const RegisteredViews& views, std::vector<cv::Mat>& weight) {
+    const std::vector<cv::Mat>& rgb = views.rgb;
+    const std::vector<cv::Mat>& valid = views.valid;
+    const std::size_t count = rgb.size();
+    weight[0].forEach<float>([&](float&, const int* at) {
+        const int y = at[0], x = at[1];
+        std::array<std::array<float, kMaxViews>, 3> values;
+        std::size_t shown = 0;
+        for (std::size_t k = 0; k < count; ++k) {
+            if (!valid[k].at<uchar>(y, x)) continue;
+            const cv::Vec3f& p = rgb[k].at<cv::Vec3f>(y, x);
+            for (std::size_t c = 0; c < 3; ++c) values[c][shown] = p[static_cast<int>(c)];
+            ++shown;
         }
-    }
+        if (shown < 3) return;
+        cv::Vec3f consensus;
+        for (std::size_t c = 0; c < 3; ++c) {
+            std::nth_element(values[c].begin(), values[c].begin() + static_cast<std::ptrdiff_t>(shown / 2),
+                             values[c].begin() + static_cast<std::ptrdiff_t>(shown));
+            consensus[static_cast<int>(c)] = values[c][shown / 2];
+        }
+        for (std::size_t k = 0; k < count; ++k) {
+            if (!valid[k].at<uchar>(y, x)) continue;
+            const cv::Vec3f d = rgb[k].at<cv::Vec3f>(y, x) - consensus;
+            if (std::max({std::abs(d[0]), std::abs(d[1]), std::abs(d[2])}) > kOccluderDifference) weight[k].at<float>(y, x) = 0.0f;
+        }
+    });
+}
 
-    // Feathered weights (a soft seam, no halo of the occluder), never onto a view's invalid pixels.
+// With two views: where they differ, one shows an occluder. Per region of difference, the view
+// whose pixels just inside its border match the agreed facade just outside it continues the
+// facade; the other has an edge there.
+void dropTheOccludedOfTwo(const RegisteredViews& views, std::vector<cv::Mat>& weight) {
+    const std::vector<cv::Mat>& rgb = views.rgb;
+    const std::vector<cv::Mat>& valid = views.valid;
+    const cv::Size size = rgb[0].size();
+    cv::Mat difference(size, CV_32F);
+    difference.forEach<float>([&](float& d, const int* at) {
+        const cv::Vec3f e = rgb[0].at<cv::Vec3f>(at[0], at[1]) - rgb[1].at<cv::Vec3f>(at[0], at[1]);
+        d = std::max({std::abs(e[0]), std::abs(e[1]), std::abs(e[2])});
+    });
+    const cv::Mat both = valid[0] & valid[1];
+    std::vector<float> shared;
+    for (int y = 0; y < size.height; y += 3)
+        for (int x = 0; x < size.width; x += 3)
+            if (both.at<uchar>(y, x)) shared.push_back(difference.at<float>(y, x));
+    const float threshold = std::max(kOccluderDifference, kOccluderNoiseFactor * median(shared));
+    cv::Mat differs = (difference > threshold) & both;
+    const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5));
+    cv::morphologyEx(differs, differs, cv::MORPH_OPEN, kernel);
+    cv::morphologyEx(differs, differs, cv::MORPH_CLOSE, kernel, cv::Point(-1, -1), 2);
+    cv::dilate(differs, differs, kernel);  // an occluder's soft edge with it
+    cv::Mat labels;
+    const int regions = cv::connectedComponents(differs, labels, 8, CV_32S);
+    for (int region = 1; region < regions; ++region) {
+        const cv::Mat inside = labels == region;
+        cv::Mat grown, shrunk;
+        cv::dilate(inside, grown, kernel, cv::Point(-1, -1), 2);
+        cv::erode(inside, shrunk, kernel, cv::Point(-1, -1), 1);
+        const cv::Mat outerRing = grown & ~inside & both & ~differs, innerRing = inside & ~shrunk;
+        if (cv::countNonZero(outerRing) == 0 || cv::countNonZero(innerRing) == 0) continue;
+        const cv::Scalar agreed = (cv::mean(rgb[0], outerRing) + cv::mean(rgb[1], outerRing)) * 0.5;
+        double mismatch[2];
+        for (int k = 0; k < 2; ++k) {
+            const cv::Scalar inner = cv::mean(rgb[static_cast<std::size_t>(k)], innerRing);
+            mismatch[k] = std::abs(inner[0] - agreed[0]) + std::abs(inner[1] - agreed[1]) + std::abs(inner[2] - agreed[2]);
+        }
+        const std::size_t occluded = mismatch[0] > mismatch[1] ? 0 : 1;
+        weight[occluded].setTo(0.0f, inside);
+    }
+}
+
+// The views blended by `weight`, feathered (a soft seam, no halo of an occluder), never onto a
+// view's invalid pixels; in sRGB with alpha.
+Raster blendViews(const RegisteredViews& views, const std::vector<cv::Mat>& weight, double px_per_m) {
+    const std::vector<cv::Mat>& rgb = views.rgb;
+    const std::vector<cv::Mat>& valid = views.valid;
+    const std::size_t count = rgb.size();
+    const cv::Size size = rgb[0].size();
     cv::Mat sum = cv::Mat::zeros(size, CV_32F);
     cv::Mat blended = cv::Mat::zeros(size, CV_32FC3);
     for (std::size_t k = 0; k < count; ++k) {
@@ -254,7 +264,7 @@ Raster mergeViews(const std::vector<const Raster*>& views, const std::vector<cv:
     }
     // Where feathering left no weight (a sliver), the views' plain mean.
     Raster out;
-    out.px_per_m = views.front()->px_per_m;
+    out.px_per_m = px_per_m;
     out.rgba.create(size, CV_32FC4);
     out.rgba.forEach<cv::Vec4f>([&](cv::Vec4f& p, const int* at) {
         const int y = at[0], x = at[1];
@@ -274,6 +284,26 @@ Raster mergeViews(const std::vector<const Raster*>& views, const std::vector<cv:
         p[3] = 1.0f;
     });
     return out;
+}
+
+}  // namespace
+
+Raster mergeViews(const std::vector<const Raster*>& views, const std::vector<cv::Mat>& masks, MergeReport* report) {
+    if (views.size() < 2) throw Error("merge needs two or more inputs");
+    if (views.size() > kMaxViews) throw Error("merge takes at most " + std::to_string(kMaxViews) + " views");
+    const cv::Size size = views.front()->rgba.size();
+    for (const Raster* view : views)
+        if (view->rgba.size() != size)
+            throw Error("the views differ in size (" + std::to_string(size.width) + "x" + std::to_string(size.height) + " and " +
+                        std::to_string(view->rgba.cols) + "x" + std::to_string(view->rgba.rows) +
+                        "): rectify them to the same size_m and px_per_m");
+    if (report) *report = {};
+    const RegisteredViews registered = registerViews(views, masks, report);
+    std::vector<cv::Mat> weight(views.size());
+    for (std::size_t k = 0; k < views.size(); ++k) registered.valid[k].convertTo(weight[k], CV_32F, 1.0 / 255.0);
+    if (views.size() >= 3) dropOutliersOfTheMedian(registered, weight);
+    else dropTheOccludedOfTwo(registered, weight);
+    return blendViews(registered, weight, views.front()->px_per_m);
 }
 
 }  // namespace cw::textures::detail
