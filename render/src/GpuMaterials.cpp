@@ -42,8 +42,6 @@ std::vector<std::uint8_t> combineDetail(std::span<const std::pair<std::int32_t, 
 // linear RGB weighted by alpha, and the mean alpha. What facades.glsl composes over the wall for a
 // window too small on screen to be worth its texture fetch.
 std::array<float, 4> openingMean(const std::uint8_t* layer, std::uint32_t layerSize, const float (&box)[4]) {
-    std::array<float, 256> linear{};
-    for (int i = 0; i < 256; ++i) linear[static_cast<std::size_t>(i)] = srgbToLinear(static_cast<float>(i) / 255.0f);
     // The box's edges lie between texels: its first texel starts at s0, its last ends at s1.
     const auto texel = [&](float at, bool end) {
         const float scaled = at * static_cast<float>(layerSize);
@@ -58,9 +56,9 @@ std::array<float, 4> openingMean(const std::uint8_t* layer, std::uint32_t layerS
         for (std::uint32_t x = x0; x <= x1; ++x, ++count) {
             const std::uint8_t* p = layer + (std::size_t{y} * layerSize + x) * 4u;
             const double a = p[3] / 255.0;
-            r += linear[p[0]] * a;
-            g += linear[p[1]] * a;
-            b += linear[p[2]] * a;
+            r += srgbToLinear(p[0] / 255.0f) * a;
+            g += srgbToLinear(p[1] / 255.0f) * a;
+            b += srgbToLinear(p[2] / 255.0f) * a;
             alpha += a;
         }
     }

@@ -25,12 +25,9 @@ constexpr std::size_t kMaxViews = 16;
 
 cv::Mat linearRgb(const cv::Mat& rgba) {
     cv::Mat rgb(rgba.size(), CV_32FC3);
-    std::array<float, 4096> table{};
-    for (std::size_t i = 0; i < table.size(); ++i) table[i] = srgbToLinear(static_cast<float>(i) / (table.size() - 1));
     rgba.forEach<cv::Vec4f>([&](const cv::Vec4f& p, const int* at) {
         cv::Vec3f& out = rgb.at<cv::Vec3f>(at[0], at[1]);
-        for (int c = 0; c < 3; ++c)
-            out[c] = table[static_cast<std::size_t>(std::lround(std::clamp(p[c], 0.0f, 1.0f) * (table.size() - 1)))];
+        for (int c = 0; c < 3; ++c) out[c] = srgbToLinear(p[c]);
     });
     return rgb;
 }

@@ -22,6 +22,15 @@ struct Header {
 };
 static_assert(sizeof(Header) == 24);
 
+// The header of a cache entry, checked; nothing for a missing, foreign or implausible one.
+std::optional<Header> readHeader(std::ifstream& in) {
+    Header header{};
+    if (!in || !in.read(reinterpret_cast<char*>(&header), sizeof header) || std::memcmp(header.magic, kMagic, sizeof kMagic) != 0 ||
+        header.width == 0 || header.height == 0 || header.width > 100000 || header.height > 100000)
+        return std::nullopt;
+    return header;
+}
+
 }  // namespace
 
 Hash& Hash::add(std::string_view bytes) noexcept {
@@ -50,11 +59,9 @@ std::string Hash::hex() const {
 
 std::optional<cv::Size> NodeCache::sizeOf(const std::string& key) const {
     std::ifstream in(pathOf(key), std::ios::binary);
-    Header header{};
-    if (!in || !in.read(reinterpret_cast<char*>(&header), sizeof header) ||
-        std::memcmp(header.magic, kMagic, sizeof kMagic) != 0)
-        return std::nullopt;
-    return cv::Size(static_cast<int>(header.width), static_cast<int>(header.height));
+    const std::optional<Header> header = readHeader(in);
+    if (!header) return std::nullopt;
+    return cv::Size(static_cast<int>(header->width), static_cast<int>(header->height));
 }
 
 std::optional<NodeCache::Stamp> NodeCache::findStamp(const std::string& key) const {
@@ -74,11 +81,9 @@ void NodeCache::storeStamp(const std::string& key, const Stamp& stamp) const {
 
 std::optional<Raster> NodeCache::find(const std::string& key) const {
     std::ifstream in(pathOf(key), std::ios::binary);
-    if (!in) return std::nullopt;
-    Header header{};
-    if (!in.read(reinterpret_cast<char*>(&header), sizeof header) || std::memcmp(header.magic, kMagic, sizeof kMagic) != 0 ||
-        header.width == 0 || header.height == 0 || header.width > 100000 || header.height > 100000)
-        return std::nullopt;
+    const std::optional<Header> found = readHeader(in);
+    if (!found) return std::nullopt;
+    const Header& header = *found;
     cv::Mat stored(static_cast<int>(header.height), static_cast<int>(header.width), CV_16UC4);
     const auto bytes = static_cast<std::streamsize>(stored.total() * stored.elemSize());
     if (!in.read(reinterpret_cast<char*>(stored.data), bytes)) return std::nullopt;

@@ -121,7 +121,7 @@ public:
         const std::size_t count = m_graph.nodes.size();
         m_results.resize(count);
         m_keys.resize(count);
-        m_fileBytes.resize(count);
+        m_outputSizes.resize(count);
         m_upToDate.assign(count, false);
         // Keys first (they need only settings and file bytes), then which results are needed at
         // all: an output whose file still holds what it wrote for the same key needs nothing, and
@@ -180,12 +180,20 @@ private:
         detail::Hash hash;
         hash.add(kOpsVersion).add(node.op).add(node.settings.dump());
         for (const std::size_t input : node.inputs) hash.add(m_keys[input]);
-        if (node.op == "load") m_fileBytes[index] = readBytes(inGraphDir(text(node.settings, "file")));
-        if (node.op == "undistort") m_fileBytes[index] = readBytes(inGraphDir(text(node.settings, "camera")));
-        hash.add(viewOf(m_fileBytes[index]));
+        // Hashed and let go: a graph of many photos would otherwise hold them all. The few nodes
+        // that compute read theirs again.
+        const std::optional<std::filesystem::path> file = fileRead(node);
+        if (file) hash.add(viewOf(readBytes(*file)));
         for (const std::filesystem::path& mask : maskFiles(node))
             hash.add(mask.empty() ? std::string_view("no mask") : viewOf(readBytes(mask)));
         m_keys[index] = hash.hex();
+    }
+
+    // The file a load or undistort node reads, whose bytes are part of its key.
+    std::optional<std::filesystem::path> fileRead(const GraphNode& node) const {
+        if (node.op == "load") return inGraphDir(text(node.settings, "file"));
+        if (node.op == "undistort") return inGraphDir(text(node.settings, "camera"));
+        return std::nullopt;
     }
 
     // The file an output node writes (a material node: its albedo).
@@ -194,9 +202,11 @@ private:
         return inOutDir(text(node.settings, "library")) / detail::albedoFileOf(libraryEntry(node));
     }
 
-    bool outputUpToDate(std::size_t index) const {
+    // Whether the output's file holds what was written for its key; keeps the stamp for the report.
+    bool outputUpToDate(std::size_t index) {
         const std::optional<detail::NodeCache::Stamp> stamp = m_cache.findStamp(m_keys[index]);
         if (!stamp) return false;
+        m_outputSizes[index] = stamp->size;
         std::error_code error;
         const std::filesystem::path file = outputFile(m_graph.nodes[index]);
         if (!std::filesystem::is_regular_file(file, error)) return false;
@@ -214,9 +224,8 @@ private:
                 m_libraryEntries[library.library].push_back(library);
             }
             if (m_upToDate[index]) {
-                const auto stamp = m_cache.findStamp(m_keys[index]);
-                entry.width_px = stamp->size.width;
-                entry.height_px = stamp->size.height;
+                entry.width_px = m_outputSizes[index].width;
+                entry.height_px = m_outputSizes[index].height;
             } else {
                 const Raster& image = *m_results[node.inputs.front()];
                 const std::filesystem::path file = outputFile(node);
@@ -236,16 +245,14 @@ private:
         } else if (std::optional<Raster> cached = m_cache.find(m_keys[index])) {
             m_results[index] = std::move(*cached);
         } else {
-            m_results[index] = m_cache.store(m_keys[index], compute(node, m_fileBytes[index]));
+            const std::optional<std::filesystem::path> file = fileRead(node);
+            m_results[index] = m_cache.store(m_keys[index], compute(node, file ? readBytes(*file) : std::vector<unsigned char>{}));
             entry.cached = false;
         }
         if (m_results[index]) {
             entry.width_px = m_results[index]->rgba.cols;
             entry.height_px = m_results[index]->rgba.rows;
         }
-        // A photo's bytes are needed once, to decode it.
-        m_fileBytes[index].clear();
-        m_fileBytes[index].shrink_to_fit();
         entry.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         m_report.nodes.push_back(entry);
     }
@@ -391,7 +398,7 @@ private:
     detail::NodeCache m_cache;
     std::vector<std::optional<Raster>> m_results;
     std::vector<std::string> m_keys;
-    std::vector<std::vector<unsigned char>> m_fileBytes;
+    std::vector<cv::Size> m_outputSizes;  // from the stamps of outputs that are up to date
     std::vector<bool> m_upToDate;
     std::vector<std::pair<std::string, detail::NodeCache::Stamp>> m_stamps;
     std::vector<PendingFile> m_files;
