@@ -15,6 +15,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "ImageMeasures.h"
 #include "TestData.h"
 
 namespace {
@@ -32,14 +33,6 @@ cv::Mat viewWith(const cv::Mat& facade, const cv::Rect& occluder, const cv::Scal
     wide.convertTo(view, CV_8UC3);
     cv::ellipse(view, (occluder.tl() + occluder.br()) / 2, occluder.size() / 2, 0.0, 0.0, 360.0, colour, cv::FILLED, cv::LINE_AA);
     return view;
-}
-
-double psnrOutside(const cv::Mat& a, const cv::Mat& b, const cv::Mat& outside) {
-    cv::Mat difference;
-    cv::absdiff(a, b, difference);
-    difference.convertTo(difference, CV_64F);
-    const cv::Scalar meanSquare = cv::mean(difference.mul(difference), outside);
-    return 10.0 * std::log10(255.0 * 255.0 / std::max((meanSquare[0] + meanSquare[1] + meanSquare[2]) / 3.0, 1e-12));
 }
 
 TEST(MergeViews, TwoViewsWithDifferentOccludersMergeIntoTheCleanFacade) {
@@ -68,18 +61,18 @@ TEST(MergeViews, TwoViewsWithDifferentOccludersMergeIntoTheCleanFacade) {
     // The best a single view does is outside its own occluder (the first: it is registered).
     cv::Mat outsideTree(facade.size(), CV_8U, cv::Scalar(255));
     cv::ellipse(outsideTree, (tree.tl() + tree.br()) / 2, tree.size() / 2 + cv::Size(3, 3), 0.0, 0.0, 360.0, cv::Scalar(0), cv::FILLED);
-    const double bestSingle = psnrOutside(first, facade, outsideTree);
+    const double bestSingle = cw::test::psnr(first, facade, outsideTree);
     // Away from the border the registration's resampling cannot fill.
     cv::Mat inner(facade.size(), CV_8U, cv::Scalar(0));
     inner(cv::Rect(4, 4, facade.cols - 8, facade.rows - 8)).setTo(255);
-    const double mergedQuality = psnrOutside(merged, facade, inner);
+    const double mergedQuality = cw::test::psnr(merged, facade, inner);
     EXPECT_GE(mergedQuality, bestSingle);
     // Neither occluder is left: the merged image matches the facade inside both.
     cv::Mat inTree(facade.size(), CV_8U, cv::Scalar(0)), inCar(facade.size(), CV_8U, cv::Scalar(0));
     cv::ellipse(inTree, (tree.tl() + tree.br()) / 2, tree.size() / 2, 0.0, 0.0, 360.0, cv::Scalar(255), cv::FILLED);
     cv::ellipse(inCar, (car.tl() + car.br()) / 2, car.size() / 2, 0.0, 0.0, 360.0, cv::Scalar(255), cv::FILLED);
-    EXPECT_GE(psnrOutside(merged, facade, inTree), 30.0) << "the tree is gone";
-    EXPECT_GE(psnrOutside(merged, facade, inCar), 30.0) << "the car is gone";
+    EXPECT_GE(cw::test::psnr(merged, facade, inTree), 30.0) << "the tree is gone";
+    EXPECT_GE(cw::test::psnr(merged, facade, inCar), 30.0) << "the car is gone";
     std::printf("merge: %.1f dB (best single view outside its occluder %.1f dB)\n", mergedQuality, bestSingle);
 }
 
@@ -106,7 +99,7 @@ TEST(MergeViews, ThreeViewsTakeTheMedianConsensus) {
     for (const cv::Rect& occluder : occluders) {
         cv::Mat inside(facade.size(), CV_8U, cv::Scalar(0));
         cv::ellipse(inside, (occluder.tl() + occluder.br()) / 2, occluder.size() / 2, 0.0, 0.0, 360.0, cv::Scalar(255), cv::FILLED);
-        EXPECT_GE(psnrOutside(merged, facade, inside), 30.0) << "occluder at " << occluder;
+        EXPECT_GE(cw::test::psnr(merged, facade, inside), 30.0) << "occluder at " << occluder;
     }
 }
 

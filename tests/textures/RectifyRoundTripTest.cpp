@@ -19,6 +19,7 @@
 
 #include <cw/tracking/CameraModel.h>
 
+#include "ImageMeasures.h"
 #include "TestData.h"
 
 namespace {
@@ -65,15 +66,6 @@ cv::Point2d pinholePixel(const cw::tracking::CameraIntrinsics& camera, const cv:
     return {camera.fx * p[0] / p[2] + camera.cx, camera.fy * p[1] / p[2] + camera.cy};
 }
 
-double psnr(const cv::Mat& a, const cv::Mat& b) {
-    cv::Mat difference;
-    cv::absdiff(a, b, difference);
-    difference.convertTo(difference, CV_64F);
-    const cv::Scalar meanSquare = cv::mean(difference.mul(difference));
-    const double mse = (meanSquare[0] + meanSquare[1] + meanSquare[2]) / 3.0;
-    return 10.0 * std::log10(255.0 * 255.0 / std::max(mse, 1e-12));
-}
-
 TEST(RectifyRoundTrip, ACc0FacadeComesBackFromADistortedObliquePhoto) {
     CW_REQUIRE_TEST_DATA(source, "textures/Facade005/Facade005_Color.jpg");
     cv::Mat texture = cv::imread(source.string(), cv::IMREAD_COLOR);
@@ -113,7 +105,7 @@ TEST(RectifyRoundTrip, ACc0FacadeComesBackFromADistortedObliquePhoto) {
 
     const cv::Mat rectified = cv::imread((dir / "facade.png").string(), cv::IMREAD_COLOR);
     ASSERT_EQ(rectified.size(), texture.size());
-    const double quality = psnr(rectified, texture);
+    const double quality = cw::test::psnr(rectified, texture);
     EXPECT_GE(quality, 30.0);
     // Registration at each corner: the phase correlation of a patch there against the original.
     const int patch = 128, inset = 8;
