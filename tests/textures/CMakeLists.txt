@@ -3,6 +3,8 @@ cw_add_test_executable(cw_textures_tests
     TextureGraphTest.cpp
     RectifyRoundTripTest.cpp
     MergeViewsTest.cpp
+    TileDeriveTest.cpp
+    RealFacadesTest.cpp
   DEPS cw::textures cw::materials cw::tracking nlohmann_json::nlohmann_json
     opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d
 )

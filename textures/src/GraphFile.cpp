@@ -18,6 +18,8 @@ struct OpSpec {
     int inputs;  // 0: none, 1: "input", 2: "inputs" (two or more)
     std::vector<std::string_view> required;
     std::vector<std::string_view> optional;
+    /// Optional settings that name a further input node (a material's normal and ORM maps).
+    std::vector<std::string_view> namedInputs = {};
 };
 
 const std::vector<OpSpec>& opSpecs() {
@@ -28,8 +30,10 @@ const std::vector<OpSpec>& opSpecs() {
         {"merge", 2, {}, {"masks"}},
         {"colour", 1, {}, {"brightness", "contrast", "gamma", "grey_patch_px"}},
         {"crop", 1, {}, {"rect_m", "rect_px"}},
+        {"tile", 1, {}, {"overlap_m", "overlap_px"}},
+        {"derive", 1, {"map"}, {"relief_m", "feature_m", "roughness", "px_per_m"}},
         {"save", 1, {"file"}, {}},
-        {"material", 1, {"library", "name", "category", "size_m"}, {"tint"}},
+        {"material", 1, {"library", "name", "category"}, {"size_m", "tint"}, {"normal", "orm"}},
     };
     return specs;
 }
@@ -90,7 +94,8 @@ TextureGraph readTextureGraph(const std::filesystem::path& file) {
             if (key == "input") {
                 if (spec->inputs != 1) fail(label + (spec->inputs == 2 ? ": takes \"inputs\", a list" : ": takes no input"));
                 if (!value.is_string()) fail(label + ": \"input\" must be a node id");
-                ids.push_back(value.get<std::string>());
+                ids.insert(ids.begin(), value.get<std::string>());
+                node.inputRoles.insert(node.inputRoles.begin(), "input");
                 continue;
             }
             if (key == "inputs") {
@@ -99,7 +104,14 @@ TextureGraph readTextureGraph(const std::filesystem::path& file) {
                 for (const nlohmann::json& id : value) {
                     if (!id.is_string()) fail(label + ": \"inputs\" must list two or more node ids");
                     ids.push_back(id.get<std::string>());
+                    node.inputRoles.push_back("inputs");
                 }
+                continue;
+            }
+            if (std::find(spec->namedInputs.begin(), spec->namedInputs.end(), key) != spec->namedInputs.end()) {
+                if (!value.is_string()) fail(label + ": \"" + key + "\" must be a node id");
+                ids.push_back(value.get<std::string>());
+                node.inputRoles.push_back(key);
                 continue;
             }
             const bool known = std::find(spec->required.begin(), spec->required.end(), key) != spec->required.end() ||
@@ -107,7 +119,8 @@ TextureGraph readTextureGraph(const std::filesystem::path& file) {
             if (!known) fail(label + ": unknown setting '" + key + "'");
             node.settings[key] = value;
         }
-        if (spec->inputs == 1 && ids.empty()) fail(label + ": no \"input\"");
+        const bool hasInput = std::find(node.inputRoles.begin(), node.inputRoles.end(), "input") != node.inputRoles.end();
+        if (spec->inputs == 1 && !hasInput) fail(label + ": no \"input\"");
         if (spec->inputs == 2 && ids.empty()) fail(label + ": no \"inputs\"");
         for (std::string_view key : spec->required)
             if (!node.settings.contains(std::string(key))) fail(label + ": missing \"" + std::string(key) + "\"");

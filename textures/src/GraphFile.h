@@ -15,6 +15,9 @@ struct GraphNode {
     std::string id;
     std::string op;
     std::vector<std::size_t> inputs;  ///< indices into TextureGraph::nodes, each before this node
+    /// Per input, the key that named it: "input" (always first), "inputs", or a named input
+    /// ("normal", "orm" of a material).
+    std::vector<std::string> inputRoles;
     nlohmann::json settings;          ///< the node's object without "id", "op" and the input keys
 };
 

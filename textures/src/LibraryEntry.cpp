@@ -10,7 +10,10 @@
 
 namespace cw::textures::detail {
 
-std::filesystem::path albedoFileOf(const LibraryEntry& entry) { return entry.name + ".png"; }
+std::filesystem::path mapFileOf(const LibraryEntry& entry, std::string_view role) {
+    if (role == "input") return entry.name + ".png";
+    return entry.name + "_" + std::string(role) + ".png";
+}
 
 std::string updatedLibraryJson(const std::filesystem::path& library, const std::vector<LibraryEntry>& entries) {
     const std::filesystem::path file = library / "library.json";
@@ -30,15 +33,17 @@ std::string updatedLibraryJson(const std::filesystem::path& library, const std::
     for (const LibraryEntry& entry : entries) {
         nlohmann::json object = {{"name", entry.name},
                                  {"category", std::string(materials::categoryName(entry.category))},
-                                 {"albedo", albedoFileOf(entry).string()},
+                                 {"albedo", mapFileOf(entry, "input").string()},
                                  {"size_m", entry.size_m}};
+        if (entry.hasNormal) object["normal"] = mapFileOf(entry, "normal").string();
+        if (entry.hasOrm) object["orm"] = mapFileOf(entry, "orm").string();
         if (entry.tint != std::array<double, 3>{1.0, 1.0, 1.0}) object["tint"] = entry.tint;
         bool replaced = false;
         for (nlohmann::json& existing : materialsArray) {
             if (existing.value("name", "") != entry.name) continue;
-            // Keep what the photo does not give (normal and ORM maps someone added by hand).
+            // Keep what the graph does not give (normal and ORM maps someone added by hand).
             for (const char* key : {"normal", "orm"})
-                if (existing.contains(key)) object[key] = existing[key];
+                if (existing.contains(key) && !object.contains(key)) object[key] = existing[key];
             existing = object;
             replaced = true;
         }

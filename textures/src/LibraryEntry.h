@@ -5,6 +5,7 @@
 #include <array>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <cw/materials/Category.h>
@@ -17,10 +18,12 @@ struct LibraryEntry {
     materials::Category category = materials::Category::Wall;
     std::array<double, 2> size_m{1.0, 1.0};
     std::array<double, 3> tint{1.0, 1.0, 1.0};
+    bool hasNormal = false, hasOrm = false;  ///< maps the graph gives beside the albedo
 };
 
-/// The file name of the entry's albedo inside its library: `<name>.png`.
-std::filesystem::path albedoFileOf(const LibraryEntry& entry);
+/// The file name of one of the entry's maps inside its library, by the input's role: `<name>.png`
+/// (the albedo, role "input"), `<name>_normal.png`, `<name>_orm.png`.
+std::filesystem::path mapFileOf(const LibraryEntry& entry, std::string_view role);
 
 /// `<library>/library.json` with `entries` added or replacing those of the same name (maps and
 /// styles of other materials kept as they are). A new library gets one style of its entries, one

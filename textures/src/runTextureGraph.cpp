@@ -16,10 +16,12 @@
 #include <cw/tracking/CameraModel.h>
 
 #include "GraphFile.h"
+#include "DeriveMaps.h"
 #include "ImageOps.h"
 #include "LibraryEntry.h"
 #include "MergeViews.h"
 #include "NodeCache.h"
+#include "Tile.h"
 
 namespace cw::textures {
 namespace {
@@ -29,7 +31,7 @@ using detail::Raster;
 using detail::TextureGraph;
 
 // Part of every key: results of an older version of an op are not taken for this one's.
-constexpr std::string_view kOpsVersion = "citywall-texture-ops-1";
+constexpr std::string_view kOpsVersion = "citywall-texture-ops-2";
 
 std::vector<unsigned char> readBytes(const std::filesystem::path& file) {
     std::ifstream in(file, std::ios::binary);
@@ -134,7 +136,10 @@ public:
         for (std::size_t i = count; i-- > 0;) {
             const GraphNode& node = m_graph.nodes[i];
             if (isOutput(node)) {
-                if (!m_upToDate[i]) needed[node.inputs.front()] = true;
+                // A material without size_m takes it from its image, even when its files are up to date.
+                const bool sizeFromImage = node.op == "material" && !node.settings.contains("size_m");
+                if (!m_upToDate[i]) for (const std::size_t input : node.inputs) needed[input] = true;
+                else if (sizeFromImage) needed[node.inputs.front()] = true;
             } else if (needed[i] && !m_cache.sizeOf(m_keys[i])) {
                 for (const std::size_t input : node.inputs) needed[input] = true;
             }
@@ -179,7 +184,7 @@ private:
         const GraphNode& node = m_graph.nodes[index];
         detail::Hash hash;
         hash.add(kOpsVersion).add(node.op).add(node.settings.dump());
-        for (const std::size_t input : node.inputs) hash.add(m_keys[input]);
+        for (std::size_t i = 0; i < node.inputs.size(); ++i) hash.add(node.inputRoles[i]).add(m_keys[node.inputs[i]]);
         // Hashed and let go: a graph of many photos would otherwise hold them all. The few nodes
         // that compute read theirs again.
         const std::optional<std::filesystem::path> file = fileRead(node);
@@ -196,10 +201,15 @@ private:
         return std::nullopt;
     }
 
-    // The file an output node writes (a material node: its albedo).
-    std::filesystem::path outputFile(const GraphNode& node) const {
-        if (node.op == "save") return inOutDir(text(node.settings, "file"));
-        return inOutDir(text(node.settings, "library")) / detail::albedoFileOf(libraryEntry(node));
+    // The files an output node writes, each with the input it encodes (a material: its albedo,
+    // and its normal and ORM maps where it names them).
+    std::vector<std::pair<std::filesystem::path, std::size_t>> outputFiles(const GraphNode& node) const {
+        if (node.op == "save") return {{inOutDir(text(node.settings, "file")), node.inputs.front()}};
+        const detail::LibraryEntry entry = libraryEntry(node, nullptr);
+        std::vector<std::pair<std::filesystem::path, std::size_t>> files;
+        for (std::size_t i = 0; i < node.inputs.size(); ++i)
+            files.emplace_back(entry.library / detail::mapFileOf(entry, node.inputRoles[i]), node.inputs[i]);
+        return files;
     }
 
     // Whether the output's file holds what was written for its key; keeps the stamp for the report.
@@ -207,11 +217,13 @@ private:
         const std::optional<detail::NodeCache::Stamp> stamp = m_cache.findStamp(m_keys[index]);
         if (!stamp) return false;
         m_outputSizes[index] = stamp->size;
-        std::error_code error;
-        const std::filesystem::path file = outputFile(m_graph.nodes[index]);
-        if (!std::filesystem::is_regular_file(file, error)) return false;
-        const std::vector<unsigned char> bytes = readBytes(file);
-        return detail::Hash().add(viewOf(bytes)).hex() == stamp->bytesHash;
+        detail::Hash written;
+        for (const auto& [file, input] : outputFiles(m_graph.nodes[index])) {
+            std::error_code error;
+            if (!std::filesystem::is_regular_file(file, error)) return false;
+            written.add(viewOf(readBytes(file)));
+        }
+        return written.hex() == stamp->bytesHash;
     }
 
     void runNode(std::size_t index, bool needed) {
@@ -220,19 +232,23 @@ private:
         TextureNodeRun entry{node.id, node.op, true, 0.0, 0, 0};
         if (isOutput(node)) {
             if (node.op == "material") {
-                const detail::LibraryEntry library = libraryEntry(node);
+                const std::optional<Raster>& albedo = m_results[node.inputs.front()];
+                const detail::LibraryEntry library = libraryEntry(node, albedo ? &*albedo : nullptr);
                 m_libraryEntries[library.library].push_back(library);
             }
             if (m_upToDate[index]) {
                 entry.width_px = m_outputSizes[index].width;
                 entry.height_px = m_outputSizes[index].height;
             } else {
+                detail::Hash written;
+                for (const auto& [file, input] : outputFiles(node)) {
+                    const std::vector<unsigned char> bytes = detail::encodeImage(*m_results[input], file);
+                    std::string content(viewOf(bytes));
+                    written.add(content);
+                    entry.cached = queue(file, std::move(content)) && entry.cached;
+                }
                 const Raster& image = *m_results[node.inputs.front()];
-                const std::filesystem::path file = outputFile(node);
-                const std::vector<unsigned char> bytes = detail::encodeImage(image, file);
-                std::string content(viewOf(bytes));
-                m_stamps.push_back({m_keys[index], {detail::Hash().add(content).hex(), image.rgba.size()}});
-                entry.cached = queue(file, std::move(content));
+                m_stamps.push_back({m_keys[index], {written.hex(), image.rgba.size()}});
                 entry.width_px = image.rgba.cols;
                 entry.height_px = image.rgba.rows;
             }
@@ -246,7 +262,7 @@ private:
             m_results[index] = std::move(*cached);
         } else {
             const std::optional<std::filesystem::path> file = fileRead(node);
-            m_results[index] = m_cache.store(m_keys[index], compute(node, file ? readBytes(*file) : std::vector<unsigned char>{}));
+            m_results[index] = m_cache.store(m_keys[index], compute(node, file ? readBytes(*file) : std::vector<unsigned char>{}, entry));
             entry.cached = false;
         }
         if (m_results[index]) {
@@ -257,7 +273,8 @@ private:
         m_report.nodes.push_back(entry);
     }
 
-    Raster compute(const GraphNode& node, const std::vector<unsigned char>& fileBytes) const {
+    // The node's result; what a merge measured goes into `entry`.
+    Raster compute(const GraphNode& node, const std::vector<unsigned char>& fileBytes, TextureNodeRun& entry) const {
         const nlohmann::json& s = node.settings;
         if (node.op == "load") return detail::decodeImage(fileBytes, inGraphDir(text(s, "file")).string());
         if (node.op == "merge") {
@@ -274,7 +291,11 @@ private:
                 cv::extractChannel(mask.rgba, grey, 0);
                 masks.push_back(grey > 0.5);
             }
-            return detail::mergeViews(views, masks);
+            detail::MergeReport report;
+            Raster merged = detail::mergeViews(views, masks, &report);
+            entry.registrationCorrelation = std::move(report.registrationCorrelation);
+            entry.exposureGain = std::move(report.exposureGain);
+            return merged;
         }
         const Raster& input = *m_results[node.inputs.front()];
         if (node.op == "undistort") {
@@ -319,6 +340,34 @@ private:
             }
             return detail::crop(input, rect);
         }
+        if (node.op == "tile") {
+            if (s.contains("overlap_m") && s.contains("overlap_px")) throw Error("takes one of overlap_m and overlap_px");
+            int overlap_px = std::max(5, std::min(input.rgba.cols, input.rgba.rows) / 8);
+            if (s.contains("overlap_m")) {
+                if (input.px_per_m <= 0.0) throw Error("overlap_m needs a rectified input (px_per_m); use overlap_px");
+                overlap_px = static_cast<int>(std::lround(positive(s, "overlap_m") * input.px_per_m));
+            } else if (s.contains("overlap_px")) {
+                overlap_px = static_cast<int>(std::lround(positive(s, "overlap_px")));
+            }
+            return detail::makeTileable(input, overlap_px);
+        }
+        if (node.op == "derive") {
+            detail::DeriveSettings derive;
+            if (s.contains("relief_m")) derive.relief_m = positive(s, "relief_m");
+            if (s.contains("feature_m")) derive.feature_m = positive(s, "feature_m");
+            if (s.contains("roughness")) {
+                const std::vector<double> range = numbers(s, "roughness", 2);
+                if (!(0.0 <= range[0] && range[0] <= range[1] && range[1] <= 1.0))
+                    throw Error("roughness must be [smoothest, roughest] within 0..1");
+                derive.roughness = {range[0], range[1]};
+            }
+            const double px_per_m = s.contains("px_per_m") ? positive(s, "px_per_m") : input.px_per_m;
+            if (!(px_per_m > 0.0)) throw Error("needs px_per_m for an input that is not rectified");
+            const std::string map = text(s, "map");
+            if (map == "normal") return detail::deriveNormalMap(input, px_per_m, derive);
+            if (map == "orm") return detail::deriveOrmMap(input, px_per_m, derive);
+            throw Error("map must be \"normal\" or \"orm\", not '" + map + "'");
+        }
         throw Error("no implementation");  // readTextureGraph admits only the ops above
     }
 
@@ -337,8 +386,8 @@ private:
         return files;
     }
 
-    // A material node's entry, checked.
-    detail::LibraryEntry libraryEntry(const GraphNode& node) const {
+    // A material node's entry, checked; its size from `albedo` (when known) where it gives none.
+    detail::LibraryEntry libraryEntry(const GraphNode& node, const Raster* albedo) const {
         const nlohmann::json& s = node.settings;
         detail::LibraryEntry entry;
         entry.library = inOutDir(text(s, "library"));
@@ -349,7 +398,16 @@ private:
         const auto parsed = materials::categoryFromName(category);
         if (!parsed) throw Error("unknown category '" + category + "' (expected wall, ground_window, upper_window, door, roof, glass)");
         entry.category = *parsed;
-        entry.size_m = positivePair(s, "size_m");
+        if (s.contains("size_m")) {
+            entry.size_m = positivePair(s, "size_m");
+        } else if (albedo) {
+            if (albedo->px_per_m <= 0.0) throw Error("needs size_m for an image that is not rectified");
+            entry.size_m = {albedo->rgba.cols / albedo->px_per_m, albedo->rgba.rows / albedo->px_per_m};
+        }
+        for (std::size_t i = 1; i < node.inputRoles.size(); ++i) {
+            if (node.inputRoles[i] == "normal") entry.hasNormal = true;
+            if (node.inputRoles[i] == "orm") entry.hasOrm = true;
+        }
         if (s.contains("tint")) {
             const std::vector<double> tint = numbers(s, "tint", 3);
             for (std::size_t c = 0; c < 3; ++c) {

@@ -9,8 +9,9 @@
 ///           "size_m": [12.0, 9.0], "px_per_m": 100 },
 ///         { "id": "c",   "op": "colour",    "input": "a_r", "brightness": 0.0, "contrast": 1.0, "gamma": 1.0 },
 ///         { "id": "s",   "op": "save",      "input": "c", "file": "facade.png" },
-///         { "id": "mat", "op": "material",  "input": "c", "library": "lib", "name": "town_hall_front",
-///           "category": "wall", "size_m": [12.0, 9.0] } ] }
+///         { "id": "n",   "op": "derive",    "input": "c", "map": "normal" },
+///         { "id": "mat", "op": "material",  "input": "c", "normal": "n", "library": "lib",
+///           "name": "town_hall_front", "category": "wall", "size_m": [12.0, 9.0] } ] }
 ///
 /// Ops and their settings (paths in the graph are relative to its folder, outputs to the output folder):
 /// - `load` `file`: a photo or image (JPEG: turned upright by its EXIF orientation; PNG may carry alpha).
@@ -31,10 +32,20 @@
 /// - `colour` `input`, `brightness` (added, 0), `contrast` (about mid-grey, 1), `gamma` (1), and
 ///   optionally `grey_patch_px` [x0, y0, x1, y1]: that patch is made neutral grey (white balance).
 /// - `crop` `input`, `rect_m` [x, y, w, h] on a rectified image, or `rect_px` [x, y, w, h].
+/// - `tile` `input`, optionally `overlap_m` (a rectified input) or `overlap_px` (default an eighth of
+///   the smaller side): seamless for repeats. The last columns and rows are laid over the first
+///   ones and cut along the seam of least difference, so the result is smaller by the overlap.
+/// - `derive` `input` (an albedo), `map` ("normal": tangent space, OpenGL's +Y up; "orm": glTF's
+///   occlusion, roughness, metalness), optionally `relief_m` (0.01: the depth of joints and
+///   recesses), `feature_m` (0.25: the largest relief feature), `roughness` ([0.55, 0.95]: of the
+///   smoothest and the most textured parts), `px_per_m` (for an input that is not rectified): for
+///   photos with no better maps, from the albedo's height cues (darker is deeper).
 /// - `save` `input`, `file` (.png or .jpg).
-/// - `material` `input`, `library` (a folder), `name`, `category` (wall, ground_window, upper_window,
-///   door, roof, glass), `size_m`, optionally `tint`: writes the albedo as `<library>/<name>.png` and
-///   adds or replaces the entry in `<library>/library.json` (a new library gets a style of it).
+/// - `material` `input` (the albedo), `library` (a folder), `name`, `category` (wall, ground_window,
+///   upper_window, door, roof, glass), optionally `size_m` (default: the rectified image's own size),
+///   `tint`, `normal` and `orm` (node ids of those maps): writes `<library>/<name>.png` (and
+///   `<name>_normal.png`, `<name>_orm.png`) and adds or replaces the entry in `<library>/library.json`
+///   (a new library gets a style of it).
 ///
 /// Every node's result is a pure function of its inputs and settings at full resolution, cached by
 /// a hash of both: a re-run recomputes only the nodes whose inputs or settings changed.
@@ -58,6 +69,11 @@ struct TextureNodeRun {
     bool cached = false;   ///< taken from the cache (or, for outputs, already written as they are)
     double seconds = 0.0;  ///< computing it (or reading it from the cache)
     int width_px = 0, height_px = 0;
+    /// A merge computed this run: per view after the first, the correlation of its registration
+    /// onto the first (ECC's on the reduced, blurred copies registration runs on, 1: identical;
+    /// sunlight that moved between the photos and the relief of a real facade, which no
+    /// homography fits, lower it), and per view the exposure gain that matched it.
+    std::vector<double> registrationCorrelation, exposureGain;
 };
 
 struct TextureGraphRun {
