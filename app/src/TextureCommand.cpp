@@ -35,9 +35,14 @@ CommandRunner addTextureCommand(CLI::App& parent) {
         options.cacheDir = raw->cache;
         const textures::TextureGraphRun result = textures::runTextureGraph(raw->graph, options);
         if (!raw->quiet) {
-            for (const textures::TextureNodeRun& node : result.nodes)
+            for (const textures::TextureNodeRun& node : result.nodes) {
                 std::printf("%-16s %-10s %6dx%-6d %s %.2f s\n", node.id.c_str(), node.op.c_str(), node.width_px, node.height_px,
                             node.cached ? "cached  " : "computed", node.seconds);
+                // How well the views of a merge fit: a low correlation is a wrong corner or another facade.
+                for (std::size_t i = 0; i < node.registrationCorrelation.size(); ++i)
+                    std::printf("  view %zu onto view 0: correlation %.3f, exposure gain %.3f\n", i + 1,
+                                node.registrationCorrelation[i], node.exposureGain[i + 1]);
+            }
             for (const auto& file : result.written) std::printf("wrote %s\n", file.string().c_str());
             if (result.written.empty()) std::printf("every output is up to date\n");
         }
