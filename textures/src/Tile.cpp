@@ -14,45 +14,55 @@ namespace {
 // Pixels on either side of the seam that are blended rather than switched.
 constexpr int kFeather_px = 2;
 
-// The seam through the overlap: for each row r of `cost` (rows x overlap), the column at which
-// the first image gives way to the second, moving at most one column per row and ending where it
-// began (so the seam is periodic along the rows), within [kFeather_px, overlap - kFeather_px).
-std::vector<int> cyclicSeam(const cv::Mat& cost) {
+// The cheapest seam through `cost` (rows x overlap columns) starting from row `firstRow` and
+// wrapping around: for each row the column at which the first image gives way to the second,
+// moving at most one column per row, within [kFeather_px, overlap - kFeather_px). With a `start`
+// column, the seam begins there and must end within one column of it, so it closes on itself.
+struct Seam {
+    std::vector<int> columns;  // indexed by row
+    double cost = 0.0;
+};
+Seam cheapestSeam(const cv::Mat& cost, int firstRow, int start) {
     const int rows = cost.rows, columns = cost.cols;
     const int first = kFeather_px, last = columns - kFeather_px;  // [first, last)
-    std::vector<int> best;
-    double bestTotal = std::numeric_limits<double>::infinity();
-    std::vector<double> total(static_cast<std::size_t>(columns)), next(total.size());
-    std::vector<int> from(static_cast<std::size_t>(rows * columns));
-    // A dynamic programme per starting column; overlaps are tens of pixels, so this stays cheap.
-    for (int start = first; start < last; ++start) {
-        std::fill(total.begin(), total.end(), std::numeric_limits<double>::infinity());
-        total[static_cast<std::size_t>(start)] = cost.at<float>(0, start);
-        for (int r = 1; r < rows; ++r) {
-            const float* row = cost.ptr<float>(r);
-            for (int c = first; c < last; ++c) {
-                int argmin = c;
-                for (int d = -1; d <= 1; ++d)
-                    if (c + d >= first && c + d < last && total[static_cast<std::size_t>(c + d)] < total[static_cast<std::size_t>(argmin)])
-                        argmin = c + d;
-                next[static_cast<std::size_t>(c)] = total[static_cast<std::size_t>(argmin)] + row[c];
-                from[static_cast<std::size_t>(r * columns + c)] = argmin;
-            }
-            std::swap(total, next);
+    constexpr double kNone = std::numeric_limits<double>::infinity();
+    std::vector<double> total(static_cast<std::size_t>(columns), kNone), next(total.size());
+    std::vector<int> from(static_cast<std::size_t>(rows * columns), 0);
+    const float* row0 = cost.ptr<float>(firstRow);
+    for (int c = first; c < last; ++c)
+        if (start < 0 || c == start) total[static_cast<std::size_t>(c)] = row0[c];
+    for (int step = 1; step < rows; ++step) {
+        const float* row = cost.ptr<float>((firstRow + step) % rows);
+        for (int c = first; c < last; ++c) {
+            int argmin = c;
+            for (int d = -1; d <= 1; d += 2)
+                if (c + d >= first && c + d < last && total[static_cast<std::size_t>(c + d)] < total[static_cast<std::size_t>(argmin)])
+                    argmin = c + d;
+            next[static_cast<std::size_t>(c)] = total[static_cast<std::size_t>(argmin)] + row[c];
+            from[static_cast<std::size_t>(step * columns + c)] = argmin;
         }
-        // The last row must lead back to the start: within one column of it.
-        for (int end = std::max(first, start - 1); end <= std::min(last - 1, start + 1); ++end) {
-            if (!(total[static_cast<std::size_t>(end)] < bestTotal)) continue;
-            bestTotal = total[static_cast<std::size_t>(end)];
-            best.assign(static_cast<std::size_t>(rows), 0);
-            int c = end;
-            for (int r = rows - 1; r >= 0; --r) {
-                best[static_cast<std::size_t>(r)] = c;
-                if (r > 0) c = from[static_cast<std::size_t>(r * columns + c)];
-            }
-        }
+        std::swap(total, next);
     }
-    return best;
+    int end = -1;
+    for (int c = first; c < last; ++c) {
+        if (start >= 0 && std::abs(c - start) > 1) continue;
+        if (end < 0 || total[static_cast<std::size_t>(c)] < total[static_cast<std::size_t>(end)]) end = c;
+    }
+    Seam seam{std::vector<int>(static_cast<std::size_t>(rows)), total[static_cast<std::size_t>(end)]};
+    for (int step = rows - 1, c = end; step >= 0; --step) {
+        seam.columns[static_cast<std::size_t>((firstRow + step) % rows)] = c;
+        if (step > 0) c = from[static_cast<std::size_t>(step * columns + c)];
+    }
+    return seam;
+}
+
+// A seam that closes on itself (so the result stays periodic along the rows), found in two
+// passes instead of one per start column: the free seam, then the cheapest seam through the free
+// one's column half-way down, begun and ended there.
+std::vector<int> cyclicSeam(const cv::Mat& cost) {
+    const Seam free = cheapestSeam(cost, 0, -1);
+    const int middle = cost.rows / 2;
+    return cheapestSeam(cost, middle, free.columns[static_cast<std::size_t>(middle)]).columns;
 }
 
 // One pass: periodic along x (columns), `overlap_px` narrower.
