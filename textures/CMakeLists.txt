@@ -10,9 +10,11 @@ cw_add_module(textures
     src/LibraryEntry.cpp
     src/MergeViews.cpp
     src/NodeCache.cpp
+    src/FacadeQuad.cpp
+    src/RectifyPick.cpp
     src/runTextureGraph.cpp
     src/Tile.cpp
-  PUBLIC_DEPS cw::core
+  PUBLIC_DEPS cw::core glm::glm
   PRIVATE_DEPS cw::materials cw::tracking nlohmann_json::nlohmann_json
     opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d opencv_video
 )

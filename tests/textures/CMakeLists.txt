@@ -5,6 +5,8 @@ cw_add_test_executable(cw_textures_tests
     MergeViewsTest.cpp
     TileDeriveTest.cpp
     RealFacadesTest.cpp
+    FacadeQuadTest.cpp
+    RectifyPickTest.cpp
   DEPS cw::textures cw::materials cw::tracking nlohmann_json::nlohmann_json
     opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d
 )

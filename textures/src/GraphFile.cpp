@@ -26,7 +26,7 @@ const std::vector<OpSpec>& opSpecs() {
     static const std::vector<OpSpec> specs{
         {"load", 0, {"file"}, {}},
         {"undistort", 1, {"camera"}, {}},
-        {"rectify", 1, {"corners_px", "size_m", "px_per_m"}, {}},
+        {"rectify", 1, {"size_m", "px_per_m"}, {"corners_px"}},
         {"merge", 2, {}, {"masks"}},
         {"colour", 1, {}, {"brightness", "contrast", "gamma", "grey_patch_px"}},
         {"crop", 1, {}, {"rect_m", "rect_px"}},
@@ -46,11 +46,27 @@ std::string knownOps() {
 
 }  // namespace
 
+Quad_px cornersSetting(const nlohmann::json& settings) {
+    const nlohmann::json& value = settings.contains("corners_px") ? settings["corners_px"] : nlohmann::json();
+    Quad_px out;
+    const bool shaped = value.is_array() && value.size() == 4;
+    for (std::size_t i = 0; shaped && i < 4; ++i) {
+        const nlohmann::json& pair = value[i];
+        if (!pair.is_array() || pair.size() != 2 || !pair[0].is_number() || !pair[1].is_number())
+            throw Error("corners_px must be four [x, y] pairs");
+        out[i] = {pair[0].get<double>(), pair[1].get<double>()};
+    }
+    if (!shaped) throw Error("corners_px must be four [x, y] pairs");
+    if (!isClockwiseConvexQuad(out))
+        throw Error("corners_px must be a convex quad given upper-left, upper-right, lower-right, lower-left");
+    return out;
+}
+
 std::string nodeLabel(const TextureGraph& graph, const GraphNode& node) {
     return graph.file.string() + ": node '" + node.id + "' (" + node.op + ")";
 }
 
-TextureGraph readTextureGraph(const std::filesystem::path& file) {
+TextureGraph readTextureGraph(const std::filesystem::path& file, Corners corners) {
     TextureGraph graph;
     graph.file = file;
     const auto fail = [&](const std::string& what) -> void { throw Error(file.string() + ": " + what); };
@@ -124,6 +140,8 @@ TextureGraph readTextureGraph(const std::filesystem::path& file) {
         if (spec->inputs == 2 && ids.empty()) fail(label + ": no \"inputs\"");
         for (std::string_view key : spec->required)
             if (!node.settings.contains(std::string(key))) fail(label + ": missing \"" + std::string(key) + "\"");
+        if (node.op == "rectify" && corners == Corners::Required && !node.settings.contains("corners_px"))
+            fail(label + ": missing \"corners_px\" (pick them with citywall texture pick)");
         parsed.push_back(std::move(node));
         inputIds.push_back(std::move(ids));
     }

@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cw/textures/FacadeQuad.h>
+
 namespace cw::textures::detail {
 
 struct GraphNode {
@@ -26,8 +28,16 @@ struct TextureGraph {
     std::vector<GraphNode> nodes;  ///< inputs first (a topological order, stable for independent nodes)
 };
 
+/// Whether a rectify node may lack corners_px: `texture run` needs them, `texture pick` is how
+/// they get there.
+enum class Corners { Required, MayBeMissing };
+
 /// Reads and checks `file`. \throws cw::Error "FILE: node 'ID' (OP): what" or "FILE: what".
-TextureGraph readTextureGraph(const std::filesystem::path& file);
+TextureGraph readTextureGraph(const std::filesystem::path& file, Corners corners = Corners::Required);
+
+/// A rectify node's corners_px. \throws cw::Error (without a prefix) unless they are four [x, y]
+/// pairs forming a clockwise convex quad.
+Quad_px cornersSetting(const nlohmann::json& settings);
 
 /// "FILE: node 'ID' (OP)", the start of every message about a node.
 std::string nodeLabel(const TextureGraph& graph, const GraphNode& node);

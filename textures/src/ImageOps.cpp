@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -35,6 +37,22 @@ void clampUnit(cv::Mat& image) {
 cv::Matx33d cameraMatrix(const tracking::CameraIntrinsics& c) { return {c.fx, 0.0, c.cx, 0.0, c.fy, c.cy, 0.0, 0.0, 1.0}; }
 
 }  // namespace
+
+std::vector<unsigned char> readBytes(const std::filesystem::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw Error(file.string(), "cannot open");
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+PhotoPixels photoPixelsOf(const Raster& image) {
+    PhotoPixels photo;
+    photo.width_px = image.rgba.cols;
+    photo.height_px = image.rgba.rows;
+    photo.rgba.resize(static_cast<std::size_t>(photo.width_px) * static_cast<std::size_t>(photo.height_px) * 4);
+    cv::Mat bytes(image.rgba.rows, image.rgba.cols, CV_8UC4, photo.rgba.data());
+    image.rgba.convertTo(bytes, CV_8UC4, 255.0);  // into photo.rgba: the Mat wraps it
+    return photo;
+}
 
 Raster decodeImage(const std::vector<unsigned char>& bytes, const std::string& name) {
     // IMREAD_COLOR applies the EXIF orientation but drops alpha; only JPEGs carry orientation in
@@ -185,3 +203,11 @@ std::vector<unsigned char> encodeImage(const Raster& image, const std::filesyste
 }
 
 }  // namespace cw::textures::detail
+
+namespace cw::textures {
+
+PhotoPixels loadPhoto(const std::filesystem::path& file) {
+    return detail::photoPixelsOf(detail::decodeImage(detail::readBytes(file), file.string()));
+}
+
+}  // namespace cw::textures

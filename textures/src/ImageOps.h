@@ -9,6 +9,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <cw/textures/PhotoPixels.h>
 #include <cw/tracking/CameraModel.h>
 
 namespace cw::textures::detail {
@@ -18,9 +19,15 @@ struct Raster {
     double px_per_m = 0.0;  ///< a rectified image's scale; 0: not rectified
 };
 
+/// The bytes of `file`. \throws cw::Error naming it when it cannot be opened.
+std::vector<unsigned char> readBytes(const std::filesystem::path& file);
+
 /// Decodes an image file's bytes (`name` for messages). JPEGs are turned upright by their EXIF
 /// orientation; 8- and 16-bit, grey, RGB and RGBA. \throws cw::Error naming `name`.
 Raster decodeImage(const std::vector<unsigned char>& bytes, const std::string& name);
+
+/// 8-bit sRGB RGBA pixels of `image` (what texture pick shows).
+PhotoPixels photoPixelsOf(const Raster& image);
 
 /// The intrinsics of `camera` for an image of `width` x `height` (scaled when it was calibrated at
 /// another size of the same aspect). \throws cw::Error when the aspect differs.

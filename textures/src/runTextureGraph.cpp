@@ -2,6 +2,7 @@
 // collected and written together at the end (libraries last).
 
 #include <cw/textures/TextureGraph.h>
+#include <cw/textures/RectifyPick.h>
 
 #include <chrono>
 #include <cmath>
@@ -33,11 +34,7 @@ using detail::TextureGraph;
 // Part of every key: results of an older version of an op are not taken for this one's.
 constexpr std::string_view kOpsVersion = "citywall-texture-ops-2";
 
-std::vector<unsigned char> readBytes(const std::filesystem::path& file) {
-    std::ifstream in(file, std::ios::binary);
-    if (!in) throw Error(file.string(), "cannot open");
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using detail::readBytes;
 
 std::string_view viewOf(const std::vector<unsigned char>& bytes) {
     return {reinterpret_cast<const char*>(bytes.data()), bytes.size()};
@@ -80,23 +77,9 @@ std::string text(const nlohmann::json& settings, const char* key) {
 }
 
 std::array<cv::Point2d, 4> corners(const nlohmann::json& settings) {
-    const nlohmann::json& value = settings["corners_px"];
+    const Quad_px quad = detail::cornersSetting(settings);
     std::array<cv::Point2d, 4> out;
-    const bool shaped = value.is_array() && value.size() == 4;
-    for (std::size_t i = 0; shaped && i < 4; ++i) {
-        const nlohmann::json& pair = value[i];
-        if (!pair.is_array() || pair.size() != 2 || !pair[0].is_number() || !pair[1].is_number())
-            throw Error("corners_px must be four [x, y] pairs");
-        out[i] = {pair[0].get<double>(), pair[1].get<double>()};
-    }
-    if (!shaped) throw Error("corners_px must be four [x, y] pairs");
-    // A convex quad in the order upper-left, upper-right, lower-right, lower-left (clockwise on
-    // screen, y down): every turn the same way.
-    for (std::size_t i = 0; i < 4; ++i) {
-        const cv::Point2d a = out[(i + 1) % 4] - out[i], b = out[(i + 2) % 4] - out[(i + 1) % 4];
-        if (a.x * b.y - a.y * b.x <= 0.0)
-            throw Error("corners_px must be a convex quad given upper-left, upper-right, lower-right, lower-left");
-    }
+    for (std::size_t i = 0; i < 4; ++i) out[i] = {quad[i].x, quad[i].y};
     return out;
 }
 
@@ -147,6 +130,31 @@ public:
         forEachNode([&](std::size_t i) { runNode(i, needed[i]); });
         writeOutputs();
         return std::move(m_report);
+    }
+
+    /// The result of node `target` alone: only its ancestors are keyed, and only those it needs
+    /// beyond the cache are computed (and cached). Nothing is written.
+    Raster resultOf(std::size_t target) {
+        const std::size_t count = m_graph.nodes.size();
+        m_results.resize(count);
+        m_keys.resize(count);
+        m_outputSizes.resize(count);
+        m_upToDate.assign(count, false);
+        std::vector<bool> ancestor(count, false), needed(count, false);
+        ancestor[target] = needed[target] = true;
+        for (std::size_t i = target + 1; i-- > 0;)
+            if (ancestor[i])
+                for (const std::size_t input : m_graph.nodes[i].inputs) ancestor[input] = true;
+        forEachNode([&](std::size_t i) {
+            if (ancestor[i]) computeKey(i);
+        });
+        for (std::size_t i = target + 1; i-- > 0;)
+            if (needed[i] && !m_cache.sizeOf(m_keys[i]))
+                for (const std::size_t input : m_graph.nodes[i].inputs) needed[input] = true;
+        forEachNode([&](std::size_t i) {
+            if (needed[i]) runNode(i, true);
+        });
+        return std::move(*m_results[target]);
     }
 
 private:
@@ -469,6 +477,19 @@ private:
 TextureGraphRun runTextureGraph(const std::filesystem::path& graphFile, const TextureGraphOptions& options) {
     const TextureGraph graph = detail::readTextureGraph(graphFile);
     return GraphRun(graph, options).run();
+}
+
+PhotoPixels nodeResult(const std::filesystem::path& graphFile, const std::string& nodeId, const TextureGraphOptions& options) {
+    // Corners may be missing here: picking them is why a node's input is asked for.
+    const TextureGraph graph = detail::readTextureGraph(graphFile, detail::Corners::MayBeMissing);
+    for (std::size_t i = 0; i < graph.nodes.size(); ++i) {
+        const GraphNode& node = graph.nodes[i];
+        if (node.id != nodeId) continue;
+        if (node.op == "save" || node.op == "material")
+            throw Error(detail::nodeLabel(graph, node), "is an output, not an image");
+        return detail::photoPixelsOf(GraphRun(graph, options).resultOf(i));
+    }
+    throw Error(graphFile.string(), "no node '" + nodeId + "'");
 }
 
 }  // namespace cw::textures
