@@ -32,6 +32,7 @@ cw_add_module(render
     src/GpuTimer.cpp
     src/Renderer.cpp
     src/ImageWall.cpp
+    src/PhotoView.cpp
   PUBLIC_DEPS cw::core cw::scene glm::glm
   PRECOMPILED_HEADERS
   PRIVATE_DEPS cw::shaders glfw PkgConfig::EPOXY OpenGL::GL PkgConfig::OPENIMAGEIO nlohmann_json::nlohmann_json PkgConfig::CAIRO

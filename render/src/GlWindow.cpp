@@ -38,18 +38,23 @@ struct GlWindow::Callbacks {
         InputState& input = of(window).m_input;
         if (key < 0 || key >= InputState::kKeyCount) return;
         if (action == GLFW_PRESS) input.keysPressed.push_back(key);
+        if (action != GLFW_RELEASE) input.events.push_back({InputEvent::Kind::KeyPress, key, of(window).m_lastCursor_px, 0.0});
         if (action != GLFW_REPEAT) input.keyDown[static_cast<std::size_t>(key)] = action == GLFW_PRESS;
         input.shiftDown = (mods & GLFW_MOD_SHIFT) != 0;
     }
     static void mouseButton(GLFWwindow* window, int button, int action, int) {
         if (button < 0 || button >= 8) return;
-        of(window).m_input.mouseDown[static_cast<std::size_t>(button)] = action == GLFW_PRESS;
+        GlWindow& self = of(window);
+        self.m_input.mouseDown[static_cast<std::size_t>(button)] = action == GLFW_PRESS;
+        self.m_input.events.push_back({action == GLFW_PRESS ? InputEvent::Kind::ButtonPress : InputEvent::Kind::ButtonRelease,
+                                       button, self.m_lastCursor_px, 0.0});
     }
     static void cursor(GLFWwindow* window, double x, double y) {
         GlWindow& self = of(window);
         if (self.m_haveCursor) self.m_input.cursorDelta_px += glm::dvec2(x, y) - self.m_lastCursor_px;
         self.m_lastCursor_px = {x, y};
         self.m_haveCursor = true;
+        self.m_input.events.push_back({InputEvent::Kind::CursorMove, 0, {x, y}, 0.0});
         int width = 0, height = 0;
         glfwGetWindowSize(window, &width, &height);
         if (width > 0 && height > 0 && x >= 0.0 && y >= 0.0 && x < width && y < height)
@@ -60,7 +65,11 @@ struct GlWindow::Callbacks {
     static void cursorEnter(GLFWwindow* window, int entered) {
         if (!entered) of(window).m_input.cursorInWindow01.reset();
     }
-    static void scroll(GLFWwindow* window, double, double y) { of(window).m_input.scroll += y; }
+    static void scroll(GLFWwindow* window, double, double y) {
+        GlWindow& self = of(window);
+        self.m_input.scroll += y;
+        self.m_input.events.push_back({InputEvent::Kind::Scroll, 0, self.m_lastCursor_px, y});
+    }
 };
 
 bool InputState::pressed(int key) const noexcept {
@@ -140,6 +149,7 @@ void GlWindow::setTitle(const std::string& title) noexcept { glfwSetWindowTitle(
 InputState GlWindow::takeInput() noexcept {
     InputState taken = m_input;
     m_input.keysPressed.clear();
+    m_input.events.clear();
     m_input.cursorDelta_px = glm::dvec2(0.0);
     m_input.scroll = 0.0;
     return taken;

@@ -40,6 +40,16 @@ struct WindowOptions {
     bool coverDesktop = false;
 };
 
+/// One input event as the window received it. Tools that need the order (a press, a drag and a
+/// release, then a key, all between two frames) read these rather than the summary state.
+struct InputEvent {
+    enum class Kind { KeyPress, ButtonPress, ButtonRelease, CursorMove, Scroll };
+    Kind kind = Kind::CursorMove;
+    int code = 0;               ///< KeyPress: GLFW key code (pressed or auto-repeated); Button*: GLFW mouse button
+    glm::dvec2 cursor_px{0.0};  ///< where the cursor was: window pixels from the upper-left corner, y down
+    double scroll = 0.0;        ///< Scroll: wheel steps, positive away from the user
+};
+
 /// What happened since the previous takeInput().
 struct InputState {
     static constexpr int kKeyCount = 349;   ///< GLFW_KEY_LAST + 1
@@ -52,6 +62,7 @@ struct InputState {
     std::optional<glm::dvec2> cursorInWindow01;
     double scroll = 0.0;                    ///< wheel steps, positive away from the user
     bool shiftDown = false;
+    std::vector<InputEvent> events;         ///< every event since the last takeInput, in order
 
     bool down(int key) const noexcept { return key >= 0 && key < kKeyCount && keyDown[static_cast<std::size_t>(key)]; }
     bool pressed(int key) const noexcept;
