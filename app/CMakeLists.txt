@@ -40,6 +40,8 @@ add_library(cw_app STATIC
   src/CalibrateCameraCommand.cpp
   src/CalibrateWallCommand.cpp
   src/TextureCommand.cpp
+  src/TexturePickCommand.cpp
+  src/PickSession.cpp
 )
 target_include_directories(cw_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cw_app PUBLIC cw_app_batch cw::generalization cw::render cw::tracking cw::calibration cw::textures CLI11::CLI11

@@ -23,6 +23,8 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 # for the frames it writes and the golden images it compares.
 find_package(glfw3 3.3 REQUIRED)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+# XTest: only the texture-pick test links it, to drive the window with real X events under Xvfb.
+pkg_check_modules(XTST REQUIRED IMPORTED_TARGET xtst x11)
 # Its CMake config insists on the command-line tools (openimageio-tools); pkg-config does not.
 pkg_check_modules(OPENIMAGEIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(OpenGL REQUIRED COMPONENTS OpenGL)

@@ -33,5 +33,7 @@ CommandRunner addRepairBenchCommand(CLI::App& bench);
 CommandRunner addRepairCommand(CLI::App& parent);
 /// `texture run`: photos into textures and material library entries through a processing graph.
 CommandRunner addTextureCommand(CLI::App& parent);
+/// `texture pick`, a subcommand of `texture` (registered by addTextureCommand).
+CommandRunner addTexturePickCommand(CLI::App& texture);
 
 }  // namespace cw::app

@@ -1,5 +1,6 @@
 // `citywall texture run GRAPH.json [--out DIR] [--cache DIR]`: photos of facades into textures
-// and material library entries through a processing graph (cw/textures/TextureGraph.h).
+// and material library entries through a processing graph (cw/textures/TextureGraph.h); and
+// `texture pick` (TexturePickCommand.cpp), where a rectify node's corners come from.
 
 #include "Commands.h"
 
@@ -29,7 +30,9 @@ CommandRunner addTextureCommand(CLI::App& parent) {
     run->add_option("--out", raw->out, "Folder for save and material outputs (default: the graph's folder)");
     run->add_option("--cache", raw->cache, "Folder for cached node results (default: OUT/.citywall-texture-cache)");
     run->add_flag("-q,--quiet", raw->quiet, "Print only errors");
-    return [raw]() -> int {
+    CommandRunner pick = addTexturePickCommand(*texture);
+    return [raw, run, pick]() -> int {
+        if (!run->parsed()) return pick();
         textures::TextureGraphOptions options;
         options.outDir = raw->out;
         options.cacheDir = raw->cache;

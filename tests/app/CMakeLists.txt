@@ -20,6 +20,16 @@ cw_add_test_executable(cw_wall_simulation_tests
   LABELS gl
 )
 cw_add_test_executable(cw_hand_navigation_tests
-  SOURCES HandNavigationTest.cpp ViewSessionTest.cpp DesktopControlsTest.cpp
+  SOURCES HandNavigationTest.cpp ViewSessionTest.cpp DesktopControlsTest.cpp PickSessionTest.cpp
   DEPS cw_app
 )
+
+# `texture pick` driven by real X input events (XTest) under Xvfb: the only target linking Xtst.
+cw_add_test_executable(cw_texture_pick_tests
+  SOURCES TexturePickCommandGLTest.cpp
+  DEPS cw::scene glm::glm nlohmann_json::nlohmann_json PkgConfig::XTST opencv_core opencv_imgproc opencv_imgcodecs
+  LABELS gl
+)
+add_dependencies(cw_texture_pick_tests citywall)
+target_compile_definitions(cw_texture_pick_tests PRIVATE CW_CITYWALL_EXE="$<TARGET_FILE:citywall>")
+target_include_directories(cw_texture_pick_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

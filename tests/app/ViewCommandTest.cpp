@@ -18,16 +18,6 @@ namespace {
 
 using namespace cw::test;
 
-/// GL needs an X display (./run test starts Xvfb); without one the test is skipped, under CI it fails.
-#define CW_REQUIRE_DISPLAY()                                                                  \
-    do {                                                                                      \
-        const char* display_ = std::getenv("DISPLAY");                                        \
-        if (!display_ || !*display_) {                                                        \
-            if (runningUnderCi()) FAIL() << "no DISPLAY under CI (./run test starts Xvfb)";   \
-            GTEST_SKIP() << "no DISPLAY: run under ./run test or xvfb-run";                   \
-        }                                                                                     \
-    } while (false)
-
 /// synthetic:tiny, baked once per test process (ctest runs the tests of this binary in parallel
 /// processes, so each bakes its own).
 const fs::path& tinyScene() {

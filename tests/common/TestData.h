@@ -56,3 +56,13 @@ inline std::filesystem::path scratchDirectory(std::string_view name) {
         if (::cw::test::runningUnderCi()) FAIL() << "missing test data under CI: " << var;          \
         GTEST_SKIP() << "test data not found: " << var << " (set CITYWALL_TEST_DATA)";              \
     }
+
+/// GL needs an X display (./run test starts Xvfb); without one the test is skipped, under CI it fails.
+#define CW_REQUIRE_DISPLAY()                                                                  \
+    do {                                                                                      \
+        const char* display_ = std::getenv("DISPLAY");                                        \
+        if (!display_ || !*display_) {                                                        \
+            if (::cw::test::runningUnderCi()) FAIL() << "no DISPLAY under CI (./run test starts Xvfb)";   \
+            GTEST_SKIP() << "no DISPLAY: run under ./run test or xvfb-run";                   \
+        }                                                                                     \
+    } while (false)
