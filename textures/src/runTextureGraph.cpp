@@ -237,7 +237,10 @@ private:
     void runNode(std::size_t index, bool needed) {
         const GraphNode& node = m_graph.nodes[index];
         const auto start = std::chrono::steady_clock::now();
-        TextureNodeRun entry{node.id, node.op, true, 0.0, 0, 0};
+        TextureNodeRun entry;
+        entry.id = node.id;
+        entry.op = node.op;
+        entry.cached = true;  // until it is computed
         if (isOutput(node)) {
             if (node.op == "material") {
                 const std::optional<Raster>& albedo = m_results[node.inputs.front()];
