@@ -28,7 +28,15 @@ public:
     LibraryReader(std::filesystem::path folder, std::string file) : m_folder(std::move(folder)), m_file(std::move(file)) {}
 
     MaterialLibrary read() {
-        const Json root = parse();
+        std::ifstream in(m_folder / "library.json", std::ios::binary);
+        if (!in) fail("cannot open");
+        std::stringstream text;
+        text << in.rdbuf();
+        return read(text.str());
+    }
+
+    MaterialLibrary read(std::string_view text) {
+        const Json root = parse(text);
         MaterialLibrary library;
         library.source = m_file;
         const auto materials = root.find("materials");
@@ -61,13 +69,9 @@ public:
 private:
     [[noreturn]] void fail(const std::string& what) const { throw Error(m_file, what); }
 
-    Json parse() const {
-        std::ifstream in(m_folder / "library.json", std::ios::binary);
-        if (!in) fail("cannot open");
-        std::stringstream text;
-        text << in.rdbuf();
+    Json parse(std::string_view text) const {
         try {
-            Json root = Json::parse(text.str());
+            Json root = Json::parse(text);
             if (!root.is_object()) fail("not a JSON object");
             return root;
         } catch (const nlohmann::json::parse_error& error) {
@@ -227,6 +231,10 @@ std::optional<std::uint32_t> MaterialLibrary::findStyle(std::string_view name) c
 
 MaterialLibrary loadMaterialLibrary(const std::filesystem::path& folder) {
     return LibraryReader(folder, (folder / "library.json").string()).read();
+}
+
+MaterialLibrary parseMaterialLibrary(std::string_view text, const std::filesystem::path& folder) {
+    return LibraryReader(folder, (folder / "library.json").string()).read(text);
 }
 
 }  // namespace cw::materials

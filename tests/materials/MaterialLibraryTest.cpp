@@ -151,5 +151,17 @@ TEST_F(MaterialLibraryFiles, MalformedFilesNameTheFile) {
     EXPECT_EQ(thrownMessage([&] { loadMaterialLibrary(m_folder); }), f + "cannot open");
 }
 
+// An editor checks its change in memory: the text is judged as the file would be, maps included.
+TEST_F(MaterialLibraryFiles, ParsedTextIsJudgedAsTheFileWouldBe) {
+    std::filesystem::remove(m_folder / "library.json");
+    const MaterialLibrary library = parseMaterialLibrary(kGood, m_folder);
+    EXPECT_EQ(library.source, file());
+    EXPECT_EQ(library.materials[0].albedo, (m_folder / "a.png").string());
+    const std::string bad = replaced(kGood, R"("probability": 3)", R"("probability": -3)");
+    EXPECT_EQ(thrownMessage([&] { parseMaterialLibrary(bad, m_folder); }), error(bad));
+    EXPECT_EQ(thrownMessage([&] { parseMaterialLibrary(replaced(kGood, "a.png", "gone.png"), m_folder); }),
+              file() + ": materials[0] 'brick': albedo 'gone.png' not found");
+}
+
 }  // namespace
 }  // namespace cw::materials

@@ -95,6 +95,11 @@ struct MaterialLibrary {
 /// material listed in a category other than its own, no styles. Maps are checked to exist, not decoded.
 MaterialLibrary loadMaterialLibrary(const std::filesystem::path& folder);
 
+/// What loadMaterialLibrary(folder) would return if FOLDER/library.json held `text`: the same checks,
+/// the same messages (naming FOLDER/library.json), map paths resolved under `folder`. For editors that
+/// must refuse a change before they write it (`citywall materials set`). \throws cw::Error as above.
+MaterialLibrary parseMaterialLibrary(std::string_view text, const std::filesystem::path& folder);
+
 /// The library used without --materials: generated maps only ("builtin:<pattern>", no files): bricks,
 /// plaster, concrete panels, wood siding, roof tiles, a glass curtain wall, three upper-window kinds, two
 /// ground-window kinds (one shop-like) and two doors, with tinted variants sharing maps; styles "brick",
