@@ -19,6 +19,7 @@ cw_add_module(render
     src/passes/BloomPass.cpp
     src/passes/FxaaPass.cpp
     src/passes/LegendOverlay.cpp
+    src/TextImage.cpp
     src/Effects.cpp
     src/ShadowCascades.cpp
     src/GpuScene.cpp

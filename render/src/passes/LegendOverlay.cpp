@@ -8,6 +8,7 @@
 #include <numbers>
 #include <utility>
 
+#include "CairoText.h"
 #include "gl/GlProgram.h"
 
 namespace cw::render::passes {
@@ -30,20 +31,6 @@ constexpr Rgba kArrow{1.0, 0.76, 0.22, 1.0};  // amber: "enlarged", distinct fro
 
 void setColour(cairo_t* cr, const Rgba& colour) {
     cairo_set_source_rgba(cr, colour.r, colour.g, colour.b, colour.a);
-}
-
-// Fixed options, independent of the fontconfig defaults of the machine, so output is
-// reproducible for a given font file.
-void selectFont(cairo_t* cr, int fontSize_px) {
-    cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-    cairo_set_font_size(cr, fontSize_px);
-    cairo_font_options_t* options = cairo_font_options_create();
-    cairo_font_options_set_antialias(options, CAIRO_ANTIALIAS_GRAY);
-    cairo_font_options_set_hint_style(options, CAIRO_HINT_STYLE_NONE);
-    cairo_font_options_set_hint_metrics(options, CAIRO_HINT_METRICS_ON);
-    cairo_font_options_set_subpixel_order(options, CAIRO_SUBPIXEL_ORDER_DEFAULT);
-    cairo_set_font_options(cr, options);
-    cairo_font_options_destroy(options);
 }
 
 struct Layout {
@@ -133,24 +120,16 @@ bool LegendOverlay::rasterise(int fontSize_px) noexcept {
     m_panelTexture.reset();
     if (m_text.empty()) return true;
 
-    // Measure on a scratch surface, then draw at the measured size.
-    cairo_surface_t* scratch = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 1, 1);
-    cairo_t* measure = cairo_create(scratch);
-    selectFont(measure, fontSize_px);
+    // Measure first, then draw at the measured size.
     cairo_text_extents_t textExtents{};
     cairo_font_extents_t fontExtents{};
-    cairo_text_extents(measure, m_text.c_str(), &textExtents);
-    cairo_font_extents(measure, &fontExtents);
-    const bool measured = cairo_status(measure) == CAIRO_STATUS_SUCCESS;
-    cairo_destroy(measure);
-    cairo_surface_destroy(scratch);
-    if (!measured) return false;
+    if (!detail::measureText(m_text.c_str(), fontSize_px, textExtents, fontExtents)) return false;
     const bool icon = m_style == PanelStyle::LandmarkLegend;
     const Layout layout = layoutPanel(textExtents, fontExtents, fontSize_px, icon);
 
     cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, layout.width_px, layout.height_px);
     cairo_t* cr = cairo_create(surface);
-    selectFont(cr, fontSize_px);
+    detail::selectFont(cr, fontSize_px);
     setColour(cr, kBackground);
     roundedRectangle(cr, 0.0, 0.0, layout.width_px, layout.height_px,
                      std::min(0.35 * fontSize_px, 0.5 * layout.height_px));
