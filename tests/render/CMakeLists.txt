@@ -9,6 +9,7 @@ cw_add_test_executable(cw_render_tests
     ShadowCascadesTest.cpp
     EffectsTest.cpp
     WallConfigTest.cpp
+    TextImageTest.cpp
   DEPS cw::render
 )
 # ShadowCascadesTest tests the renderer's private cascade math (render/src/ShadowCascades.h).
