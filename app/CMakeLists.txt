@@ -42,6 +42,11 @@ add_library(cw_app STATIC
   src/TextureCommand.cpp
   src/TexturePickCommand.cpp
   src/PickSession.cpp
+  src/MaterialsCommand.cpp
+  src/MaterialLibraryEdit.cpp
+  src/CaptionedGrid.cpp
+  src/ContactSheet.cpp
+  src/StylePreview.cpp
 )
 target_include_directories(cw_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cw_app PUBLIC cw_app_batch cw::generalization cw::render cw::tracking cw::calibration cw::textures CLI11::CLI11

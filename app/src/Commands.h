@@ -35,5 +35,7 @@ CommandRunner addRepairCommand(CLI::App& parent);
 CommandRunner addTextureCommand(CLI::App& parent);
 /// `texture pick`, a subcommand of `texture` (registered by addTextureCommand).
 CommandRunner addTexturePickCommand(CLI::App& texture);
+/// `materials list|show|set|preview`: look into, edit and preview a material library.
+CommandRunner addMaterialsCommand(CLI::App& parent);
 
 }  // namespace cw::app

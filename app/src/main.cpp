@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
     add("calibrate", cw::app::addCalibrateCommand);
     add("repair", cw::app::addRepairCommand);
     add("texture", cw::app::addTextureCommand);
+    add("materials", cw::app::addMaterialsCommand);
 
     try {
         app.parse(argc, argv);

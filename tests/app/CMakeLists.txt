@@ -8,6 +8,7 @@ cw_add_test_executable(cw_app_tests
     CalibrateCameraCommandTest.cpp
     RepairCommandTest.cpp
     TextureCommandTest.cpp
+    MaterialsCommandTest.cpp
   DEPS cw::render cw::tracking cw::materials nlohmann_json::nlohmann_json
 )
 add_dependencies(cw_app_tests citywall)
