@@ -214,7 +214,7 @@ bool opaque(const materials::Material& material, std::uint32_t size_px) {
 /// "  NAME   at X,Y" lines of a preview's output, by name.
 std::map<std::string, std::pair<int, int>> placedTiles(const std::string& output) {
     std::map<std::string, std::pair<int, int>> tiles;
-    const std::regex line(R"(\n  (\S+) +at (\d+),(\d+))");
+    const std::regex line(R"(\n  (\S(?:.*\S)?) +at (\d+),(\d+)(?=\n))");
     for (auto it = std::sregex_iterator(output.begin(), output.end(), line); it != std::sregex_iterator(); ++it)
         tiles[(*it)[1]] = {std::stoi((*it)[2]), std::stoi((*it)[3])};
     return tiles;
@@ -264,10 +264,9 @@ TEST(MaterialsCommand, ContactSheetHasOneCaptionedTileOfItsAlbedoPerMaterial) {
     EXPECT_TRUE(leftoverTemporaries(scratch).empty());
 }
 
-TEST(MaterialsCommand, ContactSheetOfTheSharedCc0Textures) {
-    CW_REQUIRE_TEST_DATA(textures, "textures");
-    CW_REQUIRE_TEST_DATA(bricks, "textures/Bricks008/Bricks008_Color.jpg");
-    const fs::path scratch = scratchDirectory("MaterialsCommand.RealData");
+/// A library of the CC0 textures under `textures`: bricks with all three maps, a tinted plaster,
+/// roof tiles; two styles.
+fs::path cc0Library(const fs::path& textures, const fs::path& scratch) {
     const fs::path folder = scratch / "cc0";
     fs::create_directories(folder);
     std::ofstream(folder / "library.json") << R"({"materials": [)"
@@ -278,7 +277,16 @@ TEST(MaterialsCommand, ContactSheetOfTheSharedCc0Textures) {
         << R"(", "size_m": [3, 3], "tint": [1, 0.9, 0.7]},)"
         << R"({"name": "tiles", "category": "roof", "albedo": ")" << (textures / "RoofingTiles010/RoofingTiles010_Color.jpg").string()
         << R"(", "size_m": [2.5, 2.5]}],)"
-        << R"("styles": [{"name": "old town", "categories": {"wall": ["bricks", "plaster"], "roof": ["tiles"]}}]})";
+        << R"("styles": [{"name": "brick town", "categories": {"wall": ["bricks"], "roof": ["tiles"]}},)"
+        << R"({"name": "plaster town", "categories": {"wall": ["plaster"], "roof": ["tiles"]}}]})";
+    return folder;
+}
+
+TEST(MaterialsCommand, ContactSheetOfTheSharedCc0Textures) {
+    CW_REQUIRE_TEST_DATA(textures, "textures");
+    CW_REQUIRE_TEST_DATA(bricks, "textures/Bricks008/Bricks008_Color.jpg");
+    const fs::path scratch = scratchDirectory("MaterialsCommand.RealData");
+    const fs::path folder = cc0Library(textures, scratch);
     const materials::Image photo = materials::readImage(bricks.string());
     const RunResult show = runCitywall("materials show " + quoted(folder.string()) + " bricks", scratch);
     ASSERT_EQ(show.exitCode, 0) << show.output;
@@ -343,6 +351,34 @@ TEST(MaterialsCommand, StylePreviewRendersOneDistinctTexturedBuildingPerStyle) {
     };
     for (const char* other : {"plaster", "modern", "wooden"}) EXPECT_GT(redness("brick"), redness(other) + 20.0) << other;
     EXPECT_TRUE(leftoverTemporaries(scratch).empty());
+}
+
+// The CC0 photos on two buildings: each wall shows its own material.
+TEST(MaterialsCommand, StylePreviewOfTheSharedCc0Textures) {
+    CW_REQUIRE_DISPLAY();
+    CW_REQUIRE_TEST_DATA(textures, "textures/Plaster002/Plaster002_Color.jpg");
+    const fs::path scratch = scratchDirectory("MaterialsCommand.RealStyles");
+    const fs::path folder = cc0Library(testDataRoot() / "textures", scratch);
+    const RunResult result = runCitywall("materials preview " + quoted(folder.string()) + " --render " +
+                                             quoted((scratch / "styles.png").string()) + " --frame-size 160x200 --texture-size 256",
+                                         scratch);
+    ASSERT_EQ(result.exitCode, 0) << result.output;
+    EXPECT_FALSE(fs::exists(scratch / "contact-sheet.png"));
+    const render::Image styles = render::readImage(scratch / "styles.png");
+    const auto tiles = placedTiles(result.output);
+    ASSERT_EQ(tiles.size(), 2u) << result.output;
+    const auto wallColour = [&](const std::string& style) {
+        const auto [x, y] = tiles.at(style);
+        return meanColour(styles, x + 50, y + 90, 60, 50);
+    };
+    const Colour brick = wallColour("brick town"), plaster = wallColour("plaster town");
+    // Bricks008 is grey stone, Plaster002 a light plaster here tinted warm (1, 0.9, 0.7): lit alike,
+    // the plaster wall is the lighter and the warmer (measured: 159,157,148 against 212,205,187).
+    const auto brightness = [](const Colour& c) { return (c[0] + c[1] + c[2]) / 3.0; };
+    const std::string seen = "brick " + std::to_string(brick[0]) + "," + std::to_string(brick[1]) + "," + std::to_string(brick[2]) +
+                             "; plaster " + std::to_string(plaster[0]) + "," + std::to_string(plaster[1]) + "," + std::to_string(plaster[2]);
+    EXPECT_GT(brightness(plaster), brightness(brick) + 30.0) << seen;
+    EXPECT_GT(plaster[0] - plaster[2], brick[0] - brick[2] + 10.0) << seen;
 }
 
 }  // namespace
