@@ -12,17 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "TestData.h"
-
-/// GL needs an X display (./run test starts Xvfb); without one the test is skipped, under CI it fails.
-#define CW_REQUIRE_DISPLAY()                                                                    \
-    do {                                                                                        \
-        const char* display_ = std::getenv("DISPLAY");                                          \
-        if (!display_ || !*display_) {                                                          \
-            if (::cw::test::runningUnderCi()) FAIL() << "no DISPLAY under CI (./run test starts Xvfb)"; \
-            GTEST_SKIP() << "no DISPLAY: run under ./run test or xvfb-run";                     \
-        }                                                                                       \
-    } while (false)
+#include "TestData.h"  // CW_REQUIRE_TEST_DATA, CW_REQUIRE_DISPLAY
 
 namespace cw::test {
 

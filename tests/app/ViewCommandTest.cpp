@@ -208,7 +208,9 @@ void expectGolden(const std::string& name, const std::string& arguments, const s
                             << golden.height;
     const fs::path diffPath = scratch / (name + ".diff.png");
     const bool close = difference->fractionAbove < 0.01 && difference->meanAbsolute < 2.0;
-    if (!close) EXPECT_NO_THROW(cw::render::writeImage(diffPath, difference->diff)) << "the diff image";
+    if (!close) {
+        EXPECT_NO_THROW(cw::render::writeImage(diffPath, difference->diff)) << "the diff image";
+    }
     EXPECT_TRUE(close) << name << ": " << difference->fractionAbove * 100 << " % of pixels differ by more than 32, mean "
                        << difference->meanAbsolute << "; actual " << actualPath << ", diff " << diffPath;
 }

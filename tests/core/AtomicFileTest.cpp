@@ -201,8 +201,11 @@ TEST_F(AtomicFile, AWriterKilledMidWayLeavesTheOldFileAndTheNextWriteRemovesItsT
     std::set<std::string> left = files();
     ASSERT_EQ(left.size(), 2u) << "the killed writer's temporary is there";
     EXPECT_EQ(readText(path), "old scene") << "readers never saw a part";
-    for (const std::string& name : left)
-        if (name != "scene.cwscene") EXPECT_TRUE(isAtomicTemporaryName(name)) << name;
+    for (const std::string& name : left) {
+        if (name != "scene.cwscene") {
+            EXPECT_TRUE(isAtomicTemporaryName(name)) << name;
+        }
+    }
 
     writeFileAtomically(path, std::string_view("new scene"));
     EXPECT_EQ(readText(path), "new scene");
