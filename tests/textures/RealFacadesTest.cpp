@@ -62,6 +62,16 @@ struct Lean {
     std::size_t count = 0;
     double median_deg = 0.0, largest_deg = 0.0;
 };
+Lean leanOf(const std::vector<Segment>& segments, bool vertical);
+
+// The lean of `image`'s long lines (printed, for the note), horizontal or vertical.
+Lean measuredLean(const char* what, const cv::Mat& image, double minLength_px, bool vertical) {
+    const Lean lean = leanOf(segmentsOf(image, minLength_px), vertical);
+    std::printf("%s: %zu %s lines over %.0f px, lean median %.2f deg, largest %.2f deg\n", what, lean.count,
+                vertical ? "vertical" : "horizontal", minLength_px, lean.median_deg, lean.largest_deg);
+    return lean;
+}
+
 Lean leanOf(const std::vector<Segment>& segments, bool vertical) {
     std::vector<double> leans;
     for (const Segment& s : segments) {
@@ -154,16 +164,13 @@ TEST(RealFacades, ThreeViewsOfSceauxCastleMergeIntoOneFacadeWithStraightWindowRo
     const cv::Mat facade = cv::imread((dir / "facade.png").string(), cv::IMREAD_COLOR);
     ASSERT_EQ(facade.size(), cv::Size(1400, 600));
     // Window rows: the sills, lintels and string courses are long horizontal lines.
-    const Lean rows = leanOf(segmentsOf(facade, 100.0), false);
-    std::printf("merged facade: %zu horizontal lines over 2 m, lean median %.2f deg, largest %.2f deg\n", rows.count,
-                rows.median_deg, rows.largest_deg);
+    const Lean rows = measuredLean("merged facade", facade, 100.0, false);
     EXPECT_GE(rows.count, 10u);
     EXPECT_LT(rows.median_deg, 0.5);
     EXPECT_LT(rows.largest_deg, 1.5);
     // The oblique photo itself, for comparison: its rows converge.
     const cv::Mat oblique = cv::imread(photos[1].string(), cv::IMREAD_COLOR);
-    const Lean photoRows = leanOf(segmentsOf(oblique(cv::Rect(864, 961, 1321, 716)), 100.0), false);
-    std::printf("oblique photo: lean median %.2f deg, largest %.2f deg\n", photoRows.median_deg, photoRows.largest_deg);
+    const Lean photoRows = measuredLean("oblique photo", oblique(cv::Rect(864, 961, 1321, 716)), 100.0, false);
     EXPECT_GT(photoRows.largest_deg, 4.0) << "the photo's rows must lean, or this proves nothing";
 }
 
@@ -181,15 +188,12 @@ TEST(RealFacades, APhotoLookingUpRectifiesToVerticalWindowColumns) {
     runTextureGraph(dir / "graph.json");
     const cv::Mat storey = cv::imread((dir / "storey.png").string(), cv::IMREAD_COLOR);
     ASSERT_EQ(storey.size(), cv::Size(640, 160));
-    const Lean columns = leanOf(segmentsOf(storey, 40.0), true);
-    std::printf("rectified storey: %zu vertical lines, lean median %.2f deg, largest %.2f deg\n", columns.count,
-                columns.median_deg, columns.largest_deg);
+    const Lean columns = measuredLean("rectified storey", storey, 40.0, true);
     EXPECT_GE(columns.count, 5u);
     EXPECT_LT(columns.median_deg, 1.0);
     EXPECT_LT(columns.largest_deg, 3.0);
     const cv::Mat original = cv::imread(photo.string(), cv::IMREAD_COLOR);
-    const Lean photoColumns = leanOf(segmentsOf(original(cv::Rect(12, 72, 354, 133)), 40.0), true);
-    std::printf("the photo: lean median %.2f deg, largest %.2f deg\n", photoColumns.median_deg, photoColumns.largest_deg);
+    const Lean photoColumns = measuredLean("the photo", original(cv::Rect(12, 72, 354, 133)), 40.0, true);
     EXPECT_GT(photoColumns.median_deg, 5.0) << "the photo's columns must lean, or this proves nothing";
 }
 

@@ -151,14 +151,17 @@ TEST(Derive, ABrickWallsNormalsFollowItsOwnNormalMap) {
 TEST(Derive, AMaterialTakesItsDerivedMapsAndItsSizeFromTheRectifiedImage) {
     const fs::path dir = cw::test::scratchDirectory("Derive.Material");
     ASSERT_TRUE(cv::imwrite((dir / "wall.png").string(), bandedWall()));
-    writeText(dir / "graph.json", graphOf(R"({"id": "a", "op": "load", "file": "wall.png"},
-        {"id": "r", "op": "rectify", "input": "a", "corners_px": [[0, 0], [199, 0], [199, 199], [0, 199]],
-         "size_m": [4, 4], "px_per_m": 40},
-        {"id": "t", "op": "tile", "input": "r", "overlap_m": 0.5},
-        {"id": "n", "op": "derive", "input": "t", "map": "normal"},
-        {"id": "o", "op": "derive", "input": "t", "map": "orm"},
-        {"id": "m", "op": "material", "input": "t", "normal": "n", "orm": "o", "library": "lib", "name": "banded",
-         "category": "wall"})"));
+    // The wall rectified, tiled and given derived maps; `maps` wires them into the material.
+    const auto graphWith = [](const std::string& maps) {
+        return graphOf(R"({"id": "a", "op": "load", "file": "wall.png"},
+            {"id": "r", "op": "rectify", "input": "a", "corners_px": [[0, 0], [199, 0], [199, 199], [0, 199]],
+             "size_m": [4, 4], "px_per_m": 40},
+            {"id": "t", "op": "tile", "input": "r", "overlap_m": 0.5},
+            {"id": "n", "op": "derive", "input": "t", "map": "normal"},
+            {"id": "o", "op": "derive", "input": "t", "map": "orm"},
+            {"id": "m", "op": "material", "input": "t", )" + maps + R"(, "library": "lib", "name": "banded", "category": "wall"})");
+    };
+    writeText(dir / "graph.json", graphWith(R"("normal": "n", "orm": "o")"));
     const cw::textures::TextureGraphRun first = runTextureGraph(dir / "graph.json");
     EXPECT_EQ(first.written.size(), 4u) << "albedo, normal, ORM and library.json";
     const cw::materials::MaterialLibrary library = cw::materials::loadMaterialLibrary(dir / "lib");
@@ -173,15 +176,7 @@ TEST(Derive, AMaterialTakesItsDerivedMapsAndItsSizeFromTheRectifiedImage) {
     EXPECT_TRUE(again.written.empty()) << "nothing changed";
 
     // Swapping the maps is a change, though the same nodes are named.
-    std::string swapped = graphOf(R"({"id": "a", "op": "load", "file": "wall.png"},
-        {"id": "r", "op": "rectify", "input": "a", "corners_px": [[0, 0], [199, 0], [199, 199], [0, 199]],
-         "size_m": [4, 4], "px_per_m": 40},
-        {"id": "t", "op": "tile", "input": "r", "overlap_m": 0.5},
-        {"id": "n", "op": "derive", "input": "t", "map": "normal"},
-        {"id": "o", "op": "derive", "input": "t", "map": "orm"},
-        {"id": "m", "op": "material", "input": "t", "normal": "o", "orm": "n", "library": "lib", "name": "banded",
-         "category": "wall"})");
-    writeText(dir / "graph.json", swapped);
+    writeText(dir / "graph.json", graphWith(R"("normal": "o", "orm": "n")"));
     EXPECT_EQ(runTextureGraph(dir / "graph.json").written.size(), 2u) << "the normal and ORM files";
 }
 
