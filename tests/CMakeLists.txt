@@ -8,10 +8,11 @@ target_compile_definitions(cw_test_support INTERFACE
   CW_DEFAULT_TEST_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
   CW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# cw_add_test_executable(<name> SOURCES ... DEPS ... [LABELS ...]): one GoogleTest executable, each
-# test its own ctest test. GL tests (files *GLTest.cpp) carry the label `gl`.
+# cw_add_test_executable(<name> SOURCES ... DEPS ... [LABELS ...] [RESOURCE_LOCK ...]): one
+# GoogleTest executable, each test its own ctest test. GL tests (files *GLTest.cpp) carry the label
+# `gl`. Tests naming the same RESOURCE_LOCK never run at once (ctest -j keeps the rest parallel).
 function(cw_add_test_executable name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS;RESOURCE_LOCK" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} cw_test_support GTest::gtest GTest::gtest_main)
   cw_set_warnings(${name})
@@ -23,6 +24,9 @@ function(cw_add_test_executable name)
   set(properties ENVIRONMENT "CW_TEST_BINARY_DIR=${PROJECT_BINARY_DIR}")
   if(ARG_LABELS)
     list(APPEND properties LABELS "${ARG_LABELS}")
+  endif()
+  if(ARG_RESOURCE_LOCK)
+    list(APPEND properties RESOURCE_LOCK "${ARG_RESOURCE_LOCK}")
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
 endfunction()

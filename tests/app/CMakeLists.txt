@@ -26,10 +26,13 @@ cw_add_test_executable(cw_hand_navigation_tests
 )
 
 # `texture pick` driven by real X input events (XTest) under Xvfb: the only target linking Xtst.
+# XTest's events go to whichever window the display gives them, so two of these tests at once
+# would type into each other's windows (a fresh clone's ctest -j2 did): one at a time.
 cw_add_test_executable(cw_texture_pick_tests
   SOURCES TexturePickCommandGLTest.cpp
   DEPS cw::scene glm::glm nlohmann_json::nlohmann_json PkgConfig::XTST opencv_core opencv_imgproc opencv_imgcodecs
   LABELS gl
+  RESOURCE_LOCK x_input_events
 )
 add_dependencies(cw_texture_pick_tests citywall)
 target_compile_definitions(cw_texture_pick_tests PRIVATE CW_CITYWALL_EXE="$<TARGET_FILE:citywall>")
