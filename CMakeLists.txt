@@ -36,7 +36,8 @@ include(CitywallDependencies)
 #   render         -> scene, shaders
 #   tracking, calibration: their own issues
 #   textures       -> core, materials, tracking (OpenCV): photos into textures and library entries
-#   app            -> generalization, render, textures
+#   photomodel     -> core, tracking (Ceres): landmarks from photos, Façade-style (issue 15)
+#   app            -> generalization, render, textures, photomodel
 add_subdirectory(core)
 add_subdirectory(materials)
 add_subdirectory(generalization)
@@ -46,6 +47,7 @@ add_subdirectory(render)
 add_subdirectory(tracking)
 add_subdirectory(calibration)
 add_subdirectory(textures)
+add_subdirectory(photomodel)
 add_subdirectory(app)
 
 if(CW_BUILD_TESTS)

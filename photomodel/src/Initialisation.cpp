@@ -1,0 +1,166 @@
+#include "Initialisation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Dense>
+
+#include <cw/photomodel/Geometry.h>
+
+namespace cw::photomodel::detail {
+namespace {
+
+/// The model direction of an edge and where it lies, at the current structure.
+struct StraightEdge {
+    Eigen::Vector3d a_world, b_world;
+    Eigen::Vector3d normal_camera;  ///< of the plane through the camera centre and the observed segment
+};
+
+Eigen::Matrix3d rotationOf(const Pose& pose) {
+    Eigen::Matrix3d R;
+    ceres::AngleAxisToRotationMatrix(pose.data(), ceres::ColumnMajorAdapter3x3(R.data()));
+    return R;
+}
+
+Pose poseOf(const Eigen::Matrix3d& R_camera_world, const Eigen::Vector3d& centre) {
+    Pose pose{};
+    ceres::RotationMatrixToAngleAxis(ceres::ColumnMajorAdapter3x3(R_camera_world.data()), pose.data());
+    pose[3] = centre.x();
+    pose[4] = centre.y();
+    pose[5] = centre.z();
+    return pose;
+}
+
+/// The centre c with n_w . (P - c) = 0 for both endpoints of every edge, in least squares.
+std::optional<Eigen::Vector3d> centreOf(const std::vector<StraightEdge>& edges, const Eigen::Matrix3d& R) {
+    Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+    for (const StraightEdge& edge : edges) {
+        const Eigen::Vector3d n = R.transpose() * edge.normal_camera;
+        A += 2.0 * n * n.transpose();
+        rhs += n * n.dot(edge.a_world) + n * n.dot(edge.b_world);
+    }
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(A);
+    if (svd.singularValues()(2) < 1e-9 * svd.singularValues()(0)) return std::nullopt;
+    return A.ldlt().solve(rhs);
+}
+
+/// How badly pose (R, c) explains the edges: the sum of squared sines between observed planes
+/// and model edges, plus a large penalty per endpoint behind the camera.
+double scoreOf(const std::vector<StraightEdge>& edges, const Eigen::Matrix3d& R, const Eigen::Vector3d& c) {
+    double score = 0.0;
+    for (const StraightEdge& edge : edges)
+        for (const Eigen::Vector3d& p : {edge.a_world, edge.b_world}) {
+            const Eigen::Vector3d p_camera = R * (p - c);
+            if (p_camera.z() <= 0.0) score += 100.0;
+            score += std::pow(edge.normal_camera.dot(p_camera.normalized()), 2);
+        }
+    return score;
+}
+
+/// Kabsch: the rotation taking each world direction onto its camera direction.
+Eigen::Matrix3d rotationBetween(const std::vector<Eigen::Vector3d>& world, const std::vector<Eigen::Vector3d>& camera) {
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+    for (std::size_t i = 0; i < world.size(); ++i) H += camera[i] * world[i].transpose();
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+    D(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
+    return svd.matrixU() * D * svd.matrixV().transpose();
+}
+
+}  // namespace
+
+Pose poseFromGuess(const PoseGuess& guess) {
+    const glm::dvec3 z = glm::normalize(guess.look_at_m - guess.position_m);
+    const glm::dvec3 x = glm::normalize(glm::cross(z, glm::dvec3(0.0, 0.0, 1.0)));
+    const glm::dvec3 y = glm::cross(z, x);
+    Eigen::Matrix3d R;
+    R << x.x, x.y, x.z, y.x, y.y, y.z, z.x, z.y, z.z;  // rows: the camera axes in the world
+    return poseOf(R, {guess.position_m.x, guess.position_m.y, guess.position_m.z});
+}
+
+std::array<double, 4> undistortSegment(const tracking::CameraIntrinsics& camera, const std::array<double, 4>& segment_px) {
+    const auto& [k1, k2, p1, p2, k3] = camera.distortion;
+    std::array<double, 4> ideal{};
+    for (int i = 0; i < 2; ++i) {
+        const double xd = (segment_px[2 * i] - camera.cx) / camera.fx, yd = (segment_px[2 * i + 1] - camera.cy) / camera.fy;
+        double x = xd, y = yd;
+        // Fixed-point inversion of OpenCV's model: converges for the distortions lenses have.
+        for (int iteration = 0; iteration < 30; ++iteration) {
+            const double r2 = x * x + y * y;
+            const double radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
+            x = (xd - (2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x))) / radial;
+            y = (yd - (p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y)) / radial;
+        }
+        ideal[2 * i] = camera.fx * x + camera.cx;
+        ideal[2 * i + 1] = camera.fy * y + camera.cy;
+    }
+    return ideal;
+}
+
+std::optional<Pose> poseFromEdges(const Project& project, int photo, const std::vector<double>& params,
+                                  const std::vector<std::array<double, 4>>& ideal_px, const PinholeK& k,
+                                  const std::optional<Pose>& guess) {
+    const std::vector<int> offsets = parameterOffsets(project);
+    const std::vector<BlockFrame<double>> frames = blockFrames(project, offsets, params.data());
+    std::vector<StraightEdge> edges;
+    for (std::size_t e = 0; e < project.edges.size(); ++e) {
+        const EdgeObservation& edge = project.edges[e];
+        if (edge.photo != photo || edge.kind != EdgeKind::Vertices) continue;
+        const auto a = worldVertex(project, offsets, frames, params.data(), edge.block, edge.vertices[0]);
+        const auto b = worldVertex(project, offsets, frames, params.data(), edge.block, edge.vertices[1]);
+        const Eigen::Vector3d x0((ideal_px[e][0] - k.cx) / k.fx, (ideal_px[e][1] - k.cy) / k.fy, 1.0);
+        const Eigen::Vector3d x1((ideal_px[e][2] - k.cx) / k.fx, (ideal_px[e][3] - k.cy) / k.fy, 1.0);
+        edges.push_back({{a[0], a[1], a[2]}, {b[0], b[1], b[2]}, x0.cross(x1).normalized()});
+    }
+
+    // Group the edges by model direction (within 1 degree, either sense); a direction seen in two
+    // or more edges has a vanishing point: the camera direction orthogonal to all their planes.
+    std::vector<Eigen::Vector3d> directions_world, directions_camera;
+    std::vector<bool> used(edges.size(), false);
+    for (std::size_t i = 0; i < edges.size(); ++i) {
+        if (used[i]) continue;
+        const Eigen::Vector3d d = (edges[i].b_world - edges[i].a_world).normalized();
+        Eigen::MatrixXd planes(0, 3);
+        for (std::size_t j = i; j < edges.size(); ++j) {
+            const Eigen::Vector3d dj = (edges[j].b_world - edges[j].a_world).normalized();
+            if (used[j] || std::abs(d.dot(dj)) < std::cos(radiansFromDegrees(1.0))) continue;
+            used[j] = true;
+            planes.conservativeResize(planes.rows() + 1, 3);
+            planes.row(planes.rows() - 1) = edges[j].normal_camera.transpose();
+        }
+        if (planes.rows() < 2) continue;
+        const Eigen::JacobiSVD<Eigen::MatrixXd> svd(planes, Eigen::ComputeFullV);
+        directions_world.push_back(d);
+        directions_camera.push_back(svd.matrixV().col(2));
+    }
+    if (directions_world.size() < 2) return std::nullopt;
+    // Two independent directions at least (parallel groups merged above, so any two differ).
+
+    // Each vanishing direction is known up to its sense: try them all (at most 2^4 kept).
+    const std::size_t n = std::min<std::size_t>(directions_world.size(), 4);
+    std::optional<Pose> best;
+    double bestScore = std::numeric_limits<double>::infinity();
+    for (unsigned signs = 0; signs < (1u << n); ++signs) {
+        std::vector<Eigen::Vector3d> world(directions_world.begin(), directions_world.begin() + static_cast<long>(n));
+        std::vector<Eigen::Vector3d> camera;
+        for (std::size_t i = 0; i < n; ++i) camera.push_back(((signs >> i) & 1u ? -1.0 : 1.0) * directions_camera[i]);
+        const Eigen::Matrix3d R = rotationBetween(world, camera);
+        double misfit = 0.0;
+        for (std::size_t i = 0; i < n; ++i) misfit += (R * world[i] - camera[i]).squaredNorm();
+        if (misfit > 0.1) continue;  // no rotation maps these senses: a mirror
+        const std::optional<Eigen::Vector3d> centre = centreOf(edges, R);
+        if (!centre) continue;
+        double score = scoreOf(edges, R, *centre);
+        // With a guess the rotation nearest to it wins unless it explains the edges far worse.
+        if (guess) score += Eigen::AngleAxisd(R * rotationOf(*guess).transpose()).angle();
+        if (score < bestScore) {
+            bestScore = score;
+            best = poseOf(R, *centre);
+        }
+    }
+    return best;
+}
+
+}  // namespace cw::photomodel::detail

@@ -1,0 +1,266 @@
+// solveModel(): checks, Façade's initialisation, the per-photo then joint refinement, the
+// covariance and the per-edge residuals.
+
+#include <cw/photomodel/Solver.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <memory>
+
+#include <ceres/ceres.h>
+#include <ceres/rotation.h>
+
+#include <cw/core/Error.h>
+#include <cw/photomodel/Geometry.h>
+
+#include "EdgeCost.h"
+#include "Initialisation.h"
+#include "ParameterTies.h"
+
+namespace cw::photomodel {
+namespace {
+
+using detail::EdgeCost;
+using detail::ParameterTies;
+using detail::PinholeK;
+using detail::Pose;
+
+constexpr int kMinEdgesPerPhoto = 3;  // a pose has 6 degrees of freedom, a line fixes 2
+
+PinholeK pinholeOf(const Photo& photo) {
+    return {photo.intrinsics.fx, photo.intrinsics.fy, photo.intrinsics.cx, photo.intrinsics.cy};
+}
+
+/// What the solver works on: the unknowns and everything the costs are built from.
+struct State {
+    const Project& project;
+    const SolveOptions& options;
+    ParameterTies ties;
+    std::vector<double> unknowns;                   ///< structure
+    std::vector<Pose> poses;                        ///< per photo
+    std::vector<int> cameraOf;                      ///< per photo: index into focal
+    std::vector<double> focal;                      ///< per camera file: factor on fx and fy
+    std::vector<std::array<double, 4>> ideal_px;    ///< per edge
+
+    EdgeCost costOf(std::size_t e) const {
+        const EdgeObservation& edge = project.edges[e];
+        return EdgeCost(project, ties, edge, pinholeOf(project.photos[static_cast<std::size_t>(edge.photo)]), ideal_px[e],
+                        options.refineFocal);
+    }
+
+    /// Adds edge e's residuals to `problem`.
+    void addEdge(ceres::Problem& problem, std::size_t e) {
+        auto* functor = new EdgeCost(costOf(e));
+        auto* cost = new ceres::DynamicAutoDiffCostFunction<EdgeCost, 4>(functor);
+        cost->AddParameterBlock(ties.freeCount);
+        cost->AddParameterBlock(6);
+        std::vector<double*> blocks{unknowns.data(), poses[static_cast<std::size_t>(project.edges[e].photo)].data()};
+        if (options.refineFocal) {
+            cost->AddParameterBlock(1);
+            blocks.push_back(&focal[static_cast<std::size_t>(cameraOf[static_cast<std::size_t>(project.edges[e].photo)])]);
+        }
+        cost->SetNumResiduals(functor->residualCount());
+        problem.AddResidualBlock(cost, new ceres::HuberLoss(options.robustScale_px), blocks);
+    }
+
+    std::vector<double> flat() const { return ties.expand(unknowns.data()); }
+
+    /// Edge e's residuals (pixels) at the current state.
+    std::vector<double> residualsOf(std::size_t e) const {
+        const EdgeCost cost = costOf(e);
+        std::vector<double> residuals(static_cast<std::size_t>(cost.residualCount()), std::nan(""));
+        const double* blocks[3] = {unknowns.data(), poses[static_cast<std::size_t>(project.edges[e].photo)].data(),
+                                   &focal[static_cast<std::size_t>(cameraOf[static_cast<std::size_t>(project.edges[e].photo)])]};
+        if (!cost(blocks, residuals.data())) std::fill(residuals.begin(), residuals.end(), std::nan(""));
+        return residuals;
+    }
+};
+
+ceres::Solver::Options solverOptions(const SolveOptions& options) {
+    ceres::Solver::Options solver;
+    solver.linear_solver_type = ceres::DENSE_SCHUR;
+    solver.max_num_iterations = options.maxIterations;
+    solver.function_tolerance = 1e-10;
+    solver.gradient_tolerance = 1e-12;
+    solver.parameter_tolerance = 1e-10;
+    solver.num_threads = 1;  // deterministic, and the problems are small
+    solver.logging_type = ceres::SILENT;
+    return solver;
+}
+
+void checkEdgesPerPhoto(const Project& project) {
+    std::vector<int> count(project.photos.size(), 0);
+    for (const EdgeObservation& edge : project.edges) ++count[static_cast<std::size_t>(edge.photo)];
+    for (std::size_t p = 0; p < project.photos.size(); ++p)
+        if (count[p] < kMinEdgesPerPhoto)
+            throw Error(project.source.string(), "photo '" + project.photos[p].id + "' has " +
+                                                     (count[p] == 0 ? std::string("no edges") : "only " + std::to_string(count[p]) + " edges") +
+                                                     " (a pose needs at least " + std::to_string(kMinEdgesPerPhoto) + ")");
+}
+
+/// Each photo's starting pose: the rotation and centre its edges give (Façade), the guess where
+/// they do not suffice; then the pose alone refined against the initial structure.
+void initialisePoses(State& state) {
+    const Project& project = state.project;
+    const std::vector<double> flat = state.flat();
+    for (std::size_t p = 0; p < project.photos.size(); ++p) {
+        const Photo& photo = project.photos[p];
+        std::optional<Pose> guess;
+        if (photo.guess) guess = detail::poseFromGuess(*photo.guess);
+        std::optional<Pose> pose = detail::poseFromEdges(project, static_cast<int>(p), flat, state.ideal_px, pinholeOf(photo), guess);
+        if (!pose) pose = guess;
+        if (!pose)
+            throw Error(project.source.string(), "photo '" + photo.id + "' has no guess and its edges give no pose "
+                                                 "(mark at least two edges on each of two model axis directions, or give a guess)");
+        state.poses[p] = *pose;
+
+        ceres::Problem problem;
+        for (std::size_t e = 0; e < project.edges.size(); ++e)
+            if (project.edges[e].photo == static_cast<int>(p)) state.addEdge(problem, e);
+        if (state.ties.freeCount > 0) problem.SetParameterBlockConstant(state.unknowns.data());
+        if (state.options.refineFocal) problem.SetParameterBlockConstant(&state.focal[static_cast<std::size_t>(state.cameraOf[p])]);
+        ceres::Solver::Summary summary;
+        ceres::Solve(solverOptions(state.options), &problem, &summary);
+    }
+}
+
+/// Every unknown must move some residual: a column of zeros is a parameter no edge sees.
+void checkConstrained(const State& state, ceres::Problem& problem) {
+    if (state.ties.freeCount == 0) return;
+    ceres::Problem::EvaluateOptions evaluate;
+    evaluate.parameter_blocks = {const_cast<double*>(state.unknowns.data())};
+    ceres::CRSMatrix jacobian;
+    problem.Evaluate(evaluate, nullptr, nullptr, nullptr, &jacobian);
+    std::vector<double> columnNorm(static_cast<std::size_t>(state.ties.freeCount), 0.0);
+    for (std::size_t i = 0; i < jacobian.values.size(); ++i)
+        columnNorm[static_cast<std::size_t>(jacobian.cols[i])] += jacobian.values[i] * jacobian.values[i];
+    for (int u = 0; u < state.ties.freeCount; ++u)
+        if (columnNorm[static_cast<std::size_t>(u)] < 1e-18) {
+            const int flatIndex = state.ties.representative[static_cast<std::size_t>(u)];
+            const std::vector<int> offsets = parameterOffsets(state.project);
+            const auto block = static_cast<int>(std::upper_bound(offsets.begin(), offsets.end(), flatIndex) - offsets.begin() - 1);
+            throw Error(state.project.source.string(),
+                        "parameter '" + parameterLabel(state.project, {block, flatIndex - offsets[static_cast<std::size_t>(block)]}) +
+                            "' is constrained by no edge (link an edge that depends on it, or fix it)");
+        }
+}
+
+/// Standard deviations from the covariance, scaled by the residuals' own variance.
+struct Deviations {
+    std::vector<double> unknowns_m;
+};
+
+Deviations covarianceOf(State& state, ceres::Problem& problem, double variance_px2) {
+    ceres::Covariance::Options options;
+    options.algorithm_type = ceres::DENSE_SVD;
+    options.num_threads = 1;
+    ceres::Covariance covariance(options);
+    std::vector<std::pair<const double*, const double*>> blocks;
+    if (state.ties.freeCount > 0) blocks.emplace_back(state.unknowns.data(), state.unknowns.data());
+    for (const Pose& pose : state.poses) blocks.emplace_back(pose.data(), pose.data());
+    if (!covariance.Compute(blocks, &problem))
+        throw Error(state.project.source.string(),
+                    "degenerate configuration: the covariance of the structure and the poses is rank-deficient "
+                    "(too few edges, or edges that cannot tell some parameters apart)");
+    Deviations deviations;
+    const auto n = static_cast<std::size_t>(state.ties.freeCount);
+    std::vector<double> c(n * n, 0.0);
+    if (n > 0) covariance.GetCovarianceBlock(state.unknowns.data(), state.unknowns.data(), c.data());
+    for (std::size_t i = 0; i < n; ++i) deviations.unknowns_m.push_back(std::sqrt(std::max(0.0, c[i * n + i] * variance_px2)));
+    return deviations;
+}
+
+PhotoResult photoResultOf(const State& state, std::size_t p) {
+    const Photo& photo = state.project.photos[p];
+    const Pose& pose = state.poses[p];
+    double q[4];
+    ceres::AngleAxisToQuaternion(pose.data(), q);  // R_camera_world
+    PhotoResult result;
+    result.id = photo.id;
+    result.position_m = {pose[3], pose[4], pose[5]};
+    result.rotation_wxyz = glm::conjugate(glm::normalize(glm::dquat(q[0], q[1], q[2], q[3])));
+    const double factor = state.focal[static_cast<std::size_t>(state.cameraOf[p])];
+    result.fx_px = photo.intrinsics.fx * factor;
+    result.fy_px = photo.intrinsics.fy * factor;
+    return result;
+}
+
+}  // namespace
+
+ModelSolution solveModel(const Project& project, const SolveOptions& options) {
+    State state{project, options, detail::tieParameters(project), {}, {}, {}, {}, {}};
+    checkEdgesPerPhoto(project);
+    const std::vector<double> initial = initialParameters(project);
+    for (int u = 0; u < state.ties.freeCount; ++u)
+        state.unknowns.push_back(initial[static_cast<std::size_t>(state.ties.representative[static_cast<std::size_t>(u)])]);
+    if (state.unknowns.empty()) state.unknowns.push_back(0.0);  // Ceres wants a block; no cost reads it
+    state.poses.resize(project.photos.size());
+    std::map<std::filesystem::path, int> cameras;
+    for (const Photo& photo : project.photos) {
+        const auto [it, added] = cameras.emplace(photo.camera, static_cast<int>(cameras.size()));
+        state.cameraOf.push_back(it->second);
+    }
+    state.focal.assign(cameras.size(), 1.0);
+    for (const EdgeObservation& edge : project.edges)
+        state.ideal_px.push_back(detail::undistortSegment(project.photos[static_cast<std::size_t>(edge.photo)].intrinsics, edge.segment_px));
+
+    initialisePoses(state);
+
+    ceres::Problem::Options problemOptions;
+    problemOptions.enable_fast_removal = false;
+    ceres::Problem problem(problemOptions);
+    for (std::size_t e = 0; e < project.edges.size(); ++e) state.addEdge(problem, e);
+    if (state.ties.freeCount == 0) problem.SetParameterBlockConstant(state.unknowns.data());
+    checkConstrained(state, problem);
+    ceres::Solver::Summary summary;
+    ceres::Solve(solverOptions(options), &problem, &summary);
+    if (summary.termination_type == ceres::FAILURE || !std::isfinite(summary.final_cost))
+        throw Error(project.source.string(), "degenerate configuration: the solver failed (" + summary.message + ")");
+
+    ModelSolution solution;
+    solution.params = state.flat();
+    solution.iterations = static_cast<int>(summary.iterations.size());
+    solution.converged = summary.termination_type == ceres::CONVERGENCE;
+    for (std::size_t p = 0; p < project.photos.size(); ++p) solution.photos.push_back(photoResultOf(state, p));
+    double sumSquares = 0.0;
+    int points = 0;
+    std::vector<double> photoSquares(project.photos.size(), 0.0);
+    std::vector<int> photoPoints(project.photos.size(), 0);
+    for (std::size_t e = 0; e < project.edges.size(); ++e) {
+        const std::vector<double> residuals = state.residualsOf(e);
+        double squares = 0.0;
+        for (double r : residuals) squares += r * r;
+        // Rims give 2 residuals per point, lines 1: count points, so the RMS is a distance.
+        const int edgePoints = residuals.size() == 4 ? 2 : 3;
+        const auto photo = static_cast<std::size_t>(project.edges[e].photo);
+        sumSquares += squares;
+        points += edgePoints;
+        photoSquares[photo] += squares;
+        photoPoints[photo] += edgePoints;
+        ++solution.photos[photo].edges;
+        EdgeResult result{edgeLabel(project, project.edges[e]), project.photos[photo].id, std::sqrt(squares / edgePoints), false};
+        result.distrusted = !(result.rms_px <= 3.0 * options.robustScale_px);
+        solution.edges.push_back(std::move(result));
+    }
+    solution.edgeRms_px = std::sqrt(sumSquares / std::max(points, 1));
+    for (std::size_t p = 0; p < project.photos.size(); ++p)
+        solution.photos[p].rms_px = std::sqrt(photoSquares[p] / std::max(photoPoints[p], 1));
+
+    // The residual variance per point scales the unit-weight covariance to metres.
+    const int dof = std::max(1, points - state.ties.freeCount - 6 * static_cast<int>(project.photos.size()));
+    const Deviations deviations = covarianceOf(state, problem, sumSquares / dof);
+    const std::vector<int> offsets = parameterOffsets(project);
+    for (std::size_t b = 0; b < project.blocks.size(); ++b)
+        for (std::size_t i = 0; i < project.blocks[b].params.size(); ++i) {
+            const auto flatIndex = static_cast<std::size_t>(offsets[b]) + i;
+            const int unknown = state.ties.freeIndex[flatIndex];
+            solution.parameters.push_back({parameterLabel(project, {static_cast<int>(b), static_cast<int>(i)}),
+                                           solution.params[flatIndex],
+                                           unknown >= 0 ? deviations.unknowns_m[static_cast<std::size_t>(unknown)] : 0.0,
+                                           unknown < 0});
+        }
+    return solution;
+}
+
+}  // namespace cw::photomodel
