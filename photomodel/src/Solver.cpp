@@ -27,6 +27,10 @@ using detail::PinholeK;
 using detail::Pose;
 
 constexpr int kMinEdgesPerPhoto = 3;  // a pose has 6 degrees of freedom, a line fixes 2
+/// From a rough start every residual is large, and Huber at the final scale would treat them all
+/// as outliers (linear pull, slow and prone to stall): the first joint solve uses a wide scale,
+/// the second the configured one, which then only has to reject the wrong links.
+constexpr double kCoarseScaleFactor = 20.0;
 
 PinholeK pinholeOf(const Photo& photo) {
     return {photo.intrinsics.fx, photo.intrinsics.fy, photo.intrinsics.cx, photo.intrinsics.cy};
@@ -49,8 +53,8 @@ struct State {
                         options.refineFocal);
     }
 
-    /// Adds edge e's residuals to `problem`.
-    void addEdge(ceres::Problem& problem, std::size_t e) {
+    /// Adds edge e's residuals to `problem`, under Huber's loss at `scale_px`.
+    void addEdge(ceres::Problem& problem, std::size_t e, double scale_px) {
         auto* functor = new EdgeCost(costOf(e));
         auto* cost = new ceres::DynamicAutoDiffCostFunction<EdgeCost, 4>(functor);
         cost->AddParameterBlock(ties.freeCount);
@@ -61,7 +65,7 @@ struct State {
             blocks.push_back(&focal[static_cast<std::size_t>(cameraOf[static_cast<std::size_t>(project.edges[e].photo)])]);
         }
         cost->SetNumResiduals(functor->residualCount());
-        problem.AddResidualBlock(cost, new ceres::HuberLoss(options.robustScale_px), blocks);
+        problem.AddResidualBlock(cost, new ceres::HuberLoss(scale_px), blocks);
     }
 
     std::vector<double> flat() const { return ties.expand(unknowns.data()); }
@@ -117,7 +121,7 @@ void initialisePoses(State& state) {
 
         ceres::Problem problem;
         for (std::size_t e = 0; e < project.edges.size(); ++e)
-            if (project.edges[e].photo == static_cast<int>(p)) state.addEdge(problem, e);
+            if (project.edges[e].photo == static_cast<int>(p)) state.addEdge(problem, e, kCoarseScaleFactor * state.options.robustScale_px);
         if (state.ties.freeCount > 0) problem.SetParameterBlockConstant(state.unknowns.data());
         if (state.options.refineFocal) problem.SetParameterBlockConstant(&state.focal[static_cast<std::size_t>(state.cameraOf[p])]);
         ceres::Solver::Summary summary;
@@ -207,12 +211,17 @@ ModelSolution solveModel(const Project& project, const SolveOptions& options) {
 
     initialisePoses(state);
 
-    ceres::Problem::Options problemOptions;
-    problemOptions.enable_fast_removal = false;
-    ceres::Problem problem(problemOptions);
-    for (std::size_t e = 0; e < project.edges.size(); ++e) state.addEdge(problem, e);
+    {
+        ceres::Problem coarse;
+        for (std::size_t e = 0; e < project.edges.size(); ++e) state.addEdge(coarse, e, kCoarseScaleFactor * options.robustScale_px);
+        if (state.ties.freeCount == 0) coarse.SetParameterBlockConstant(state.unknowns.data());
+        checkConstrained(state, coarse);
+        ceres::Solver::Summary summary;
+        ceres::Solve(solverOptions(options), &coarse, &summary);
+    }
+    ceres::Problem problem;
+    for (std::size_t e = 0; e < project.edges.size(); ++e) state.addEdge(problem, e, options.robustScale_px);
     if (state.ties.freeCount == 0) problem.SetParameterBlockConstant(state.unknowns.data());
-    checkConstrained(state, problem);
     ceres::Solver::Summary summary;
     ceres::Solve(solverOptions(options), &problem, &summary);
     if (summary.termination_type == ceres::FAILURE || !std::isfinite(summary.final_cost))

@@ -1,0 +1,133 @@
+// solveModel() on synthetic landmarks (issue 15's tests): from a start 15 % off in every dimension
+// and 2 m / 10 degrees off per camera, with 0.5 px noise on the edges.
+
+#include <gtest/gtest.h>
+
+#include <cw/core/Error.h>
+#include <cw/photomodel/Solver.h>
+
+#include "SyntheticLandmark.h"
+
+namespace cw::test {
+namespace {
+
+struct Accuracy {
+    double worstDimension = 0.0;    ///< relative
+    double worstPosition_m = 0.0;
+    double worstRotation_deg = 0.0;
+    double rms_px = 0.0;
+    bool good() const { return worstDimension < 0.005 && worstPosition_m < 0.02 && worstRotation_deg < 0.2 && rms_px < 0.7; }
+};
+
+std::ostream& operator<<(std::ostream& out, const Accuracy& a) {
+    return out << "dimension " << 100 * a.worstDimension << " %, position " << 100 * a.worstPosition_m << " cm, rotation "
+               << a.worstRotation_deg << " deg, rms " << a.rms_px << " px";
+}
+
+Accuracy accuracyOf(const SyntheticScene& scene, const photomodel::ModelSolution& solution) {
+    Accuracy a;
+    const std::vector<double> truth = photomodel::initialParameters(scene.truth);
+    for (std::size_t i = 0; i < truth.size(); ++i)
+        a.worstDimension = std::max(a.worstDimension, std::abs(solution.params[i] / truth[i] - 1.0));
+    for (std::size_t p = 0; p < scene.cameras.size(); ++p) {
+        a.worstPosition_m = std::max(a.worstPosition_m, glm::length(solution.photos[p].position_m - scene.cameras[p].centre_m));
+        const glm::dquat trueRotation = glm::quat_cast(scene.cameras[p].axes());  // columns: camera axes = R_world_camera
+        const double dot = std::min(1.0, std::abs(glm::dot(trueRotation, solution.photos[p].rotation_wxyz)));
+        a.worstRotation_deg = std::max(a.worstRotation_deg, 2.0 * std::acos(dot) * 180.0 / std::numbers::pi);
+    }
+    a.rms_px = solution.edgeRms_px;
+    return a;
+}
+
+void expectRecovered(const SyntheticScene& scene, std::uint32_t seed) {
+    const photomodel::ModelSolution solution = photomodel::solveModel(perturbedStart(scene, seed));
+    const Accuracy accuracy = accuracyOf(scene, solution);
+    EXPECT_TRUE(accuracy.good()) << accuracy;
+    EXPECT_TRUE(solution.converged);
+    for (const photomodel::ParameterResult& p : solution.parameters) {
+        if (p.fixed) continue;
+        EXPECT_GT(p.stddev_m, 0.0) << p.name;
+        EXPECT_LT(p.stddev_m, 0.05) << p.name;
+    }
+    for (const photomodel::EdgeResult& e : solution.edges) EXPECT_FALSE(e.distrusted) << e.photo << " " << e.label << " " << e.rms_px;
+}
+
+TEST(PhotomodelSolver, GableHouseFromARoughStart) { expectRecovered(gableHouse(), 11); }
+TEST(PhotomodelSolver, HipRoofWithCylinderSpireFromARoughStart) { expectRecovered(hipWithSpire(), 12); }
+TEST(PhotomodelSolver, PyramidFromARoughStart) { expectRecovered(pyramid(), 13); }
+
+TEST(PhotomodelSolver, FiftyRandomStartsConverge) {
+    for (const SyntheticScene& scene : {gableHouse(), hipWithSpire()}) {
+        int good = 0;
+        for (std::uint32_t seed = 100; seed < 150; ++seed) {
+            const Accuracy accuracy = accuracyOf(scene, photomodel::solveModel(perturbedStart(scene, seed)));
+            if (accuracy.good()) ++good;
+            else ADD_FAILURE() << scene.truth.source << " seed " << seed << ": " << accuracy << " (a failure is allowed, 3 are not)";
+        }
+        EXPECT_GE(good, 48) << scene.truth.source;
+    }
+}
+
+TEST(PhotomodelSolver, WithoutGuessesTheEdgesAlonePoseTheGableHouse) {
+    const SyntheticScene scene = gableHouse(0.5, 4);
+    Project start = perturbedStart(scene, 21);
+    for (auto& photo : start.photos) photo.guess.reset();
+    const Accuracy accuracy = accuracyOf(scene, photomodel::solveModel(start));
+    EXPECT_TRUE(accuracy.good()) << accuracy;
+}
+
+TEST(PhotomodelSolver, ARefinedFocalLengthIsRecovered) {
+    SyntheticScene scene = gableHouse(0.5, 5);
+    Project start = perturbedStart(scene, 22);
+    for (auto& photo : start.photos) photo.intrinsics.fx = photo.intrinsics.fy = 2200.0 * 1.03;
+    const photomodel::ModelSolution solution = photomodel::solveModel(start, {.refineFocal = true});
+    EXPECT_NEAR(solution.photos[0].fx_px, 2200.0, 2200.0 * 0.003);
+    EXPECT_LT(accuracyOf(scene, solution).worstDimension, 0.005);
+}
+
+TEST(PhotomodelSolver, AWrongLinkIsDistrusted) {
+    SyntheticScene scene = gableHouse(0.5, 6);
+    Project start = perturbedStart(scene, 23);
+    auto& wrong = start.edges[3].segment_px;  // moved 25 px across itself: a link to the wrong edge
+    const glm::dvec2 across = glm::normalize(glm::dvec2(wrong[1] - wrong[3], wrong[2] - wrong[0])) * 25.0;
+    wrong = {wrong[0] + across.x, wrong[1] + across.y, wrong[2] + across.x, wrong[3] + across.y};
+    const photomodel::ModelSolution solution = photomodel::solveModel(start);
+    EXPECT_TRUE(solution.edges[3].distrusted) << solution.edges[3].rms_px;
+    int distrusted = 0;
+    for (const auto& e : solution.edges) distrusted += e.distrusted;
+    EXPECT_EQ(distrusted, 1);
+}
+
+std::string errorOf(const Project& project) {
+    try {
+        photomodel::solveModel(project);
+    } catch (const Error& error) {
+        return error.what();
+    }
+    return "(no error)";
+}
+
+TEST(PhotomodelSolver, UnsolvableInputIsOneLineNamingWhatIsMissing) {
+    const SyntheticScene scene = hipWithSpire();
+    Project noScale = perturbedStart(scene, 30);
+    noScale.fixed.clear();
+    EXPECT_NE(errorOf(noScale).find("nothing fixes the scale"), std::string::npos) << errorOf(noScale);
+
+    Project bareReference = perturbedStart(scene, 30);
+    std::erase_if(bareReference.edges, [](const EdgeObservation& e) { return e.photo == 2; });
+    EXPECT_NE(errorOf(bareReference).find("photo 'p2' has no edges"), std::string::npos) << errorOf(bareReference);
+
+    Project noRim = perturbedStart(scene, 30);
+    std::erase_if(noRim.edges, [](const EdgeObservation& e) { return e.kind == EdgeKind::RimTop; });
+    EXPECT_NE(errorOf(noRim).find("parameter 'spire.height_m' is constrained by no edge"), std::string::npos) << errorOf(noRim);
+
+    Project noPose = perturbedStart(scene, 30);
+    noPose.photos[1].guess.reset();
+    std::erase_if(noPose.edges, [](const EdgeObservation& e) { return e.photo == 1 && e.kind != EdgeKind::Vertices; });
+    int kept = 0;  // three straight edges: enough edges, but too few for vanishing directions
+    std::erase_if(noPose.edges, [&](const EdgeObservation& e) { return e.photo == 1 && ++kept > 3; });
+    EXPECT_NE(errorOf(noPose).find("photo 'p1' has no guess and its edges give no pose"), std::string::npos) << errorOf(noPose);
+}
+
+}  // namespace
+}  // namespace cw::test
