@@ -6,8 +6,9 @@
 // Straight edges and silhouettes: the model edge and the camera centre span a plane whose normal n
 // (camera frame) is the image line K^-T n; the residuals are the signed pixel distances of the
 // segment's endpoints and midpoint from that infinite line (valid even where the edge passes
-// behind the camera). Rims: each endpoint's ray meets the rim's plane; the nearest rim point is
-// projected back, and the residual is its pixel offset from the observed point.
+// behind the camera). Rims: each endpoint's ray meets the rim's plane; the nearest rim point (on
+// the half the camera can see) is projected back, and the residual is its pixel offset from the
+// observed point.
 
 #include <array>
 #include <cmath>
@@ -124,13 +125,28 @@ private:
         const std::array<T, 3>& axis = top ? round.top_m : round.bottom_m;
         const T& radius = top ? round.radiusTop_m : round.radiusBottom_m;
         const T inverse[3] = {-pose[0], -pose[1], -pose[2]};  // R_world_camera
+        // The whole rim shows only for a top rim seen from above; otherwise the half facing the camera.
+        const bool nearHalfOnly = !(top && scalarOf(centre[2]) > scalarOf(axis[2]));
+        const T toCameraX = centre[0] - axis[0], toCameraY = centre[1] - axis[1];
+        const T toCamera = ceres::sqrt(toCameraX * toCameraX + toCameraY * toCameraY);
+        if (scalarOf(toCamera) < 1e-9) return false;
+        const T ux = toCameraX / toCamera, uy = toCameraY / toCamera;
         for (int i = 0; i < 2; ++i) {
             const T ray_camera[3] = {(T(m_ideal_px[2 * i]) - T(m_k.cx)) / fx, (T(m_ideal_px[2 * i + 1]) - T(m_k.cy)) / fy, T(1.0)};
             T ray[3];
             ceres::AngleAxisRotatePoint(inverse, ray_camera, ray);
             if (std::abs(scalarOf(ray[2])) < 1e-9) return false;
             const T t = (axis[2] - centre[2]) / ray[2];
-            const T qx = centre[0] + t * ray[0] - axis[0], qy = centre[1] + t * ray[1] - axis[1];
+            T qx = centre[0] + t * ray[0] - axis[0], qy = centre[1] + t * ray[1] - axis[1];
+            if (nearHalfOnly) {
+                // Only the rim's near half is visible: a ray meeting the far half is reflected onto
+                // the near one, else a too tall (or short) block finds a false fit on its hidden side.
+                const T along = qx * ux + qy * uy;
+                if (scalarOf(along) < 0.0) {
+                    qx = qx - T(2.0) * along * ux;
+                    qy = qy - T(2.0) * along * uy;
+                }
+            }
             const T q = ceres::sqrt(qx * qx + qy * qy);
             if (scalarOf(q) < 1e-12) return false;
             const T d[3] = {axis[0] + radius * qx / q - centre[0], axis[1] + radius * qy / q - centre[1], axis[2] - centre[2]};

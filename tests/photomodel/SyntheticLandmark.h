@@ -71,13 +71,13 @@ struct SyntheticScene {
     std::vector<TrueCamera> cameras;
 };
 
-/// Six cameras on a ring around the model, at eye to first-floor height.
-inline std::vector<TrueCamera> ringOfCameras(double radius_m, double lookAtHeight_m, int count = 6) {
+/// Cameras on a ring around the model, at eye to first-floor height above `base_m`.
+inline std::vector<TrueCamera> ringOfCameras(double radius_m, double lookAtHeight_m, int count = 6, double base_m = 0.0) {
     std::vector<TrueCamera> cameras;
     const double azimuths_deg[8] = {20, 75, 140, 200, 255, 320, 105, 290};
     for (int i = 0; i < count; ++i) {
         const double a = azimuths_deg[i] * std::numbers::pi / 180.0;
-        cameras.push_back({{radius_m * std::cos(a), radius_m * std::sin(a), 1.6 + 2.0 * (i % 3)}, {0.0, 0.0, lookAtHeight_m}});
+        cameras.push_back({{radius_m * std::cos(a), radius_m * std::sin(a), base_m + 1.6 + 2.0 * (i % 3)}, {0.0, 0.0, lookAtHeight_m}});
     }
     return cameras;
 }
@@ -239,7 +239,7 @@ inline SyntheticScene gableHouse(double noise_px = 0.5, std::uint32_t seed = 1) 
 /// Box 16 x 16 x 10, a hip roof 16 x 10 x 4, a cylinder spire r 1.5 h 12 on its ridge.
 inline SyntheticScene hipWithSpire(double noise_px = 0.5, std::uint32_t seed = 2) {
     SyntheticScene scene;
-    scene.cameras = ringOfCameras(34.0, 11.0, 8);
+    scene.cameras = ringOfCameras(30.0, 11.0, 8);
     scene.truth.source = "hip.json";
     addPhotos(scene);
     scene.truth.blocks = {block("body", PrimitiveType::Box, {16, 16, 10}), block("roof", PrimitiveType::Hip, {16, 10, 4}, 0),
@@ -253,7 +253,9 @@ inline SyntheticScene hipWithSpire(double noise_px = 0.5, std::uint32_t seed = 2
 /// A pyramid 30 x 24 x 20.
 inline SyntheticScene pyramid(double noise_px = 0.5, std::uint32_t seed = 3) {
     SyntheticScene scene;
-    scene.cameras = ringOfCameras(40.0, 8.0, 5);
+    // From the ground only two faces show, and 3 of a view's 5 lines meet at the apex, which
+    // leaves each pose weakly fixed (see PyramidFromARoughStart).
+    scene.cameras = ringOfCameras(36.0, 8.0, 6);
     scene.truth.source = "pyramid.json";
     addPhotos(scene);
     scene.truth.blocks = {block("pyramid", PrimitiveType::Pyramid, {30, 24, 20})};
