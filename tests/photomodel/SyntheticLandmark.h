@@ -222,46 +222,44 @@ inline Block block(std::string id, PrimitiveType type, std::vector<double> param
     return b;
 }
 
-/// Box 20 x 12 x 15 with a gable roof 5 m high; the roof's footprint tied to the body's.
-inline SyntheticScene gableHouse(double noise_px = 0.5, std::uint32_t seed = 1) {
+using Ties = std::vector<std::array<photomodel::ParameterRef, 2>>;
+
+/// The scene of `blocks` seen by `cameras`, its edges observed with `noise_px` from `seed`;
+/// `fixed` (a parameter set to its true value) gives the scale.
+inline SyntheticScene landmark(std::string source, std::vector<TrueCamera> cameras, std::vector<Block> blocks, Ties equal,
+                               photomodel::ParameterRef fixed, double noise_px, std::uint32_t seed) {
     SyntheticScene scene;
-    scene.cameras = ringOfCameras(32.0, 9.0);
-    scene.truth.source = "gable.json";
+    scene.cameras = std::move(cameras);
+    scene.truth.source = std::move(source);
     addPhotos(scene);
-    scene.truth.blocks = {block("body", PrimitiveType::Box, {20, 12, 15}), block("roof", PrimitiveType::Wedge, {20, 12, 5}, 0)};
-    scene.truth.equal = {{photomodel::ParameterRef{1, 0}, photomodel::ParameterRef{0, 0}},
-                         {photomodel::ParameterRef{1, 1}, photomodel::ParameterRef{0, 1}}};
-    scene.truth.fixed = {{photomodel::ParameterRef{0, 0}, 20.0}};
+    scene.truth.blocks = std::move(blocks);
+    scene.truth.equal = std::move(equal);
+    const Block& scaled = scene.truth.blocks[static_cast<std::size_t>(fixed.block)];
+    scene.truth.fixed = {{fixed, scaled.params[static_cast<std::size_t>(fixed.param)]}};
     observeAll(scene, noise_px, seed);
     return scene;
+}
+
+/// Box 20 x 12 x 15 with a gable roof 5 m high; the roof's footprint tied to the body's.
+inline SyntheticScene gableHouse(double noise_px = 0.5, std::uint32_t seed = 1) {
+    return landmark("gable.json", ringOfCameras(32.0, 9.0),
+                    {block("body", PrimitiveType::Box, {20, 12, 15}), block("roof", PrimitiveType::Wedge, {20, 12, 5}, 0)},
+                    {{{{1, 0}, {0, 0}}}, {{{1, 1}, {0, 1}}}}, {0, 0}, noise_px, seed);
 }
 
 /// Box 16 x 16 x 10, a hip roof 16 x 10 x 4, a cylinder spire r 1.5 h 12 on its ridge.
 inline SyntheticScene hipWithSpire(double noise_px = 0.5, std::uint32_t seed = 2) {
-    SyntheticScene scene;
-    scene.cameras = ringOfCameras(30.0, 11.0, 8);
-    scene.truth.source = "hip.json";
-    addPhotos(scene);
-    scene.truth.blocks = {block("body", PrimitiveType::Box, {16, 16, 10}), block("roof", PrimitiveType::Hip, {16, 10, 4}, 0),
-                          block("spire", PrimitiveType::Cylinder, {1.5, 12}, 1, {2.0, 0.0})};
-    scene.truth.equal = {{photomodel::ParameterRef{1, 0}, photomodel::ParameterRef{0, 0}}};
-    scene.truth.fixed = {{photomodel::ParameterRef{0, 0}, 16.0}};
-    observeAll(scene, noise_px, seed);
-    return scene;
+    return landmark("hip.json", ringOfCameras(30.0, 11.0, 8),
+                    {block("body", PrimitiveType::Box, {16, 16, 10}), block("roof", PrimitiveType::Hip, {16, 10, 4}, 0),
+                     block("spire", PrimitiveType::Cylinder, {1.5, 12}, 1, {2.0, 0.0})},
+                    {{{{1, 0}, {0, 0}}}}, {0, 0}, noise_px, seed);
 }
 
-/// A pyramid 30 x 24 x 20.
+/// A pyramid 30 x 24 x 20. From the ground only two faces show, and 3 of a view's 5 lines meet at
+/// the apex, which leaves each pose weakly fixed (see PyramidFromARoughStart).
 inline SyntheticScene pyramid(double noise_px = 0.5, std::uint32_t seed = 3) {
-    SyntheticScene scene;
-    // From the ground only two faces show, and 3 of a view's 5 lines meet at the apex, which
-    // leaves each pose weakly fixed (see PyramidFromARoughStart).
-    scene.cameras = ringOfCameras(36.0, 8.0, 6);
-    scene.truth.source = "pyramid.json";
-    addPhotos(scene);
-    scene.truth.blocks = {block("pyramid", PrimitiveType::Pyramid, {30, 24, 20})};
-    scene.truth.fixed = {{photomodel::ParameterRef{0, 0}, 30.0}};
-    observeAll(scene, noise_px, seed);
-    return scene;
+    return landmark("pyramid.json", ringOfCameras(36.0, 8.0, 6), {block("pyramid", PrimitiveType::Pyramid, {30, 24, 20})}, {},
+                    {0, 0}, noise_px, seed);
 }
 
 /// The start issue 15 asks for: every free dimension 15 % off (random sense), every camera guess
