@@ -8,6 +8,8 @@ cw_add_module(photomodel
     src/ParameterTies.cpp
     src/Initialisation.cpp
     src/Solver.cpp
+    src/Mesh.cpp
+    src/Report.cpp
   PUBLIC_DEPS cw::core cw::tracking glm::glm
   PRIVATE_DEPS Ceres::ceres nlohmann_json::nlohmann_json
 )

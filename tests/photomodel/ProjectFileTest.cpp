@@ -51,6 +51,26 @@ TEST(PhotomodelProjectFile, TheIssuesExampleParses) {
     EXPECT_EQ(p.edges[1].block, 2);
 }
 
+TEST(PhotomodelProjectFile, AWrittenProjectReadsBackAsItWas) {
+    const SyntheticScene scene = hipWithSpire();
+    const photomodel::Project start = perturbedStart(scene, 7);
+    const photomodel::Project back = parse(projectJson(start));
+    ASSERT_EQ(back.blocks.size(), start.blocks.size());
+    for (std::size_t b = 0; b < back.blocks.size(); ++b) {
+        EXPECT_EQ(back.blocks[b].params, start.blocks[b].params);
+        EXPECT_EQ(back.blocks[b].parent, start.blocks[b].parent);
+        EXPECT_EQ(back.blocks[b].offset_m, start.blocks[b].offset_m);
+    }
+    ASSERT_EQ(back.edges.size(), start.edges.size());
+    for (std::size_t e = 0; e < back.edges.size(); ++e) {
+        EXPECT_EQ(back.edges[e].kind, start.edges[e].kind);
+        EXPECT_EQ(back.edges[e].segment_px, start.edges[e].segment_px);
+        EXPECT_EQ(back.edges[e].photo, start.edges[e].photo);
+    }
+    EXPECT_EQ(back.equal, start.equal);
+    EXPECT_EQ(back.photos[3].guess->look_at_m, start.photos[3].guess->look_at_m);
+}
+
 TEST(PhotomodelProjectFile, EveryMalformedFileIsOneLineNamingTheEntry) {
     const auto edge = [](const std::string& block, const std::string& which) {
         return R"({"photo": "p0", "block": ")" + block + R"(", "edge": )" + which + R"(, "segment_px": [0, 0, 100, 0]})";

@@ -1,0 +1,36 @@
+#include <cw/photomodel/Report.h>
+
+#include <nlohmann/json.hpp>
+
+namespace cw::photomodel {
+
+std::string reportJson(const ModelSolution& solution) {
+    nlohmann::json report;
+    report["edge_rms_px"] = solution.edgeRms_px;
+    report["converged"] = solution.converged;
+    report["iterations"] = solution.iterations;
+    report["parameters"] = nlohmann::json::array();
+    for (const ParameterResult& p : solution.parameters)
+        report["parameters"].push_back({{"name", p.name}, {"value_m", p.value_m}, {"stddev_m", p.stddev_m}, {"fixed", p.fixed}});
+    report["photos"] = nlohmann::json::array();
+    for (const PhotoResult& p : solution.photos) {
+        const glm::dquat& q = p.rotation_wxyz;
+        report["photos"].push_back({{"id", p.id},
+                                    {"position_m", {p.position_m.x, p.position_m.y, p.position_m.z}},
+                                    {"rotation_wxyz", {q.w, q.x, q.y, q.z}},
+                                    {"fx_px", p.fx_px},
+                                    {"fy_px", p.fy_px},
+                                    {"rms_px", p.rms_px},
+                                    {"edges", p.edges}});
+    }
+    report["edges"] = nlohmann::json::array();
+    report["distrusted_edges"] = nlohmann::json::array();
+    for (std::size_t i = 0; i < solution.edges.size(); ++i) {
+        const EdgeResult& e = solution.edges[i];
+        report["edges"].push_back({{"index", i}, {"photo", e.photo}, {"edge", e.label}, {"rms_px", e.rms_px}, {"distrusted", e.distrusted}});
+        if (e.distrusted) report["distrusted_edges"].push_back(i);
+    }
+    return report.dump(2) + "\n";
+}
+
+}  // namespace cw::photomodel
