@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <array>
 #include <cstring>
+#include <functional>
 #include <fstream>
 #include <limits>
 #include <stdexcept>
@@ -110,14 +111,18 @@ void addLoaNodes(tinygltf::Model& model, tinygltf::Scene& scene, int level, cons
     model.nodes[static_cast<std::size_t>(rootIndex)].children = std::move(children);
 }
 
-tinygltf::Model buildModel(const std::vector<FeatureMesh>& meshes, const GeneralizedCity& generalized,
-                           const TexturedLoa0* loa0) {
+tinygltf::Model emptyModel() {
     tinygltf::Model model;
     model.asset.version = "2.0";
     model.asset.generator = "citywall";
     model.materials = {material("block", {0.62, 0.62, 0.62}, 0.9), material("landmark", {0.95, 0.55, 0.15}, 0.7),
                        material("road", {0.22, 0.22, 0.24}, 0.95), material("water", {0.25, 0.5, 0.85}, 0.3)};
+    return model;
+}
 
+// The usable meshes into one buffer (and `model`'s meshes); returns each feature's mesh index, -1
+// where it has none. The buffer is model.buffers[0] when there is one.
+std::vector<int> packMeshes(tinygltf::Model& model, const std::vector<FeatureMesh>& meshes, bool keepEmptyBuffer) {
     // Layout: [all positions][all normals][all indices], sized up front and filled in place: the
     // buffer of a large city is ~100 MB, and growing it vertex by vertex dominated the export.
     std::size_t vertexCount = 0, indexCount = 0, meshCount = 0;
@@ -220,7 +225,14 @@ tinygltf::Model buildModel(const std::vector<FeatureMesh>& meshes, const General
         model.bufferViews.push_back(
             view(indexStart, buffer.data.size() - indexStart, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER, 0));
     }
-    if (!model.meshes.empty() || loa0) model.buffers.push_back(std::move(buffer));
+    if (!model.meshes.empty() || keepEmptyBuffer) model.buffers.push_back(std::move(buffer));
+    return meshIndex;
+}
+
+tinygltf::Model buildModel(const std::vector<FeatureMesh>& meshes, const GeneralizedCity& generalized,
+                           const TexturedLoa0* loa0) {
+    tinygltf::Model model = emptyModel();
+    const std::vector<int> meshIndex = packMeshes(model, meshes, loa0 != nullptr);
 
     tinygltf::Scene scene;
     scene.name = "citywall";
@@ -236,10 +248,8 @@ tinygltf::Model buildModel(const std::vector<FeatureMesh>& meshes, const General
     return model;
 }
 
-}  // namespace
-
-void writeGlb(const std::filesystem::path& file, const std::vector<FeatureMesh>& meshes,
-              const GeneralizedCity& generalized, const TexturedLoa0* loa0) {
+// `model` to `file` as GLB, atomically; `build` errors are reported as failures to write `file`.
+void writeModelFile(const std::filesystem::path& file, const std::function<tinygltf::Model()>& build) {
     if (!file.parent_path().empty()) {
         std::error_code error;
         std::filesystem::create_directories(file.parent_path(), error);
@@ -250,7 +260,7 @@ void writeGlb(const std::filesystem::path& file, const std::vector<FeatureMesh>&
     }
     tinygltf::Model model;
     try {
-        model = buildModel(meshes, generalized, loa0);
+        model = build();
     } catch (const std::runtime_error& exception) {
         throw std::runtime_error("cannot write " + file.string() + ": " + exception.what());
     }
@@ -263,6 +273,39 @@ void writeGlb(const std::filesystem::path& file, const std::vector<FeatureMesh>&
         const bool written = gltf.WriteGltfSceneToStream(&model, stream, false, true);
         stream.close();
         if (!written || !stream) throw std::runtime_error("cannot write " + file.string() + ": write failed");
+    });
+}
+
+}  // namespace
+
+void writeGlb(const std::filesystem::path& file, const std::vector<FeatureMesh>& meshes,
+              const GeneralizedCity& generalized, const TexturedLoa0* loa0) {
+    writeModelFile(file, [&] { return buildModel(meshes, generalized, loa0); });
+}
+
+void writeMeshesGlb(const std::filesystem::path& file, const std::vector<FeatureMesh>& meshes, const std::string& rootName) {
+    writeModelFile(file, [&] {
+        tinygltf::Model model = emptyModel();
+        const std::vector<int> meshIndex = packMeshes(model, meshes, false);
+        tinygltf::Node root;
+        root.name = rootName;
+        for (std::size_t i = 0; i < meshes.size(); ++i) {
+            if (meshIndex[i] < 0) continue;
+            tinygltf::Node child;
+            child.name = model.meshes[static_cast<std::size_t>(meshIndex[i])].name;
+            child.mesh = meshIndex[i];
+            child.extras = extrasFor(meshes[i]);
+            root.children.push_back(static_cast<int>(model.nodes.size()) + 1);
+            model.nodes.push_back(std::move(child));
+        }
+        // The root goes first: shift the children's indices past it.
+        model.nodes.insert(model.nodes.begin(), std::move(root));
+        tinygltf::Scene scene;
+        scene.name = rootName;
+        scene.nodes.push_back(0);
+        model.scenes.push_back(std::move(scene));
+        model.defaultScene = 0;
+        return model;
     });
 }
 

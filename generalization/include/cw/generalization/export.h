@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 // The look of the buildings comes from cw::materials, which generalization links privately: its
@@ -60,6 +61,11 @@ void writeGeoJson(const std::filesystem::path& directory, const CityModel& city,
 /// LOA 0's roads and water. \throws std::runtime_error naming the file on failure.
 void writeGlb(const std::filesystem::path& file, const std::vector<FeatureMesh>& meshes,
               const GeneralizedCity& generalized, const TexturedLoa0* loa0 = nullptr);
+
+/// Writes one glTF 2.0 binary of `meshes` alone (a landmark modelled from photos, a CAD model):
+/// a root node `rootName` with a node per mesh, in writeGlb's frame and materials.
+/// \throws std::runtime_error naming the file on failure.
+void writeMeshesGlb(const std::filesystem::path& file, const std::vector<FeatureMesh>& meshes, const std::string& rootName);
 
 /// Writes DIR/loa1.png, ... plan views: blocks grey, landmarks coloured by hierarchy level, roads,
 /// water. widthPx is the longer side. \throws std::runtime_error naming the file on failure.
