@@ -43,13 +43,14 @@ add_library(cw_app STATIC
   src/TexturePickCommand.cpp
   src/PickSession.cpp
   src/MaterialsCommand.cpp
+  src/ModelCommand.cpp
   src/MaterialLibraryEdit.cpp
   src/CaptionedGrid.cpp
   src/ContactSheet.cpp
   src/StylePreview.cpp
 )
 target_include_directories(cw_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(cw_app PUBLIC cw_app_batch cw::generalization cw::render cw::tracking cw::calibration cw::textures CLI11::CLI11
+target_link_libraries(cw_app PUBLIC cw_app_batch cw::generalization cw::render cw::tracking cw::calibration cw::textures cw::photomodel CLI11::CLI11
   nlohmann_json::nlohmann_json glfw PkgConfig::EPOXY)
 cw_set_warnings(cw_app)
 cw_precompile_headers(cw_app <CLI/CLI.hpp> <nlohmann/json.hpp>)

@@ -35,6 +35,8 @@ CommandRunner addRepairCommand(CLI::App& parent);
 CommandRunner addTextureCommand(CLI::App& parent);
 /// `texture pick`, a subcommand of `texture` (registered by addTextureCommand).
 CommandRunner addTexturePickCommand(CLI::App& texture);
+/// `model solve`: a landmark from photos, Façade-style (issue 15).
+CommandRunner addModelCommand(CLI::App& parent);
 /// `materials list|show|set|preview`: look into, edit and preview a material library.
 CommandRunner addMaterialsCommand(CLI::App& parent);
 

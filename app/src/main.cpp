@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
     add("repair", cw::app::addRepairCommand);
     add("texture", cw::app::addTextureCommand);
     add("materials", cw::app::addMaterialsCommand);
+    add("model", cw::app::addModelCommand);
 
     try {
         app.parse(argc, argv);

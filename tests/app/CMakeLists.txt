@@ -9,7 +9,8 @@ cw_add_test_executable(cw_app_tests
     RepairCommandTest.cpp
     TextureCommandTest.cpp
     MaterialsCommandTest.cpp
-  DEPS cw::render cw::tracking cw::materials nlohmann_json::nlohmann_json
+    ModelCommandTest.cpp
+  DEPS cw::render cw::tracking cw::materials cw::photomodel TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
 )
 add_dependencies(cw_app_tests citywall)
 target_compile_definitions(cw_app_tests PRIVATE CW_CITYWALL_EXE="$<TARGET_FILE:citywall>")
