@@ -190,6 +190,37 @@ PhotoResult photoResultOf(const State& state, std::size_t p) {
     return result;
 }
 
+/// Each edge's and photo's residuals into `solution`; returns the sum of squares and the point count.
+std::pair<double, int> addEdgeResiduals(const State& state, ModelSolution& solution) {
+    const Project& project = state.project;
+    const SolveOptions& options = state.options;
+    double sumSquares = 0.0;
+    int points = 0;
+    std::vector<double> photoSquares(project.photos.size(), 0.0);
+    std::vector<int> photoPoints(project.photos.size(), 0);
+    for (std::size_t e = 0; e < project.edges.size(); ++e) {
+        const std::vector<double> residuals = state.residualsOf(e);
+        double squares = 0.0;
+        for (double r : residuals) squares += r * r;
+        // Rims give 2 residuals per point, lines 1: count points, so the RMS is a distance.
+        const int edgePoints = residuals.size() == 4 ? 2 : 3;
+        const auto photo = static_cast<std::size_t>(project.edges[e].photo);
+        sumSquares += squares;
+        points += edgePoints;
+        photoSquares[photo] += squares;
+        photoPoints[photo] += edgePoints;
+        ++solution.photos[photo].edges;
+        EdgeResult result{edgeLabel(project, project.edges[e]), project.photos[photo].id, std::sqrt(squares / edgePoints), false};
+        result.distrusted = !(result.rms_px <= 3.0 * options.robustScale_px);
+        solution.edges.push_back(std::move(result));
+    }
+    solution.edgeRms_px = std::sqrt(sumSquares / std::max(points, 1));
+    for (std::size_t p = 0; p < project.photos.size(); ++p)
+        solution.photos[p].rms_px = std::sqrt(photoSquares[p] / std::max(photoPoints[p], 1));
+
+    return {sumSquares, points};
+}
+
 }  // namespace
 
 ModelSolution solveModel(const Project& project, const SolveOptions& options) {
@@ -232,30 +263,7 @@ ModelSolution solveModel(const Project& project, const SolveOptions& options) {
     solution.iterations = static_cast<int>(summary.iterations.size());
     solution.converged = summary.termination_type == ceres::CONVERGENCE;
     for (std::size_t p = 0; p < project.photos.size(); ++p) solution.photos.push_back(photoResultOf(state, p));
-    double sumSquares = 0.0;
-    int points = 0;
-    std::vector<double> photoSquares(project.photos.size(), 0.0);
-    std::vector<int> photoPoints(project.photos.size(), 0);
-    for (std::size_t e = 0; e < project.edges.size(); ++e) {
-        const std::vector<double> residuals = state.residualsOf(e);
-        double squares = 0.0;
-        for (double r : residuals) squares += r * r;
-        // Rims give 2 residuals per point, lines 1: count points, so the RMS is a distance.
-        const int edgePoints = residuals.size() == 4 ? 2 : 3;
-        const auto photo = static_cast<std::size_t>(project.edges[e].photo);
-        sumSquares += squares;
-        points += edgePoints;
-        photoSquares[photo] += squares;
-        photoPoints[photo] += edgePoints;
-        ++solution.photos[photo].edges;
-        EdgeResult result{edgeLabel(project, project.edges[e]), project.photos[photo].id, std::sqrt(squares / edgePoints), false};
-        result.distrusted = !(result.rms_px <= 3.0 * options.robustScale_px);
-        solution.edges.push_back(std::move(result));
-    }
-    solution.edgeRms_px = std::sqrt(sumSquares / std::max(points, 1));
-    for (std::size_t p = 0; p < project.photos.size(); ++p)
-        solution.photos[p].rms_px = std::sqrt(photoSquares[p] / std::max(photoPoints[p], 1));
-
+    const auto [sumSquares, points] = addEdgeResiduals(state, solution);
     // The residual variance per point scales the unit-weight covariance to metres.
     const int dof = std::max(1, points - state.ties.freeCount - 6 * static_cast<int>(project.photos.size()));
     const Deviations deviations = covarianceOf(state, problem, sumSquares / dof);
