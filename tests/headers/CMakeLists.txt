@@ -65,6 +65,11 @@ set(cw_public_headers
   tracking/include/cw/tracking/TrackerSpec.h
   tracking/include/cw/tracking/UdpTrackerDevice.h
   textures/include/cw/textures/TextureGraph.h
+  photomodel/include/cw/photomodel/Geometry.h
+  photomodel/include/cw/photomodel/Mesh.h
+  photomodel/include/cw/photomodel/Project.h
+  photomodel/include/cw/photomodel/Report.h
+  photomodel/include/cw/photomodel/Solver.h
 )
 set(cw_header_sources)
 foreach(header IN LISTS cw_public_headers)
@@ -75,5 +80,5 @@ foreach(header IN LISTS cw_public_headers)
   list(APPEND cw_header_sources ${source})
 endforeach()
 add_library(cw_headers_compile_alone OBJECT ${cw_header_sources})
-target_link_libraries(cw_headers_compile_alone PRIVATE cw::materials cw::generalization cw::render cw::shaders cw::tracking cw::calibration cw::textures)
+target_link_libraries(cw_headers_compile_alone PRIVATE cw::materials cw::generalization cw::render cw::shaders cw::tracking cw::calibration cw::textures cw::photomodel)
 cw_set_warnings(cw_headers_compile_alone)
