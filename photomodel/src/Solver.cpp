@@ -10,6 +10,7 @@
 
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
+#include <Eigen/Dense>
 
 #include <cw/core/Error.h>
 #include <cw/photomodel/Geometry.h>
@@ -129,6 +130,17 @@ void initialisePoses(State& state) {
     }
 }
 
+/// "parameter 'body.depth_m'" or "the pose of photo 'p2'" for a column of the covariance blocks.
+std::string unknownAt(const State& state, int column) {
+    if (column < state.ties.freeCount) {
+        const int flatIndex = state.ties.representative[static_cast<std::size_t>(column)];
+        const std::vector<int> offsets = parameterOffsets(state.project);
+        const auto block = static_cast<int>(std::upper_bound(offsets.begin(), offsets.end(), flatIndex) - offsets.begin() - 1);
+        return "parameter '" + parameterLabel(state.project, {block, flatIndex - offsets[static_cast<std::size_t>(block)]}) + "'";
+    }
+    return "the pose of photo '" + state.project.photos[static_cast<std::size_t>((column - state.ties.freeCount) / 6)].id + "'";
+}
+
 /// Every unknown must move some residual: a column of zeros is a parameter no edge sees.
 void checkConstrained(const State& state, ceres::Problem& problem) {
     if (state.ties.freeCount == 0) return;
@@ -140,20 +152,39 @@ void checkConstrained(const State& state, ceres::Problem& problem) {
     for (std::size_t i = 0; i < jacobian.values.size(); ++i)
         columnNorm[static_cast<std::size_t>(jacobian.cols[i])] += jacobian.values[i] * jacobian.values[i];
     for (int u = 0; u < state.ties.freeCount; ++u)
-        if (columnNorm[static_cast<std::size_t>(u)] < 1e-18) {
-            const int flatIndex = state.ties.representative[static_cast<std::size_t>(u)];
-            const std::vector<int> offsets = parameterOffsets(state.project);
-            const auto block = static_cast<int>(std::upper_bound(offsets.begin(), offsets.end(), flatIndex) - offsets.begin() - 1);
+        if (columnNorm[static_cast<std::size_t>(u)] < 1e-18)
             throw Error(state.project.source.string(),
-                        "parameter '" + parameterLabel(state.project, {block, flatIndex - offsets[static_cast<std::size_t>(block)]}) +
-                            "' is constrained by no edge (link an edge that depends on it, or fix it)");
-        }
+                        unknownAt(state, u) + " is constrained by no edge (link an edge that depends on it, or fix it)");
 }
 
 /// Standard deviations from the covariance, scaled by the residuals' own variance.
 struct Deviations {
     std::vector<double> unknowns_m;
 };
+
+/// -1 when the Jacobian at the solution has full column rank, else the column that moves most in
+/// its near null space (what the edges cannot fix). Checked here, with a margin over Ceres' own
+/// test, because ceres::Covariance reports a rank deficiency through glog on stderr, and a
+/// failure must stay one line.
+int weakestColumn(ceres::Problem& problem, const std::vector<double*>& blocks) {
+    ceres::Problem::EvaluateOptions evaluate;
+    evaluate.parameter_blocks = blocks;
+    ceres::CRSMatrix crs;
+    problem.Evaluate(evaluate, nullptr, nullptr, nullptr, &crs);
+    Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+    for (int row = 0; row < crs.num_rows; ++row)
+        for (int i = crs.rows[static_cast<std::size_t>(row)]; i < crs.rows[static_cast<std::size_t>(row) + 1]; ++i)
+            jacobian(row, crs.cols[static_cast<std::size_t>(i)]) = crs.values[static_cast<std::size_t>(i)];
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(jacobian, Eigen::ComputeFullV);
+    const Eigen::VectorXd& sigma = svd.singularValues();
+    const Eigen::Index last = jacobian.cols() - 1;
+    const double smallest = last < sigma.size() ? sigma(last) : 0.0;
+    if (smallest > 1e-6 * sigma(0)) return -1;  // Ceres' default is 1e-7 on the Jacobian
+    Eigen::Index column = 0;
+    svd.matrixV().col(last).cwiseAbs().maxCoeff(&column);
+    return static_cast<int>(column);
+}
+
 
 Deviations covarianceOf(State& state, ceres::Problem& problem, double variance_px2) {
     ceres::Covariance::Options options;
@@ -163,10 +194,14 @@ Deviations covarianceOf(State& state, ceres::Problem& problem, double variance_p
     std::vector<std::pair<const double*, const double*>> blocks;
     if (state.ties.freeCount > 0) blocks.emplace_back(state.unknowns.data(), state.unknowns.data());
     for (const Pose& pose : state.poses) blocks.emplace_back(pose.data(), pose.data());
-    if (!covariance.Compute(blocks, &problem))
+    std::vector<double*> parameterBlocks;
+    for (const auto& block : blocks) parameterBlocks.push_back(const_cast<double*>(block.first));
+    if (const int weak = weakestColumn(problem, parameterBlocks); weak >= 0)
         throw Error(state.project.source.string(),
-                    "degenerate configuration: the covariance of the structure and the poses is rank-deficient "
-                    "(too few edges, or edges that cannot tell some parameters apart)");
+                    "degenerate configuration: the edges do not fix " + unknownAt(state, weak) +
+                        " (the covariance is rank-deficient: add edges in other directions, or more photos)");
+    if (!covariance.Compute(blocks, &problem))
+        throw Error(state.project.source.string(), "degenerate configuration: the covariance cannot be computed");
     Deviations deviations;
     const auto n = static_cast<std::size_t>(state.ties.freeCount);
     std::vector<double> c(n * n, 0.0);

@@ -141,5 +141,16 @@ TEST(PhotomodelSolver, UnsolvableInputIsOneLineNamingWhatIsMissing) {
     EXPECT_NE(errorOf(noPose).find("photo 'p1' has no guess and its edges give no pose"), std::string::npos) << errorOf(noPose);
 }
 
+TEST(PhotomodelSolver, ADegenerateConfigurationNamesWhatTheEdgesCannotFix) {
+    // A pyramid seen from above its apex: photos p2 and p3 show only three of its lines (6
+    // constraints for a 6-degree pose that also shares the structure).
+    const SyntheticScene scene = landmark("above.json", ringOfCameras(36.0, 8.0, 6, 22.0),
+                                          {block("pyramid", PrimitiveType::Pyramid, {30, 24, 20})}, {}, {0, 0}, 0.5, 3);
+    const std::string message = errorOf(perturbedStart(scene, 13));
+    EXPECT_EQ(message.rfind("above.json: degenerate configuration: the edges do not fix ", 0), 0u) << message;
+    EXPECT_TRUE(message.find("the pose of photo 'p2'") != std::string::npos || message.find("the pose of photo 'p3'") != std::string::npos)
+        << message;
+}
+
 }  // namespace
 }  // namespace cw::test
