@@ -81,20 +81,11 @@ Pose poseFromGuess(const PoseGuess& guess) {
 }
 
 std::array<double, 4> undistortSegment(const tracking::CameraIntrinsics& camera, const std::array<double, 4>& segment_px) {
-    const auto& [k1, k2, p1, p2, k3] = camera.distortion;
     std::array<double, 4> ideal{};
-    for (int i = 0; i < 2; ++i) {
-        const double xd = (segment_px[2 * i] - camera.cx) / camera.fx, yd = (segment_px[2 * i + 1] - camera.cy) / camera.fy;
-        double x = xd, y = yd;
-        // Fixed-point inversion of OpenCV's model: converges for the distortions lenses have.
-        for (int iteration = 0; iteration < 30; ++iteration) {
-            const double r2 = x * x + y * y;
-            const double radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
-            x = (xd - (2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x))) / radial;
-            y = (yd - (p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y)) / radial;
-        }
-        ideal[2 * i] = camera.fx * x + camera.cx;
-        ideal[2 * i + 1] = camera.fy * y + camera.cy;
+    for (std::size_t i = 0; i < 2; ++i) {
+        const glm::dvec2 ray = tracking::undistortedRay(camera, {segment_px[2 * i], segment_px[2 * i + 1]});
+        ideal[2 * i] = camera.fx * ray.x + camera.cx;
+        ideal[2 * i + 1] = camera.fy * ray.y + camera.cy;
     }
     return ideal;
 }

@@ -172,4 +172,21 @@ TEST(CameraModel, BarrelDistortionPullsPointsTowardsTheCentre) {
     EXPECT_DOUBLE_EQ(pixel->y, intrinsics.cy);
 }
 
+TEST(CameraModel, UndistortedRayInvertsTheProjection) {
+    CameraIntrinsics intrinsics;
+    intrinsics.width = 3000;
+    intrinsics.height = 2000;
+    intrinsics.fx = intrinsics.fy = 2200.0;
+    intrinsics.cx = 1510.0;
+    intrinsics.cy = 990.0;
+    intrinsics.distortion = {-0.12, 0.05, 0.001, -0.0007, -0.01};
+    for (const glm::dvec3 p : {glm::dvec3(0.0, 0.0, 1.0), glm::dvec3(0.5, -0.3, 1.0), glm::dvec3(-0.6, 0.4, 1.0)}) {
+        const std::optional<glm::dvec2> pixel = projectToPixel(intrinsics, p);
+        ASSERT_TRUE(pixel);
+        const glm::dvec2 ray = undistortedRay(intrinsics, *pixel);
+        EXPECT_NEAR(ray.x, p.x, 1e-9) << p.x;
+        EXPECT_NEAR(ray.y, p.y, 1e-9) << p.y;
+    }
+}
+
 }  // namespace

@@ -124,4 +124,18 @@ std::optional<glm::dvec2> projectToPixel(const CameraIntrinsics& intrinsics, con
     return glm::dvec2(intrinsics.fx * xd + intrinsics.cx, intrinsics.fy * yd + intrinsics.cy);
 }
 
+glm::dvec2 undistortedRay(const CameraIntrinsics& intrinsics, const glm::dvec2& p_px, int iterations) noexcept {
+    const auto& [k1, k2, p1, p2, k3] = intrinsics.distortion;
+    const double xd = (p_px.x - intrinsics.cx) / intrinsics.fx;
+    const double yd = (p_px.y - intrinsics.cy) / intrinsics.fy;
+    double x = xd, y = yd;
+    for (int i = 0; i < iterations; ++i) {
+        const double r2 = x * x + y * y;
+        const double radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
+        x = (xd - (2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x))) / radial;
+        y = (yd - (p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y)) / radial;
+    }
+    return {x, y};
+}
+
 }  // namespace cw::tracking

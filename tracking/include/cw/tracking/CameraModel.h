@@ -52,4 +52,9 @@ void writeCameraJson(const std::filesystem::path& path, const CameraIntrinsics& 
 /// point is not in front of the camera (z <= 0). The image bounds are not checked.
 std::optional<glm::dvec2> projectToPixel(const CameraIntrinsics& intrinsics, const glm::dvec3& p_camera) noexcept;
 
+/// The inverse of projectToPixel() up to depth: the normalised undistorted ray (x/z, y/z) of the
+/// distorted pixel `p_px`, by fixed-point iteration of OpenCV's model (converges for the
+/// distortions real lenses have).
+glm::dvec2 undistortedRay(const CameraIntrinsics& intrinsics, const glm::dvec2& p_px, int iterations = 30) noexcept;
+
 }  // namespace cw::tracking
