@@ -57,21 +57,10 @@ ScreenToCalibrate perturbed(ScreenToCalibrate s, glm::dvec3 axis, double angle_d
 std::vector<glm::dvec2> subpixelRays(const tracking::CameraIntrinsics& c) {
     std::vector<glm::dvec2> rays;
     rays.reserve(static_cast<std::size_t>(c.width) * c.height * 4);
-    const auto& [k1, k2, p1, p2, k3] = c.distortion;
     for (int v = 0; v < c.height; ++v)
         for (int u = 0; u < c.width; ++u)
-            for (const glm::dvec2 offset : {glm::dvec2(-0.25, -0.25), glm::dvec2(0.25, -0.25), glm::dvec2(-0.25, 0.25), glm::dvec2(0.25, 0.25)}) {
-                const double xd = (u + offset.x - c.cx) / c.fx;
-                const double yd = (v + offset.y - c.cy) / c.fy;
-                double x = xd, y = yd;
-                for (int i = 0; i < 20; ++i) {
-                    const double r2 = x * x + y * y;
-                    const double radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
-                    x = (xd - (2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x))) / radial;
-                    y = (yd - (p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y)) / radial;
-                }
-                rays.emplace_back(x, y);
-            }
+            for (const glm::dvec2 offset : {glm::dvec2(-0.25, -0.25), glm::dvec2(0.25, -0.25), glm::dvec2(-0.25, 0.25), glm::dvec2(0.25, 0.25)})
+                rays.push_back(tracking::undistortedRay(c, glm::dvec2(u, v) + offset, 20));
     return rays;
 }
 
