@@ -1,8 +1,11 @@
 // `citywall texture pick` as a user drives it: the real executable in a window under Xvfb, with
 // real X input events (XTest) moving the pointer onto a corner handle, dragging it, and pressing
-// keys. Every wait is for a condition (a line in the log, a window, the process's exit), with a
+// keys. Every wait blocks on a condition (poll on the process's pidfd and an inotify watch of its log), with a
 // generous deadline for slow machines.
 
+#include <poll.h>
+#include <sys/inotify.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,7 +19,6 @@
 #include <regex>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -40,7 +42,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr std::chrono::seconds kDeadline{120};
-constexpr std::chrono::milliseconds kPoll{20};
 
 std::string readText(const fs::path& file) {
     std::ifstream in(file, std::ios::binary);
@@ -63,12 +64,19 @@ public:
             ::execv(CW_CITYWALL_EXE, argv.data());
             ::_exit(127);
         }
+        // Woken by the kernel, never by a timer: the pidfd becomes readable when the process
+        // ends, the inotify descriptor when it writes to its log (which freopen created).
+        m_pidfd = static_cast<int>(::syscall(SYS_pidfd_open, m_pid, 0));
+        m_inotify = ::inotify_init1(IN_CLOEXEC);
+        if (m_inotify >= 0) ::inotify_add_watch(m_inotify, m_log.parent_path().c_str(), IN_MODIFY | IN_CREATE);
     }
     ~CitywallProcess() {
         if (m_pid > 0 && !m_exitCode) {
             ::kill(m_pid, SIGKILL);
             ::waitpid(m_pid, nullptr, 0);
         }
+        if (m_pidfd >= 0) ::close(m_pidfd);
+        if (m_inotify >= 0) ::close(m_inotify);
     }
     CitywallProcess(const CitywallProcess&) = delete;
     CitywallProcess& operator=(const CitywallProcess&) = delete;
@@ -84,18 +92,28 @@ public:
             std::smatch match;
             if (std::regex_search(m_text, match, pattern)) return match;
             if (exited()) return std::nullopt;
-            std::this_thread::sleep_for(kPoll);
+            awaitEvent(deadline);
         }
         return std::nullopt;
     }
 
     std::optional<int> awaitExit() {
         const auto deadline = Clock::now() + kDeadline;
-        while (Clock::now() < deadline && !exited()) std::this_thread::sleep_for(kPoll);
+        while (Clock::now() < deadline && !exited()) awaitEvent(deadline);
         return m_exitCode;
     }
 
 private:
+    // Blocks until the process ends or its log's folder changes, or the deadline passes.
+    void awaitEvent(Clock::time_point deadline) {
+        pollfd fds[2] = {{m_pidfd, POLLIN, 0}, {m_inotify, POLLIN, 0}};
+        const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
+        if (::poll(fds, 2, static_cast<int>(std::max<long long>(0, left))) > 0 && (fds[1].revents & POLLIN)) {
+            char events[4096];
+            [[maybe_unused]] const ssize_t drained = ::read(m_inotify, events, sizeof events);
+        }
+    }
+
     bool exited() {
         if (m_exitCode) return true;
         int status = 0;
@@ -106,6 +124,7 @@ private:
 
     fs::path m_log;
     pid_t m_pid = -1;
+    int m_pidfd = -1, m_inotify = -1;
     std::optional<int> m_exitCode;
     std::string m_text;  // what awaitLine's match points into
 };
@@ -120,20 +139,16 @@ public:
         return XTestQueryExtension(m_display.get(), &event, &error, &major, &minor);
     }
 
-    // Waits for a top-level window whose WM_NAME starts with `title`; its origin on the root window.
-    std::optional<glm::ivec2> awaitWindow(const std::string& title) {
-        const auto deadline = Clock::now() + kDeadline;
-        while (Clock::now() < deadline) {
-            if (const std::optional<Window> window = find(DefaultRootWindow(m_display.get()), title)) {
-                m_window = *window;
-                int x = 0, y = 0;
-                Window child = 0;
-                XTranslateCoordinates(m_display.get(), m_window, DefaultRootWindow(m_display.get()), 0, 0, &x, &y, &child);
-                return glm::ivec2(x, y);
-            }
-            std::this_thread::sleep_for(kPoll);
-        }
-        return std::nullopt;
+    // The top-level window whose WM_NAME starts with `title`, and its origin on the root window.
+    // Asked once the picker has said its first frame is up: the window is mapped by then.
+    std::optional<glm::ivec2> findWindow(const std::string& title) {
+        const std::optional<Window> window = find(DefaultRootWindow(m_display.get()), title);
+        if (!window) return std::nullopt;
+        m_window = *window;
+        int x = 0, y = 0;
+        Window child = 0;
+        XTranslateCoordinates(m_display.get(), m_window, DefaultRootWindow(m_display.get()), 0, 0, &x, &y, &child);
+        return glm::ivec2(x, y);
     }
 
     void moveTo(glm::ivec2 root_px) { XTestFakeMotionEvent(m_display.get(), -1, root_px.x, root_px.y, CurrentTime), sync(); }
@@ -205,7 +220,7 @@ struct ShownPick {
 std::optional<ShownPick> awaitPick(CitywallProcess& pick, XInput& x) {
     const std::optional<ShownView> view = awaitView(pick);
     if (!view) return std::nullopt;
-    const std::optional<glm::ivec2> window = x.awaitWindow("citywall texture pick");
+    const std::optional<glm::ivec2> window = x.findWindow("citywall texture pick");
     if (!window) return std::nullopt;
     x.focus();
     return ShownPick{*view, *window};
