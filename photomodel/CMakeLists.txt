@@ -1,6 +1,7 @@
 # cw::photomodel: landmarks from photos, Façade-style (issue 15): a parametric block model and the
 # photos' poses recovered from edges linked between model and photos. Ceres for the least squares,
-# the camera model of cw::tracking. Neither GL nor CGAL.
+# the camera model of cw::tracking; texturing the solved model from its photos (Texturing.h) takes
+# them as cw::textures decodes them. Neither GL nor CGAL.
 cw_add_module(photomodel
   SOURCES
     src/ProjectFile.cpp
@@ -9,7 +10,14 @@ cw_add_module(photomodel
     src/Initialisation.cpp
     src/Solver.cpp
     src/Mesh.cpp
+    src/Surfaces.cpp
     src/Report.cpp
-  PUBLIC_DEPS cw::core cw::tracking glm::glm
+    src/AtlasCharts.cpp
+    src/ExposureGains.cpp
+    src/PhotoDepth.cpp
+    src/PhotoPyramid.cpp
+    src/PullPushFill.cpp
+    src/Texturing.cpp
+  PUBLIC_DEPS cw::core cw::tracking cw::textures glm::glm
   PRIVATE_DEPS Ceres::ceres nlohmann_json::nlohmann_json
 )

@@ -4,7 +4,9 @@
 
 namespace cw::photomodel {
 
-std::string reportJson(const ModelSolution& solution) {
+namespace {
+
+nlohmann::json solutionJson(const ModelSolution& solution) {
     nlohmann::json report;
     report["edge_rms_px"] = solution.edgeRms_px;
     report["converged"] = solution.converged;
@@ -30,6 +32,24 @@ std::string reportJson(const ModelSolution& solution) {
         report["edges"].push_back({{"index", i}, {"photo", e.photo}, {"edge", e.label}, {"rms_px", e.rms_px}, {"distrusted", e.distrusted}});
         if (e.distrusted) report["distrusted_edges"].push_back(i);
     }
+    return report;
+}
+
+}  // namespace
+
+std::string reportJson(const ModelSolution& solution) { return solutionJson(solution).dump(2) + "\n"; }
+
+std::string reportJson(const Project& project, const ModelSolution& solution, const TexturedModel& texturing) {
+    nlohmann::json report = solutionJson(solution);
+    nlohmann::json& t = report["texturing"];
+    t["texel_m"] = texturing.texelSize_m;
+    t["atlas_px"] = {texturing.atlasWidth_px, texturing.atlasHeight_px};
+    t["photos"] = nlohmann::json::array();
+    for (const PhotoTexturing& p : texturing.photos)
+        t["photos"].push_back({{"id", p.id}, {"gain", {p.gain.r, p.gain.g, p.gain.b}}, {"share", p.share}});
+    t["blocks"] = nlohmann::json::array();
+    for (std::size_t b = 0; b < texturing.blockSeen.size() && b < project.blocks.size(); ++b)
+        t["blocks"].push_back({{"id", project.blocks[b].id}, {"seen", texturing.blockSeen[b]}});
     return report.dump(2) + "\n";
 }
 

@@ -3,5 +3,6 @@ cw_add_test_executable(cw_photomodel_tests
     ProjectFileTest.cpp
     SolverTest.cpp
     MeshTest.cpp
+    TexturingTest.cpp
   DEPS cw::photomodel cw::tracking nlohmann_json::nlohmann_json
 )

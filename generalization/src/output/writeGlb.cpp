@@ -12,6 +12,7 @@
 #include <cw/generalization/export.h>
 
 #include "output/GltfFrame.h"
+#include "output/encodePng.h"
 #include "output/TexturedLoa0Gltf.h"
 
 #include <algorithm>
@@ -283,28 +284,120 @@ void writeGlb(const std::filesystem::path& file, const std::vector<FeatureMesh>&
     writeModelFile(file, [&] { return buildModel(meshes, generalized, loa0); });
 }
 
+namespace {
+
+// writeMeshesGlb's model: a root node `rootName` with a node per usable mesh. `meshIndex` gets each
+// feature's mesh index (-1: none).
+tinygltf::Model meshesModel(const std::vector<FeatureMesh>& meshes, const std::string& rootName, std::vector<int>& meshIndex) {
+    tinygltf::Model model = emptyModel();
+    meshIndex = packMeshes(model, meshes, false);
+    tinygltf::Node root;
+    root.name = rootName;
+    for (std::size_t i = 0; i < meshes.size(); ++i) {
+        if (meshIndex[i] < 0) continue;
+        tinygltf::Node child;
+        child.name = model.meshes[static_cast<std::size_t>(meshIndex[i])].name;
+        child.mesh = meshIndex[i];
+        child.extras = extrasFor(meshes[i]);
+        root.children.push_back(static_cast<int>(model.nodes.size()) + 1);
+        model.nodes.push_back(std::move(child));
+    }
+    // The root goes first: shift the children's indices past it.
+    model.nodes.insert(model.nodes.begin(), std::move(root));
+    tinygltf::Scene scene;
+    scene.name = rootName;
+    scene.nodes.push_back(0);
+    model.scenes.push_back(std::move(scene));
+    model.defaultScene = 0;
+    return model;
+}
+
+void appendAligned(std::vector<unsigned char>& buffer, const void* data, std::size_t bytes) {
+    const auto* begin = static_cast<const unsigned char*>(data);
+    buffer.insert(buffer.end(), begin, begin + bytes);
+    buffer.resize((buffer.size() + 3) / 4 * 4, 0);  // the next view starts 4-aligned (glTF 3.6.2.4)
+}
+
+int addBufferView(tinygltf::Model& model, std::size_t offset, std::size_t length, int target, int stride) {
+    tinygltf::BufferView view;
+    view.buffer = 0;
+    view.byteOffset = offset;
+    view.byteLength = length;
+    view.target = target;
+    view.byteStride = static_cast<std::size_t>(stride);
+    model.bufferViews.push_back(view);
+    return static_cast<int>(model.bufferViews.size()) - 1;
+}
+
+// The atlas as a PNG in the binary chunk, a material that samples it, and every mesh's uvs_m as
+// its TEXCOORD_0 through that material.
+void addAtlas(tinygltf::Model& model, const std::vector<FeatureMesh>& meshes, const std::vector<int>& meshIndex,
+              const materials::Image& atlas) {
+    if (model.buffers.empty()) return;
+    std::vector<unsigned char>& buffer = model.buffers[0].data;
+    buffer.resize((buffer.size() + 3) / 4 * 4, 0);
+    const std::size_t uvStart = buffer.size();
+    std::vector<std::size_t> uvOffset(meshes.size(), 0);
+    for (std::size_t i = 0; i < meshes.size(); ++i) {
+        if (meshIndex[i] < 0) continue;
+        if (meshes[i].mesh.uvs_m.size() != meshes[i].mesh.positions_m.size())
+            throw std::runtime_error("mesh of feature " + std::to_string(meshes[i].id) + " has no texture coordinate per vertex");
+        uvOffset[i] = buffer.size() - uvStart;
+        appendAligned(buffer, meshes[i].mesh.uvs_m.data(), meshes[i].mesh.uvs_m.size() * sizeof(glm::vec2));
+    }
+    const int uvView = addBufferView(model, uvStart, buffer.size() - uvStart, TINYGLTF_TARGET_ARRAY_BUFFER, 8);
+    const std::vector<std::uint8_t> png = encodePng(atlas, 3);
+    const std::size_t imageStart = buffer.size();
+    appendAligned(buffer, png.data(), png.size());
+    tinygltf::Image image;
+    image.name = "atlas";
+    image.mimeType = "image/png";
+    image.bufferView = addBufferView(model, imageStart, png.size(), 0, 0);
+    model.images.push_back(std::move(image));
+    tinygltf::Sampler sampler;
+    sampler.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR;
+    sampler.magFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
+    sampler.wrapS = sampler.wrapT = TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
+    model.samplers.push_back(sampler);
+    tinygltf::Texture texture;
+    texture.source = static_cast<int>(model.images.size()) - 1;
+    texture.sampler = static_cast<int>(model.samplers.size()) - 1;
+    model.textures.push_back(texture);
+    tinygltf::Material textured = material("atlas", {1.0, 1.0, 1.0}, 0.9);
+    textured.pbrMetallicRoughness.baseColorTexture.index = static_cast<int>(model.textures.size()) - 1;
+    model.materials.push_back(std::move(textured));
+    const int materialIndex = static_cast<int>(model.materials.size()) - 1;
+    for (std::size_t i = 0; i < meshes.size(); ++i) {
+        if (meshIndex[i] < 0) continue;
+        tinygltf::Accessor uv;
+        uv.bufferView = uvView;
+        uv.byteOffset = uvOffset[i];
+        uv.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+        uv.type = TINYGLTF_TYPE_VEC2;
+        uv.count = meshes[i].mesh.uvs_m.size();
+        model.accessors.push_back(std::move(uv));
+        tinygltf::Primitive& primitive = model.meshes[static_cast<std::size_t>(meshIndex[i])].primitives.front();
+        primitive.attributes["TEXCOORD_0"] = static_cast<int>(model.accessors.size()) - 1;
+        primitive.material = materialIndex;
+    }
+    model.buffers[0].data.shrink_to_fit();
+}
+
+}  // namespace
+
 void writeMeshesGlb(const std::filesystem::path& file, const std::vector<FeatureMesh>& meshes, const std::string& rootName) {
     writeModelFile(file, [&] {
-        tinygltf::Model model = emptyModel();
-        const std::vector<int> meshIndex = packMeshes(model, meshes, false);
-        tinygltf::Node root;
-        root.name = rootName;
-        for (std::size_t i = 0; i < meshes.size(); ++i) {
-            if (meshIndex[i] < 0) continue;
-            tinygltf::Node child;
-            child.name = model.meshes[static_cast<std::size_t>(meshIndex[i])].name;
-            child.mesh = meshIndex[i];
-            child.extras = extrasFor(meshes[i]);
-            root.children.push_back(static_cast<int>(model.nodes.size()) + 1);
-            model.nodes.push_back(std::move(child));
-        }
-        // The root goes first: shift the children's indices past it.
-        model.nodes.insert(model.nodes.begin(), std::move(root));
-        tinygltf::Scene scene;
-        scene.name = rootName;
-        scene.nodes.push_back(0);
-        model.scenes.push_back(std::move(scene));
-        model.defaultScene = 0;
+        std::vector<int> meshIndex;
+        return meshesModel(meshes, rootName, meshIndex);
+    });
+}
+
+void writeTexturedMeshesGlb(const std::filesystem::path& file, const std::vector<FeatureMesh>& meshes, const materials::Image& atlas,
+                            const std::string& rootName) {
+    writeModelFile(file, [&] {
+        std::vector<int> meshIndex;
+        tinygltf::Model model = meshesModel(meshes, rootName, meshIndex);
+        addAtlas(model, meshes, meshIndex, atlas);
         return model;
     });
 }

@@ -5,6 +5,7 @@
 #include <cw/generalization/bake.h>
 #include <cw/generalization/facades.h>
 #include <cw/generalization/salience.h>
+#include <cw/materials/Image.h>
 
 #include <cstdint>
 #include <filesystem>
@@ -66,6 +67,13 @@ void writeGlb(const std::filesystem::path& file, const std::vector<FeatureMesh>&
 /// a root node `rootName` with a node per mesh, in writeGlb's frame and materials.
 /// \throws std::runtime_error naming the file on failure.
 void writeMeshesGlb(const std::filesystem::path& file, const std::vector<FeatureMesh>& meshes, const std::string& rootName);
+
+/// writeMeshesGlb() with every mesh textured from one image (a landmark's atlas): each mesh's
+/// `uvs_m` (one per vertex) are coordinates into `atlas`, 0..1 with v = 0 at its top row as glTF
+/// has them; the atlas is embedded as a PNG and drawn through one PBR material (white base colour
+/// times the texture, roughness 0.9, not metallic). \throws std::runtime_error naming the file.
+void writeTexturedMeshesGlb(const std::filesystem::path& file, const std::vector<FeatureMesh>& meshes,
+                            const materials::Image& atlas, const std::string& rootName);
 
 /// Writes DIR/loa1.png, ... plan views: blocks grey, landmarks coloured by hierarchy level, roads,
 /// water. widthPx is the longer side. \throws std::runtime_error naming the file on failure.
