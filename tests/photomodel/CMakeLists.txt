@@ -4,5 +4,6 @@ cw_add_test_executable(cw_photomodel_tests
     SolverTest.cpp
     MeshTest.cpp
     TexturingTest.cpp
+    RealSceauxTest.cpp
   DEPS cw::photomodel cw::tracking nlohmann_json::nlohmann_json
 )
