@@ -1,5 +1,6 @@
 # libFuzzer targets for every parser of outside input (UDP protocols, replay and HID recordings,
-# camera.json, the scene file, wall files, camera paths, CAD manifests, manual joins). libFuzzer
+# camera.json, the scene file, wall files, camera paths, CAD manifests, manual joins, photo-model
+# projects). libFuzzer
 # needs clang, the project builds with g++: so each fuzzer is one clang command over its source and
 # the parser's own translation units, which need nothing but the standard library, GLM,
 # nlohmann-json, zlib and the modules' headers. ctest runs each for a few seconds from the seed
@@ -92,3 +93,7 @@ cw_add_fuzzer(FuzzCadManifest NAME cad_manifest SOURCES generalization/src/impor
   INCLUDES generalization/include generalization/src/import DICT cad_manifest.dict)
 cw_add_fuzzer(FuzzManualJoins NAME manual_joins SOURCES generalization/src/repair/readManualJoins.cpp ${cw_fuzz_core}
   INCLUDES generalization/include DICT manual_joins.dict)
+
+# Photomodel: the project file of `citywall model solve` (issue 15).
+cw_add_fuzzer(FuzzPhotomodelProject NAME photomodel_project SOURCES photomodel/src/ProjectFile.cpp tracking/src/CameraModel.cpp
+  ${cw_fuzz_core} INCLUDES photomodel/include DICT photomodel_project.dict)
