@@ -18,6 +18,8 @@ cw_add_module(photomodel
     src/PhotoPyramid.cpp
     src/PullPushFill.cpp
     src/Texturing.cpp
+    src/ProjectWriter.cpp
+    src/Projection.cpp
   PUBLIC_DEPS cw::core cw::tracking cw::textures glm::glm
   PRIVATE_DEPS Ceres::ceres nlohmann_json::nlohmann_json
 )

@@ -68,6 +68,8 @@ set(cw_public_headers
   photomodel/include/cw/photomodel/Geometry.h
   photomodel/include/cw/photomodel/Mesh.h
   photomodel/include/cw/photomodel/Project.h
+  photomodel/include/cw/photomodel/ProjectWriter.h
+  photomodel/include/cw/photomodel/Projection.h
   photomodel/include/cw/photomodel/Report.h
   photomodel/include/cw/photomodel/Solver.h
 )
