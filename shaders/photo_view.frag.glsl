@@ -1,8 +1,9 @@
 #version 450 core
-// citywall texture pick (render/PhotoView.h): the photo under a 2D view transform with the facade
-// quad's edges and corner handles over it (uMode 0: the main view, and with uCrosshair the
-// magnifier), or the quad rectified through its homography (uMode 1: the live preview). The
-// photo's bytes are sRGB-encoded and written as they are (no GL_FRAMEBUFFER_SRGB).
+// citywall texture pick and model mark (render/PhotoView.h): the photo under a 2D view transform
+// with (uShowQuad) the facade quad's edges and corner handles over it (uMode 0: the main view,
+// and with uCrosshair the magnifier), or the quad rectified through its homography (uMode 1: the
+// live preview). The photo's bytes are sRGB-encoded and written as they are (no
+// GL_FRAMEBUFFER_SRGB).
 
 layout(binding = 0) uniform sampler2D uPhoto;        // texel row 0 is the photo's top row
 layout(location = 0) uniform int uMode;
@@ -14,6 +15,7 @@ layout(location = 8) uniform int uActiveCorner;      // -1: none
 layout(location = 9) uniform int uCrosshair;
 layout(location = 10) uniform vec4 uViewport_px;     // GL x, y (lower left), width, height
 layout(location = 11) uniform mat3 uImageFromUnit;   // preview: image = H (u, v, 1), (0, 0) the upper left
+layout(location = 14) uniform int uShowQuad;         // 0: no quad, no handles (model mark's overlays instead)
 
 layout(location = 0) out vec4 outColor;
 
@@ -35,6 +37,20 @@ float segmentDistance(vec2 p, vec2 a, vec2 b) {
     return length(p - a - t * ab);
 }
 
+// The facade quad's edges and its corner handles over `colour` (texture pick).
+vec3 withQuad(vec3 colour, vec2 screen_px) {
+    vec2 corner_px[4];
+    for (int i = 0; i < 4; ++i) corner_px[i] = uCorners_px[i] * uScale + uOffset_px;
+    float edge_px = 1e9;
+    for (int i = 0; i < 4; ++i) edge_px = min(edge_px, segmentDistance(screen_px, corner_px[i], corner_px[(i + 1) % 4]));
+    colour = mix(colour, kEdgeColour, 1.0 - smoothstep(0.5, 1.5, edge_px));
+    for (int i = 0; i < 4; ++i) {
+        const float ring_px = abs(length(screen_px - corner_px[i]) - kHandleRadius_px);
+        colour = mix(colour, i == uActiveCorner ? kActiveColour : kHandleColour, 1.0 - smoothstep(0.75, 1.75, ring_px));
+    }
+    return colour;
+}
+
 void main() {
     if (uMode == 1) {
         vec2 unit = (gl_FragCoord.xy - uViewport_px.xy) / uViewport_px.zw;
@@ -45,15 +61,7 @@ void main() {
     }
     const vec2 screen_px = vec2(gl_FragCoord.x, uFramebufferHeight_px - gl_FragCoord.y);
     vec3 colour = photoAt((screen_px - uOffset_px) / uScale);
-    vec2 corner_px[4];
-    for (int i = 0; i < 4; ++i) corner_px[i] = uCorners_px[i] * uScale + uOffset_px;
-    float edge_px = 1e9;
-    for (int i = 0; i < 4; ++i) edge_px = min(edge_px, segmentDistance(screen_px, corner_px[i], corner_px[(i + 1) % 4]));
-    colour = mix(colour, kEdgeColour, 1.0 - smoothstep(0.5, 1.5, edge_px));
-    for (int i = 0; i < 4; ++i) {
-        const float ring_px = abs(length(screen_px - corner_px[i]) - kHandleRadius_px);
-        colour = mix(colour, i == uActiveCorner ? kActiveColour : kHandleColour, 1.0 - smoothstep(0.75, 1.75, ring_px));
-    }
+    if (uShowQuad != 0) colour = withQuad(colour, screen_px);
     if (uCrosshair != 0) {
         // Through the inset's centre, open around it so the pixel under it stays visible.
         const vec2 centre_px = vec2(uViewport_px.x + 0.5 * uViewport_px.z, uFramebufferHeight_px - uViewport_px.y - 0.5 * uViewport_px.w);

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <vector>
 
 #include <epoxy/gl.h>
 #include <glm/mat3x3.hpp>
@@ -26,7 +28,11 @@ enum Uniform : GLint {
     kCrosshair = 9,
     kViewport = 10,
     kImageFromUnit = 11,
+    kShowQuad = 14,
 };
+// overlay_lines.vert.glsl's.
+constexpr GLint kLinesFramebuffer = 0;
+constexpr GLuint kLinesBinding = 0;
 
 constexpr int kMargin_px = 12;
 constexpr int kBorder_px = 2;
@@ -56,6 +62,27 @@ struct Rect {
     int x_px, y_px, width_px, height_px;  // GL: origin lower left
 };
 
+// One overlay vertex: screen pixels (upper left, y down) and colour.
+struct LineVertex {
+    float x_px, y_px;
+    float r, g, b;
+};
+
+// Each segment a quad of its width, lengthened by half the width at both ends so that the
+// segments of a polyline overlap at their joints instead of leaving notches.
+void appendLines(std::vector<LineVertex>& out, const OverlayPolyline& line, double scale, glm::dvec2 offset_px) {
+    for (std::size_t i = 1; i < line.points_px.size(); ++i) {
+        const glm::dvec2 a = line.points_px[i - 1] * scale + offset_px, b = line.points_px[i] * scale + offset_px;
+        const glm::dvec2 ab = b - a;
+        const double length = std::hypot(ab.x, ab.y);
+        if (!(length > 1e-9) || !std::isfinite(length)) continue;
+        const glm::dvec2 along = ab / length * (0.5 * line.width_px), across(-along.y, along.x);
+        const glm::dvec2 corners[4] = {a - along - across, b + along - across, b + along + across, a - along + across};
+        for (int k : {0, 1, 2, 0, 2, 3})
+            out.push_back({static_cast<float>(corners[k].x), static_cast<float>(corners[k].y), line.colour.r, line.colour.g, line.colour.b});
+    }
+}
+
 }  // namespace
 
 struct PhotoView::Impl {
@@ -63,6 +90,28 @@ struct PhotoView::Impl {
     gl::VertexArray emptyVao;
     gl::Texture photo;
     passes::LegendOverlay status;
+    gl::Program linesProgram;
+    gl::VertexArray linesVao;
+    gl::Buffer linesBuffer;
+    std::vector<LineVertex> lineScratch;
+
+    // The overlays under the view (scale, offset_px), clipped to `clip` (GL rectangle).
+    void drawLines(const std::vector<OverlayPolyline>& lines, double scale, glm::dvec2 offset_px, const Rect& clip,
+                   glm::ivec2 framebuffer_px) noexcept {
+        lineScratch.clear();
+        for (const OverlayPolyline& line : lines) appendLines(lineScratch, line, scale, offset_px);
+        if (lineScratch.empty()) return;
+        glNamedBufferData(linesBuffer.id(), static_cast<GLsizeiptr>(lineScratch.size() * sizeof(LineVertex)), lineScratch.data(),
+                          GL_STREAM_DRAW);
+        glViewport(0, 0, framebuffer_px.x, framebuffer_px.y);
+        glScissor(clip.x_px, clip.y_px, clip.width_px, clip.height_px);
+        glUseProgram(linesProgram.id());
+        glProgramUniform2f(linesProgram.id(), kLinesFramebuffer, static_cast<float>(framebuffer_px.x), static_cast<float>(framebuffer_px.y));
+        glBindVertexArray(linesVao.id());
+        glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(lineScratch.size()));
+        glBindVertexArray(emptyVao.id());
+        glUseProgram(program.id());
+    }
 
     void drawPass(const Rect& where, int framebufferHeight_px) const noexcept {
         glViewport(where.x_px, where.y_px, where.width_px, where.height_px);
@@ -97,7 +146,17 @@ PhotoView PhotoView::create(const Image& photo) {
     if (photo.channels != 3 && photo.channels != 4) throw Error("render::PhotoView: the photo must be RGB or RGBA");
     auto impl = std::make_unique<Impl>(Impl{gl::buildProgram("fullscreen.vert.glsl", "photo_view.frag.glsl", {}),
                                             gl::createVertexArray(), gl::createTexture(GL_TEXTURE_2D),
-                                            passes::LegendOverlay::create(passes::LegendOverlay::PanelStyle::StatusLine)});
+                                            passes::LegendOverlay::create(passes::LegendOverlay::PanelStyle::StatusLine),
+                                            gl::buildProgram("overlay_lines.vert.glsl", "overlay_lines.frag.glsl", {}),
+                                            gl::createVertexArray(), gl::createBuffer(), {}});
+    const GLuint vao = impl->linesVao.id();
+    glVertexArrayVertexBuffer(vao, kLinesBinding, impl->linesBuffer.id(), 0, sizeof(LineVertex));
+    glVertexArrayAttribFormat(vao, 0, 2, GL_FLOAT, GL_FALSE, offsetof(LineVertex, x_px));
+    glVertexArrayAttribFormat(vao, 1, 3, GL_FLOAT, GL_FALSE, offsetof(LineVertex, r));
+    for (GLuint attribute : {0u, 1u}) {
+        glVertexArrayAttribBinding(vao, attribute, kLinesBinding);
+        glEnableVertexArrayAttrib(vao, attribute);
+    }
     // Mipmapped: a 12-megapixel photo fitted into a window is minified several times over.
     const int levels = 1 + static_cast<int>(std::floor(std::log2(std::max(photo.width, photo.height))));
     const GLuint texture = impl->photo.id();
@@ -121,7 +180,7 @@ PhotoView::PhotoView(PhotoView&&) noexcept = default;
 PhotoView& PhotoView::operator=(PhotoView&&) noexcept = default;
 
 void PhotoView::draw(const PhotoViewFrame& frame, glm::ivec2 framebuffer_px) noexcept {
-    const Impl& impl = *m_impl;
+    Impl& impl = *m_impl;
     const int width = framebuffer_px.x, height = framebuffer_px.y;
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
     glDisable(GL_DEPTH_TEST);
@@ -133,29 +192,35 @@ void PhotoView::draw(const PhotoViewFrame& frame, glm::ivec2 framebuffer_px) noe
     glBindTextureUnit(0, impl.photo.id());
 
     glProgramUniform1i(impl.program.id(), kMode, 0);
-    glProgramUniform1i(impl.program.id(), kActiveCorner, frame.activeCorner);
+    glProgramUniform1i(impl.program.id(), kActiveCorner, frame.showQuad ? frame.activeCorner : -1);
+    glProgramUniform1i(impl.program.id(), kShowQuad, frame.showQuad ? 1 : 0);
     glProgramUniform1i(impl.program.id(), kCrosshair, 0);
     impl.setView(frame.scale, frame.offset_px, frame.corners_px);
     impl.drawPass({0, 0, width, height}, height);
+    impl.drawLines(frame.overlays, frame.scale, frame.offset_px, {0, 0, width, height}, framebuffer_px);
 
-    // The insets keep to the side away from the active corner, so they never hide it.
-    const bool cornerOnRight = frame.activeCorner >= 0 &&
-                               frame.corners_px[static_cast<std::size_t>(frame.activeCorner)].x * frame.scale + frame.offset_px.x > 0.5 * width;
-    const auto columnX = [&](int insetWidth_px) { return cornerOnRight ? kMargin_px : width - kMargin_px - insetWidth_px; };
+    // What the magnifier looks at: the active corner, else the point it is given.
+    std::optional<glm::dvec2> focus_px;
+    if (frame.showQuad && frame.activeCorner >= 0) focus_px = frame.corners_px[static_cast<std::size_t>(frame.activeCorner)];
+    else if (frame.magnifyAt_px) focus_px = frame.magnifyAt_px;
+    // The insets keep to the side away from it, so they never hide it.
+    const bool focusOnRight = focus_px && focus_px->x * frame.scale + frame.offset_px.x > 0.5 * width;
+    const auto columnX = [&](int insetWidth_px) { return focusOnRight ? kMargin_px : width - kMargin_px - insetWidth_px; };
     int top_px = height - kTopReserve_px;  // GL y of the next inset's upper edge
 
-    if (frame.magnify && frame.activeCorner >= 0) {
+    if (frame.magnify && focus_px) {
         const int side = std::max(32, std::min(240, std::min(width, height) / 3));
         const Rect inset{columnX(side), top_px - side, side, side};
         Impl::frame(inset);
         glUseProgram(impl.program.id());
-        // The corner at the inset's centre, each photo pixel kMagnifierZoom screen pixels wide.
+        // The focus at the inset's centre, each photo pixel kMagnifierZoom screen pixels wide.
         const glm::dvec2 centre_px(inset.x_px + 0.5 * side, height - inset.y_px - 0.5 * side);
-        const glm::dvec2 corner = frame.corners_px[static_cast<std::size_t>(frame.activeCorner)];
-        impl.setView(kMagnifierZoom, centre_px - kMagnifierZoom * corner, frame.corners_px);
+        const glm::dvec2 offset_px = centre_px - kMagnifierZoom * *focus_px;
+        impl.setView(kMagnifierZoom, offset_px, frame.corners_px);
         glProgramUniform1i(impl.program.id(), kCrosshair, 1);
         impl.drawPass(inset, height);
         glProgramUniform1i(impl.program.id(), kCrosshair, 0);
+        impl.drawLines(frame.overlays, kMagnifierZoom, offset_px, inset, framebuffer_px);
         top_px = inset.y_px - kMargin_px - kBorder_px;
     }
 
@@ -163,7 +228,7 @@ void PhotoView::draw(const PhotoViewFrame& frame, glm::ivec2 framebuffer_px) noe
     const double boxWidth = 0.3 * width, boxHeight = std::max(0.0, std::min(0.45 * height, top_px - kMargin_px - 0.0));
     const int previewWidth = static_cast<int>(std::min(boxWidth, boxHeight * aspect));
     const int previewHeight = static_cast<int>(previewWidth / aspect);
-    if (previewWidth >= 8 && previewHeight >= 8) {
+    if (frame.showQuad && previewWidth >= 8 && previewHeight >= 8) {
         const Rect inset{columnX(previewWidth), top_px - previewHeight, previewWidth, previewHeight};
         Impl::frame(inset);
         glUseProgram(impl.program.id());

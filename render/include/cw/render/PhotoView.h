@@ -1,9 +1,10 @@
 #pragma once
 /// \file
-/// The window contents of `citywall texture pick`: a photo under a 2D view transform with the
-/// facade quad's edges and corner handles drawn over it, a magnifier around the active corner
-/// (kMagnifierZoom screen pixels per photo pixel, with a crosshair), the quad rectified live
-/// through its homography on the GPU, and a status line.
+/// The window contents of `citywall texture pick` and `citywall model mark`: a photo under a 2D
+/// view transform with the facade quad's edges and corner handles drawn over it (pick), coloured
+/// overlay lines (mark), a magnifier around the active corner or a given point (kMagnifierZoom
+/// screen pixels per photo pixel, with a crosshair), the quad rectified live through its
+/// homography on the GPU (pick), and a status line.
 ///
 ///     PhotoView view = PhotoView::create(photo);   // needs the window's GL context current
 ///     while (...) { view.draw(frame, window->framebufferSize()); window->swapBuffers(); }
@@ -13,13 +14,23 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
 
 #include <cw/render/ImageFile.h>
 
 namespace cw::render {
+
+/// A line drawn over the photo (and in the magnifier): a polyline in photo pixels.
+struct OverlayPolyline {
+    std::vector<glm::dvec2> points_px;  ///< photo pixels, pixel centres at integers
+    glm::vec3 colour{1.0f};             ///< 0..1, written as it is (like the photo's bytes)
+    float width_px = 1.5f;              ///< screen pixels, at every zoom
+};
 
 struct PhotoViewFrame {
     /// T_screen_image: screen = image_px * scale + offset_px.
@@ -30,6 +41,11 @@ struct PhotoViewFrame {
     bool magnify = false;
     double previewAspect = 1.0;              ///< width / height of the rectified preview
     std::string status;                      ///< one line in the upper-left corner; empty: none
+    /// Texture pick's quad, its handles and the rectified preview; false: the photo and the overlays only.
+    bool showQuad = true;
+    std::vector<OverlayPolyline> overlays;   ///< over the photo, in order (the last on top)
+    /// Where the magnifier looks (photo pixels) when `magnify` and no corner is active.
+    std::optional<glm::dvec2> magnifyAt_px;
 };
 
 class PhotoView {
