@@ -38,11 +38,13 @@ std::string oneLine(const Json& value) {
     return text + (value.is_array() ? "]" : "}");
 }
 
-// An entry at most two deep (an edge with its segment, a block with its params) stays on one
-// line when it fits; anything larger opens up, one member a line.
+// A list of numbers (or names) stays on one line, as does an entry at most two deep (an edge
+// with its segment, a block with its params) when it fits; anything larger opens up, one member
+// a line.
 void format(std::string& out, const Json& value, std::size_t indent) {
     const std::string flat = oneLine(value);
-    if (!value.is_structured() || value.empty() || (depthOf(value) <= 2 && indent + flat.size() <= kLineWidth)) {
+    if (!value.is_structured() || value.empty() || (value.is_array() && depthOf(value) == 1) ||
+        (depthOf(value) <= 2 && indent + flat.size() <= kLineWidth)) {
         out += flat;
         return;
     }
@@ -56,7 +58,10 @@ void format(std::string& out, const Json& value, std::size_t indent) {
         if (value.is_object()) out += Json(it.key()).dump() + ": ";
         format(out, *it, indent + 2);
     }
-    out += "\n" + std::string(indent, ' ') + (value.is_array() ? "]" : "}");
+    // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on "\n" + std::string.
+    out += '\n';
+    out.append(indent, ' ');
+    out += value.is_array() ? ']' : '}';
 }
 
 std::string formatted(const Json& root) {

@@ -78,6 +78,15 @@ TEST(PhotomodelProjectWriter, SmallEntriesStayOnOneLine) {
     EXPECT_NE(text.find(R"({"photo": "p0", "block": "body", "edge": [0, 1], "segment_px": [512.25, 811.0, 990.5, 840.125]})"),
               std::string::npos) << text;
     EXPECT_NE(text.find(R"("params": {"radius_m": )"), std::string::npos) << text;
+
+    // A list of numbers never splits, however many digits they have.
+    const std::string noisy = photomodel::projectJson(awkwardProject());
+    int segments = 0;
+    for (std::size_t at = noisy.find("\"segment_px\": ["); at != std::string::npos; at = noisy.find("\"segment_px\": [", at + 1)) {
+        EXPECT_EQ(noisy.substr(at, noisy.find(']', at) - at).find('\n'), std::string::npos) << noisy.substr(at, 200);
+        ++segments;
+    }
+    EXPECT_GT(segments, 50);
 }
 
 TEST(PhotomodelProjectWriter, AnEditOfTheEdgesKeepsEveryOtherEntryInItsPlace) {
