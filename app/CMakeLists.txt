@@ -44,6 +44,8 @@ add_library(cw_app STATIC
   src/PickSession.cpp
   src/MaterialsCommand.cpp
   src/ModelCommand.cpp
+  src/ModelMarkCommand.cpp
+  src/MarkSession.cpp
   src/MaterialLibraryEdit.cpp
   src/CaptionedGrid.cpp
   src/ContactSheet.cpp

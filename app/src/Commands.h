@@ -37,6 +37,10 @@ CommandRunner addTextureCommand(CLI::App& parent);
 CommandRunner addTexturePickCommand(CLI::App& texture);
 /// `model solve`: a landmark from photos, Façade-style (issue 15).
 CommandRunner addModelCommand(CLI::App& parent);
+/// `model mark`, a subcommand of `model` (registered by addModelCommand): link edges in a photo to
+/// the model's in a window. It runs from its own CLI11 callback (see ModelMarkCommand.cpp); the
+/// runner returned does the same for a caller that dispatches itself.
+CommandRunner addModelMarkCommand(CLI::App& model);
 /// `materials list|show|set|preview`: look into, edit and preview a material library.
 CommandRunner addMaterialsCommand(CLI::App& parent);
 

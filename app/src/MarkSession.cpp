@@ -151,8 +151,11 @@ void MarkSession::click(glm::dvec2 cursor_px) {
     const int edge = nearestModelEdge(cursor_px);
     if (m_pending_px && edge >= 0) {
         remember();
+        // To a thousandth of a pixel, far finer than a hand can place it: the file stays readable.
+        const auto rounded = [](double x_px) { return std::round(x_px * 1000.0) / 1000.0; };
         const std::array<glm::dvec2, 2>& s = *m_pending_px;
-        m_project.edges.push_back(photomodel::linkTo(m_modelEdges[static_cast<std::size_t>(edge)], m_photo, {s[0].x, s[0].y, s[1].x, s[1].y}));
+        m_project.edges.push_back(photomodel::linkTo(m_modelEdges[static_cast<std::size_t>(edge)], m_photo,
+                                                     {rounded(s[0].x), rounded(s[0].y), rounded(s[1].x), rounded(s[1].y)}));
         m_residual_px.emplace_back();
         m_distrusted.push_back(false);
         m_pending_px.reset();
@@ -279,7 +282,7 @@ std::string MarkSession::status() const {
     line += " | " + std::to_string(here) + " marks here";
     if (m_hover >= 0)
         line += " | on " + photomodel::edgeLabel(m_project, photomodel::linkTo(m_modelEdges[static_cast<std::size_t>(m_hover)], m_photo, {}));
-    line += " | drag: draw, click edge: link, S solve, Del delete, Backspace undo, Enter write, Esc cancel";
+    line += " | drag: segment, click: link | S solve | Del | Backspace undo | Enter write | Esc";
     if (!m_message.empty()) line = m_message + "  |  " + line;
     return line;
 }

@@ -125,7 +125,8 @@ CommandRunner addModelCommand(CLI::App& parent) {
     solve->add_option("--atlas-size", options->atlasSize_px, "The largest side of the texture atlas, pixels (default 4096)")
         ->check(CLI::Range(64, 16384));
     solve->add_flag("-q,--quiet", options->quiet, "Print only errors");
-    return [options]() { return runSolve(*options); };
+    const CommandRunner mark = addModelMarkCommand(*model);
+    return [options, mark, solve]() { return solve->parsed() ? runSolve(*options) : mark(); };
 }
 
 }  // namespace cw::app

@@ -86,7 +86,7 @@ TEST(MarkSession, ADragThenAClickOnAModelEdgeLinksTheSegmentToIt) {
     EXPECT_EQ(added.photo, 0);
     EXPECT_EQ(added.block, observed.block);
     EXPECT_EQ(added.kind, observed.kind);
-    for (int i = 0; i < 4; ++i) EXPECT_NEAR(added.segment_px[static_cast<std::size_t>(i)], observed.segment_px[static_cast<std::size_t>(i)], 1e-9);
+    for (int i = 0; i < 4; ++i) EXPECT_NEAR(added.segment_px[static_cast<std::size_t>(i)], observed.segment_px[static_cast<std::size_t>(i)], 5e-4);
     EXPECT_TRUE(session.edited());
     EXPECT_FALSE(session.pending_px());
     EXPECT_EQ(session.selectedMark(), static_cast<int>(session.project().edges.size()) - 1);
