@@ -22,9 +22,11 @@ cw_add_test_executable(cw_wall_simulation_tests
   LABELS gl
 )
 cw_add_test_executable(cw_hand_navigation_tests
-  SOURCES HandNavigationTest.cpp ViewSessionTest.cpp DesktopControlsTest.cpp PickSessionTest.cpp
+  SOURCES HandNavigationTest.cpp ViewSessionTest.cpp DesktopControlsTest.cpp PickSessionTest.cpp MarkSessionTest.cpp
   DEPS cw_app
 )
+# MarkSessionTest's synthetic landmarks.
+target_include_directories(cw_hand_navigation_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/photomodel)
 
 # `texture pick` driven by real X input events (XTest) under Xvfb: the only target linking Xtst.
 # XTest's events go to whichever window the display gives them, so two of these tests at once
@@ -38,3 +40,15 @@ cw_add_test_executable(cw_texture_pick_tests
 add_dependencies(cw_texture_pick_tests citywall)
 target_compile_definitions(cw_texture_pick_tests PRIVATE CW_CITYWALL_EXE="$<TARGET_FILE:citywall>")
 target_include_directories(cw_texture_pick_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+
+# `model mark` driven the same way (XTestDriver.h), on a rendered photo of a synthetic box.
+cw_add_test_executable(cw_model_mark_tests
+  SOURCES ModelMarkCommandGLTest.cpp
+  DEPS cw::photomodel cw::tracking cw::scene glm::glm nlohmann_json::nlohmann_json PkgConfig::XTST opencv_core opencv_imgproc opencv_imgcodecs
+  LABELS gl
+  RESOURCE_LOCK x_input_events
+)
+add_dependencies(cw_model_mark_tests citywall)
+target_compile_definitions(cw_model_mark_tests PRIVATE CW_CITYWALL_EXE="$<TARGET_FILE:citywall>")
+target_include_directories(cw_model_mark_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/photomodel)
+target_include_directories(cw_model_mark_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
