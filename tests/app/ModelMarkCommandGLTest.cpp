@@ -143,7 +143,7 @@ TEST(ModelMarkCommand, ASegmentDrawnAlongAnEdgeAndLinkedIsWrittenIntoTheProject)
         EXPECT_LT(glm::length(written - went), 1.0) << added;
     }
     // And the project still solves, with the new edge in it.
-    const RunResult solve = runCitywall("model solve " + quoted(box.project.string()) + " -o " + quoted((box.dir / "box.glb").string()), box.dir);
+    const RunResult solve = runCitywall("model solve " + quoted(box.project.string()) + " -o " + quoted((box.dir / "box.glb").string()) + " --untextured", box.dir);
     EXPECT_EQ(solve.exitCode, 0) << solve.output;
 }
 
