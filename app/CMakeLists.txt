@@ -27,6 +27,7 @@ add_library(cw_app STATIC
   src/ViewCommand.cpp
   src/Viewer.cpp
   src/ViewSession.cpp
+  src/FrameState.cpp
   src/DesktopControls.cpp
   src/FrameStatistics.cpp
   src/ObjExport.cpp

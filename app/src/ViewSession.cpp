@@ -85,28 +85,40 @@ void ViewSession::setMode(render::NavigationMode mode) {
     m_navigator.setMode(mode, m_ground);
 }
 
-render::FrameView ViewSession::frameView(std::size_t screen) const {
-    render::FrameView view;
-    view.T_wall_city = m_navigator.T_wall_city(m_origin);
-    view.eyes = render::stereoViews(m_screens[std::min(screen, m_screens.size() - 1)], m_head, m_settings.ipd_m, m_settings.stereo, m_settings.near_wall_m,
-                                    m_settings.near_wall_m * 1e6);
-    view.loaFrom = m_loaBlend.from();
-    view.loaTo = m_loaBlend.to();
-    view.loaBlend = m_loaBlend.blending() ? static_cast<float>(m_loaBlend.t()) : 0.0f;
-    if (!m_loaBlend.blending()) view.loaFrom = view.loaTo;
-    if (m_pointer && screen == 0) {
-        if (const std::optional<std::size_t> pointed = landmarkAt(*m_pointer)) view.pointedLandmark = m_landmarkLabels[*pointed];
+FrameState ViewSession::frameState(std::uint64_t frame, double time_s, std::uint32_t effects, std::string status) const {
+    FrameState state;
+    state.frame = frame;
+    state.time_s = time_s;
+    state.T_wall_city = m_navigator.T_wall_city(m_origin);
+    state.head = m_head;
+    state.ipd_m = m_settings.ipd_m;
+    state.near_wall_m = m_settings.near_wall_m;
+    state.stereo = m_settings.stereo;
+    state.loaTo = m_loaBlend.to();
+    state.loaFrom = m_loaBlend.blending() ? m_loaBlend.from() : state.loaTo;
+    state.loaBlend = m_loaBlend.blending() ? static_cast<float>(m_loaBlend.t()) : 0.0f;
+    state.effects = effects;
+    if (m_pointer) {
+        if (const std::optional<std::size_t> pointed = landmarkAt(*m_pointer)) state.pointedLandmark = static_cast<std::int32_t>(*pointed);
     }
+    status.resize(std::min(status.size(), FrameState::kStatusBytes - 1));
+    state.status = std::move(status);
     // LOA 0 is the city as it is: nothing there is exaggerated, so no landmark grows and no clip
     // zone cuts its buildings open (a blend with LOA 1 shows LOA 1's landmarks growing).
-    if (view.loaFrom == 0 && view.loaTo == 0) {
-        view.legendMaxScale = 1.0;
-        return view;
-    }
-    view.landmarks = m_landmarks.instances();
-    double maxScale = 1.0;
-    for (const render::LandmarkInstance& landmark : m_landmarks.instances()) maxScale = std::max(maxScale, double(landmark.scale));
-    view.legendMaxScale = maxScale;
+    if (state.loaFrom == 0 && state.loaTo == 0) return state;
+    for (const render::LandmarkInstance& l : m_landmarks.instances())
+        state.landmarks.push_back({{l.offset_m[0], l.offset_m[1]}, l.scale, l.radius_m, {l.clipCentre_m[0], l.clipCentre_m[1]}, l.distance_m});
+    return state;
+}
+
+render::FrameView ViewSession::frameView(std::size_t screen) const {
+    // The state's landmarks are the layout's own instances: the view may point at those, which the
+    // session holds, instead of at a copy that would die with the state.
+    const FrameState state = frameState(0, 0.0);
+    render::FrameView view = frameViewOf(state, m_screens[std::min(screen, m_screens.size() - 1)], screen,
+                                         state.landmarks.empty() ? std::span<const render::LandmarkInstance>{} : m_landmarks.instances(),
+                                         m_landmarkLabels);
+    view.statusText = {};  // pointed into the state
     return view;
 }
 

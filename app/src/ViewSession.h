@@ -17,6 +17,8 @@
 #include <cw/scene/SceneFile.h>
 #include <cw/render/StereoViews.h>
 
+#include "FrameState.h"
+
 namespace cw::app {
 
 struct ViewSettings {
@@ -58,8 +60,17 @@ public:
     /// Advances one frame of dt_s with the camera placed at `pose` (camera paths); screen 0's view.
     render::FrameView advanceTo(const render::CameraPose& pose, double dt_s);
 
-    /// What screen `screen` (< screenCount()) shows this frame, from the current head.
+    /// What screen `screen` (< screenCount()) shows this frame, from the current head:
+    /// frameViewOf(frameState(...), ...), pointing into the session.
     render::FrameView frameView(std::size_t screen) const;
+
+    /// This frame as data (FrameState.h), what every screen is drawn from; `effects` and `status`
+    /// are the caller's (the renderer's effects, the trackers' status line).
+    FrameState frameState(std::uint64_t frame, double time_s, std::uint32_t effects = 0, std::string status = {}) const;
+    /// The screens of the wall, wall frame.
+    std::span<const render::Screen> screens() const noexcept { return m_screens; }
+    /// The scene's labels of its dynamic landmarks (frameViewOf()'s `labels`).
+    std::span<const std::string_view> landmarkLabels() const noexcept { return m_landmarkLabels; }
 
     void setFixedLoa(std::optional<std::uint32_t> level);
     std::optional<std::uint32_t> fixedLoa() const noexcept { return m_settings.fixedLoa; }

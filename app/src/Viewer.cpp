@@ -74,15 +74,25 @@ std::unique_ptr<WallTracking> startTracking(const ViewOptions& options, const re
     return std::make_unique<WallTracking>(wall, options.trackers, options.recordPath);
 }
 
-/// Renders screen `screen` of the session: the renderer's targets follow the screen's viewport
-/// size (screens of one size, the usual wall, share them without reallocating).
-render::FrameStats renderScreen(render::Renderer& renderer, const ViewSession& session, const render::WallConfig& wall,
-                                std::size_t screen, const std::string& status) {
+/// What every screen of a frame is drawn from: its state (FrameState.h) and the landmark
+/// instances that follow from it.
+struct DrawnFrame {
+    FrameState state;
+    std::vector<render::LandmarkInstance> instances;
+};
+
+DrawnFrame drawnFrame(FrameState state, const scene::SceneFile& scene) {
+    std::vector<render::LandmarkInstance> instances = landmarkInstancesOf(state, scene.dynamicLandmarks());
+    return {std::move(state), std::move(instances)};
+}
+
+/// Renders screen `screen` of `frame`: the renderer's targets follow the screen's viewport size
+/// (screens of one size, the usual wall, share them without reallocating).
+render::FrameStats renderScreen(render::Renderer& renderer, const DrawnFrame& frame, const ViewSession& session,
+                                const render::WallConfig& wall, std::size_t screen) {
     const render::WindowRect& viewport = wall.screens[screen].viewport;
     renderer.resize(viewport.width_px, viewport.height_px);
-    render::FrameView view = session.frameView(screen);
-    view.statusText = status;
-    return renderer.render(view);
+    return renderer.render(frameViewOf(frame.state, session.screens()[screen], screen, frame.instances, session.landmarkLabels()));
 }
 
 }  // namespace
@@ -144,9 +154,11 @@ HeadlessResult runHeadless(const ViewOptions& options) {
         }
         if (path) session.advanceTo(path->at(path->startTime_s() + t_s), step_s);
         else session.advance(input, step_s);
+        const DrawnFrame drawn =
+            drawnFrame(session.frameState(static_cast<std::uint64_t>(frame), t_s, effectBits(options.effects), status), loaded.scene);
         for (std::size_t screen = 0; screen < session.screenCount(); ++screen) {
             const Clock::time_point start = Clock::now();
-            const render::FrameStats stats = renderScreen(*renderer, session, wall, screen, status);
+            const render::FrameStats stats = renderScreen(*renderer, drawn, session, wall, screen);
             glFinish();
             result.statistics.add(msSince(start), stats);
             if (options.outDirectory) {
@@ -189,7 +201,7 @@ int runInteractive(const ViewOptions& options) {
     if (!options.quiet) std::fprintf(stderr, "citywall: %s\n%s", window->glRenderer().c_str(), desktopKeyHelp().c_str());
 
     Clock::time_point last = Clock::now();
-    double titleTimer_s = 0.0;
+    double titleTimer_s = 0.0, elapsed_s = 0.0;
     std::string lastStatus;
     for (int frame = 0; !window->shouldClose() && (options.frames <= 0 || frame < options.frames); ++frame) {
         // Minimised (an empty drawable): sleep until something happens instead of spinning.
@@ -230,13 +242,16 @@ int runInteractive(const ViewOptions& options) {
             lastStatus = status;
         }
         session.advance(navigation, dt_s);
+        elapsed_s += dt_s;
+        const DrawnFrame drawn =
+            drawnFrame(session.frameState(static_cast<std::uint64_t>(frame), elapsed_s, effectBits(options.effects), status), loaded.scene);
         // The wall's viewports are in its window's pixels; a window manager that gave another size
         // scales them along.
         const double sx = static_cast<double>(size.x) / wall.windowWidth_px;
         const double sy = static_cast<double>(size.y) / wall.windowHeight_px;
         render::FrameStats stats;
         for (std::size_t screen = 0; screen < session.screenCount(); ++screen) {
-            stats = renderScreen(*renderer, session, wall, screen, status);
+            stats = renderScreen(*renderer, drawn, session, wall, screen);
             const render::Viewport v = wall.screens[screen].viewport.toViewport(wall.windowHeight_px);
             const render::Viewport scaled{static_cast<int>(std::lround(v.x_px * sx)), static_cast<int>(std::lround(v.y_px * sy)),
                                           static_cast<int>(std::lround(v.width_px * sx)),
