@@ -1,4 +1,4 @@
-// `citywall model solve PROJECT.json -o LANDMARK.glb [--report R.json] [--refine-focal]
+// `citywall model solve PROJECT.json -o LANDMARK.glb [--report R.json] [--refine-focal] [--refine-distortion]
 // [--untextured] [--texel-size M] [--atlas-size PX]`: a landmark from photos, Façade-style
 // (cw/photomodel, issue 15): every block parameter and every photo's pose from the edges linked in
 // PROJECT.json, textured from the same photos into one atlas, written as a GLB through the
@@ -47,6 +47,7 @@ struct ModelSolveOptions {
     std::string output;
     std::string report;
     bool refineFocal = false;
+    bool refineDistortion = false;
     bool untextured = false;
     double texelSize_m = 0.0;
     int atlasSize_px = 4096;
@@ -77,7 +78,7 @@ void printTexturing(const photomodel::Project& project, const photomodel::Textur
 
 int runSolve(const ModelSolveOptions& options) {
     const photomodel::Project project = photomodel::readProjectFile(options.project);
-    const photomodel::ModelSolution solution = photomodel::solveModel(project, {.refineFocal = options.refineFocal});
+    const photomodel::ModelSolution solution = photomodel::solveModel(project, {.refineFocal = options.refineFocal, .refineDistortion = options.refineDistortion});
     std::optional<photomodel::TexturedModel> textured;
     if (!options.untextured) {
         std::vector<textures::PhotoPixels> photos;
@@ -119,6 +120,7 @@ CommandRunner addModelCommand(CLI::App& parent) {
         ->required();
     solve->add_option("--report", options->report, "Every parameter with its standard deviation, every pose, every edge's residual (JSON)");
     solve->add_flag("--refine-focal", options->refineFocal, "Also refine the focal length (one factor per camera file)");
+    solve->add_flag("--refine-distortion", options->refineDistortion, "Also refine radial distortion k1, k2 (per camera file)");
     solve->add_flag("--untextured", options->untextured, "Write the model without textures (the photos are not read)");
     solve->add_option("--texel-size", options->texelSize_m, "The texture's texel on the model, metres (default: what the photos resolve)")
         ->check(CLI::PositiveNumber);

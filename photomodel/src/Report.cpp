@@ -22,6 +22,8 @@ nlohmann::json solutionJson(const ModelSolution& solution) {
                                     {"rotation_wxyz", {q.w, q.x, q.y, q.z}},
                                     {"fx_px", p.fx_px},
                                     {"fy_px", p.fy_px},
+                                    {"k1", p.k1},
+                                    {"k2", p.k2},
                                     {"rms_px", p.rms_px},
                                     {"edges", p.edges}});
     }

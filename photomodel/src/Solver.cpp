@@ -44,14 +44,27 @@ struct State {
     ParameterTies ties;
     std::vector<double> unknowns;                   ///< structure
     std::vector<Pose> poses;                        ///< per photo
-    std::vector<int> cameraOf;                      ///< per photo: index into focal
+    std::vector<int> cameraOf;                      ///< per photo: index into focal and radial
+    std::vector<std::filesystem::path> cameraFiles; ///< per camera file: as the photos name it
     std::vector<double> focal;                      ///< per camera file: factor on fx and fy
-    std::vector<std::array<double, 4>> ideal_px;    ///< per edge
+    std::vector<std::array<double, 2>> radial;      ///< per camera file: distortion k1, k2
+    std::vector<std::array<double, 4>> ideal_px;    ///< per edge: its endpoints undistorted by the camera file's lens
+
+    detail::EdgeCostBlocks optionalBlocks() const { return {options.refineFocal, options.refineDistortion}; }
 
     EdgeCost costOf(std::size_t e) const {
         const EdgeObservation& edge = project.edges[e];
-        return EdgeCost(project, ties, edge, pinholeOf(project.photos[static_cast<std::size_t>(edge.photo)]), ideal_px[e],
-                        options.refineFocal);
+        return EdgeCost(project, ties, edge, project.photos[static_cast<std::size_t>(edge.photo)].intrinsics, optionalBlocks());
+    }
+
+    /// The parameter blocks edge e's cost reads, in EdgeCost's order.
+    std::vector<double*> blocksOf(std::size_t e) {
+        const auto photo = static_cast<std::size_t>(project.edges[e].photo);
+        const auto camera = static_cast<std::size_t>(cameraOf[photo]);
+        std::vector<double*> blocks{unknowns.data(), poses[photo].data()};
+        if (options.refineFocal) blocks.push_back(&focal[camera]);
+        if (options.refineDistortion) blocks.push_back(radial[camera].data());
+        return blocks;
     }
 
     /// Adds edge e's residuals to `problem`, under Huber's loss at `scale_px`.
@@ -60,24 +73,20 @@ struct State {
         auto* cost = new ceres::DynamicAutoDiffCostFunction<EdgeCost, 4>(functor);
         cost->AddParameterBlock(ties.freeCount);
         cost->AddParameterBlock(6);
-        std::vector<double*> blocks{unknowns.data(), poses[static_cast<std::size_t>(project.edges[e].photo)].data()};
-        if (options.refineFocal) {
-            cost->AddParameterBlock(1);
-            blocks.push_back(&focal[static_cast<std::size_t>(cameraOf[static_cast<std::size_t>(project.edges[e].photo)])]);
-        }
+        if (options.refineFocal) cost->AddParameterBlock(1);
+        if (options.refineDistortion) cost->AddParameterBlock(2);
         cost->SetNumResiduals(functor->residualCount());
-        problem.AddResidualBlock(cost, new ceres::HuberLoss(scale_px), blocks);
+        problem.AddResidualBlock(cost, new ceres::HuberLoss(scale_px), blocksOf(e));
     }
 
     std::vector<double> flat() const { return ties.expand(unknowns.data()); }
 
     /// Edge e's residuals (pixels) at the current state.
-    std::vector<double> residualsOf(std::size_t e) const {
+    std::vector<double> residualsOf(std::size_t e) {
         const EdgeCost cost = costOf(e);
         std::vector<double> residuals(static_cast<std::size_t>(cost.residualCount()), std::nan(""));
-        const double* blocks[3] = {unknowns.data(), poses[static_cast<std::size_t>(project.edges[e].photo)].data(),
-                                   &focal[static_cast<std::size_t>(cameraOf[static_cast<std::size_t>(project.edges[e].photo)])]};
-        if (!cost(blocks, residuals.data())) std::fill(residuals.begin(), residuals.end(), std::nan(""));
+        const std::vector<double*> blocks = blocksOf(e);
+        if (!cost(blocks.data(), residuals.data())) std::fill(residuals.begin(), residuals.end(), std::nan(""));
         return residuals;
     }
 };
@@ -104,33 +113,58 @@ void checkEdgesPerPhoto(const Project& project) {
                                                      " (a pose needs at least " + std::to_string(kMinEdgesPerPhoto) + ")");
 }
 
-/// Each photo's starting pose: the rotation and centre its edges give (Façade), the guess where
-/// they do not suffice; then the pose alone refined against the initial structure.
+/// Photo p's pose alone refined from `start` against the current structure and lens; the final
+/// cost, or std::nullopt where the edges cannot be evaluated there (a rim's ray meeting its plane
+/// behind the camera: the start is too far off).
+std::optional<double> refinePoseAlone(State& state, std::size_t p, const Pose& start) {
+    state.poses[p] = start;
+    ceres::Problem problem;
+    for (std::size_t e = 0; e < state.project.edges.size(); ++e)
+        if (state.project.edges[e].photo == static_cast<int>(p)) state.addEdge(problem, e, kCoarseScaleFactor * state.options.robustScale_px);
+    if (state.ties.freeCount > 0) problem.SetParameterBlockConstant(state.unknowns.data());
+    const auto camera = static_cast<std::size_t>(state.cameraOf[p]);
+    if (state.options.refineFocal) problem.SetParameterBlockConstant(&state.focal[camera]);
+    if (state.options.refineDistortion) problem.SetParameterBlockConstant(state.radial[camera].data());
+    // Checked before solving: Ceres would say it through glog, on stderr, for a start we drop.
+    double initialCost = 0.0;
+    if (!problem.Evaluate(ceres::Problem::EvaluateOptions(), &initialCost, nullptr, nullptr, nullptr)) return std::nullopt;
+    ceres::Solver::Summary summary;
+    ceres::Solve(solverOptions(state.options), &problem, &summary);
+    if (summary.termination_type == ceres::FAILURE || !std::isfinite(summary.final_cost)) return std::nullopt;
+    return summary.final_cost;
+}
+
+/// Each photo's starting pose: the rotation and centre its edges give (Façade) and the guess, each
+/// refined alone against the initial structure; the one that ends with the lower cost. Both are
+/// tried because either can be the far one: the edges' pose from short pieces of lines the lens
+/// bows (an unknown distortion puts it metres off), the guess wherever the user only pointed.
 void initialisePoses(State& state) {
     const Project& project = state.project;
     const std::vector<double> flat = state.flat();
     for (std::size_t p = 0; p < project.photos.size(); ++p) {
         const Photo& photo = project.photos[p];
+        std::vector<Pose> starts;
         std::optional<Pose> guess;
         if (photo.guess) guess = detail::poseFromGuess(*photo.guess);
-        std::optional<Pose> pose = detail::poseFromEdges(project, static_cast<int>(p), flat, state.ideal_px, pinholeOf(photo), guess);
-        if (!pose) pose = guess;
-        if (!pose)
+        if (const auto fromEdges = detail::poseFromEdges(project, static_cast<int>(p), flat, state.ideal_px, pinholeOf(photo), guess))
+            starts.push_back(*fromEdges);
+        if (guess) starts.push_back(*guess);
+        if (starts.empty())
             throw Error(project.source.string(), "photo '" + photo.id + "' has no guess and its edges give no pose "
                                                  "(mark at least two edges on each of two model axis directions, or give a guess)");
-        state.poses[p] = *pose;
-
-        ceres::Problem problem;
-        for (std::size_t e = 0; e < project.edges.size(); ++e)
-            if (project.edges[e].photo == static_cast<int>(p)) state.addEdge(problem, e, kCoarseScaleFactor * state.options.robustScale_px);
-        if (state.ties.freeCount > 0) problem.SetParameterBlockConstant(state.unknowns.data());
-        if (state.options.refineFocal) problem.SetParameterBlockConstant(&state.focal[static_cast<std::size_t>(state.cameraOf[p])]);
-        ceres::Solver::Summary summary;
-        ceres::Solve(solverOptions(state.options), &problem, &summary);
+        std::optional<double> bestCost;
+        Pose best = starts.front();
+        for (const Pose& start : starts)
+            if (const std::optional<double> cost = refinePoseAlone(state, p, start); cost && (!bestCost || *cost < *bestCost)) {
+                bestCost = cost;
+                best = state.poses[p];
+            }
+        state.poses[p] = best;
     }
 }
 
-/// "parameter 'body.depth_m'" or "the pose of photo 'p2'" for a column of the covariance blocks.
+/// "parameter 'body.depth_m'", "the pose of photo 'p2'" or "the distortion of camera
+/// 'camera.json'" for a column of the covariance blocks (lensBlocks() after the poses).
 std::string unknownAt(const State& state, int column) {
     if (column < state.ties.freeCount) {
         const int flatIndex = state.ties.representative[static_cast<std::size_t>(column)];
@@ -138,7 +172,24 @@ std::string unknownAt(const State& state, int column) {
         const auto block = static_cast<int>(std::upper_bound(offsets.begin(), offsets.end(), flatIndex) - offsets.begin() - 1);
         return "parameter '" + parameterLabel(state.project, {block, flatIndex - offsets[static_cast<std::size_t>(block)]}) + "'";
     }
-    return "the pose of photo '" + state.project.photos[static_cast<std::size_t>((column - state.ties.freeCount) / 6)].id + "'";
+    const int poseColumns = 6 * static_cast<int>(state.project.photos.size());
+    if (column < state.ties.freeCount + poseColumns)
+        return "the pose of photo '" + state.project.photos[static_cast<std::size_t>((column - state.ties.freeCount) / 6)].id + "'";
+    const int perCamera = (state.options.refineFocal ? 1 : 0) + (state.options.refineDistortion ? 2 : 0);
+    const int lensColumn = column - state.ties.freeCount - poseColumns;
+    const bool focal = state.options.refineFocal && lensColumn % perCamera == 0;
+    return std::string(focal ? "the focal length" : "the distortion k1, k2") + " of camera '" +
+           state.cameraFiles[static_cast<std::size_t>(lensColumn / perCamera)].string() + "'";
+}
+
+/// The refined lens blocks, camera file after camera file (focal, then k1 k2), as unknownAt() counts them.
+std::vector<double*> lensBlocks(State& state) {
+    std::vector<double*> blocks;
+    for (std::size_t c = 0; c < state.cameraFiles.size(); ++c) {
+        if (state.options.refineFocal) blocks.push_back(&state.focal[c]);
+        if (state.options.refineDistortion) blocks.push_back(state.radial[c].data());
+    }
+    return blocks;
 }
 
 /// Every unknown must move some residual: a column of zeros is a parameter no edge sees.
@@ -147,7 +198,9 @@ void checkConstrained(const State& state, ceres::Problem& problem) {
     ceres::Problem::EvaluateOptions evaluate;
     evaluate.parameter_blocks = {const_cast<double*>(state.unknowns.data())};
     ceres::CRSMatrix jacobian;
-    problem.Evaluate(evaluate, nullptr, nullptr, nullptr, &jacobian);
+    if (!problem.Evaluate(evaluate, nullptr, nullptr, nullptr, &jacobian))
+        throw Error(state.project.source.string(), "degenerate configuration: the edges cannot be evaluated at the initial poses "
+                                                   "(a rim or silhouette the start pose cannot see: give the photos better guesses)");
     std::vector<double> columnNorm(static_cast<std::size_t>(state.ties.freeCount), 0.0);
     for (std::size_t i = 0; i < jacobian.values.size(); ++i)
         columnNorm[static_cast<std::size_t>(jacobian.cols[i])] += jacobian.values[i] * jacobian.values[i];
@@ -196,6 +249,9 @@ Deviations covarianceOf(State& state, ceres::Problem& problem, double variance_p
     for (const Pose& pose : state.poses) blocks.emplace_back(pose.data(), pose.data());
     std::vector<double*> parameterBlocks;
     for (const auto& block : blocks) parameterBlocks.push_back(const_cast<double*>(block.first));
+    // The lens blocks too: Ceres' covariance sees every free block, so one the edges cannot fix
+    // must be named here, not fail there.
+    for (double* block : lensBlocks(state)) parameterBlocks.push_back(block);
     if (const int weak = weakestColumn(problem, parameterBlocks); weak >= 0)
         throw Error(state.project.source.string(),
                     "degenerate configuration: the edges do not fix " + unknownAt(state, weak) +
@@ -222,11 +278,14 @@ PhotoResult photoResultOf(const State& state, std::size_t p) {
     const double factor = state.focal[static_cast<std::size_t>(state.cameraOf[p])];
     result.fx_px = photo.intrinsics.fx * factor;
     result.fy_px = photo.intrinsics.fy * factor;
+    const std::array<double, 2>& radial = state.radial[static_cast<std::size_t>(state.cameraOf[p])];
+    result.k1 = radial[0];
+    result.k2 = radial[1];
     return result;
 }
 
 /// Each edge's and photo's residuals into `solution`; returns the sum of squares and the point count.
-std::pair<double, int> addEdgeResiduals(const State& state, ModelSolution& solution) {
+std::pair<double, int> addEdgeResiduals(State& state, ModelSolution& solution) {
     const Project& project = state.project;
     const SolveOptions& options = state.options;
     double sumSquares = 0.0;
@@ -259,7 +318,7 @@ std::pair<double, int> addEdgeResiduals(const State& state, ModelSolution& solut
 }  // namespace
 
 ModelSolution solveModel(const Project& project, const SolveOptions& options) {
-    State state{project, options, detail::tieParameters(project), {}, {}, {}, {}, {}};
+    State state{project, options, detail::tieParameters(project), {}, {}, {}, {}, {}, {}, {}};
     checkEdgesPerPhoto(project);
     const std::vector<double> initial = initialParameters(project);
     for (int u = 0; u < state.ties.freeCount; ++u)
@@ -270,6 +329,9 @@ ModelSolution solveModel(const Project& project, const SolveOptions& options) {
     for (const Photo& photo : project.photos) {
         const auto [it, added] = cameras.emplace(photo.camera, static_cast<int>(cameras.size()));
         state.cameraOf.push_back(it->second);
+        if (!added) continue;
+        state.cameraFiles.push_back(photo.camera);
+        state.radial.push_back({photo.intrinsics.distortion[0], photo.intrinsics.distortion[1]});
     }
     state.focal.assign(cameras.size(), 1.0);
     for (const EdgeObservation& edge : project.edges)
@@ -300,7 +362,8 @@ ModelSolution solveModel(const Project& project, const SolveOptions& options) {
     for (std::size_t p = 0; p < project.photos.size(); ++p) solution.photos.push_back(photoResultOf(state, p));
     const auto [sumSquares, points] = addEdgeResiduals(state, solution);
     // The residual variance per point scales the unit-weight covariance to metres.
-    const int dof = std::max(1, points - state.ties.freeCount - 6 * static_cast<int>(project.photos.size()));
+    const int lensUnknowns = static_cast<int>(cameras.size()) * ((options.refineFocal ? 1 : 0) + (options.refineDistortion ? 2 : 0));
+    const int dof = std::max(1, points - state.ties.freeCount - 6 * static_cast<int>(project.photos.size()) - lensUnknowns);
     const Deviations deviations = covarianceOf(state, problem, sumSquares / dof);
     const std::vector<int> offsets = parameterOffsets(project);
     for (std::size_t b = 0; b < project.blocks.size(); ++b)

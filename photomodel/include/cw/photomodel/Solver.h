@@ -1,9 +1,9 @@
 #pragma once
 /// \file
-/// solveModel(): every block parameter and every photo's pose (and, on request, the focal length)
-/// from the edges linked in the photos, by Façade's edge objective (Debevec, Taylor, Malik 1996):
-/// the distance in pixels of points of each observed segment from the projected model edge's
-/// infinite line, under a robust (Huber) loss. Initialised as Façade does: each photo's rotation
+/// solveModel(): every block parameter and every photo's pose (and, on request, the focal length
+/// and the radial distortion) from the edges linked in the photos, by Façade's edge objective
+/// (Debevec, Taylor, Malik 1996): the distance in pixels of points of each observed segment
+/// (undistorted) from the projected model edge's infinite line, under a robust (Huber) loss. Initialised as Façade does: each photo's rotation
 /// from the vanishing directions of its edges on axis-parallel model edges, then its position
 /// linearly, then the pose alone, then everything jointly.
 
@@ -19,6 +19,9 @@ namespace cw::photomodel {
 
 struct SolveOptions {
     bool refineFocal = false;       ///< one focal-length factor per camera file, shared by its photos
+    /// Radial distortion k1, k2 per camera file, shared by its photos, from the file's values (its
+    /// p1, p2, k3 stay as they are): for lenses whose camera file has none, or a poor one.
+    bool refineDistortion = false;
     double robustScale_px = 1.5;    ///< Huber's scale; an edge beyond 3x this is reported as distrusted
     int maxIterations = 200;
 };
@@ -35,6 +38,7 @@ struct PhotoResult {
     glm::dvec3 position_m{0.0};   ///< camera centre, world frame
     glm::dquat rotation_wxyz{1.0, 0.0, 0.0, 0.0};  ///< R_world_camera (camera axes: x right, y down, z forward)
     double fx_px = 0.0, fy_px = 0.0;  ///< after refinement (as the camera file has them without --refine-focal)
+    double k1 = 0.0, k2 = 0.0;        ///< radial distortion (OpenCV's model) after refinement (the file's without it)
     double rms_px = 0.0;          ///< over its edges' points
     int edges = 0;
 };
