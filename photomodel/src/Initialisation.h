@@ -1,7 +1,8 @@
 #pragma once
-// Façade's initialisation of a photo's pose: the rotation from the vanishing directions of its
-// edges on axis-parallel model edges, then the camera centre linearly (each straight edge's
-// observed line and the camera centre span a plane that must contain the model edge).
+// Façade's initialisation: a photo's rotation from the vanishing directions of its edges on
+// model edges along their block's axes, then the camera centres and the structure linearly (each
+// straight edge's observed line and the camera centre span a plane that must contain the model
+// edge), per photo (poseFromEdges) or over all photos at once (linearStart).
 
 #include <array>
 #include <optional>
@@ -10,6 +11,7 @@
 #include <cw/photomodel/Project.h>
 
 #include "EdgeCost.h"
+#include "ParameterTies.h"
 
 namespace cw::photomodel::detail {
 
@@ -29,5 +31,21 @@ std::array<double, 4> undistortSegment(const tracking::CameraIntrinsics& camera,
 std::optional<Pose> poseFromEdges(const Project& project, int photo, const std::vector<double>& params,
                                   const std::vector<std::array<double, 4>>& ideal_px, const PinholeK& k,
                                   const std::optional<Pose>& guess);
+
+/// Façade's linear step. With every photo's rotation known (`poses`' angle-axis; their centres
+/// are ignored), a straight edge on a polyhedral block must lie in the plane through the camera
+/// centre C and the observed line: n_world . (X(u) - C) = 0 for both endpoints, and X is affine in
+/// the structure unknowns u (the blocks' yaws are given), so every centre and every unknown the
+/// straight edges see come out of one linear least squares over all photos, the fixed parameters
+/// giving the scale. Solved twice, the second time weighting each equation by f / depth so that it
+/// is in pixels. Unknowns no straight edge sees keep their values in `unknowns`.
+/// std::nullopt when the system is rank-deficient, or the solution puts a dimension at or below
+/// zero or a photo's edges behind it: the caller keeps its start.
+struct LinearStart {
+    std::vector<double> unknowns;
+    std::vector<Pose> poses;  ///< the given rotations with the solved centres
+};
+std::optional<LinearStart> linearStart(const Project& project, const ParameterTies& ties, const std::vector<double>& unknowns,
+                                       const std::vector<Pose>& poses, const std::vector<std::array<double, 4>>& ideal_px);
 
 }  // namespace cw::photomodel::detail

@@ -134,24 +134,47 @@ std::optional<double> refinePoseAlone(State& state, std::size_t p, const Pose& s
     return summary.final_cost;
 }
 
-/// Each photo's starting pose: the rotation and centre its edges give (Façade) and the guess, each
-/// refined alone against the initial structure; the one that ends with the lower cost. Both are
-/// tried because either can be the far one: the edges' pose from short pieces of lines the lens
-/// bows (an unknown distortion puts it metres off), the guess wherever the user only pointed.
+/// Each photo's first pose: the rotation (and a centre) its edges give at the start structure
+/// (Façade's vanishing directions), else its guess.
+std::vector<Pose> firstPoses(const State& state) {
+    const Project& project = state.project;
+    const std::vector<double> flat = state.flat();
+    std::vector<Pose> poses;
+    for (std::size_t p = 0; p < project.photos.size(); ++p) {
+        const Photo& photo = project.photos[p];
+        std::optional<Pose> guess;
+        if (photo.guess) guess = detail::poseFromGuess(*photo.guess);
+        std::optional<Pose> pose = detail::poseFromEdges(project, static_cast<int>(p), flat, state.ideal_px, pinholeOf(photo), guess);
+        if (!pose) pose = guess;
+        if (!pose)
+            throw Error(project.source.string(), "photo '" + photo.id + "' has no guess and its edges give no pose "
+                                                 "(mark at least two edges on each of two model axis directions, or give a guess)");
+        poses.push_back(*pose);
+    }
+    return poses;
+}
+
+/// Façade's initialisation: rotations first (firstPoses), then every centre and the structure at
+/// once, linearly (detail::linearStart), then each photo's pose alone from the best of its starts:
+/// the linear one, what its edges give at the new structure, and its guess, each refined against
+/// that structure, the one with the lowest cost kept. Several because any can be the far one: the
+/// linear step where a rotation was off, the edges' pose from short pieces of lines an unknown
+/// lens bows (metres off), the guess wherever the user only pointed.
 void initialisePoses(State& state) {
     const Project& project = state.project;
+    const std::optional<detail::LinearStart> linear = detail::linearStart(project, state.ties, state.unknowns, firstPoses(state), state.ideal_px);
+    if (linear && state.ties.freeCount > 0) state.unknowns = linear->unknowns;
     const std::vector<double> flat = state.flat();
     for (std::size_t p = 0; p < project.photos.size(); ++p) {
         const Photo& photo = project.photos[p];
         std::vector<Pose> starts;
+        if (linear) starts.push_back(linear->poses[p]);
         std::optional<Pose> guess;
         if (photo.guess) guess = detail::poseFromGuess(*photo.guess);
         if (const auto fromEdges = detail::poseFromEdges(project, static_cast<int>(p), flat, state.ideal_px, pinholeOf(photo), guess))
             starts.push_back(*fromEdges);
         if (guess) starts.push_back(*guess);
-        if (starts.empty())
-            throw Error(project.source.string(), "photo '" + photo.id + "' has no guess and its edges give no pose "
-                                                 "(mark at least two edges on each of two model axis directions, or give a guess)");
+        if (starts.empty()) starts = firstPoses(state);  // the edges gave a pose at the start structure only
         std::optional<double> bestCost;
         Pose best = starts.front();
         for (const Pose& start : starts)

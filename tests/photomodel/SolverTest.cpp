@@ -93,6 +93,41 @@ TEST(PhotomodelSolver, WithoutGuessesTheEdgesAlonePoseTheGableHouse) {
     EXPECT_TRUE(accuracy.good()) << accuracy;
 }
 
+/// Harder than issue 15's start: every dimension 50 % off (random sense) and every guess removed
+/// but photo 0's, so the other photos are posed by their edges alone.
+Project farStart(const SyntheticScene& scene, std::uint32_t seed) {
+    Project start = perturbedStart(scene, seed);
+    Noise noise(seed + 1000);
+    const std::vector<double> truth = photomodel::initialParameters(scene.truth);
+    std::size_t i = 0;
+    for (Block& b : start.blocks)
+        for (double& p : b.params) p = truth[i++] * (1.0 + 0.5 * noise.sign());
+    for (std::size_t p = 1; p < start.photos.size(); ++p) start.photos[p].guess.reset();
+    return start;
+}
+
+// Before the linear step (and before vanishing directions were taken from axis edges only), 5 of
+// the gable house's 10 failed: a photo's edges gave no pose at the wrong dimensions. Now the linear
+// step alone puts the gable's dimensions within 0.03 % and the hip's box and roof within 0.2 %.
+TEST(PhotomodelSolver, FromOneGuessAndDimensionsHalfOffTheLinearStepConverges) {
+    for (const SyntheticScene& scene : {gableHouse(), hipWithSpire()}) {
+        int good = 0;
+        for (std::uint32_t seed = 200; seed < 210; ++seed) {
+            Accuracy accuracy;
+            try {
+                accuracy = accuracyOf(scene, photomodel::solveModel(farStart(scene, seed)));
+            } catch (const Error& error) {
+                ADD_FAILURE() << scene.truth.source << " seed " << seed << ": " << error.what();
+                continue;
+            }
+            if (accuracy.good()) ++good;
+            else ADD_FAILURE() << scene.truth.source << " seed " << seed << ": " << accuracy;
+        }
+        std::printf("[far start] %s: %d/10 converge\n", scene.truth.source.c_str(), good);
+        EXPECT_EQ(good, 10) << scene.truth.source;
+    }
+}
+
 TEST(PhotomodelSolver, ARefinedFocalLengthIsRecovered) {
     SyntheticScene scene = gableHouse(0.5, 5);
     Project start = perturbedStart(scene, 22);

@@ -3,9 +3,10 @@
 /// solveModel(): every block parameter and every photo's pose (and, on request, the focal length
 /// and the radial distortion) from the edges linked in the photos, by Façade's edge objective
 /// (Debevec, Taylor, Malik 1996): the distance in pixels of points of each observed segment
-/// (undistorted) from the projected model edge's infinite line, under a robust (Huber) loss. Initialised as Façade does: each photo's rotation
-/// from the vanishing directions of its edges on axis-parallel model edges, then its position
-/// linearly, then the pose alone, then everything jointly.
+/// (undistorted) from the projected model edge's infinite line, under a robust (Huber) loss.
+/// Initialised as Façade does: each photo's rotation from the vanishing directions of its edges on
+/// model edges along their block's axes, then every camera centre and the structure at once by
+/// linear least squares, then each pose alone, then everything jointly.
 
 #include <string>
 #include <vector>
