@@ -53,6 +53,9 @@ PhotoCamera cameraOf(const Photo& photo, const PhotoResult& solved) {
     camera.intrinsics = photo.intrinsics;
     if (solved.fx_px > 0.0) camera.intrinsics.fx = solved.fx_px;
     if (solved.fy_px > 0.0) camera.intrinsics.fy = solved.fy_px;
+    // The lens as solved (the file's, or refined with --refine-distortion).
+    camera.intrinsics.distortion[0] = solved.k1;
+    camera.intrinsics.distortion[1] = solved.k2;
     camera.R_camera_world = glm::transpose(glm::mat3_cast(solved.rotation_wxyz));
     camera.centre_m = solved.position_m;
     return camera;
