@@ -51,8 +51,14 @@ public:
         for (int i = 0; i < 8; ++i) v |= std::uint64_t{m_bytes[m_at++]} << (8 * i);
         return v;
     }
-    float f32() { return finite(std::bit_cast<float>(u32())); }
-    double f64() { return finite(std::bit_cast<double>(u64())); }
+    float f32() {
+        const std::size_t at = m_at;
+        return finite(std::bit_cast<float>(u32()), at);
+    }
+    double f64() {
+        const std::size_t at = m_at;
+        return finite(std::bit_cast<double>(u64()), at);
+    }
     std::string text(std::size_t size) {
         const auto* begin = reinterpret_cast<const char*>(m_bytes.data() + m_at);
         const std::size_t length = std::find(begin, begin + size, '\0') - begin;
@@ -63,8 +69,8 @@ public:
 
 private:
     template <typename T>
-    T finite(T v) {
-        if (!std::isfinite(v)) throw Error("frame state: a non-finite number at byte " + std::to_string(m_at));
+    static T finite(T v, std::size_t at) {
+        if (!std::isfinite(v)) throw Error("frame state: a non-finite number at byte " + std::to_string(at));
         return v;
     }
     std::span<const std::uint8_t> m_bytes;
@@ -160,6 +166,8 @@ FrameState decodeFrameState(std::span<const std::uint8_t> bytes, std::size_t lan
     }
     return state;
 }
+
+bool operator==(const FrameState& a, const FrameState& b) { return encodeFrameState(a) == encodeFrameState(b); }
 
 std::uint64_t frameStateHash(const FrameState& state) {
     std::uint64_t hash = 14695981039346656037ull;

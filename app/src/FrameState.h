@@ -56,9 +56,10 @@ struct FrameState {
     bool stop = false;                 ///< rank 0 ends the run after this frame
     std::string status;                ///< at most kStatusBytes - 1 bytes (longer is cut)
     std::vector<LandmarkState> landmarks;  ///< one per dynamic landmark of the scene, or none (LOA 0)
-
-    friend bool operator==(const FrameState&, const FrameState&) = default;
 };
+
+/// Equal on the wire: every field bit for bit (the status as far as it is sent).
+bool operator==(const FrameState& a, const FrameState& b);
 
 /// Effects as bits, in the order of their declaration.
 std::uint32_t effectBits(const render::Effects& effects) noexcept;

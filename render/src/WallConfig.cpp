@@ -109,7 +109,7 @@ HeadPose readHead(const Reader& r, const json& object, const std::string& where)
 }
 
 WallScreen readScreen(const Reader& r, const json& object, const std::string& where) {
-    r.onlyKeys(object, where, {"name", "pa", "pb", "pc", "viewport", "measured"});
+    r.onlyKeys(object, where, {"name", "pa", "pb", "pc", "viewport", "measured", "node"});
     WallScreen screen;
     for (const char* key : {"name", "pa", "pb", "pc"})
         if (!object.contains(key)) r.fail(where + "." + key, "is missing");
@@ -120,6 +120,10 @@ WallScreen readScreen(const Reader& r, const json& object, const std::string& wh
     screen.screen.pc_m = r.point(object["pc"], where + ".pc");
     if (const auto problem = validateScreen(screen.screen)) r.fail(where, *problem);
     if (object.contains("measured")) screen.measured = r.boolean(object["measured"], where + ".measured");
+    if (object.contains("node")) {
+        screen.node = r.integer(object["node"], where + ".node");
+        if (screen.node < 0 || screen.node > 4095) r.fail(where + ".node", "is not an MPI rank from 0 to 4095");
+    }
     if (object.contains("viewport")) {
         const std::string key = where + ".viewport";
         const json& v = object["viewport"];
@@ -210,13 +214,17 @@ WallConfig readWall(const Reader& r, const json& root, std::string_view source) 
     for (std::size_t i = 0; i < screens.size(); ++i)
         wall.screens.push_back(readScreen(r, screens[i], "screens[" + std::to_string(i) + "]"));
 
-    // Viewports: one screen may omit its viewport (it fills the window); several must give theirs.
+    // Viewports: a screen alone in its node's window may omit its viewport (it fills the window);
+    // screens sharing one must give theirs. Each node has a window of its own (cluster walls), so
+    // only viewports of one node may not overlap.
     const WindowRect whole{0, 0, wall.windowWidth_px, wall.windowHeight_px};
     for (std::size_t i = 0; i < wall.screens.size(); ++i) {
         const std::string key = "screens[" + std::to_string(i) + "]";
         WindowRect& v = wall.screens[i].viewport;
         if (!screens[i].contains("viewport")) {
-            if (wall.screens.size() > 1) r.fail(key + ".viewport", "is missing (needed when a wall has several screens)");
+            const auto sharing = std::count_if(wall.screens.begin(), wall.screens.end(),
+                                               [&](const WallScreen& other) { return other.node == wall.screens[i].node; });
+            if (sharing > 1) r.fail(key + ".viewport", "is missing (needed when a window shows several screens)");
             v = whole;
         }
         // Compared as differences: x + width may overflow an int.
@@ -226,7 +234,7 @@ WallConfig readWall(const Reader& r, const json& root, std::string_view source) 
         for (std::size_t j = 0; j < i; ++j) {
             if (wall.screens[j].screen.name == wall.screens[i].screen.name)
                 r.fail(key + ".name", "'" + wall.screens[i].screen.name + "' is used by screens[" + std::to_string(j) + "] too");
-            if (overlaps(wall.screens[j].viewport, v))
+            if (wall.screens[j].node == wall.screens[i].node && overlaps(wall.screens[j].viewport, v))
                 r.fail(key + ".viewport", "overlaps the viewport of screen '" + wall.screens[j].screen.name + "'");
         }
     }

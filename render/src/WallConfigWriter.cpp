@@ -23,6 +23,7 @@ OrderedJson screenJson(const WallScreen& s) {
     screen["pc"] = pointJson(s.screen.pc_m);
     screen["viewport"] = {s.viewport.x_px, s.viewport.y_px, s.viewport.width_px, s.viewport.height_px};
     if (s.measured) screen["measured"] = true;
+    if (s.node != 0) screen["node"] = s.node;
     return screen;
 }
 

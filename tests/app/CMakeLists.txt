@@ -22,7 +22,7 @@ cw_add_test_executable(cw_wall_simulation_tests
   LABELS gl
 )
 cw_add_test_executable(cw_hand_navigation_tests
-  SOURCES HandNavigationTest.cpp ViewSessionTest.cpp DesktopControlsTest.cpp PickSessionTest.cpp MarkSessionTest.cpp
+  SOURCES HandNavigationTest.cpp ViewSessionTest.cpp FrameStateTest.cpp DesktopControlsTest.cpp PickSessionTest.cpp MarkSessionTest.cpp
   DEPS cw_app
 )
 # MarkSessionTest's synthetic landmarks.

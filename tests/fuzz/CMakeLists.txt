@@ -1,6 +1,6 @@
 # libFuzzer targets for every parser of outside input (UDP protocols, replay and HID recordings,
 # camera.json, the scene file, wall files, camera paths, CAD manifests, manual joins, photo-model
-# projects). libFuzzer
+# projects, the cluster's frame state). libFuzzer
 # needs clang, the project builds with g++: so each fuzzer is one clang command over its source and
 # the parser's own translation units, which need nothing but the standard library, GLM,
 # nlohmann-json, zlib and the modules' headers. ctest runs each for a few seconds from the seed
@@ -97,3 +97,7 @@ cw_add_fuzzer(FuzzManualJoins NAME manual_joins SOURCES generalization/src/repai
 # Photomodel: the project file of `citywall model solve` (issue 15).
 cw_add_fuzzer(FuzzPhotomodelProject NAME photomodel_project SOURCES photomodel/src/ProjectFile.cpp tracking/src/CameraModel.cpp
   ${cw_fuzz_core} INCLUDES photomodel/include DICT photomodel_project.dict)
+
+# App: the frame state a cluster's rank 0 broadcasts every frame (issue 16).
+cw_add_fuzzer(FuzzFrameState NAME frame_state SOURCES app/src/FrameState.cpp render/src/StereoViews.cpp ${cw_fuzz_core}
+  INCLUDES app/src render/include scene/include)

@@ -87,7 +87,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadWall{R"({"screen": [], "screens": [{}]})", "screen: unknown key"},
         BadWall{R"({"screens": [{"name": "a", "pa": [0,0,0], "pb": [1,0,0]}]})", "screens[0].pc: is missing"},
         BadWall{R"({"screens": [{"name": "a", "pa": [0,0,0], "pb": [1,0,0], "pc": [0,1,0], "pd": [1,1,0]}]})",
-                "screens[0].pd: unknown key (expected one of name, pa, pb, pc, viewport, measured)"},
+                "screens[0].pd: unknown key (expected one of name, pa, pb, pc, viewport, measured, node)"},
         BadWall{R"({"screens": [{"name": "a", "pa": [0,0,0], "pb": [1,0,0], "pc": [0.3,1,0]}]})", "not 90"},
         BadWall{R"({"screens": [{"name": "a", "pa": [0,0,0], "pb": [1,0,0], "pc": [0,1]}]})",
                 "screens[0].pc: is not an array of 3 numbers"},
@@ -162,6 +162,36 @@ void expectSameWall(const WallConfig& a, const WallConfig& b) {
     EXPECT_EQ(f.hold_s, g.hold_s);
     EXPECT_EQ(f.ease_s, g.ease_s);
     EXPECT_EQ(f.recover_s, g.recover_s);
+}
+
+TEST(WallConfig, ScreensOnClusterNodesHaveAWindowEach) {
+    // Three nodes, each a screen filling its own window: the same viewport on every node is no
+    // overlap, and a screen alone on its node may leave its viewport out.
+    const WallConfig wall = parse(R"({
+      "window": {"size": [640, 480]},
+      "screens": [{"name": "left", "pa": [-1.5, 0, 1.5], "pb": [-1.5, 0, -1.5], "pc": [-1.5, 2.4, 1.5], "node": 0},
+                  {"name": "front", "pa": [-1.5, 0, -1.5], "pb": [1.5, 0, -1.5], "pc": [-1.5, 2.4, -1.5], "node": 1, "viewport": [0, 0, 640, 480]},
+                  {"name": "right", "pa": [1.5, 0, -1.5], "pb": [1.5, 0, 1.5], "pc": [1.5, 2.4, -1.5], "node": 2}],
+      "default_head": {"position_m": [0, 1.7, 0]}})");
+    ASSERT_EQ(wall.screens.size(), 3u);
+    for (int i = 0; i < 3; ++i) {
+        EXPECT_EQ(wall.screens[static_cast<std::size_t>(i)].node, i);
+        EXPECT_EQ(wall.screens[static_cast<std::size_t>(i)].viewport, (WindowRect{0, 0, 640, 480}));
+    }
+    const WallConfig again = parseWallConfig(formatWallConfig(wall), "formatted");
+    for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(again.screens[i].node, wall.screens[i].node);
+    // Two screens of one node still share its window.
+    EXPECT_EQ(thrownMessage([] {
+                  parse(R"({"screens": [{"name": "a", "pa": [-1.5, 0, 0], "pb": [0, 0, 0], "pc": [-1.5, 2, 0], "node": 1, "viewport": [0, 0, 100, 100]},
+                                        {"name": "b", "pa": [0, 0, 0], "pb": [1.5, 0, 0], "pc": [0, 2, 0], "node": 1, "viewport": [50, 0, 100, 100]}],
+                             "default_head": {"position_m": [0, 1.7, 2]}})");
+              }),
+              "wall.json: screens[1].viewport: overlaps the viewport of screen 'a'");
+    EXPECT_EQ(thrownMessage([] {
+                  parse(R"({"screens": [{"name": "a", "pa": [-1.5, 0.5, 0], "pb": [1.5, 0.5, 0], "pc": [-1.5, 2.2, 0], "node": -1}],
+                             "default_head": {"position_m": [0, 1.7, 2]}})");
+              }),
+              "wall.json: screens[0].node: is not an MPI rank from 0 to 4095");
 }
 
 TEST(WallConfigWriter, EveryExampleWallRoundTripsExactly) {

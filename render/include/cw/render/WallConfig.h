@@ -46,6 +46,9 @@ struct WallScreen {
     /// The corners were measured (surveyed): wall calibration keeps them and anchors the frame
     /// and the scale of the others on them.
     bool measured = false;
+    /// The cluster node (MPI rank) that draws it (`citywall view --cluster`, issue 16); its
+    /// viewport lies in that node's window. 0 for a wall one process draws.
+    int node = 0;
 };
 
 /// One tracker of the wall: its spec (cw::tracking's `scheme:location?options`) and T_wall_device.
@@ -73,7 +76,7 @@ struct WallFiltering {
 struct WallConfig {
     std::string name;                 ///< for messages and the window title (the file stem by default)
     std::vector<WallScreen> screens;  ///< at least one
-    int windowWidth_px = 1280;        ///< the window all screens are drawn into
+    int windowWidth_px = 1280;        ///< the window all screens are drawn into (a cluster: each node's)
     int windowHeight_px = 720;
     bool fullscreen = false;
     double eyeSeparation_m = kDefaultIpd_m;

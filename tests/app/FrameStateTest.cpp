@@ -1,0 +1,133 @@
+// FrameState: what a cluster's ranks draw from. Its wire format round-trips every field exactly,
+// refuses every malformed buffer with one line, and a view made from a decoded state is the
+// session's own view.
+
+#include "FrameState.h"
+#include "ViewSession.h"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include <cw/core/Error.h>
+#include <cw/scene/SceneFile.h>
+
+#include <gtest/gtest.h>
+
+#include "TestScenes.h"
+
+namespace cw::app {
+namespace {
+
+FrameState awkwardState() {
+    FrameState state;
+    state.frame = 0x0123456789abcdefull;
+    state.time_s = 1.0 / 3.0;
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) state.T_wall_city[c][r] = 0.1 * (4 * c + r) - 0.7;
+    state.head.position_wall_m = {-0.1 - 0.2, 1.7, 2.0};
+    state.head.R_wall_head = glm::dquat(0.5, -0.5, 0.5, 0.5);
+    state.ipd_m = 0.0637;
+    state.near_wall_m = 0.05;
+    state.stereo = render::StereoMode::QuadBuffer;
+    state.loaFrom = 2;
+    state.loaTo = 3;
+    state.loaBlend = 0.25f;
+    state.effects = 0x2aa;
+    state.pointedLandmark = 1;
+    state.stop = true;
+    state.status = "Head tracking lost (1.2 s): holding the last pose";
+    state.landmarks = {{{1.5f, -2.25f}, 1.6f, 22.4f, {101.5f, 2997.75f}, 3012.5f}, {{0.0f, 0.0f}, 1.0f, 14.0f, {0.0f, 0.0f}, 9.0f}};
+    return state;
+}
+
+std::string errorOf(std::span<const std::uint8_t> bytes, std::size_t landmarks) {
+    try {
+        decodeFrameState(bytes, landmarks);
+    } catch (const Error& error) {
+        return error.what();
+    }
+    return "";
+}
+
+TEST(FrameState, EveryFieldRoundTripsExactly) {
+    const FrameState state = awkwardState();
+    const std::vector<std::uint8_t> bytes = encodeFrameState(state);
+    EXPECT_EQ(bytes.size(), frameStateBytes(2));
+    EXPECT_EQ(decodeFrameState(bytes, 2), state);
+    EXPECT_EQ(frameStateHash(decodeFrameState(bytes, 2)), frameStateHash(state));
+    FrameState other = state;
+    other.head.position_wall_m.z = std::nextafter(2.0, 3.0);  // one bit of one number
+    EXPECT_NE(frameStateHash(other), frameStateHash(state));
+}
+
+TEST(FrameState, TheSeedsTenLandmarksFitInAKibibyte) { EXPECT_LT(frameStateBytes(10), 1024u); }
+
+TEST(FrameState, ALongStatusIsCutNotOverrun) {
+    FrameState state = awkwardState();
+    state.status = std::string(500, 'x');
+    const FrameState decoded = decodeFrameState(encodeFrameState(state), 2);
+    EXPECT_EQ(decoded.status, std::string(FrameState::kStatusBytes - 1, 'x'));
+}
+
+TEST(FrameState, MalformedBuffersAreOneLineErrors) {
+    const std::vector<std::uint8_t> good = encodeFrameState(awkwardState());
+    const auto withByte = [&](std::size_t at, std::uint8_t value) {
+        std::vector<std::uint8_t> bytes = good;
+        bytes[at] = value;
+        return bytes;
+    };
+    std::vector<std::uint8_t> nan = good;
+    const double quiet = std::numeric_limits<double>::quiet_NaN();
+    std::memcpy(nan.data() + 12, &quiet, 8);  // time_s
+    std::vector<std::uint8_t> unterminated = good;
+    std::memset(unterminated.data() + 246, 'x', FrameState::kStatusBytes);
+    const std::vector<std::pair<std::vector<std::uint8_t>, std::string>> cases = {
+        {std::vector<std::uint8_t>(good.begin(), good.end() - 1), "frame state: 429 bytes, expected 374 or 430 (2 dynamic landmarks)"},
+        {withByte(0, 'X'), "frame state: not a citywall frame state (bad magic)"},
+        {nan, "frame state: a non-finite number at byte 12"},
+        {withByte(220, 9), "frame state: unknown stereo mode 9"},
+        {withByte(221, 2), "frame state: the stop flag is 2"},
+        {unterminated, "frame state: the status text has no terminator"},
+    };
+    for (const auto& [bytes, expected] : cases) {
+        const std::string message = errorOf(bytes, 2);
+        EXPECT_EQ(message, expected);
+    }
+    EXPECT_EQ(errorOf(good, 3), "frame state: 430 bytes, expected 374 or 458 (3 dynamic landmarks)");
+}
+
+TEST(FrameState, AViewFromTheDecodedStateIsTheSessionsOwn) {
+    scene::SceneData data;
+    data.loas.push_back({1, 1, 0, 0, 0, 1, 0, 0.0f});
+    test::addBox(data, 1, scene::SceneKind::Landmark, scene::loaBit(1), {-10, 2990, 0}, {10, 3010, 120},
+                 scene::kVertexLandmark | scene::kVertexDynamicLandmark);
+    data.dynamicLandmarks.push_back({1u, {0.0f, 3000.0f, 0.0f}, 120.0f, 14.0f, 500.0f, 6000.0f, 1u, 0u, {}});
+    data.dynamicLandmarkLabels.push_back("Funkturm");
+    const scene::SceneFile scene = scene::SceneFile::fromBytes(scene::encodeScene(data), "test");
+    ViewSettings settings;
+    settings.fixedLoa = 1;
+    settings.stereo = render::StereoMode::SideBySide;
+    ViewSession session(scene, settings, [](double, double) { return 0.0; });
+    session.jumpTo({.position_city_m = {0.0, 0.0, 30.0}, .yaw_rad = 0.0, .pitch_rad = 0.0});
+    session.advance({}, 0.5);
+
+    const FrameState sent = session.frameState(7, 0.5, 0x3ff, "status");
+    const FrameState received = decodeFrameState(encodeFrameState(sent), scene.dynamicLandmarks().size());
+    const std::vector<render::LandmarkInstance> instances = landmarkInstancesOf(received, scene.dynamicLandmarks());
+    const render::FrameView theirs = frameViewOf(received, session.screens()[0], 0, instances, session.landmarkLabels());
+    const render::FrameView ours = session.frameView(0);
+    ASSERT_EQ(theirs.eyes.size(), ours.eyes.size());
+    for (std::size_t e = 0; e < ours.eyes.size(); ++e) {
+        EXPECT_EQ(theirs.eyes[e].eye_wall_m, ours.eyes[e].eye_wall_m);
+        EXPECT_EQ(theirs.eyes[e].projection, ours.eyes[e].projection);
+    }
+    EXPECT_EQ(theirs.T_wall_city, ours.T_wall_city);
+    ASSERT_EQ(theirs.landmarks.size(), 1u);
+    EXPECT_GT(theirs.landmarks[0].scale, 1.0f);
+    EXPECT_EQ(std::memcmp(theirs.landmarks.data(), ours.landmarks.data(), sizeof(render::LandmarkInstance)), 0);
+    EXPECT_EQ(theirs.statusText, "status");
+}
+
+}  // namespace
+}  // namespace cw::app
