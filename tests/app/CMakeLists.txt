@@ -28,7 +28,7 @@ cw_add_test_executable(cw_hand_navigation_tests
 # MarkSessionTest's synthetic landmarks.
 target_include_directories(cw_hand_navigation_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/photomodel)
 
-# `texture pick` driven by real X input events (XTest) under Xvfb: the only target linking Xtst.
+# `texture pick` driven by real X input events (XTest, XTestDriver.h) under Xvfb.
 # XTest's events go to whichever window the display gives them, so two of these tests at once
 # would type into each other's windows (a fresh clone's ctest -j2 did): one at a time.
 cw_add_test_executable(cw_texture_pick_tests

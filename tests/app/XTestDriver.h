@@ -5,8 +5,7 @@
 // deadline for slow machines. Include it last: Xlib's macros (None, COUNT, Status, ...) would
 // break C++ headers after it.
 //
-// The harness of TexturePickCommandGLTest.cpp (which keeps its own copy for now), its window
-// lookup also matching the process id.
+// Used by TexturePickCommandGLTest.cpp and ModelMarkCommandGLTest.cpp.
 
 #include <poll.h>
 #include <sys/inotify.h>
