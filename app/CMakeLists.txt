@@ -41,6 +41,7 @@ add_library(cw_app STATIC
   src/CalibrateCameraCommand.cpp
   src/CalibrateWallCommand.cpp
   src/TextureCommand.cpp
+  src/PhotoWindow.cpp
   src/TexturePickCommand.cpp
   src/PickSession.cpp
   src/MaterialsCommand.cpp

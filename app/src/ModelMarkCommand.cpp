@@ -7,6 +7,7 @@
 
 #include "Commands.h"
 #include "MarkSession.h"
+#include "PhotoWindow.h"
 
 #include <cstdio>
 #include <exception>
@@ -27,22 +28,11 @@
 namespace cw::app {
 namespace {
 
-/// The exit code of a session left without writing (Escape, Q, closing the window).
-constexpr int kCancelled = 2;
-
 struct MarkOptions {
     std::string photo;
     std::string project;
     std::string windowSize = "1280x800";
 };
-
-glm::ivec2 parseWindowSize(const std::string& text) {
-    int width = 0, height = 0;
-    char by = 0;
-    if (std::sscanf(text.c_str(), "%d%c%d", &width, &by, &height) != 3 || by != 'x' || width < 64 || height < 64)
-        throw Error("--window-size " + text + ": expected WIDTHxHEIGHT, each at least 64");
-    return {width, height};
-}
 
 std::string readText(const std::filesystem::path& path) {
     std::ifstream stream(path, std::ios::binary);
@@ -91,11 +81,8 @@ int runMark(const MarkOptions& options) {
                                        std::to_string(camera.width) + "x" + std::to_string(camera.height));
     const std::string photoId = project.photos[static_cast<std::size_t>(photo)].id;
 
-    render::WindowOptions windowOptions;
-    windowOptions.width_px = window_px.x;
-    windowOptions.height_px = window_px.y;
-    windowOptions.title = "citywall model mark: " + std::filesystem::path(options.photo).filename().string();
-    const std::unique_ptr<render::GlWindow> window = render::GlWindow::create(windowOptions);
+    const std::unique_ptr<render::GlWindow> window =
+        openPhotoWindow(window_px, "citywall model mark: " + std::filesystem::path(options.photo).filename().string());
     render::PhotoView view = render::PhotoView::create(render::Image{pixels.width_px, pixels.height_px, 4, pixels.rgba});
     MarkSession session(std::move(project), photo, {pixels.width_px, pixels.height_px}, window->framebufferSize());
 

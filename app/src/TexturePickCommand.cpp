@@ -6,6 +6,7 @@
 // kCancelled and writes nothing.
 
 #include "Commands.h"
+#include "PhotoWindow.h"
 #include "PickSession.h"
 
 #include <cstdio>
@@ -23,23 +24,12 @@
 namespace cw::app {
 namespace {
 
-/// The exit code of a pick left without writing (Escape, Q, closing the window).
-constexpr int kCancelled = 2;
-
 struct PickOptions {
     std::string photo;
     std::string graph;
     std::string node;
     std::string windowSize = "1280x800";
 };
-
-glm::ivec2 parseWindowSize(const std::string& text) {
-    int width = 0, height = 0;
-    char by = 0;
-    if (std::sscanf(text.c_str(), "%d%c%d", &width, &by, &height) != 3 || by != 'x' || width < 64 || height < 64)
-        throw Error("--window-size " + text + ": expected WIDTHxHEIGHT, each at least 64");
-    return {width, height};
-}
 
 // What the window shows and where the corners start, from the graph node or the photo alone.
 struct PickInput {
@@ -105,11 +95,8 @@ int runPick(const PickOptions& options) {
     };
     const textures::Quad_px start = input.corners_px ? *input.corners_px : propose(std::nullopt).value_or(insetQuad(photo));
 
-    render::WindowOptions windowOptions;
-    windowOptions.width_px = window_px.x;
-    windowOptions.height_px = window_px.y;
-    windowOptions.title = "citywall texture pick: " + std::filesystem::path(options.photo).filename().string();
-    const std::unique_ptr<render::GlWindow> window = render::GlWindow::create(windowOptions);
+    const std::unique_ptr<render::GlWindow> window =
+        openPhotoWindow(window_px, "citywall texture pick: " + std::filesystem::path(options.photo).filename().string());
     render::PhotoView view = render::PhotoView::create(imageOf(photo));
     PickSession session({photo.width_px, photo.height_px}, start, window->framebufferSize(), propose);
 
