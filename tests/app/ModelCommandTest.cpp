@@ -8,6 +8,9 @@
 
 #include <set>
 
+#include <nlohmann/json.hpp>
+
+#include <cw/photomodel/ProjectWriter.h>
 #include <cw/render/ImageFile.h>
 #include <cw/scene/SceneFile.h>
 #include <cw/tracking/CameraModel.h>
@@ -24,7 +27,7 @@ TEST(ModelCommand, AProjectBecomesAGlbWithTheRightSizeAndAReport) {
     const fs::path scratch = scratchDirectory("ModelCommand");
     const SyntheticScene scene = gableHouse();
     tracking::writeCameraJson(scratch / "camera.json", syntheticCamera());
-    std::ofstream(scratch / "PROJECT.json") << projectJson(perturbedStart(scene, 31));
+    std::ofstream(scratch / "PROJECT.json") << photomodel::projectJson(perturbedStart(scene, 31));
     const RunResult result = runCitywall("model solve " + quoted((scratch / "PROJECT.json").string()) + " -o " +
                                              quoted((scratch / "house.glb").string()) + " --untextured --report " +
                                              quoted((scratch / "r.json").string()),
@@ -77,7 +80,7 @@ TEST(ModelCommand, AnUnsolvableProjectIsOneLineAndWritesNothing) {
     tracking::writeCameraJson(scratch / "camera.json", syntheticCamera());
     Project project = perturbedStart(gableHouse(), 32);
     project.fixed.clear();
-    std::ofstream(scratch / "PROJECT.json") << projectJson(project);
+    std::ofstream(scratch / "PROJECT.json") << photomodel::projectJson(project);
     const RunResult result = runCitywall("model solve " + quoted((scratch / "PROJECT.json").string()) + " -o " +
                                              quoted((scratch / "house.glb").string()),
                                          scratch);
@@ -107,7 +110,7 @@ Project withRenderedPhotos(SyntheticScene& scene, Project project, const fs::pat
 TEST(ModelCommand, ATexturedLandmarkIsPlacedInEveryLoaOfACityThroughTheCadManifest) {
     const fs::path scratch = scratchDirectory("ModelCommand.Textured");
     SyntheticScene scene = gableHouse();
-    std::ofstream(scratch / "PROJECT.json") << projectJson(withRenderedPhotos(scene, perturbedStart(scene, 34), scratch));
+    std::ofstream(scratch / "PROJECT.json") << photomodel::projectJson(withRenderedPhotos(scene, perturbedStart(scene, 34), scratch));
     const RunResult solved = runCitywall("model solve " + quoted((scratch / "PROJECT.json").string()) + " -o " +
                                              quoted((scratch / "house.glb").string()) + " --report " + quoted((scratch / "r.json").string()),
                                          scratch);

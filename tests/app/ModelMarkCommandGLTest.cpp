@@ -12,6 +12,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <cw/photomodel/ProjectWriter.h>
 #include <cw/photomodel/Projection.h>
 #include <cw/tracking/CameraModel.h>
 
@@ -80,7 +81,7 @@ BoxScene writeBoxScene(const std::string& name) {
     box.photo = box.dir / "p0.png";
     EXPECT_TRUE(cv::imwrite(box.photo.string(), renderPhoto(box.scene, 0)));
     box.project = box.dir / "box.json";
-    std::ofstream(box.project) << projectJson(project);
+    std::ofstream(box.project) << photomodel::projectJson(project);
     return box;
 }
 

@@ -5,6 +5,7 @@
 
 #include <cw/core/Error.h>
 #include <cw/photomodel/Project.h>
+#include <cw/photomodel/ProjectWriter.h>
 
 #include "SyntheticLandmark.h"
 
@@ -54,7 +55,7 @@ TEST(PhotomodelProjectFile, TheIssuesExampleParses) {
 TEST(PhotomodelProjectFile, AWrittenProjectReadsBackAsItWas) {
     const SyntheticScene scene = hipWithSpire();
     const photomodel::Project start = perturbedStart(scene, 7);
-    const photomodel::Project back = parse(projectJson(start));
+    const photomodel::Project back = parse(photomodel::projectJson(start));
     ASSERT_EQ(back.blocks.size(), start.blocks.size());
     for (std::size_t b = 0; b < back.blocks.size(); ++b) {
         EXPECT_EQ(back.blocks[b].params, start.blocks[b].params);

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cw/core/Error.h>
 #include <cw/photomodel/Project.h>
 #include <cw/photomodel/ProjectWriter.h>

@@ -11,8 +11,6 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include <cw/photomodel/Geometry.h>
 #include <cw/photomodel/Project.h>
 
@@ -201,6 +199,8 @@ inline void observeAll(SyntheticScene& scene, double noise_px, std::uint32_t see
     });
 }
 
+/// One photo a camera, each naming camera.json: photomodel::projectJson() writes the project for a
+/// folder where the test writes syntheticCamera() (or its scaled copy) as camera.json.
 inline void addPhotos(SyntheticScene& scene) {
     for (std::size_t p = 0; p < scene.cameras.size(); ++p) {
         photomodel::Photo photo;
@@ -260,49 +260,6 @@ inline SyntheticScene hipWithSpire(double noise_px = 0.5, std::uint32_t seed = 2
 inline SyntheticScene pyramid(double noise_px = 0.5, std::uint32_t seed = 3) {
     return landmark("pyramid.json", ringOfCameras(36.0, 8.0, 6), {block("pyramid", PrimitiveType::Pyramid, {30, 24, 20})}, {},
                     {0, 0}, noise_px, seed);
-}
-
-/// `project` as PROJECT.json text, every photo naming `camera`.
-inline std::string projectJson(const Project& project, const std::string& camera = "camera.json") {
-    using nlohmann::json;
-    json root;
-    root["photos"] = json::array();
-    for (const photomodel::Photo& photo : project.photos) {
-        json entry{{"id", photo.id}, {"image", photo.image.string()}, {"camera", camera}};
-        if (photo.guess) {
-            const auto& g = *photo.guess;
-            entry["guess"] = {{"position_m", {g.position_m.x, g.position_m.y, g.position_m.z}},
-                              {"look_at_m", {g.look_at_m.x, g.look_at_m.y, g.look_at_m.z}}};
-        }
-        root["photos"].push_back(entry);
-    }
-    root["blocks"] = json::array();
-    for (const Block& b : project.blocks) {
-        json entry{{"id", b.id}, {"type", std::string(photomodel::primitiveName(b.type))}, {"params", json::object()}};
-        const auto names = photomodel::parameterNames(b.type);
-        for (std::size_t i = 0; i < names.size(); ++i) entry["params"][std::string(names[i])] = b.params[i];
-        if (b.parent >= 0) {
-            entry["parent"] = project.blocks[static_cast<std::size_t>(b.parent)].id;
-            entry["offset_m"] = {b.offset_m.x, b.offset_m.y};
-        }
-        if (b.yaw_deg != 0.0) entry["yaw_deg"] = b.yaw_deg;
-        root["blocks"].push_back(entry);
-    }
-    root["equal"] = json::array();
-    for (const auto& [a, b] : project.equal) root["equal"].push_back({photomodel::parameterLabel(project, a), photomodel::parameterLabel(project, b)});
-    root["fixed"] = json::object();
-    for (const auto& [ref, value] : project.fixed) root["fixed"][photomodel::parameterLabel(project, ref)] = value;
-    root["edges"] = json::array();
-    const char* kinds[] = {"", "silhouette-left", "silhouette-right", "rim-top", "rim-bottom"};
-    for (const EdgeObservation& e : project.edges) {
-        json entry{{"photo", project.photos[static_cast<std::size_t>(e.photo)].id},
-                   {"block", project.blocks[static_cast<std::size_t>(e.block)].id},
-                   {"segment_px", e.segment_px}};
-        if (e.kind == EdgeKind::Vertices) entry["edge"] = e.vertices;
-        else entry["edge"] = kinds[static_cast<int>(e.kind)];
-        root["edges"].push_back(entry);
-    }
-    return root.dump(1);
 }
 
 /// The start issue 15 asks for: every free dimension 15 % off (random sense), every camera guess
