@@ -89,19 +89,7 @@ std::vector<std::string> markArguments(const BoxScene& box) {
     return {"model", "mark", box.photo.string(), box.project.string(), "--window-size", "1000x700"};
 }
 
-struct ShownMark {
-    ShownView view;
-    glm::ivec2 window_px;
-};
-
-std::optional<ShownMark> awaitMark(CitywallProcess& mark, XInput& x) {
-    const std::optional<ShownView> view = awaitView(mark);
-    if (!view) return std::nullopt;
-    const std::optional<glm::ivec2> window = x.findWindow("citywall model mark", mark.pid());
-    if (!window) return std::nullopt;
-    x.focus();
-    return ShownMark{*view, *window};
-}
+std::optional<ShownWindow> awaitMark(CitywallProcess& mark, XInput& x) { return awaitWindow(mark, x, "citywall model mark"); }
 
 glm::dvec2 along(const EdgeObservation& e, double t) {
     return glm::mix(glm::dvec2(e.segment_px[0], e.segment_px[1]), glm::dvec2(e.segment_px[2], e.segment_px[3]), t);
@@ -109,7 +97,7 @@ glm::dvec2 along(const EdgeObservation& e, double t) {
 
 // Draws along the true edge from 15 % to 85 % of it, then clicks its middle (where the model
 // edge is too, the guess being the true camera); returns where the pointer pressed and let go.
-std::array<glm::ivec2, 2> markTheEdge(XInput& x, const ShownMark& shown, const EdgeObservation& edge) {
+std::array<glm::ivec2, 2> markTheEdge(XInput& x, const ShownWindow& shown, const EdgeObservation& edge) {
     const glm::ivec2 from = shown.view.screenOf(along(edge, 0.15)), to = shown.view.screenOf(along(edge, 0.85));
     drag(x, shown.window_px, from, to - from);
     x.moveTo(shown.window_px + shown.view.screenOf(along(edge, 0.5)));
@@ -125,7 +113,7 @@ TEST(ModelMarkCommand, ASegmentDrawnAlongAnEdgeAndLinkedIsWrittenIntoTheProject)
     const BoxScene box = writeBoxScene("ModelMark.Link");
     const nlohmann::json before = readJson(box.project);
     CitywallProcess mark(markArguments(box), box.dir / "mark.log");
-    const std::optional<ShownMark> shown = awaitMark(mark, x);
+    const std::optional<ShownWindow> shown = awaitMark(mark, x);
     ASSERT_TRUE(shown) << mark.log();
     const std::array<glm::ivec2, 2> pointer = markTheEdge(x, *shown, box.toMark);
     x.key(XK_Return);
@@ -153,7 +141,7 @@ TEST(ModelMarkCommand, EscapeLeavesTheProjectByteForByte) {
     const BoxScene box = writeBoxScene("ModelMark.Escape");
     const std::string before = readText(box.project);
     CitywallProcess mark(markArguments(box), box.dir / "mark.log");
-    const std::optional<ShownMark> shown = awaitMark(mark, x);
+    const std::optional<ShownWindow> shown = awaitMark(mark, x);
     ASSERT_TRUE(shown) << mark.log();
     markTheEdge(x, *shown, box.toMark);
     x.key(XK_Escape);
@@ -166,7 +154,7 @@ TEST(ModelMarkCommand, TheSolveKeyReportsTheNewEdgeRms) {
     const BoxScene box = writeBoxScene("ModelMark.Solve");
     const std::string before = readText(box.project);
     CitywallProcess mark(markArguments(box), box.dir / "mark.log");
-    const std::optional<ShownMark> shown = awaitMark(mark, x);
+    const std::optional<ShownWindow> shown = awaitMark(mark, x);
     ASSERT_TRUE(shown) << mark.log();
     markTheEdge(x, *shown, box.toMark);
     x.key(XK_s);

@@ -25,19 +25,7 @@ namespace cw::test {
 namespace {
 
 // The picker's first frame is up, its window found and given the keyboard.
-struct ShownPick {
-    ShownView view;
-    glm::ivec2 window_px;  // its origin on the root window
-};
-
-std::optional<ShownPick> awaitPick(CitywallProcess& pick, XInput& x) {
-    const std::optional<ShownView> view = awaitView(pick);
-    if (!view) return std::nullopt;
-    const std::optional<glm::ivec2> window = x.findWindow("citywall texture pick", pick.pid());
-    if (!window) return std::nullopt;
-    x.focus();
-    return ShownPick{*view, *window};
-}
+std::optional<ShownWindow> awaitPick(CitywallProcess& pick, XInput& x) { return awaitWindow(pick, x, "citywall texture pick"); }
 
 struct Scene {
     fs::path dir, photo, graph;
@@ -72,7 +60,7 @@ TEST(TexturePickCommand, DraggingACornerWritesItIntoTheGraph) {
     CW_REQUIRE_XTEST(x);
     const Scene scene = writeScene("TexturePick.Drag", kStartCorners);
     CitywallProcess pick(pickArguments(scene), scene.dir / "pick.log");
-    const std::optional<ShownPick> shown = awaitPick(pick, x);
+    const std::optional<ShownWindow> shown = awaitPick(pick, x);
     ASSERT_TRUE(shown) << pick.log();
     // The upper-right corner, 40 px right and 24 down on screen.
     drag(x, shown->window_px, shown->view.screenOf({1100, 300}), {40, 24});
@@ -95,7 +83,7 @@ TEST(TexturePickCommand, EscapeLeavesTheGraphAsItWas) {
     const Scene scene = writeScene("TexturePick.Escape", kStartCorners);
     const std::string before = readText(scene.graph);
     CitywallProcess pick(pickArguments(scene), scene.dir / "pick.log");
-    const std::optional<ShownPick> shown = awaitPick(pick, x);
+    const std::optional<ShownWindow> shown = awaitPick(pick, x);
     ASSERT_TRUE(shown) << pick.log();
     drag(x, shown->window_px, shown->view.screenOf({500, 900}), {-30, 30});
     x.key(XK_Escape);

@@ -234,6 +234,22 @@ inline std::optional<ShownView> awaitView(CitywallProcess& process) {
     return ShownView{std::stod((*line)[1]), {std::stod((*line)[2]), std::stod((*line)[3])}};
 }
 
+// The program's first frame is up, and its window (titled `title`, of this process) found and
+// given the keyboard.
+struct ShownWindow {
+    ShownView view;
+    glm::ivec2 window_px;  // its origin on the root window
+};
+
+inline std::optional<ShownWindow> awaitWindow(CitywallProcess& process, XInput& x, const std::string& title) {
+    const std::optional<ShownView> view = awaitView(process);
+    if (!view) return std::nullopt;
+    const std::optional<glm::ivec2> window = x.findWindow(title, process.pid());
+    if (!window) return std::nullopt;
+    x.focus();
+    return ShownWindow{*view, *window};
+}
+
 // Presses on the screen point `from` (window pixels), moves by `by` in four steps, releases.
 inline void drag(XInput& x, glm::ivec2 window, glm::ivec2 from, glm::ivec2 by) {
     x.moveTo(window + from);
