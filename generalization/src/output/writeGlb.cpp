@@ -121,6 +121,18 @@ tinygltf::Model emptyModel() {
     return model;
 }
 
+// A view of buffer 0 appended to the model; its index. `stride` 0: none (index and image views).
+int addBufferView(tinygltf::Model& model, std::size_t offset, std::size_t length, int target, int stride) {
+    tinygltf::BufferView view;
+    view.buffer = 0;
+    view.byteOffset = offset;
+    view.byteLength = length;
+    view.target = target;
+    view.byteStride = static_cast<std::size_t>(stride);
+    model.bufferViews.push_back(view);
+    return static_cast<int>(model.bufferViews.size()) - 1;
+}
+
 // The usable meshes into one buffer (and `model`'s meshes); returns each feature's mesh index, -1
 // where it has none. The buffer is model.buffers[0] when there is one.
 std::vector<int> packMeshes(tinygltf::Model& model, const std::vector<FeatureMesh>& meshes, bool keepEmptyBuffer) {
@@ -211,20 +223,10 @@ std::vector<int> packMeshes(tinygltf::Model& model, const std::vector<FeatureMes
     }
 
     // Views shared by several accessors must give their stride (glTF 2.0 3.6.2.4); index views must not.
-    const auto view = [&](std::size_t offset, std::size_t length, int target, int stride) {
-        tinygltf::BufferView result;
-        result.buffer = 0;
-        result.byteOffset = offset;
-        result.byteLength = length;
-        result.target = target;
-        result.byteStride = static_cast<std::size_t>(stride);
-        return result;
-    };
     if (!model.meshes.empty()) {
-        model.bufferViews.push_back(view(0, normalStart, TINYGLTF_TARGET_ARRAY_BUFFER, 12));
-        model.bufferViews.push_back(view(normalStart, indexStart - normalStart, TINYGLTF_TARGET_ARRAY_BUFFER, 12));
-        model.bufferViews.push_back(
-            view(indexStart, buffer.data.size() - indexStart, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER, 0));
+        addBufferView(model, 0, normalStart, TINYGLTF_TARGET_ARRAY_BUFFER, 12);
+        addBufferView(model, normalStart, indexStart - normalStart, TINYGLTF_TARGET_ARRAY_BUFFER, 12);
+        addBufferView(model, indexStart, buffer.data.size() - indexStart, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER, 0);
     }
     if (!model.meshes.empty() || keepEmptyBuffer) model.buffers.push_back(std::move(buffer));
     return meshIndex;
@@ -316,17 +318,6 @@ void appendAligned(std::vector<unsigned char>& buffer, const void* data, std::si
     const auto* begin = static_cast<const unsigned char*>(data);
     buffer.insert(buffer.end(), begin, begin + bytes);
     buffer.resize((buffer.size() + 3) / 4 * 4, 0);  // the next view starts 4-aligned (glTF 3.6.2.4)
-}
-
-int addBufferView(tinygltf::Model& model, std::size_t offset, std::size_t length, int target, int stride) {
-    tinygltf::BufferView view;
-    view.buffer = 0;
-    view.byteOffset = offset;
-    view.byteLength = length;
-    view.target = target;
-    view.byteStride = static_cast<std::size_t>(stride);
-    model.bufferViews.push_back(view);
-    return static_cast<int>(model.bufferViews.size()) - 1;
 }
 
 // The atlas as a PNG in the binary chunk, a material that samples it, and every mesh's uvs_m as
