@@ -28,6 +28,8 @@ add_library(cw_app STATIC
   src/Viewer.cpp
   src/ViewSession.cpp
   src/FrameState.cpp
+  src/ClusterLink.cpp
+  src/ClusterSetup.cpp
   src/DesktopControls.cpp
   src/FrameStatistics.cpp
   src/ObjExport.cpp
@@ -55,7 +57,8 @@ add_library(cw_app STATIC
 )
 target_include_directories(cw_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cw_app PUBLIC cw_app_batch cw::generalization cw::render cw::tracking cw::calibration cw::textures cw::photomodel CLI11::CLI11
-  nlohmann_json::nlohmann_json glfw PkgConfig::EPOXY)
+  nlohmann_json::nlohmann_json glfw PkgConfig::EPOXY MPI::MPI_C)
+target_compile_definitions(cw_app PRIVATE CW_VERSION="${PROJECT_VERSION}")
 cw_set_warnings(cw_app)
 cw_precompile_headers(cw_app <CLI/CLI.hpp> <nlohmann/json.hpp>)
 

@@ -53,3 +53,5 @@ find_program(CW_CLANGXX NAMES clang++-14 clang++)
 
 # Calibration: Ceres for the bundle adjustments (robust losses, automatic derivatives).
 find_package(Ceres REQUIRED)
+# OpenMPI (Debian's libopenmpi-dev) for cluster walls (`view --cluster`, app/src/ClusterLink.h).
+find_package(MPI REQUIRED COMPONENTS C)

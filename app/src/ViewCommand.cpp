@@ -57,6 +57,7 @@ CommandRunner addViewCommand(CLI::App& parent) {
         std::string headTarget;
         std::string handTarget;
         bool helpKeys = false;
+        double clusterTimeout_s = 2.0;
     };
     auto raw = std::make_shared<Raw>();
     view->add_option("scene", raw->options.scene, "Scene file written by `citywall preprocess` (required)");
@@ -93,6 +94,11 @@ CommandRunner addViewCommand(CLI::App& parent) {
                      "and apriltag, body0 for dtrack)");
     view->add_option("--hand-target", raw->handTarget, "The target that navigates: flystick<id> or spacemouse");
     view->add_option("--record", raw->record, "Record every tracker sample (wall frame) into this replay CSV");
+    view->add_flag("--cluster", raw->options.cluster,
+                   "One process per node under mpirun: each rank draws the wall's screens with its \"node\", from rank 0's frame state");
+    view->add_option("--cluster-timeout", raw->clusterTimeout_s, "With --cluster: seconds a rank may be silent before the run stops, naming it")
+        ->capture_default_str()
+        ->check(CLI::Range(0.05, 600.0));
     view->add_flag("--help-keys", raw->helpKeys, "Print the keyboard and mouse bindings and exit");
     view->add_flag("-q,--quiet", raw->options.quiet, "No messages but errors");
 
@@ -153,6 +159,8 @@ CommandRunner addViewCommand(CLI::App& parent) {
         if (!(options.view.ipd_m >= 0.0 && options.view.ipd_m < 0.5))
             throw Error("--ipd " + std::to_string(options.view.ipd_m) + ": expected metres in [0, 0.5)");
 
+        if (options.cluster && !options.wall) throw Error("--cluster needs --wall: its screens' \"node\" say which rank draws which");
+        options.clusterDeadline = std::chrono::milliseconds(std::lround(raw->clusterTimeout_s * 1000.0));
         if (!options.headless) return runInteractive(options);
         const HeadlessResult result = runHeadless(options);
         if (!options.quiet) {

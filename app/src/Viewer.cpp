@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <stdexcept>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include <cw/render/GlWindow.h>
 #include <cw/render/ImageFile.h>
 
+#include "ClusterSetup.h"
 #include "DesktopControls.h"
 #include "WallTracking.h"
 
@@ -86,6 +88,18 @@ DrawnFrame drawnFrame(FrameState state, const scene::SceneFile& scene) {
     return {std::move(state), std::move(instances)};
 }
 
+/// This frame: decided by `decide` in a single process or on a cluster's rank 0, received from
+/// rank 0 on the others. Rank 0 draws from the decoded bytes as well, so that every rank draws
+/// from exactly the same state.
+DrawnFrame shareFrame(ClusterLink* cluster, std::uint64_t frame, const std::function<FrameState()>& decide, const scene::SceneFile& scene) {
+    if (!cluster) return drawnFrame(decide(), scene);
+    const std::size_t landmarks = scene.dynamicLandmarks().size();
+    std::vector<std::uint8_t> bytes;
+    if (cluster->root()) bytes = encodeFrameState(decide());
+    bytes = cluster->shareState(frame, std::move(bytes), frameStateBytes(landmarks));
+    return drawnFrame(decodeFrameState(bytes, landmarks), scene);
+}
+
 /// Renders screen `screen` of `frame`: the renderer's targets follow the screen's viewport size
 /// (screens of one size, the usual wall, share them without reallocating).
 render::FrameStats renderScreen(render::Renderer& renderer, const DrawnFrame& frame, const ViewSession& session,
@@ -128,13 +142,15 @@ HeadlessResult runHeadless(const ViewOptions& options) {
 
 
     const render::WallConfig wall = wallOf(options, options.size_px);
+    const std::unique_ptr<ClusterLink> cluster = joinCluster(options, wall, loaded.scene);
+    const bool decides = !cluster || cluster->root();
     ViewSession session(loaded.scene, options.view, groundOf(*renderer));
     session.setWall(screensOf(wall), wall.defaultHead);
     session.jumpTo(path ? path->at(path->startTime_s()) : startPose(options, *renderer));
     if (options.pointer_px && !options.wall) {
         session.setPointer(glm::dvec2(options.pointer_px->x / options.size_px.x, 1.0 - options.pointer_px->y / options.size_px.y));
     }
-    std::unique_ptr<WallTracking> tracking = startTracking(options, wall);
+    std::unique_ptr<WallTracking> tracking = decides ? startTracking(options, wall) : nullptr;
 
     // Only now that the scene, the renderer and the trackers stand: a run that fails before leaves
     // nothing behind.
@@ -144,19 +160,23 @@ HeadlessResult runHeadless(const ViewOptions& options) {
     for (int frame = 0; frame < frames; ++frame) {
         const double t_s = frame * dt_s;
         const double step_s = frame == 0 ? 0.0 : dt_s;
-        std::string status;
-        render::NavigationInput input;
-        if (tracking) {
-            const TrackedFrame tracked = tracking->update();
-            session.setHead(tracked.head);
-            input = tracked.navigation;
-            status = tracked.status;
-        }
-        if (path) session.advanceTo(path->at(path->startTime_s() + t_s), step_s);
-        else session.advance(input, step_s);
-        const DrawnFrame drawn =
-            drawnFrame(session.frameState(static_cast<std::uint64_t>(frame), t_s, effectBits(options.effects), status), loaded.scene);
-        for (std::size_t screen = 0; screen < session.screenCount(); ++screen) {
+        const auto decide = [&] {
+            std::string status;
+            render::NavigationInput input;
+            if (tracking) {
+                const TrackedFrame tracked = tracking->update();
+                session.setHead(tracked.head);
+                input = tracked.navigation;
+                status = tracked.status;
+            }
+            if (path) session.advanceTo(path->at(path->startTime_s() + t_s), step_s);
+            else session.advance(input, step_s);
+            FrameState state = session.frameState(static_cast<std::uint64_t>(frame), t_s, effectBits(options.effects), status);
+            state.stop = frame + 1 == frames;
+            return state;
+        };
+        const DrawnFrame drawn = shareFrame(cluster.get(), static_cast<std::uint64_t>(frame), decide, loaded.scene);
+        for (const std::size_t screen : ownScreens(wall, cluster.get())) {
             const Clock::time_point start = Clock::now();
             const render::FrameStats stats = renderScreen(*renderer, drawn, session, wall, screen);
             glFinish();
@@ -165,9 +185,10 @@ HeadlessResult runHeadless(const ViewOptions& options) {
                 render::writeImage(*options.outDirectory / frameName(frame, wall, screen), renderer->readComposed());
             }
         }
+        if (cluster) cluster->frameLock(drawn.state.frame, frameStateHash(drawn.state));
     }
     if (tracking) tracking->finishRecording();
-    if (options.statsFile) {
+    if (options.statsFile && decides) {
         nlohmann::json stats = result.statistics.toJson();
         stats["size"] = {options.size_px.x, options.size_px.y};
         stats["stereo"] = std::string(render::toString(options.view.stereo));
@@ -183,6 +204,82 @@ HeadlessResult runHeadless(const ViewOptions& options) {
     return result;
 }
 
+namespace {
+
+/// Rank 0's (or a single process's) side of a window frame: input, trackers and navigation into
+/// the frame state. Other ranks of a cluster never run it.
+class InteractiveDecider {
+public:
+    InteractiveDecider(const ViewOptions& options, render::GlWindow& window, ViewSession& session, const render::WallConfig& wall,
+                       const render::CameraPose& start)
+        : m_options(options), m_window(window), m_session(session), m_start(start), m_tracking(startTracking(options, wall)) {}
+
+    /// Commits the trackers' recording (--record). \throws cw::Error when it cannot.
+    void finish() {
+        if (m_tracking) m_tracking->finishRecording();
+    }
+
+    FrameState decide(std::uint64_t frame, const DesktopInput& input, glm::ivec2 size, bool last) {
+        if (input.actions.quit) m_window.requestClose();
+        if (input.actions.showLoa) m_session.setFixedLoa(input.actions.showLoa);
+        if (input.actions.autoLoa) m_session.setFixedLoa(std::nullopt);
+        if (input.actions.mode) m_session.setMode(*input.actions.mode);
+        if (input.actions.resetCamera) m_session.jumpTo(m_start);
+        // On the desktop the window is screen 0; a wall's window spans several.
+        const bool desktop = !m_options.wall;
+        m_session.setPointer(desktop ? input.pointer01 : std::nullopt);
+        if (desktop && size != m_size && size.x > 0 && size.y > 0) {
+            const render::WallConfig wall = wallOf(m_options, size);
+            m_session.setWall(screensOf(wall), wall.defaultHead);
+        }
+        m_size = size;
+        const Clock::time_point frameStart = Clock::now();
+        // A stall (window drag, breakpoint) must not fling the camera: at most 0.1 s per frame.
+        m_dt_s = std::min(std::chrono::duration<double>(frameStart - m_last).count(), 0.1);
+        m_last = frameStart;
+        render::NavigationInput navigation = input.navigation;
+        std::string status;
+        if (m_tracking) {
+            const TrackedFrame tracked = m_tracking->update();
+            m_session.setHead(tracked.head);
+            status = tracked.status;
+            navigation = combined(navigation, tracked.navigation);
+            if (tracked.actions.nextMode) m_session.setMode(nextMode(m_session.navigator().mode()));
+            if (status != m_lastStatus && !m_options.quiet && !status.empty()) std::fprintf(stderr, "citywall: %s\n", status.c_str());
+            m_lastStatus = status;
+        }
+        m_session.advance(navigation, m_dt_s);
+        m_elapsed_s += m_dt_s;
+        FrameState state = m_session.frameState(frame, m_elapsed_s, effectBits(m_options.effects), status);
+        state.stop = last || m_window.shouldClose();
+        return state;
+    }
+
+    double dt_s() const noexcept { return m_dt_s; }
+
+private:
+    const ViewOptions& m_options;
+    render::GlWindow& m_window;
+    ViewSession& m_session;
+    render::CameraPose m_start;
+    std::unique_ptr<WallTracking> m_tracking;
+    glm::ivec2 m_size{0};
+    Clock::time_point m_last = Clock::now();
+    double m_dt_s = 0.0, m_elapsed_s = 0.0;
+    std::string m_lastStatus;
+};
+
+void showTitle(render::GlWindow& window, const ViewOptions& options, const ViewSession& session, const FrameState& state,
+               double dt_s, const render::FrameStats& stats) {
+    char title[256];
+    std::snprintf(title, sizeof title, "citywall - %s - %s, LOA %u%s - %.1f ms, %u draws, %.2f M triangles",
+                  options.scene.filename().c_str(), std::string(render::toString(session.navigator().mode())).c_str(), state.loaTo,
+                  session.fixedLoa() ? "" : " (auto)", dt_s * 1000.0, stats.drawCalls, stats.triangles / 1e6);
+    window.setTitle(title);
+}
+
+}  // namespace
+
 int runInteractive(const ViewOptions& options) {
     auto window = openWindow(options, true);
     if (options.view.stereo == render::StereoMode::QuadBuffer && !window->hasQuadBufferStereo())
@@ -192,86 +289,54 @@ int runInteractive(const ViewOptions& options) {
     auto renderer = createRenderer(loaded.scene, options);
     ViewSession session(loaded.scene, options.view, groundOf(*renderer));
     const render::CameraPose start = startPose(options, *renderer);
-    const bool desktop = !options.wall;  // the desktop monitor follows the window's size
     glm::ivec2 size = window->framebufferSize();
-    render::WallConfig wall = wallOf(options, size);
+    const render::WallConfig wall = wallOf(options, size);
+    const std::unique_ptr<ClusterLink> cluster = joinCluster(options, wall, loaded.scene);
     session.setWall(screensOf(wall), wall.defaultHead);
     session.jumpTo(start);
-    std::unique_ptr<WallTracking> tracking = startTracking(options, wall);
-    if (!options.quiet) std::fprintf(stderr, "citywall: %s\n%s", window->glRenderer().c_str(), desktopKeyHelp().c_str());
+    std::optional<InteractiveDecider> decider;
+    if (!cluster || cluster->root()) decider.emplace(options, *window, session, wall, start);
+    if (!options.quiet && decider) std::fprintf(stderr, "citywall: %s\n%s", window->glRenderer().c_str(), desktopKeyHelp().c_str());
 
-    Clock::time_point last = Clock::now();
-    double titleTimer_s = 0.0, elapsed_s = 0.0;
-    std::string lastStatus;
-    for (int frame = 0; !window->shouldClose() && (options.frames <= 0 || frame < options.frames); ++frame) {
-        // Minimised (an empty drawable): sleep until something happens instead of spinning.
-        if (const glm::ivec2 drawable = window->framebufferSize(); drawable.x <= 0 || drawable.y <= 0) window->waitEvents();
+    double titleTimer_s = 0.0;
+    for (std::uint64_t frame = 0;; ++frame) {
+        // Minimised (an empty drawable): sleep until something happens instead of spinning; a
+        // cluster's ranks keep the frame lock instead.
+        if (const glm::ivec2 drawable = window->framebufferSize(); !cluster && (drawable.x <= 0 || drawable.y <= 0)) window->waitEvents();
         window->pollEvents();
-        const DesktopInput input = mapDesktopInput(window->takeInput());
-        if (input.actions.quit) window->requestClose();
-        if (input.actions.showLoa) session.setFixedLoa(input.actions.showLoa);
-        if (input.actions.autoLoa) session.setFixedLoa(std::nullopt);
-        if (input.actions.mode) session.setMode(*input.actions.mode);
-        if (input.actions.resetCamera) session.jumpTo(start);
-        // On the desktop the window is screen 0; a wall's window spans several.
-        session.setPointer(desktop ? input.pointer01 : std::nullopt);
-
-        const glm::ivec2 now = window->framebufferSize();
-        if (now != size && now.x > 0 && now.y > 0) {
-            size = now;
-            if (desktop) {
-                wall = wallOf(options, size);
-                session.setWall(screensOf(wall), wall.defaultHead);
+        const DesktopInput input = mapDesktopInput(window->takeInput());  // a cluster's other ranks drop theirs
+        size = window->framebufferSize();
+        const bool last = options.frames > 0 && frame + 1 >= static_cast<std::uint64_t>(options.frames);
+        const DrawnFrame drawn = shareFrame(cluster.get(), frame, [&] { return decider->decide(frame, input, size, last); }, loaded.scene);
+        // The wall's viewports are in its window's pixels; a window manager that gave another size
+        // scales them along. The desktop's one screen follows the window.
+        const render::WallConfig shown = options.wall ? wall : wallOf(options, size);
+        const double sx = static_cast<double>(size.x) / shown.windowWidth_px;
+        const double sy = static_cast<double>(size.y) / shown.windowHeight_px;
+        render::FrameStats stats;
+        if (size.x > 0 && size.y > 0) {
+            for (const std::size_t screen : ownScreens(shown, cluster.get())) {
+                stats = renderScreen(*renderer, drawn, session, shown, screen);
+                const render::Viewport v = shown.screens[screen].viewport.toViewport(shown.windowHeight_px);
+                const render::Viewport scaled{static_cast<int>(std::lround(v.x_px * sx)), static_cast<int>(std::lround(v.y_px * sy)),
+                                              static_cast<int>(std::lround(v.width_px * sx)), static_cast<int>(std::lround(v.height_px * sy))};
+                renderer->present(scaled, window->hasQuadBufferStereo());
             }
         }
-        const Clock::time_point frameStart = Clock::now();
-        // A stall (window drag, breakpoint) must not fling the camera: at most 0.1 s per frame.
-        const double dt_s = std::min(std::chrono::duration<double>(frameStart - last).count(), 0.1);
-        last = frameStart;
-        if (size.x <= 0 || size.y <= 0) continue;  // minimised
-
-        render::NavigationInput navigation = input.navigation;
-        std::string status;
-        if (tracking) {
-            const TrackedFrame tracked = tracking->update();
-            session.setHead(tracked.head);
-            status = tracked.status;
-            navigation = combined(navigation, tracked.navigation);
-            if (tracked.actions.nextMode) session.setMode(nextMode(session.navigator().mode()));
-            if (status != lastStatus && !options.quiet && !status.empty()) std::fprintf(stderr, "citywall: %s\n", status.c_str());
-            lastStatus = status;
-        }
-        session.advance(navigation, dt_s);
-        elapsed_s += dt_s;
-        const DrawnFrame drawn =
-            drawnFrame(session.frameState(static_cast<std::uint64_t>(frame), elapsed_s, effectBits(options.effects), status), loaded.scene);
-        // The wall's viewports are in its window's pixels; a window manager that gave another size
-        // scales them along.
-        const double sx = static_cast<double>(size.x) / wall.windowWidth_px;
-        const double sy = static_cast<double>(size.y) / wall.windowHeight_px;
-        render::FrameStats stats;
-        for (std::size_t screen = 0; screen < session.screenCount(); ++screen) {
-            stats = renderScreen(*renderer, drawn, session, wall, screen);
-            const render::Viewport v = wall.screens[screen].viewport.toViewport(wall.windowHeight_px);
-            const render::Viewport scaled{static_cast<int>(std::lround(v.x_px * sx)), static_cast<int>(std::lround(v.y_px * sy)),
-                                          static_cast<int>(std::lround(v.width_px * sx)),
-                                          static_cast<int>(std::lround(v.height_px * sy))};
-            renderer->present(scaled, window->hasQuadBufferStereo());
+        if (cluster) {
+            glFinish();  // the frame lock: every rank has drawn its screens before any swaps
+            cluster->frameLock(drawn.state.frame, frameStateHash(drawn.state));
         }
         window->swapBuffers();
-
+        const double dt_s = decider ? decider->dt_s() : 0.0;
         titleTimer_s += dt_s;
-        if (titleTimer_s > 0.5) {
+        if (decider && titleTimer_s > 0.5) {
             titleTimer_s = 0.0;
-            char title[256];
-            std::snprintf(title, sizeof title, "citywall - %s - %s, LOA %u%s - %.1f ms, %u draws, %.2f M triangles",
-                          options.scene.filename().c_str(), std::string(render::toString(session.navigator().mode())).c_str(),
-                          session.loaBlend().to(), session.fixedLoa() ? "" : " (auto)", dt_s * 1000.0, stats.drawCalls,
-                          stats.triangles / 1e6);
-            window->setTitle(title);
+            showTitle(*window, options, session, drawn.state, dt_s, stats);
         }
+        if (drawn.state.stop) break;
     }
-    if (tracking) tracking->finishRecording();
+    if (decider) decider->finish();
     return 0;
 }
 

@@ -2,6 +2,7 @@
 // `citywall view`: the scene in a window, or rendered headless into PNG frames and a stats file.
 // Shared with `citywall bench render`, which renders headless too.
 
+#include <chrono>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -41,6 +42,10 @@ struct ViewOptions {
     std::optional<std::string> headTarget;             ///< --head-target: overrides the wall's
     std::optional<std::string> handTarget;             ///< --hand-target: overrides the wall's
     std::optional<std::filesystem::path> recordPath;   ///< --record: every tracker sample, replay CSV
+    /// --cluster: one process per node under mpirun, each drawing its own screens of the wall
+    /// from rank 0's frame state (ClusterLink.h); a rank silent for clusterDeadline ends the run.
+    bool cluster = false;
+    std::chrono::milliseconds clusterDeadline{2000};
 };
 
 /// The wall a run shows: options.wall, or the desktop monitor filling `windowSize_px`; with the

@@ -1,6 +1,7 @@
 // citywall: explore generalized 3D cities on head-tracked stereo walls.
 // This file only parses the command line and reports failures; the subcommands do the work.
 
+#include "ClusterLink.h"
 #include "Commands.h"
 
 #include <cstdio>
@@ -43,6 +44,9 @@ int main(int argc, char** argv) {
         for (const Registered& registered : commands) {
             if (registered.command->parsed()) return registered.run();
         }
+    } catch (const cw::app::ClusterError& error) {  // a cluster's rank says its fault the moment it knows it
+        if (!error.reported()) std::fprintf(stderr, "citywall: %s\n", error.what());
+        return 1;
     } catch (const std::exception& error) {  // InputError and every other failure: one line, no output left
 
         std::fprintf(stderr, "citywall: %s\n", error.what());

@@ -139,6 +139,7 @@ PendingSection section(SectionId id, std::span<const T> elements) {
 }  // namespace
 
 struct SceneFile::Sections {
+    std::uint32_t checksum = 0;
     std::string_view crs;
     std::string_view inputKey;
     std::array<double, 2> origin{};
@@ -322,6 +323,7 @@ SceneFile SceneFile::fromStorage(std::span<const std::byte> bytes, std::shared_p
 
     auto sections = std::make_unique<Sections>();
     sections->origin = {header.origin[0], header.origin[1]};
+    sections->checksum = header.checksum;
     for (std::uint32_t i = 0; i < header.sectionCount; ++i) {
         SectionEntry entry;
         std::memcpy(&entry, bytes.data() + sizeof(header) + i * sizeof(SectionEntry), sizeof(entry));
@@ -416,6 +418,7 @@ SceneFile& SceneFile::operator=(SceneFile&&) noexcept = default;
 std::string_view SceneFile::crs() const { return m_sections->crs; }
 std::array<double, 2> SceneFile::origin() const { return m_sections->origin; }
 std::string_view SceneFile::inputKey() const { return m_sections->inputKey; }
+std::uint32_t SceneFile::checksum() const { return m_sections->checksum; }
 std::span<const SceneVertex> SceneFile::vertices() const { return m_sections->vertices; }
 std::span<const std::uint32_t> SceneFile::indices() const { return m_sections->indices; }
 std::span<const SceneMesh> SceneFile::meshes() const { return m_sections->meshes; }

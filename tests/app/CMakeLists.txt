@@ -52,3 +52,21 @@ add_dependencies(cw_model_mark_tests citywall)
 target_compile_definitions(cw_model_mark_tests PRIVATE CW_CITYWALL_EXE="$<TARGET_FILE:citywall>")
 target_include_directories(cw_model_mark_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/photomodel)
 target_include_directories(cw_model_mark_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+
+# ClusterLink over real MPI: one binary, every rank running every test, under mpirun (as CI runs
+# as root: --allow-run-as-root; three ranks on two cores: --oversubscribe). Its own main() owns MPI.
+add_executable(cw_cluster_link_tests ClusterLinkTest.cpp)
+target_link_libraries(cw_cluster_link_tests PRIVATE cw_app GTest::gtest MPI::MPI_C)
+cw_set_warnings(cw_cluster_link_tests)
+add_test(NAME ClusterLink COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe --allow-run-as-root ${MPIEXEC_NUMPROC_FLAG} 3
+         $<TARGET_FILE:cw_cluster_link_tests>)
+set_tests_properties(ClusterLink PROPERTIES TIMEOUT 300 LABELS cluster)
+
+# `view --cluster` end to end: the real executable under mpirun, headless under Xvfb.
+cw_add_test_executable(cw_cluster_view_tests
+  SOURCES ClusterViewTest.cpp
+  DEPS cw::scene nlohmann_json::nlohmann_json
+  LABELS gl cluster
+)
+add_dependencies(cw_cluster_view_tests citywall)
+target_compile_definitions(cw_cluster_view_tests PRIVATE CW_CITYWALL_EXE="$<TARGET_FILE:citywall>" CW_MPIEXEC="${MPIEXEC_EXECUTABLE}")

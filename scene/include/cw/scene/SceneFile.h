@@ -314,6 +314,8 @@ public:
     std::string_view crs() const;
     std::array<double, 2> origin() const;
     std::string_view inputKey() const;
+    /// The header's CRC-32 of the whole file (validated by open()): what a cluster's ranks compare.
+    std::uint32_t checksum() const;
     std::span<const SceneVertex> vertices() const;
     std::span<const std::uint32_t> indices() const;
     std::span<const SceneMesh> meshes() const;

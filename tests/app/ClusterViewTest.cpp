@@ -1,0 +1,175 @@
+// `mpirun ... citywall view --cluster` as an installation runs it (issue 16), headless under Xvfb:
+// a three-screen CAVE on three ranks draws, bit for bit, the frames one process draws of the same
+// wall; a rank given another scene is refused at start; a rank killed mid-run ends the run on the
+// others with one line naming it; over a long flight with LOA cross-fades the ranks' states agree.
+
+#include <dirent.h>
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "BackgroundProcess.h"
+#include "CitywallRunner.h"
+#include "TestData.h"
+
+namespace cw::test {
+namespace {
+
+// The CAVE of app/walls/cave.json with small viewports: one window of three screens, or each
+// screen on a node of its own.
+std::string caveJson(bool nodes) {
+    const char* viewports[] = {"[0, 0, 160, 120]", "[160, 0, 160, 120]", "[320, 0, 160, 120]"};
+    const char* single[] = {"[0, 0, 160, 120]", "[0, 0, 160, 120]", "[0, 0, 160, 120]"};
+    const char* corners[] = {R"("pa": [-1.5, 0, 1.5], "pb": [-1.5, 0, -1.5], "pc": [-1.5, 2.4, 1.5])",
+                             R"("pa": [-1.5, 0, -1.5], "pb": [1.5, 0, -1.5], "pc": [-1.5, 2.4, -1.5])",
+                             R"("pa": [1.5, 0, -1.5], "pb": [1.5, 0, 1.5], "pc": [1.5, 2.4, -1.5])"};
+    const char* names[] = {"left", "front", "right"};
+    std::ostringstream json;
+    json << R"({"name": "cave", "window": {"size": [)" << (nodes ? "160, 120" : "480, 120")
+         << R"(]}, "eye_separation_m": 0.064, "stereo": "side-by-side", "screens": [)";
+    for (int i = 0; i < 3; ++i) {
+        json << (i ? ", " : "") << R"({"name": ")" << names[i] << R"(", )" << corners[i] << R"(, "viewport": )"
+             << (nodes ? single[i] : viewports[i]);
+        if (nodes) json << R"(, "node": )" << i;
+        json << "}";
+    }
+    json << R"(], "default_head": {"position_m": [0.2, 1.7, 0.3]}})";
+    return json.str();
+}
+
+// synthetic:small once per test binary: every test reads the same scene.
+const fs::path& smallCity() {
+    static const fs::path scene = [] {
+        const fs::path scratch = scratchDirectory("ClusterView.City");
+        const RunResult result = runCitywall("preprocess synthetic:small -q -o " + quoted(scratch / "city.cwscene"), scratch);
+        EXPECT_EQ(result.exitCode, 0) << result.output;
+        return scratch / "city.cwscene";
+    }();
+    return scene;
+}
+
+std::vector<std::string> mpirun(int ranks) {
+    return {"--oversubscribe", "--allow-run-as-root", "-np", std::to_string(ranks), "-x", "DISPLAY"};
+}
+
+std::vector<std::string> viewArguments(const fs::path& scene, const fs::path& wall, const fs::path& out, const std::string& frames,
+                                       const std::string& fps) {
+    return {"view", scene.string(), "--wall", wall.string(), "--headless", "--camera-path", (fs::path(CW_SOURCE_DIR) / "app/demo/flight.json").string(),
+            "--fps", fps, "--frames", frames, "--out", out.string(), "-q"};
+}
+
+std::vector<std::string> concat(std::vector<std::string> a, const std::vector<std::string>& b) {
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
+}
+
+std::vector<std::string> filesIn(const fs::path& directory) {
+    std::vector<std::string> names;
+    if (!fs::exists(directory)) return names;
+    for (const auto& entry : fs::directory_iterator(directory)) names.push_back(entry.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+TEST(ClusterView, ThreeRanksDrawBitForBitWhatOneProcessDraws) {
+    CW_REQUIRE_DISPLAY();
+    const fs::path scratch = scratchDirectory("ClusterView.Same");
+    std::ofstream(scratch / "single.json") << caveJson(false);
+    std::ofstream(scratch / "nodes.json") << caveJson(true);
+    // Frames 0-11 of the demo flight at 2 frames a second: street level, the climb through the
+    // LOA switch with its cross-fade, the landmarks growing.
+    CitywallProcess single(viewArguments(smallCity(), scratch / "single.json", scratch / "single", "12", "2"), scratch / "single.log");
+    ASSERT_EQ(single.awaitExit(), 0) << single.log();
+    std::vector<std::string> arguments = concat(mpirun(3), {CW_CITYWALL_EXE});
+    arguments = concat(arguments, viewArguments(smallCity(), scratch / "nodes.json", scratch / "cluster", "12", "2"));
+    arguments.push_back("--cluster");
+    CitywallProcess cluster(arguments, scratch / "cluster.log", CW_MPIEXEC);
+    ASSERT_EQ(cluster.awaitExit(), 0) << cluster.log();
+
+    const std::vector<std::string> expected = filesIn(scratch / "single");
+    ASSERT_EQ(expected.size(), 36u);
+    EXPECT_EQ(filesIn(scratch / "cluster"), expected);
+    for (const std::string& name : expected)
+        EXPECT_EQ(readText(scratch / "cluster" / name), readText(scratch / "single" / name)) << name << " differs";
+}
+
+TEST(ClusterView, ARankGivenAnotherSceneIsRefusedAtStart) {
+    CW_REQUIRE_DISPLAY();
+    const fs::path scratch = scratchDirectory("ClusterView.Scene");
+    std::ofstream(scratch / "nodes.json") << caveJson(true);
+    fs::copy_file(smallCity(), scratch / "copy.cwscene");
+    const RunResult other = runCitywall("preprocess synthetic:tiny -q -o " + quoted(scratch / "other.cwscene"), scratch);
+    ASSERT_EQ(other.exitCode, 0) << other.output;
+    // Ranks 0 and 1 with the city, rank 2 with another (MPMD: one command line per group of ranks).
+    std::vector<std::string> arguments = {"--oversubscribe", "--allow-run-as-root", "-x", "DISPLAY", "-np", "2", CW_CITYWALL_EXE};
+    arguments = concat(arguments, viewArguments(scratch / "copy.cwscene", scratch / "nodes.json", scratch / "out", "3", "2"));
+    arguments = concat(arguments, {"--cluster", ":", "-np", "1", CW_CITYWALL_EXE});
+    arguments = concat(arguments, viewArguments(scratch / "other.cwscene", scratch / "nodes.json", scratch / "out", "3", "2"));
+    arguments.push_back("--cluster");
+    CitywallProcess cluster(arguments, scratch / "cluster.log", CW_MPIEXEC);
+    const std::optional<int> exit = cluster.awaitExit();
+    ASSERT_TRUE(exit);
+    EXPECT_NE(*exit, 0);
+    const std::string log = cluster.log();
+    EXPECT_NE(log.find("citywall: cluster: rank 2 differs from rank 0 in the scene file (" + (scratch / "other.cwscene").string()), std::string::npos)
+        << log;
+    EXPECT_TRUE(filesIn(scratch / "out").empty()) << "nothing drawn";
+}
+
+// The pid of the cluster rank `rank` whose command line names `directory`.
+std::optional<pid_t> rankProcess(int rank, const fs::path& directory) {
+    const std::string wanted = "OMPI_COMM_WORLD_RANK=" + std::to_string(rank);
+    for (const auto& entry : fs::directory_iterator("/proc")) {
+        const std::string name = entry.path().filename().string();
+        if (!std::all_of(name.begin(), name.end(), ::isdigit)) continue;
+        const std::string command = readText(entry.path() / "cmdline");
+        if (command.find(directory.string()) == std::string::npos || command.find("--cluster") == std::string::npos) continue;
+        const std::string environment = readText(entry.path() / "environ");
+        if (environment.find(wanted + '\0') != std::string::npos) return static_cast<pid_t>(std::stoi(name));
+    }
+    return std::nullopt;
+}
+
+TEST(ClusterView, AKilledRankEndsTheRunOnTheOthersNamingIt) {
+    CW_REQUIRE_DISPLAY();
+    const fs::path scratch = scratchDirectory("ClusterView.Killed");
+    std::ofstream(scratch / "nodes.json") << caveJson(true);
+    fs::create_directories(scratch / "out");
+    std::vector<std::string> arguments = concat(mpirun(3), {CW_CITYWALL_EXE});
+    arguments = concat(arguments, viewArguments(smallCity(), scratch / "nodes.json", scratch / "out", "100000", "30"));
+    arguments = concat(arguments, {"--cluster", "--cluster-timeout", "1"});
+    CitywallProcess cluster(arguments, scratch / "cluster.log", CW_MPIEXEC);
+    // Once rank 2 has drawn a frame, it is lost: SIGKILL, as a node that loses power.
+    ASSERT_TRUE(cluster.awaitFile(scratch / "out" / "000002_right.png")) << cluster.log();
+    const std::optional<pid_t> rank2 = rankProcess(2, scratch);
+    ASSERT_TRUE(rank2) << "no rank 2 process";
+    ::kill(*rank2, SIGKILL);
+    const std::optional<int> exit = cluster.awaitExit();
+    ASSERT_TRUE(exit) << cluster.log();
+    EXPECT_NE(*exit, 0);
+    const std::string log = cluster.log();
+    // Ranks 0 and 1 both say it, in the same words.
+    const std::regex lost("citywall: cluster: rank 2 did not finish frame [0-9]+ within 1\\.0 s \\(a lost node or a hung driver\\); stopping");
+    const auto said = std::distance(std::sregex_iterator(log.begin(), log.end(), lost), std::sregex_iterator());
+    EXPECT_EQ(said, 2) << log;
+}
+
+TEST(ClusterView, TheRanksStatesAgreeOverAThousandFramesOfFlight) {
+    CW_REQUIRE_DISPLAY();
+    const fs::path scratch = scratchDirectory("ClusterView.Long");
+    std::ofstream(scratch / "nodes.json") << caveJson(true);
+    // The whole demo flight (LOA switches, cross-fades, landmarks growing and shrinking) in 1000
+    // frames; every 60th the ranks compare their states' hashes, and a mismatch stops the run.
+    std::vector<std::string> arguments = concat(mpirun(3), {CW_CITYWALL_EXE});
+    arguments = concat(arguments, viewArguments(smallCity(), scratch / "nodes.json", scratch / "unused", "1000", "30"));
+    arguments.erase(arguments.end() - 3, arguments.end() - 1);  // no --out: only the states matter
+    arguments = concat(arguments, {"--cluster", "--effects", "none"});
+    CitywallProcess cluster(arguments, scratch / "cluster.log", CW_MPIEXEC);
+    EXPECT_EQ(cluster.awaitExit(), 0) << cluster.log();
+}
+
+}  // namespace
+}  // namespace cw::test
