@@ -1,8 +1,10 @@
 #include "WallTracking.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <stdexcept>
+#include <string>
 
 #include <cw/core/Error.h>
 #include <cw/tracking/SpaceMouse.h>
@@ -72,6 +74,16 @@ std::optional<tracking::TrackerSample> WallTracking::latest(std::string_view tar
         if (auto sample = tracker->latest(target); sample && (!newest || sample->time_s > newest->time_s))
             newest = sample;
     return newest;
+}
+
+void WallTracking::awaitPlayback() const {
+    // Generous: a replay thread that is merely descheduled catches up in microseconds.
+    constexpr std::chrono::seconds kPlaybackDeadline{10};
+    const double now_s = m_clock.now_s();
+    for (const auto& tracker : m_trackers)
+        if (!tracker->awaitPlayback(now_s, kPlaybackDeadline))
+            throw Error("tracker '" + tracker->name() + "': its replay did not catch up within " +
+                        std::to_string(kPlaybackDeadline.count()) + " s");
 }
 
 TrackedFrame WallTracking::update() {

@@ -54,6 +54,11 @@ public:
     /// The head and hand now (on the clock given to the constructor).
     TrackedFrame update();
 
+    /// For runs that drive the clock themselves (headless views): waits until every replay
+    /// tracker has published what is due by now, so that each frame sees the same samples on
+    /// every run. \throws cw::Error naming the tracker when one has not within 10 s (real time).
+    void awaitPlayback() const;
+
     /// The newest sample of `target` from whichever tracker reports it.
     std::optional<tracking::TrackerSample> latest(std::string_view target) const;
 

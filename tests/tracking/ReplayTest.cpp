@@ -448,6 +448,39 @@ TEST(ReplayDevice, TrackerMapsTheReplayedPosesIntoTheWallFrame) {
     EXPECT_NEAR(head->pose.position_m.x, 10.04, 1e-12);
 }
 
+// An offline run (a headless view) drives the tracker's clock frame by frame and waits for the
+// playback to catch up each time: every frame then sees exactly the rows due by it, however the
+// device thread is scheduled.
+TEST(ReplayDevice, ATrackerOnADrivenClockIsAwaitedToTheRowsDueByNow) {
+    const std::filesystem::path path = cw::test::scratchDirectory("ReplayDevice.Awaited") / "session.csv";
+    writeText(path, headRows(9, 0.0, 0.25));  // rows at 0, 0.25, ..., 2 s
+    ManualClock clock;
+    TrackerOptions options;
+    options.clock = &clock;
+    auto tracker = Tracker::open("replay:" + path.string(), std::move(options));
+    const double start_s = clock.now_s();
+    for (int frame = 0; frame <= 4; ++frame) {
+        clock.set(start_s + 0.5 * frame);
+        ASSERT_TRUE(tracker->awaitPlayback(clock.now_s(), std::chrono::seconds(60))) << "frame " << frame;
+        const std::optional<TrackerSample> head = tracker->latest("head");
+        ASSERT_TRUE(head) << "frame " << frame;
+        EXPECT_EQ(head->frame, static_cast<std::uint64_t>(2 * frame)) << "the newest row due by frame " << frame;
+        EXPECT_EQ(tracker->stats().samples, static_cast<std::uint64_t>(2 * frame + 1));
+    }
+    EXPECT_GE(tracker->stats().playedUpTo_s, start_s + 1.5);
+    // Past the end: finished, so waiting for any later time returns at once.
+    clock.set(start_s + 10.0);
+    ASSERT_TRUE(tracker->awaitPlayback(clock.now_s() + 100.0, std::chrono::seconds(60)));
+    EXPECT_TRUE(tracker->stats().finished);
+    // A time the playback cannot reach while the clock stands still: false after the timeout.
+    auto looping = Tracker::open("replay:" + path.string() + "?loop=1", [&] {
+        TrackerOptions again;
+        again.clock = &clock;
+        return again;
+    }());
+    EXPECT_FALSE(looping->awaitPlayback(clock.now_s() + 1.0, std::chrono::milliseconds(50)));
+}
+
 TEST(ReplayDevice, BadSpecsAreRefusedWithOneLine) {
     const std::filesystem::path directory = cw::test::scratchDirectory("ReplayDevice.BadSpecs");
     const std::filesystem::path good = directory / "good.csv";

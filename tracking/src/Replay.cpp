@@ -348,6 +348,7 @@ public:
             const double due_s = m_clock.dueAt(record.sample.deviceTime_s);
             const double now_s = clock.now_s();
             if (due_s > now_s) {
+                sink.playedUpTo(now_s);
                 // Not due yet: wait for it within this poll, or come back in the next one.
                 if (!detail::waitForDue(clock, std::min(due_s, deadline_s), realDeadline) || clock.now_s() < due_s)
                     return PollStatus::Ok;
@@ -365,6 +366,7 @@ public:
     }
 
     void close() noexcept override {}
+    bool playsRecording() const noexcept override { return true; }
 
 private:
     std::vector<ReplayRecord> m_records;

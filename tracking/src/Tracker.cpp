@@ -1,6 +1,7 @@
 #include <cw/tracking/Tracker.h>
 
 #include <condition_variable>
+#include <limits>
 #include <mutex>
 
 #include <cw/core/Error.h>
@@ -17,6 +18,7 @@ struct Tracker::Counters {
     std::atomic<std::uint64_t> packets{0}, samples{0}, malformed{0}, truncated{0}, reordered{0}, dropped{0},
         reconnects{0};
     std::atomic<bool> connected{false}, finished{false};
+    std::atomic<double> playedUpTo_s{-std::numeric_limits<double>::infinity()};
     mutable std::mutex errorMutex;  // guards lastError only; never taken on the render thread's hot path
     std::string lastError;
     // waitUntil(): taken by the device thread once per change, never by the render thread.
@@ -81,6 +83,12 @@ public:
         m_tracker.m_counters->reordered.fetch_add(1, std::memory_order_relaxed);
     }
     const Clock& clock() const noexcept override { return *m_tracker.m_options.clock; }
+    void playedUpTo(double clock_s) noexcept override {
+        Counters& counters = *m_tracker.m_counters;
+        if (clock_s <= counters.playedUpTo_s.load(std::memory_order_relaxed)) return;
+        counters.playedUpTo_s.store(clock_s, std::memory_order_relaxed);
+        counters.notifyChangeNoexcept();
+    }
 
 private:
     void remember(std::string_view kind, std::string_view what) noexcept {
@@ -124,7 +132,7 @@ std::unique_ptr<Tracker> Tracker::run(std::unique_ptr<TrackerDevice> device, std
 }
 
 Tracker::Tracker(std::unique_ptr<TrackerDevice> device, std::string name, TrackerOptions options)
-    : m_device(std::move(device)), m_name(std::move(name)), m_options(std::move(options)),
+    : m_device(std::move(device)), m_playsRecording(m_device->playsRecording()), m_name(std::move(name)), m_options(std::move(options)),
       m_counters(std::make_unique<Counters>()) {}
 
 Tracker::~Tracker() {
@@ -223,6 +231,13 @@ bool Tracker::waitUntil(const std::function<bool()>& done, std::chrono::millisec
     return m_counters->changed.wait_for(lock, timeout, done);
 }
 
+bool Tracker::awaitPlayback(double clock_s, std::chrono::milliseconds timeout) const {
+    if (!m_playsRecording) return true;
+    const Counters& c = *m_counters;
+    return waitUntil([&] { return c.finished.load(std::memory_order_relaxed) || c.playedUpTo_s.load(std::memory_order_relaxed) >= clock_s; },
+                     timeout);
+}
+
 TrackerStats Tracker::stats() const {
     const Counters& c = *m_counters;
     TrackerStats stats;
@@ -235,6 +250,7 @@ TrackerStats Tracker::stats() const {
     stats.reconnects = c.reconnects.load(std::memory_order_relaxed);
     stats.connected = c.connected.load(std::memory_order_relaxed);
     stats.finished = c.finished.load(std::memory_order_relaxed);
+    stats.playedUpTo_s = c.playedUpTo_s.load(std::memory_order_relaxed);
     const std::lock_guard lock(c.errorMutex);
     stats.lastError = c.lastError;
     return stats;

@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -46,6 +47,8 @@ struct TrackerStats {
     std::uint64_t reconnects = 0; ///< times the device was lost and opened again
     bool connected = false;       ///< the device is open now
     bool finished = false;        ///< the input has ended (a replay played out)
+    /// A replay: every row due at or before this clock time is out (-infinity before the first).
+    double playedUpTo_s = -std::numeric_limits<double>::infinity();
     std::string lastError;        ///< the newest open failure or fault, one line; empty if none
 };
 
@@ -86,6 +89,10 @@ public:
     /// the end of the input), so a tool or test waits for a condition instead of sleeping. Never
     /// on the render thread; `done` must not call waitUntil().
     bool waitUntil(const std::function<bool()>& done, std::chrono::milliseconds timeout) const;
+    /// For runs that drive the tracker's clock (headless views on a ManualClock): blocks until a
+    /// replay has published every row due at or before clock time `clock_s`, or has finished;
+    /// true at once for a live device. false when `timeout` (real time) passed first.
+    bool awaitPlayback(double clock_s, std::chrono::milliseconds timeout) const;
     const std::string& name() const noexcept { return m_name; }
 
 private:
@@ -98,6 +105,7 @@ private:
     bool tryOpen();
 
     std::unique_ptr<TrackerDevice> m_device;
+    bool m_playsRecording = false;
     std::string m_name;
     TrackerOptions m_options;
     SampleBoard m_board;

@@ -36,6 +36,10 @@ public:
     /// The clock that stamps samples (TrackerSample::time_s) and paces recorded input: a device
     /// never reads the time any other way, so that tests can drive it.
     virtual const Clock& clock() const noexcept = 0;
+    /// Recorded input only (TrackerDevice::playsRecording()): everything due at or before clock
+    /// time `clock_s` has been published, so that an offline run that drives the clock can wait
+    /// for the playback to catch up instead of racing it (Tracker::awaitPlayback()).
+    virtual void playedUpTo(double /*clock_s*/) noexcept {}
 };
 
 enum class PollStatus {
@@ -61,6 +65,9 @@ public:
     /// the next open(), and waits out the rest of each slice on its clock. The default has no such
     /// sign and returns false at once, so open() is retried every kReopenInterval (Tracker.h).
     virtual bool waitForArrival(std::chrono::milliseconds /*timeout*/) { return false; }
+    /// Whether the device plays recorded input paced on the sink's clock (a replay file), and so
+    /// reports SampleSink::playedUpTo(); a live device does not.
+    virtual bool playsRecording() const noexcept { return false; }
 };
 
 }  // namespace cw::tracking
