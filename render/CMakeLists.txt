@@ -13,6 +13,7 @@ cw_add_module(render
     src/WallConfigWriter.cpp
     src/LoaSelection.cpp
     src/GlWindow.cpp
+    src/SwapGroup.cpp
     src/ImageFile.cpp
     src/gl/GlProgram.cpp
     src/passes/SsaoPass.cpp

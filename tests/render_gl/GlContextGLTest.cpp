@@ -1,3 +1,5 @@
+#include <epoxy/gl.h>
+
 #include <cw/render/GlWindow.h>
 #include <cw/render/ImageFile.h>
 #include <cw/shaders/ShaderLibrary.h>
@@ -13,6 +15,18 @@ TEST(GlContext, IsOpenGl45Core) {
     const cw::render::GlWindow* window = cw::test::glTestWindow(error);
     EXPECT_NE(window->glVersion().find("4."), std::string::npos) << window->glVersion();
     EXPECT_FALSE(window->glRenderer().empty());
+}
+
+// Mesa (llvmpipe under Xvfb) offers no GLX_NV_swap_group: joining says so and the window swaps on.
+TEST(GlContext, JoiningASwapGroupWithoutTheExtensionSaysNoAndChangesNothing) {
+    CW_REQUIRE_GL();
+    std::string error;
+    cw::render::GlWindow* window = cw::test::glTestWindow(error);
+    if (window->glRenderer().find("llvmpipe") == std::string::npos) GTEST_SKIP() << "not Mesa's llvmpipe: " << window->glRenderer();
+    EXPECT_FALSE(window->joinSwapGroup());
+    EXPECT_FALSE(window->joinSwapGroup()) << "asking twice is no different";
+    window->swapBuffers();
+    EXPECT_EQ(glGetError(), static_cast<GLenum>(GL_NO_ERROR));
 }
 
 TEST(ImageFile, WritesAtomicallyAndReadsBack) {

@@ -90,6 +90,11 @@ public:
     glm::ivec2 framebufferSize() const noexcept;
     /// Whether the context got a stereo (GL_STEREO) default framebuffer.
     bool hasQuadBufferStereo() const noexcept { return m_quadBufferStereo; }
+    /// Joins hardware swap group 1 and binds it to swap barrier 1 (GLX_NV_swap_group: projectors
+    /// of several machines, wired by a sync board, swap on the same retrace), when the display's
+    /// GLX offers the extension and its barrier. false, and nothing changes, otherwise (Mesa, a
+    /// GPU without a sync board): the cluster's frame lock alone then keeps the frames together.
+    bool joinSwapGroup() noexcept;
     /// GL_RENDERER and GL_VERSION of the context, for logs and stats.
     std::string glRenderer() const;
     std::string glVersion() const;
