@@ -39,6 +39,7 @@ add_library(cw_app STATIC
   src/WallTracking.cpp
   src/HandNavigation.cpp
   src/TrackingBench.cpp
+  src/ClusterBench.cpp
   src/CalibrateCommand.cpp
   src/CalibrateCameraCommand.cpp
   src/CalibrateWallCommand.cpp

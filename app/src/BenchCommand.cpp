@@ -95,10 +95,13 @@ CommandRunner addBenchCommand(CLI::App& parent) {
     CLI::App* tracking = bench->get_subcommand("tracking");
     CommandRunner runRepair = addRepairBenchCommand(*bench);
     CLI::App* repair = bench->get_subcommand("repair");
+    CommandRunner runCluster = addClusterBenchCommand(*bench);
+    CLI::App* cluster = bench->get_subcommand("cluster");
 
-    return [options, runs, preprocess, runRender, runTracking, tracking, runRepair, repair]() {
+    return [options, runs, preprocess, runRender, runTracking, tracking, runRepair, repair, runCluster, cluster]() {
         if (tracking->parsed()) return runTracking();
         if (repair->parsed()) return runRepair();
+        if (cluster->parsed()) return runCluster();
         if (!preprocess->parsed()) return runRender();
         std::filesystem::path temporary;
         if (options->output.empty()) {

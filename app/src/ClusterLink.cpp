@@ -125,7 +125,8 @@ struct ClusterLink::Impl {
     }
 };
 
-ClusterLink::ClusterLink(std::chrono::milliseconds deadline) : m_impl(std::make_unique<Impl>()), m_deadline(deadline) {
+ClusterLink::ClusterLink(std::chrono::milliseconds deadline, std::uint64_t hashInterval)
+    : m_impl(std::make_unique<Impl>()), m_deadline(deadline), m_hashInterval(std::max<std::uint64_t>(hashInterval, 1)) {
     int initialised = 0;
     MPI_Initialized(&initialised);
     if (!initialised) {
@@ -289,7 +290,7 @@ std::vector<std::uint8_t> ClusterLink::shareState(std::uint64_t frame, std::vect
 
 void ClusterLink::frameLock(std::uint64_t frame, std::uint64_t stateHash) {
     const Clock::time_point start = Clock::now();
-    const bool compare = frame % kClusterHashInterval == 0;
+    const bool compare = frame % m_hashInterval == 0;
     try {
         if (root()) {
             Control verdict{frame, 0, kOk, 0, stateHash};
@@ -309,6 +310,7 @@ void ClusterLink::frameLock(std::uint64_t frame, std::uint64_t stateHash) {
                 else if (compare && theirs.hash != stateHash) verdict = {frame, theirs.hash, kDiverged, static_cast<std::uint64_t>(r), stateHash};
             }
             if (verdict.code != kOk) stopAll(verdict, kTagGo);
+            if (compare) ++m_statesCompared;
             std::vector<MPI_Request> sent;
             for (int r = 1; r < m_size; ++r) sent.push_back(m_impl->send(&verdict, sizeof verdict, r, kTagGo));
             for (MPI_Request& request : sent) m_impl->wait(request, Clock::now() + m_deadline);

@@ -50,6 +50,9 @@ struct ClusterFingerprint {
     std::string scene;                ///< the scene file as named on that rank (for the message)
 };
 
+/// How often the ranks compare their states' hashes.
+inline constexpr std::uint64_t kClusterHashInterval = 60;
+
 /// Per-frame timings rank 0 keeps (bench cluster).
 struct ClusterFrameTimes {
     double shareState_us = 0.0;
@@ -61,7 +64,9 @@ public:
     /// Initialises MPI unless it is already (then the caller finalises it), on a communicator of
     /// its own; a process not started by mpirun is a cluster of one.
     /// \throws ClusterError when MPI cannot start.
-    explicit ClusterLink(std::chrono::milliseconds deadline = std::chrono::milliseconds(2000));
+    /// `hashInterval`: frames between two comparisons of the ranks' state hashes (frameLock).
+    explicit ClusterLink(std::chrono::milliseconds deadline = std::chrono::milliseconds(2000),
+                         std::uint64_t hashInterval = kClusterHashInterval);
     ~ClusterLink();
     ClusterLink(const ClusterLink&) = delete;
     ClusterLink& operator=(const ClusterLink&) = delete;
@@ -79,12 +84,14 @@ public:
     std::vector<std::uint8_t> shareState(std::uint64_t frame, std::vector<std::uint8_t> encoded, std::size_t expectedBytes);
 
     /// The frame lock, after this rank's glFinish(): returns once every rank has finished frame
-    /// `frame`, so that all swap together. `stateHash`, sent on frames that are multiples of 60,
-    /// is compared with rank 0's. \throws ClusterError naming the rank that did not finish in
+    /// `frame`, so that all swap together. `stateHash`, sent on frames that are multiples of the
+    /// hash interval, is compared with rank 0's. \throws ClusterError naming the rank that did not finish in
     /// time, or the frame whose states differ.
     void frameLock(std::uint64_t frame, std::uint64_t stateHash);
 
     const ClusterFrameTimes& lastTimes() const noexcept { return m_times; }
+    /// Frames whose state hashes every rank compared and found equal (rank 0's count).
+    std::uint64_t statesCompared() const noexcept { return m_statesCompared; }
 
     /// After a failure the process must not call MPI_Finalize: set by every throw of this class.
     bool failed() const noexcept { return m_failed; }
@@ -104,11 +111,10 @@ private:
     std::unique_ptr<Impl> m_impl;
     int m_rank = 0, m_size = 1;
     std::chrono::milliseconds m_deadline;
+    std::uint64_t m_hashInterval;
+    std::uint64_t m_statesCompared = 0;
     ClusterFrameTimes m_times;
     bool m_failed = false;
 };
-
-/// How often the ranks compare their states' hashes.
-inline constexpr std::uint64_t kClusterHashInterval = 60;
 
 }  // namespace cw::app

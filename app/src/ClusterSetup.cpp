@@ -18,7 +18,8 @@ std::uint64_t fnv1a(const std::string& text) {
 std::string optionsKey(const ViewOptions& options) {
     return "effects=" + render::toString(options.effects) + "|size=" + std::to_string(options.size_px.x) + "x" +
            std::to_string(options.size_px.y) + "|stereo=" + std::string(render::toString(options.view.stereo)) +
-           "|headless=" + std::to_string(options.headless) + "|frames=" + std::to_string(options.frames) + "|fps=" + std::to_string(options.fps);
+           "|headless=" + std::to_string(options.headless) + "|frames=" + std::to_string(options.frames) + "|fps=" + std::to_string(options.fps) +
+           "|hash-every=" + std::to_string(options.clusterHashInterval);
 }
 
 }  // namespace
@@ -32,7 +33,7 @@ std::vector<std::size_t> ownScreens(const render::WallConfig& wall, const Cluste
 
 std::unique_ptr<ClusterLink> joinCluster(const ViewOptions& options, const render::WallConfig& wall, const scene::SceneFile& scene) {
     if (!options.cluster) return nullptr;
-    auto cluster = std::make_unique<ClusterLink>(options.clusterDeadline);
+    auto cluster = std::make_unique<ClusterLink>(options.clusterDeadline, options.clusterHashInterval);
     for (const render::WallScreen& screen : wall.screens)
         if (screen.node >= cluster->size())
             throw ClusterError("cluster: screen '" + screen.screen.name + "' of wall '" + wall.name + "' is on node " + std::to_string(screen.node) +

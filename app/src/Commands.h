@@ -29,6 +29,8 @@ CommandRunner addRenderBenchCommand(CLI::App& bench);
 CommandRunner addTrackingBenchCommand(CLI::App& bench);
 /// `bench repair`, a subcommand of `bench` (registered by addBenchCommand).
 CommandRunner addRepairBenchCommand(CLI::App& bench);
+/// `bench cluster`, a subcommand of `bench` (registered by addBenchCommand).
+CommandRunner addClusterBenchCommand(CLI::App& bench);
 /// `repair`: loose line data to footprints and a repaired street network in a GeoPackage.
 CommandRunner addRepairCommand(CLI::App& parent);
 /// `texture run`: photos into textures and material library entries through a processing graph.

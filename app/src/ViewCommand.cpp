@@ -99,6 +99,10 @@ CommandRunner addViewCommand(CLI::App& parent) {
     view->add_option("--cluster-timeout", raw->clusterTimeout_s, "With --cluster: seconds a rank may be silent before the run stops, naming it")
         ->capture_default_str()
         ->check(CLI::Range(0.05, 600.0));
+    view->add_option("--cluster-hash-every", raw->options.clusterHashInterval,
+                     "With --cluster: frames between two comparisons of the ranks' frame-state hashes (bench cluster: 1)")
+        ->capture_default_str()
+        ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1000000}));
     view->add_flag("--help-keys", raw->helpKeys, "Print the keyboard and mouse bindings and exit");
     view->add_flag("-q,--quiet", raw->options.quiet, "No messages but errors");
 

@@ -70,10 +70,11 @@ std::vector<render::Screen> screensOf(const render::WallConfig& wall) {
     return screens;
 }
 
-/// The wall's trackers and --tracker specs, or nothing when there are none.
-std::unique_ptr<WallTracking> startTracking(const ViewOptions& options, const render::WallConfig& wall) {
+/// The wall's trackers and --tracker specs on `clock`, or nothing when there are none.
+std::unique_ptr<WallTracking> startTracking(const ViewOptions& options, const render::WallConfig& wall,
+                                            const cw::Clock& clock = cw::steadyClock()) {
     if (wall.trackers.empty() && options.trackers.empty()) return nullptr;
-    return std::make_unique<WallTracking>(wall, options.trackers, options.recordPath);
+    return std::make_unique<WallTracking>(wall, options.trackers, options.recordPath, clock);
 }
 
 /// What every screen of a frame is drawn from: its state (FrameState.h) and the landmark
@@ -150,20 +151,29 @@ HeadlessResult runHeadless(const ViewOptions& options) {
     if (options.pointer_px && !options.wall) {
         session.setPointer(glm::dvec2(options.pointer_px->x / options.size_px.x, 1.0 - options.pointer_px->y / options.size_px.y));
     }
-    std::unique_ptr<WallTracking> tracking = decides ? startTracking(options, wall) : nullptr;
+    // Headless frames are simulated time: the trackers run on it, and each frame waits for the
+    // replays to catch up, so that a run with a replayed head is the same every time (and on
+    // every node of a cluster run, bit for bit).
+    ManualClock frameClock;
+    const double clockStart_s = frameClock.now_s();
+    std::unique_ptr<WallTracking> tracking = decides ? startTracking(options, wall, frameClock) : nullptr;
 
     // Only now that the scene, the renderer and the trackers stand: a run that fails before leaves
     // nothing behind.
     if (options.outDirectory) std::filesystem::create_directories(*options.outDirectory);
 
+    if (cluster) result.stateBytes = frameStateBytes(loaded.scene.dynamicLandmarks().size());
     const double dt_s = 1.0 / options.fps;
     for (int frame = 0; frame < frames; ++frame) {
+        const Clock::time_point frameStart = Clock::now();
         const double t_s = frame * dt_s;
         const double step_s = frame == 0 ? 0.0 : dt_s;
         const auto decide = [&] {
             std::string status;
             render::NavigationInput input;
             if (tracking) {
+                frameClock.set(clockStart_s + t_s);
+                tracking->awaitPlayback();
                 const TrackedFrame tracked = tracking->update();
                 session.setHead(tracked.head);
                 input = tracked.navigation;
@@ -185,7 +195,12 @@ HeadlessResult runHeadless(const ViewOptions& options) {
                 render::writeImage(*options.outDirectory / frameName(frame, wall, screen), renderer->readComposed());
             }
         }
-        if (cluster) cluster->frameLock(drawn.state.frame, frameStateHash(drawn.state));
+        if (cluster) {
+            cluster->frameLock(drawn.state.frame, frameStateHash(drawn.state));
+            result.cluster.push_back(cluster->lastTimes());
+            result.statesCompared = cluster->statesCompared();
+        }
+        result.frameWall_ms.push_back(msSince(frameStart));
     }
     if (tracking) tracking->finishRecording();
     if (options.statsFile && decides) {
@@ -196,6 +211,19 @@ HeadlessResult runHeadless(const ViewOptions& options) {
         stats["gl_renderer"] = result.glRenderer;
         stats["load_ms"] = {{"read", result.read_ms}, {"upload", result.upload_ms}};
         stats["scene"] = options.scene.string();
+        stats["frame_wall_ms"] = result.frameWall_ms;
+        if (cluster) {
+            nlohmann::json& c = stats["cluster"];
+            c["ranks"] = cluster->size();
+            c["state_bytes"] = result.stateBytes;
+            c["states_compared"] = result.statesCompared;
+            c["share_us"] = nlohmann::json::array();
+            c["lock_us"] = nlohmann::json::array();
+            for (const ClusterFrameTimes& t : result.cluster) {
+                c["share_us"].push_back(t.shareState_us);
+                c["lock_us"].push_back(t.frameLock_us);
+            }
+        }
         stats["materials"] = result.textures.materials;
         stats["texture_layers"] = result.textures.layers;
         stats["texture_mib"] = result.textures.mib;
@@ -292,6 +320,12 @@ int runInteractive(const ViewOptions& options) {
     glm::ivec2 size = window->framebufferSize();
     const render::WallConfig wall = wallOf(options, size);
     const std::unique_ptr<ClusterLink> cluster = joinCluster(options, wall, loaded.scene);
+    // Projectors wired to a sync board then swap on the same retrace, not just the same frame.
+    const bool swapGroup = cluster && window->joinSwapGroup();
+    if (cluster && !options.quiet)
+        std::fprintf(stderr, "citywall: rank %d: %s\n", cluster->rank(),
+                     swapGroup ? "joined hardware swap group 1 (GLX_NV_swap_group)"
+                               : "no GLX_NV_swap_group here: the frame lock alone keeps the swaps together");
     session.setWall(screensOf(wall), wall.defaultHead);
     session.jumpTo(start);
     std::optional<InteractiveDecider> decider;

@@ -15,6 +15,7 @@
 #include <cw/scene/SceneFile.h>
 #include <cw/render/WallConfig.h>
 
+#include "ClusterLink.h"
 #include "FrameStatistics.h"
 #include "ViewSession.h"
 
@@ -46,6 +47,7 @@ struct ViewOptions {
     /// from rank 0's frame state (ClusterLink.h); a rank silent for clusterDeadline ends the run.
     bool cluster = false;
     std::chrono::milliseconds clusterDeadline{2000};
+    std::uint64_t clusterHashInterval = kClusterHashInterval;  ///< frames between state hash comparisons
 };
 
 /// The wall a run shows: options.wall, or the desktop monitor filling `windowSize_px`; with the
@@ -68,6 +70,10 @@ struct HeadlessResult {
     double upload_ms = 0.0;
     std::string glRenderer;
     render::Renderer::TextureStats textures;
+    std::vector<double> frameWall_ms;          ///< per frame: deciding, drawing every own screen, the frame lock
+    std::vector<ClusterFrameTimes> cluster;    ///< --cluster: per frame, this rank's share and lock times
+    std::size_t stateBytes = 0;                ///< --cluster: the frame state's size on the wire
+    std::uint64_t statesCompared = 0;          ///< --cluster, rank 0: frames whose state hashes all ranks compared
 };
 
 /// Renders options.frames frames headless (a hidden window under the current DISPLAY) and writes

@@ -6,6 +6,8 @@
 #include <dirent.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -18,9 +20,23 @@
 namespace cw::test {
 namespace {
 
+// A head walking a circle in the CAVE and looking around, 60 samples a second for `duration_s`
+// (replay CSV, wall frame).
+void writeHeadTrack(const fs::path& file, double duration_s) {
+    std::ofstream csv(file);
+    csv << "time_s,target,x_m,y_m,z_m,qw,qx,qy,qz,buttons,axes\n";
+    for (int i = 0; i <= static_cast<int>(duration_s * 60.0); ++i) {
+        const double t = i / 60.0, half = 0.25 * std::sin(0.7 * t);  // half the yaw about y
+        char row[200];
+        std::snprintf(row, sizeof row, "%.4f,head,%.5f,%.5f,%.5f,%.9f,0,%.9f,0,0,\n", t, 0.6 * std::cos(0.5 * t), 1.65 + 0.1 * std::sin(t),
+                      0.6 * std::sin(0.5 * t), std::cos(half), std::sin(half));
+        csv << row;
+    }
+}
+
 // The CAVE of app/walls/cave.json with small viewports: one window of three screens, or each
-// screen on a node of its own.
-std::string caveJson(bool nodes) {
+// screen on a node of its own; with `headTrack`, its head tracked by a replay of that file.
+std::string caveJson(bool nodes, const fs::path& headTrack = {}) {
     const char* viewports[] = {"[0, 0, 160, 120]", "[160, 0, 160, 120]", "[320, 0, 160, 120]"};
     const char* single[] = {"[0, 0, 160, 120]", "[0, 0, 160, 120]", "[0, 0, 160, 120]"};
     const char* corners[] = {R"("pa": [-1.5, 0, 1.5], "pb": [-1.5, 0, -1.5], "pc": [-1.5, 2.4, 1.5])",
@@ -36,7 +52,13 @@ std::string caveJson(bool nodes) {
         if (nodes) json << R"(, "node": )" << i;
         json << "}";
     }
-    json << R"(], "default_head": {"position_m": [0.2, 1.7, 0.3]}})";
+    json << R"(], "default_head": {"position_m": [0.2, 1.7, 0.3]})";
+    // The filter sees one sample a frame, and the slowest test draws 2 frames a second: a longer
+    // timeout than the default 0.25 s, or every frame would count as a dropout.
+    if (!headTrack.empty())
+        json << R"(, "trackers": [{"spec": "replay:)" << headTrack.string()
+             << R"("}], "head_target": "head", "filtering": {"timeout_s": 1.0, "hold_s": 1.0})";
+    json << "}";
     return json.str();
 }
 
@@ -77,10 +99,12 @@ std::vector<std::string> filesIn(const fs::path& directory) {
 TEST(ClusterView, ThreeRanksDrawBitForBitWhatOneProcessDraws) {
     CW_REQUIRE_DISPLAY();
     const fs::path scratch = scratchDirectory("ClusterView.Same");
-    std::ofstream(scratch / "single.json") << caveJson(false);
-    std::ofstream(scratch / "nodes.json") << caveJson(true);
+    writeHeadTrack(scratch / "head.csv", 6.0);
+    std::ofstream(scratch / "single.json") << caveJson(false, scratch / "head.csv");
+    std::ofstream(scratch / "nodes.json") << caveJson(true, scratch / "head.csv");
     // Frames 0-11 of the demo flight at 2 frames a second: street level, the climb through the
-    // LOA switch with its cross-fade, the landmarks growing.
+    // LOA switch with its cross-fade, the landmarks growing; the head walks and turns meanwhile
+    // (headless runs play the replay on the frames' clock, so both runs see the same samples).
     CitywallProcess single(viewArguments(smallCity(), scratch / "single.json", scratch / "single", "12", "2"), scratch / "single.log");
     ASSERT_EQ(single.awaitExit(), 0) << single.log();
     std::vector<std::string> arguments = concat(mpirun(3), {CW_CITYWALL_EXE});
@@ -93,7 +117,15 @@ TEST(ClusterView, ThreeRanksDrawBitForBitWhatOneProcessDraws) {
     ASSERT_EQ(expected.size(), 36u);
     EXPECT_EQ(filesIn(scratch / "cluster"), expected);
     for (const std::string& name : expected)
-        EXPECT_EQ(readText(scratch / "cluster" / name), readText(scratch / "single" / name)) << name << " differs";
+        EXPECT_TRUE(readText(scratch / "cluster" / name) == readText(scratch / "single" / name)) << name << " differs";
+    // The head did move the picture: later frames' front screens (the first eases in from the
+    // default head at first sight) differ from those of a run with the head at rest, so the
+    // comparison above is about tracking too.
+    std::ofstream(scratch / "still.json") << caveJson(false);
+    CitywallProcess still(viewArguments(smallCity(), scratch / "still.json", scratch / "still", "12", "2"), scratch / "still.log");
+    ASSERT_EQ(still.awaitExit(), 0) << still.log();
+    for (const char* name : {"000005_front.png", "000011_front.png"})
+        EXPECT_TRUE(readText(scratch / "still" / name) != readText(scratch / "single" / name)) << name << ": the tracked head changed nothing";
 }
 
 TEST(ClusterView, ARankGivenAnotherSceneIsRefusedAtStart) {
@@ -160,15 +192,31 @@ TEST(ClusterView, AKilledRankEndsTheRunOnTheOthersNamingIt) {
 TEST(ClusterView, TheRanksStatesAgreeOverAThousandFramesOfFlight) {
     CW_REQUIRE_DISPLAY();
     const fs::path scratch = scratchDirectory("ClusterView.Long");
-    std::ofstream(scratch / "nodes.json") << caveJson(true);
+    writeHeadTrack(scratch / "head.csv", 40.0);
+    std::ofstream(scratch / "nodes.json") << caveJson(true, scratch / "head.csv");
     // The whole demo flight (LOA switches, cross-fades, landmarks growing and shrinking) in 1000
-    // frames; every 60th the ranks compare their states' hashes, and a mismatch stops the run.
+    // frames with a tracked head; every 60th the ranks compare their states' hashes, and a
+    // mismatch stops the run.
     std::vector<std::string> arguments = concat(mpirun(3), {CW_CITYWALL_EXE});
     arguments = concat(arguments, viewArguments(smallCity(), scratch / "nodes.json", scratch / "unused", "1000", "30"));
     arguments.erase(arguments.end() - 3, arguments.end() - 1);  // no --out: only the states matter
     arguments = concat(arguments, {"--cluster", "--effects", "none"});
     CitywallProcess cluster(arguments, scratch / "cluster.log", CW_MPIEXEC);
     EXPECT_EQ(cluster.awaitExit(), 0) << cluster.log();
+}
+
+// The benchmark end to end on a short run: it starts its ranks itself and its deterministic
+// targets (the frame state's size, no frame from mismatching state) hold.
+TEST(ClusterView, TheBenchmarkRunsItsRanksAndMeetsItsTargets) {
+    CW_REQUIRE_DISPLAY();
+    const fs::path scratch = scratchDirectory("ClusterView.Bench");
+    const RunResult result = runCitywall("bench cluster --ranks 2 --frames 24 --size 96x64 --work-dir " + quoted(scratch / "work") +
+                                             " --mpirun " + quoted(fs::path(CW_MPIEXEC)),
+                                         scratch);
+    ASSERT_EQ(result.exitCode, 0) << result.output;
+    EXPECT_NE(result.output.find("frames drawn from mismatching state: 0 (24 of 24 compared in each cluster run; target 0)"), std::string::npos) << result.output;
+    EXPECT_NE(result.output.find("bytes per frame to each rank: "), std::string::npos) << result.output;
+    EXPECT_NE(result.output.find("targets met"), std::string::npos) << result.output;
 }
 
 }  // namespace
