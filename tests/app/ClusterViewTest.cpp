@@ -205,6 +205,22 @@ TEST(ClusterView, TheRanksStatesAgreeOverAThousandFramesOfFlight) {
     EXPECT_EQ(cluster.awaitExit(), 0) << cluster.log();
 }
 
+// The installation's way: each rank opens its window (Xvfb here) and draws its screen, all frame-
+// locked; on Mesa there is no NV swap group, and each rank says so once.
+TEST(ClusterView, ThreeRanksDriveTheirWindowsFrameLocked) {
+    CW_REQUIRE_DISPLAY();
+    const fs::path scratch = scratchDirectory("ClusterView.Windows");
+    writeHeadTrack(scratch / "head.csv", 2.0);
+    std::ofstream(scratch / "nodes.json") << caveJson(true, scratch / "head.csv");
+    std::vector<std::string> arguments = concat(mpirun(3), {CW_CITYWALL_EXE, "view", smallCity().string(), "--wall",
+                                                            (scratch / "nodes.json").string(), "--frames", "40", "--cluster"});
+    CitywallProcess cluster(arguments, scratch / "cluster.log", CW_MPIEXEC);
+    ASSERT_EQ(cluster.awaitExit(), 0) << cluster.log();
+    const std::string log = cluster.log();
+    for (int rank = 0; rank < 3; ++rank)
+        EXPECT_NE(log.find("citywall: rank " + std::to_string(rank) + ": no GLX_NV_swap_group here"), std::string::npos) << log;
+}
+
 // The benchmark end to end on a short run: it starts its ranks itself and its deterministic
 // targets (the frame state's size, no frame from mismatching state) hold.
 TEST(ClusterView, TheBenchmarkRunsItsRanksAndMeetsItsTargets) {
