@@ -4,7 +4,7 @@
 //   - one process drawing every screen of the wall (what a single machine does today);
 //   - one process drawing only rank 0's screen (what a node would draw alone, without a cluster);
 //   - the cluster: one rank per screen, rank 0 deciding, every frame's state hash compared;
-//   - the cluster on 16x16 screens, where drawing takes no time: what is left is the lock's own.
+//   - the ranks sharing states and locking frames without drawing: the protocol's own cost.
 // It prints rank 0's share and frame-lock times (p50 / p99), the bytes of one frame state, the
 // frames whose state was compared and found equal, and the frame time the cluster adds over a
 // node drawing alone. Targets: a frame state under 1 KiB and no frame drawn from mismatching
@@ -18,6 +18,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdint>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -37,6 +39,7 @@
 #include <cw/core/AtomicFile.h>
 #include <cw/core/Error.h>
 
+#include "ClusterLink.h"
 #include "Pipeline.h"
 #include "Viewer.h"
 
@@ -58,6 +61,8 @@ struct ClusterBenchOptions {
     std::string effects = "none";  ///< the cluster's cost, not the renderer's, is measured
     fs::path workDirectory = fs::temp_directory_path() / "citywall-bench-cluster";
     std::string mpirun = "mpirun";
+    std::optional<fs::path> lockOnlyStats;  ///< set on the ranks of the lock-only run
+    std::size_t stateBytes = 542;
 };
 
 /// Runs `arguments` (argv[0] looked up on PATH) with its output into `log`; its exit status, or
@@ -184,6 +189,33 @@ nlohmann::json runView(const std::vector<std::string>& command, const fs::path& 
     return nlohmann::json::parse(in);
 }
 
+/// One rank of the lock-only run (under mpirun): `frames` frames of sharing a state of
+/// `stateBytes` bytes from rank 0 and the frame lock, every state hash compared; rank 0 writes
+/// its times to `statsFile` as view --stats does.
+int runLockOnly(int frames, std::size_t stateBytes, const fs::path& statsFile) {
+    ClusterLink link(std::chrono::milliseconds(2000), 1);
+    nlohmann::json stats;
+    nlohmann::json& c = stats["cluster"];
+    c["share_us"] = nlohmann::json::array();
+    c["lock_us"] = nlohmann::json::array();
+    c["cycle_us"] = nlohmann::json::array();
+    std::vector<std::uint8_t> state(stateBytes);
+    for (int frame = 0; frame < frames; ++frame) {
+        const auto start = std::chrono::steady_clock::now();
+        for (std::size_t i = 0; i < state.size(); ++i) state[i] = static_cast<std::uint8_t>(frame + i);
+        const std::vector<std::uint8_t> shared = link.shareState(static_cast<std::uint64_t>(frame), link.root() ? state : std::vector<std::uint8_t>{}, stateBytes);
+        std::uint64_t hash = 14695981039346656037ull;
+        for (const std::uint8_t byte : shared) hash = (hash ^ byte) * 1099511628211ull;
+        link.frameLock(static_cast<std::uint64_t>(frame), hash);
+        c["share_us"].push_back(link.lastTimes().shareState_us);
+        c["lock_us"].push_back(link.lastTimes().frameLock_us);
+        c["cycle_us"].push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
+    }
+    c["states_compared"] = link.statesCompared();
+    if (link.root()) writeFileAtomically(statsFile, stats.dump() + "\n");
+    return 0;
+}
+
 int runClusterBench(const ClusterBenchOptions& bench) {
     int width = 0, height = 0;
     if (std::sscanf(bench.size.c_str(), "%dx%d", &width, &height) != 2 || width <= 0 || height <= 0)
@@ -202,8 +234,6 @@ int runClusterBench(const ClusterBenchOptions& bench) {
     writeFileAtomically(work / "flight.json", cameraPathJson(loadScene(preprocess.output).scene, duration_s));
     writeFileAtomically(work / "single.json", wallJson(bench.ranks, width, height, false, work / "head.csv"));
     writeFileAtomically(work / "nodes.json", wallJson(bench.ranks, width, height, true, work / "head.csv"));
-    // The same cluster on screens too small to take time to draw: what is left is the lock's own cost.
-    writeFileAtomically(work / "tiny-nodes.json", wallJson(bench.ranks, 16, 16, true, work / "head.csv"));
     // Rank 0's screen alone, as a node without a cluster would draw it.
     writeFileAtomically(work / "node0.json", wallJson(1, width, height, false, work / "head.csv"));
 
@@ -222,18 +252,22 @@ int runClusterBench(const ClusterBenchOptions& bench) {
     std::fprintf(stderr, "bench cluster: one process drawing rank 0's screen ...\n");
     const nlohmann::json alone = runView(withSelf(view("node0.json", "node0-stats.json")), work / "node0-stats.json", work / "node0.log", "one-screen");
     std::fprintf(stderr, "bench cluster: %d ranks under %s ...\n", bench.ranks, bench.mpirun.c_str());
-    const auto underMpirun = [&](const std::string& wall, const std::string& stats) {
+    // `ranks` processes of this program under mpirun, with `arguments`.
+    const auto underMpirun = [&](const std::vector<std::string>& arguments) {
         std::vector<std::string> command = {bench.mpirun, "--oversubscribe", "-np", std::to_string(bench.ranks), "-x", "DISPLAY"};
         if (::geteuid() == 0) command.insert(command.begin() + 1, "--allow-run-as-root");
         command.push_back(self);
-        for (const std::string& argument : view(wall, stats)) command.push_back(argument);
-        for (const char* argument : {"--cluster", "--cluster-hash-every", "1"}) command.push_back(argument);
+        command.insert(command.end(), arguments.begin(), arguments.end());
         return command;
     };
-    const nlohmann::json ranks = runView(underMpirun("nodes.json", "cluster-stats.json"), work / "cluster-stats.json", work / "cluster.log", "cluster");
-    std::fprintf(stderr, "bench cluster: %d ranks drawing 16x16 screens ...\n", bench.ranks);
-    const nlohmann::json tiny =
-        runView(underMpirun("tiny-nodes.json", "tiny-stats.json"), work / "tiny-stats.json", work / "tiny.log", "16x16 cluster");
+    std::vector<std::string> clusterView = view("nodes.json", "cluster-stats.json");
+    for (const char* argument : {"--cluster", "--cluster-hash-every", "1"}) clusterView.push_back(argument);
+    const nlohmann::json ranks = runView(underMpirun(clusterView), work / "cluster-stats.json", work / "cluster.log", "cluster");
+    std::fprintf(stderr, "bench cluster: %d ranks sharing states and locking frames without drawing ...\n", bench.ranks);
+    const std::vector<std::string> lockOnly = {"bench", "cluster", "--frames", std::to_string(bench.frames), "--state-bytes",
+                                               std::to_string(ranks.at("cluster").at("state_bytes").get<std::size_t>()), "--lock-only",
+                                               (work / "lock-stats.json").string()};
+    const nlohmann::json lockAlone = runView(underMpirun(lockOnly), work / "lock-stats.json", work / "lock.log", "lock-only");
 
     const nlohmann::json& c = ranks.at("cluster");
     const Percentiles share = percentilesOf(numbers(c.at("share_us")));
@@ -241,10 +275,9 @@ int runClusterBench(const ClusterBenchOptions& bench) {
     const Percentiles singleFrame = percentilesOf(numbers(single.at("frame_wall_ms")));
     const Percentiles aloneFrame = percentilesOf(numbers(alone.at("frame_wall_ms")));
     const Percentiles clusterFrame = percentilesOf(numbers(ranks.at("frame_wall_ms")));
-    const Percentiles tinyLock = percentilesOf(numbers(tiny.at("cluster").at("lock_us")));
-    const Percentiles tinyShare = percentilesOf(numbers(tiny.at("cluster").at("share_us")));
+    const Percentiles cycle = percentilesOf(numbers(lockAlone.at("cluster").at("cycle_us")));
     const std::size_t stateBytes = c.at("state_bytes").get<std::size_t>();
-    const std::uint64_t compared = std::min(c.at("states_compared").get<std::uint64_t>(), tiny.at("cluster").at("states_compared").get<std::uint64_t>());
+    const std::uint64_t compared = c.at("states_compared").get<std::uint64_t>();
     const std::uint64_t mismatching = static_cast<std::uint64_t>(bench.frames) - compared;
 
     std::printf("citywall bench cluster: %d ranks on this machine (loopback), %d screens of %dx%d side-by-side stereo, %s, effects %s, "
@@ -254,10 +287,10 @@ int runClusterBench(const ClusterBenchOptions& bench) {
     std::printf("frame state shared by rank 0: p50 %.0f us, p99 %.0f us\n", share.p50, share.p99);
     std::printf("frame lock (rank 0, ready to everyone's go): p50 %.0f us, p99 %.0f us (waiting for the slowest rank's drawing "
                 "included)\n", lock.p50, lock.p99);
-    std::printf("on 16x16 screens (the lock's own cost): share p50 %.0f / p99 %.0f us, frame lock p50 %.0f / p99 %.0f us\n", tinyShare.p50,
-                tinyShare.p99, tinyLock.p50, tinyLock.p99);
+    std::printf("without drawing (the protocol's own cost): a frame's share and lock on rank 0 p50 %.1f us, p99 %.1f us\n", cycle.p50,
+                cycle.p99);
     std::printf("bytes per frame to each rank: %zu (target < %zu)\n", stateBytes, kTargetStateBytes);
-    std::printf("frames drawn from mismatching state: %llu (%llu of %d compared in each cluster run; target 0)\n", static_cast<unsigned long long>(mismatching),
+    std::printf("frames drawn from mismatching state: %llu (%llu of %d compared; target 0)\n", static_cast<unsigned long long>(mismatching),
                 static_cast<unsigned long long>(compared), bench.frames);
     std::printf("frame time, p50 / p99: one process, %d screens %.2f / %.2f ms; one process, rank 0's screen %.2f / %.2f ms; "
                 "cluster rank 0 %.2f / %.2f ms\n",
@@ -283,7 +316,14 @@ CommandRunner addClusterBenchCommand(CLI::App& bench) {
     cluster->add_option("--effects", options->effects, "Renderer effects (see citywall view --effects)")->capture_default_str();
     cluster->add_option("--work-dir", options->workDirectory, "Where the scene, walls, logs and statistics are kept")->capture_default_str();
     cluster->add_option("--mpirun", options->mpirun, "The MPI launcher")->capture_default_str();
-    return [options, cluster]() { return cluster->parsed() ? runClusterBench(*options) : 2; };
+    // The bench's own ranks of its lock-only run (it starts them through mpirun).
+    cluster->add_option("--lock-only", options->lockOnlyStats, "")->group("");
+    cluster->add_option("--state-bytes", options->stateBytes, "")->group("");
+    return [options, cluster]() {
+        if (!cluster->parsed()) return 2;
+        if (options->lockOnlyStats) return runLockOnly(options->frames, options->stateBytes, *options->lockOnlyStats);
+        return runClusterBench(*options);
+    };
 }
 
 }  // namespace cw::app

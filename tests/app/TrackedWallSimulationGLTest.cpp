@@ -191,7 +191,9 @@ protected:
             const auto now = std::chrono::steady_clock::now();
             ASSERT_LT(now - start, std::chrono::seconds(60)) << "frame " << frame << " never reached the tracker";
             // Nothing yet after 50 ms: the first datagrams may beat the tracker thread's bind().
-            if (!tracking->latest("body0")) ASSERT_TRUE(sender->send(headPacket(frame, head, T_wall_device)));
+            if (!tracking->latest("body0")) {
+                ASSERT_TRUE(sender->send(headPacket(frame, head, T_wall_device)));
+            }
         }
     }
 

@@ -18,7 +18,7 @@ inline void addBox(scene::SceneData& data, std::uint32_t featureId, scene::Scene
         const auto base = static_cast<std::uint32_t>(data.vertices.size());
         for (const auto& corner : corners)
             data.vertices.push_back({{corner[0], corner[1], corner[2]},
-                                     scene::packNormalAndFlags(normal[0], normal[1], normal[2], flags), featureId});
+                                     scene::packNormalAndFlags(normal[0], normal[1], normal[2], flags), featureId, {0.0f, 0.0f}, 0.0f, 0u});
         for (const std::uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) data.indices.push_back(base + i);
     };
     const float x0 = min[0], y0 = min[1], z0 = min[2], x1 = max[0], y1 = max[1], z1 = max[2];

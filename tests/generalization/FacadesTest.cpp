@@ -66,7 +66,9 @@ TEST(Facades, WallCoordinatesRunUpAndToTheRightInMetresWithWholeWindowColumns) {
         u.add(mesh.uvs_m[i].x);
         windows.add(mesh.windowU[i]);
         for (const std::size_t j : south) {
-            if (mesh.positions_m[j].x > mesh.positions_m[i].x) EXPECT_GT(mesh.uvs_m[j].x, mesh.uvs_m[i].x);
+            if (mesh.positions_m[j].x > mesh.positions_m[i].x) {
+                EXPECT_GT(mesh.uvs_m[j].x, mesh.uvs_m[i].x);
+            }
         }
     }
     EXPECT_NEAR(u.size(), 10.0f, 1e-4f);       // metres

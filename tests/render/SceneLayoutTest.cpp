@@ -28,7 +28,7 @@ void addBox(scene::SceneData& data, std::uint32_t featureId, scene::SceneKind ki
     const auto first = static_cast<std::uint32_t>(data.vertices.size());
     for (int corner = 0; corner < 8; ++corner) {
         const glm::vec3 p((corner & 1) ? hi.x : lo.x, (corner & 2) ? hi.y : lo.y, (corner & 4) ? hi.z : lo.z);
-        data.vertices.push_back({{p.x, p.y, p.z}, scene::packNormalAndFlags(0.0f, 0.0f, 1.0f, flags), featureId});
+        data.vertices.push_back({{p.x, p.y, p.z}, scene::packNormalAndFlags(0.0f, 0.0f, 1.0f, flags), featureId, {0.0f, 0.0f}, 0.0f, 0u});
     }
     static constexpr std::uint32_t kFaces[36] = {0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4,
                                                  2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5};

@@ -639,8 +639,11 @@ TEST(BloomPass, KeepsABlackImageBlackAndContainsNaNAndInfinity) {
     const HdrTarget withNaN = hdrTarget(kBloomWidth_px, kBloomHeight_px, broken);
     bloom.run(withNaN.colour.id(), withNaN.framebuffer.id());
     const std::vector<glm::vec4> afterNaN = readHdr(withNaN);
-    for (std::size_t i = 0; i < afterNaN.size(); ++i)
-        if (i != nan) ASSERT_EQ(glm::vec3(afterNaN[i]), glm::vec3(0.0f)) << "pixel " << i;
+    for (std::size_t i = 0; i < afterNaN.size(); ++i) {
+        if (i != nan) {
+            ASSERT_EQ(glm::vec3(afterNaN[i]), glm::vec3(0.0f)) << "pixel " << i;
+        }
+    }
 
     broken = black;
     broken[inf] = glm::vec3(kInf);

@@ -562,7 +562,8 @@ scene::SceneData hillScene() {
                     const double k = -2.0 * z / 3600.0;
                     const glm::dvec3 n = glm::normalize(glm::dvec3(-k * x, -k * y, 1.0));
                     data.vertices.push_back({{float(x), float(y), float(z)},
-                                             scene::packNormalAndFlags(float(n.x), float(n.y), float(n.z), 0u), scene::kSceneNoFeature});
+                                             scene::packNormalAndFlags(float(n.x), float(n.y), float(n.z), 0u), scene::kSceneNoFeature,
+                                             {0.0f, 0.0f}, 0.0f, 0u});
                     lowZ = std::min(lowZ, float(z));
                     highZ = std::max(highZ, float(z));
                 }

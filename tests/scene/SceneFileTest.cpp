@@ -22,7 +22,7 @@ scene::SceneData smallScene() {
     data.origin[1] = 5820000.0;
     data.inputKey = "synthetic:tiny|k=2";
     for (std::uint32_t i = 0; i < 4; ++i) {
-        data.vertices.push_back({{float(i), float(i % 2), 0.0f}, scene::packNormalAndFlags(0.0f, 0.0f, 1.0f, i == 0 ? scene::kVertexLandmark : 0u), 7u});
+        data.vertices.push_back({{float(i), float(i % 2), 0.0f}, scene::packNormalAndFlags(0.0f, 0.0f, 1.0f, i == 0 ? scene::kVertexLandmark : 0u), 7u, {0.0f, 0.0f}, 0.0f, 0u});
     }
     data.indices = {0, 1, 2, 0, 2, 3};
     data.meshes.push_back({7u, scene::SceneKind::Landmark, 0b11u, 0u, 6u, 0, {0, 0, 0}, {3, 1, 0}, scene::SceneGroundClass::Open});
