@@ -5,6 +5,7 @@ cw_add_module(render
   SOURCES
     src/DynamicLandmarks.cpp
     src/StereoViews.cpp
+    src/ComfortStereo.cpp
     src/SceneLayout.cpp
     src/FrustumCulling.cpp
     src/Navigation.cpp
@@ -28,6 +29,7 @@ cw_add_module(render
     src/SceneTextures.cpp
     src/TerrainHeights.cpp
     src/GBuffer.cpp
+    src/DepthProbe.cpp
     src/ShadowMaps.cpp
     src/LightingPass.cpp
     src/StereoComposer.cpp

@@ -14,6 +14,7 @@
 #include <cw/core/Error.h>
 #include <cw/render/FrustumCulling.h>
 
+#include "DepthProbe.h"
 #include "GBuffer.h"
 #include "GpuScene.h"
 #include "GpuTimer.h"
@@ -158,6 +159,8 @@ struct Renderer::Impl {
     glm::dvec3 sun_city{0.0, 0.0, 1.0};
     double fogDensity_perCity_m = 0.0;
     std::string legendText;
+    std::optional<detail::DepthProbe> depthProbe;  // comfort stereo's focus; made at the first request
+    bool probing = false;
     // Per-frame scratch, kept so that a frame allocates nothing once warm.
     std::vector<DrawCommand> culled;
     std::vector<EyeFrame> eyes;
@@ -598,6 +601,8 @@ FrameStats Renderer::render(const FrameView& view) noexcept {
         eyeTargets.gbuffer.bindGeometry();
         d.drawGeometry(eye, stats);
         d.finishEye(eye, eyeTargets, d.cascades, shadowFar_m, view);
+        if (d.probing && &eye == &d.eyes.back())
+            d.depthProbe->capture(eyeTargets.gbuffer.depth(), viewport.width_px, viewport.height_px, eye.eye, eye.view->frustum.near_m);
     }
     d.composer().compose();
     if (d.legend && d.settings.stereo == StereoMode::Anaglyph && showsLegend(view)) {
@@ -636,5 +641,12 @@ void Renderer::present(const Viewport& destination, bool quadBuffer) noexcept {
 }
 
 Image Renderer::readComposed() const { return m_impl->composer().read(); }
+
+void Renderer::setDepthProbe(bool enabled) noexcept {
+    if (enabled && !m_impl->depthProbe) m_impl->depthProbe.emplace();
+    m_impl->probing = enabled;
+}
+
+DepthImage Renderer::probedDepth() const { return m_impl->depthProbe ? m_impl->depthProbe->read() : DepthImage{}; }
 
 }  // namespace cw::render

@@ -233,4 +233,22 @@ std::vector<EyeView> stereoViews(const Screen& screen, const HeadPose& head, dou
     return views;
 }
 
+Screen scaledScreen(const Screen& screen, const glm::dvec3& centre_wall_m, double factor) {
+    Screen scaled = screen;
+    for (glm::dvec3* corner : {&scaled.pa_m, &scaled.pb_m, &scaled.pc_m}) *corner = centre_wall_m + factor * (*corner - centre_wall_m);
+    return scaled;
+}
+
+std::vector<EyeView> convergedStereoViews(const Screen& screen, const HeadPose& head, double eyeSeparation_m, double zeroParallax_m,
+                                          StereoMode mode, double near_m, double far_m) {
+    const ScreenBasis basis = screenBasis(screen);
+    const double headToScreen_m = glm::dot(head.position_wall_m - screen.pa_m, basis.normal);
+    if (!(headToScreen_m > kMinEyeToScreen_m) || !(zeroParallax_m > 0.0))
+        return stereoViews(screen, head, eyeSeparation_m, mode, near_m, far_m);
+    // Scaling about the head keeps every pixel's ray of the head's view: only where the eyes'
+    // images coincide moves, and the picture of the centre eye is the physical one.
+    return stereoViews(scaledScreen(screen, head.position_wall_m, zeroParallax_m / headToScreen_m), head, eyeSeparation_m, mode,
+                       near_m, far_m);
+}
+
 }  // namespace cw::render

@@ -31,6 +31,8 @@ set(cw_public_headers
   render/include/cw/render/ImageFile.h
   scene/include/cw/scene/SceneFile.h
   render/include/cw/render/StereoViews.h
+  render/include/cw/render/DepthImage.h
+  render/include/cw/render/ComfortStereo.h
   render/include/cw/render/TextImage.h
   render/include/cw/render/Renderer.h
   render/include/cw/render/SceneLayout.h

@@ -2,6 +2,7 @@ cw_add_test_executable(cw_render_tests
   SOURCES
     DynamicLandmarksTest.cpp
     StereoViewsTest.cpp
+    ComfortStereoTest.cpp
     SceneLayoutTest.cpp
     NavigationTest.cpp
     CameraPathTest.cpp

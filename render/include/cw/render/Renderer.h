@@ -26,6 +26,7 @@
 
 #include <glm/glm.hpp>
 
+#include <cw/render/DepthImage.h>
 #include <cw/render/DynamicLandmarks.h>
 #include <cw/render/ImageFile.h>
 #include <cw/scene/SceneFile.h>
@@ -155,6 +156,14 @@ public:
     /// The composed image as RGB, 8 bits, top row first (what PNG frames are made of). QuadBuffer
     /// mode gives the left eye. Waits for the GPU.
     Image readComposed() const;
+
+    /// From the next render() on, whether it copies the depth buffer of the last eye it draws (the
+    /// right eye in stereo) for probedDepth(). The copy is queued on the GPU, not waited for; a
+    /// wall's frame probes the one screen it measures.
+    void setDepthProbe(bool enabled) noexcept;
+    /// The depth copied by the latest render() with the probe on (later renders without it keep
+    /// it): waits for the GPU (after the frame's swap it is usually done). Empty before the first.
+    DepthImage probedDepth() const;
 
     /// A new composed size (> 0); targets are reallocated at the next render().
     void resize(int width_px, int height_px);

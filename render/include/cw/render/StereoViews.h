@@ -207,10 +207,25 @@ inline constexpr double kDesktopEyeHeight_m = 1.2;      ///< seated eye height, 
 /// desktopScreen(), at the same height, looking straight at it (head axes = wall axes).
 HeadPose desktopHead() noexcept;
 
+/// `screen` scaled by `factor` about the wall-frame point `centre_wall_m`: seen from there it covers
+/// the same field of view, its plane `factor` times as far away.
+Screen scaledScreen(const Screen& screen, const glm::dvec3& centre_wall_m, double factor);
+
 /// The views `mode` needs of `screen` from `head`: one (Eye::Mono, from the head position) for
 /// StereoMode::Mono, otherwise left then right, ipd_m apart along the head's right axis.
 /// ipd_m, near_m and far_m are physical wall-frame metres and do not change with navigation.
 std::vector<EyeView> stereoViews(const Screen& screen, const HeadPose& head, double ipd_m, StereoMode mode,
                                  double near_m, double far_m);
+
+/// Comfort stereo (ComfortStereo.h) without head tracking: the views of stereoViews() with the
+/// eyes `eyeSeparation_m` apart and `screen` scaled about the head (scaledScreen()) so that its
+/// plane, where the two eyes' images coincide, lies `zeroParallax_m` in front of the head along
+/// the screen's normal. The field of view stays the screen's; a point at depth z (along the
+/// normal, from the head) then shows a disparity of eyeSeparation_m * (1 - zeroParallax_m / z)
+/// metres on the scaled screen's plane (positive: uncrossed, behind the zero-parallax plane).
+/// Wall-frame metres, eyeSeparation_m >= 0, zeroParallax_m > 0; a head on or behind the screen
+/// plane gets stereoViews()' views.
+std::vector<EyeView> convergedStereoViews(const Screen& screen, const HeadPose& head, double eyeSeparation_m, double zeroParallax_m,
+                                          StereoMode mode, double near_m, double far_m);
 
 }  // namespace cw::render
