@@ -177,8 +177,8 @@ bool overlaps(const WindowRect& a, const WindowRect& b) {
 
 WallConfig readWall(const Reader& r, const json& root, std::string_view source) {
     r.onlyKeys(root, "",
-               {"name", "window", "eye_separation_m", "stereo", "default_head", "screens", "trackers", "head_target",
-                "hand_target", "filtering"});
+               {"name", "window", "eye_separation_m", "stereo", "comfort", "default_head", "screens", "trackers",
+                "head_target", "hand_target", "filtering"});
     WallConfig wall;
     wall.name = root.contains("name") ? r.string(root["name"], "name")
                                       : std::filesystem::path(std::string(source)).stem().string();
@@ -208,6 +208,7 @@ WallConfig readWall(const Reader& r, const json& root, std::string_view source) 
             r.fail("stereo", unknown.what());  // the same message, named with the file and key
         }
     }
+    if (root.contains("comfort")) wall.comfort = r.boolean(root["comfort"], "comfort");
     if (!root.contains("screens") || !root["screens"].is_array() || root["screens"].empty())
         r.fail("screens", "is missing or not a non-empty array");
     const json& screens = root["screens"];

@@ -50,6 +50,7 @@ std::string formatWallConfig(const WallConfig& wall) {
     root["window"] = {{"size", {wall.windowWidth_px, wall.windowHeight_px}}, {"fullscreen", wall.fullscreen}};
     root["eye_separation_m"] = wall.eyeSeparation_m;
     root["stereo"] = std::string(toString(wall.stereo));
+    root["comfort"] = wall.comfort;
     root["screens"] = OrderedJson::array();
     for (const WallScreen& screen : wall.screens) root["screens"].push_back(screenJson(screen));
     root["default_head"] = {{"position_m", pointJson(wall.defaultHead.position_wall_m)},

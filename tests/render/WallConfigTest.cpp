@@ -149,6 +149,7 @@ void expectSameWall(const WallConfig& a, const WallConfig& b) {
         EXPECT_EQ(a.trackers[i].rotation, b.trackers[i].rotation);
         EXPECT_EQ(a.trackers[i].translation_m, b.trackers[i].translation_m);
     }
+    EXPECT_EQ(a.comfort, b.comfort);
     EXPECT_EQ(a.headTarget, b.headTarget);
     EXPECT_EQ(a.handTarget, b.handTarget);
     const WallFiltering &f = a.filtering, &g = b.filtering;
@@ -194,6 +195,13 @@ TEST(WallConfig, ScreensOnClusterNodesHaveAWindowEach) {
               "wall.json: screens[0].node: is not an MPI rank from 0 to 4095");
 }
 
+TEST(WallConfig, ComfortStereoIsAWallsOwnChoiceAndOffByDefault) {
+    const std::string screens = R"("screens": [{"name": "a", "pa": [-1, 0.5, 0], "pb": [1, 0.5, 0], "pc": [-1, 2, 0]}])";
+    EXPECT_FALSE(parse("{" + screens + "}").comfort);
+    EXPECT_TRUE(parse(R"({"comfort": true, )" + screens + "}").comfort);
+    EXPECT_EQ(thrownMessage([&] { parse(R"({"comfort": 1, )" + screens + "}"); }), "wall.json: comfort: is not true or false");
+}
+
 TEST(WallConfigWriter, EveryExampleWallRoundTripsExactly) {
     for (const char* name : {"desktop.json", "powerwall.json", "cave.json"}) {
         SCOPED_TRACE(name);
@@ -211,6 +219,7 @@ TEST(WallConfigWriter, AWallBuiltInCodeRoundTripsWithItsAwkwardNumbers) {
     wall.name = "lab \"north\" wall";
     wall.eyeSeparation_m = 0.0637;
     wall.stereo = StereoMode::Anaglyph;
+    wall.comfort = true;
     wall.fullscreen = true;
     wall.screens[0].measured = true;
     wall.screens[0].screen.pa_m.x = -0.1 - 0.2;  // 0.30000000000000004: must survive

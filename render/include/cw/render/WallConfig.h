@@ -81,6 +81,10 @@ struct WallConfig {
     bool fullscreen = false;
     double eyeSeparation_m = kDefaultIpd_m;
     StereoMode stereo = StereoMode::SideBySide;
+    /// Comfort stereo (ComfortStereo.h) instead of the physical eyes: for untracked projection
+    /// walls, whose viewers sit too far off for the physical disparities. Off, the projection and
+    /// eye separation are the room's own, as head-tracked stereo needs them.
+    bool comfort = false;
     HeadPose defaultHead;             ///< where the user's head is without (or between) samples
     std::vector<WallTracker> trackers;
     std::string headTarget;           ///< tracked target that is the head ("" = head not tracked)
