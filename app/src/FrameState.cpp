@@ -10,8 +10,8 @@
 namespace cw::app {
 namespace {
 
-constexpr std::uint32_t kMagic = 0x31534643;  // "CFS1": citywall frame state, version 1
-constexpr std::size_t kFixedBytes = 374;
+constexpr std::uint32_t kMagic = 0x32534643;  // "CFS2": citywall frame state, version 2 (comfort stereo)
+constexpr std::size_t kFixedBytes = 391;
 constexpr std::size_t kLandmarkBytes = 28;
 
 class Writer {
@@ -111,6 +111,9 @@ std::vector<std::uint8_t> encodeFrameState(const FrameState& state) {
     out.u32(static_cast<std::uint32_t>(state.pointedLandmark));
     out.u32(static_cast<std::uint32_t>(state.landmarks.size()));
     out.text(state.status, FrameState::kStatusBytes);
+    out.u8(state.comfort ? 1 : 0);
+    out.f64(state.comfortEyeSeparation_city_m);
+    out.f64(state.comfortFocus_city_m);
     for (const LandmarkState& l : state.landmarks) {
         for (const float v : {l.offset_m[0], l.offset_m[1], l.scale, l.radius_m, l.clipCentre_m[0], l.clipCentre_m[1], l.distance_m})
             out.f32(v);
@@ -154,6 +157,14 @@ FrameState decodeFrameState(std::span<const std::uint8_t> bytes, std::size_t lan
     if (state.pointedLandmark < -1 || state.pointedLandmark >= static_cast<std::int32_t>(landmarks))
         throw Error("frame state: pointed landmark " + std::to_string(state.pointedLandmark) + " of " + std::to_string(landmarks));
     state.status = in.text(FrameState::kStatusBytes);
+    const std::uint8_t comfort = in.u8();
+    if (comfort > 1) throw Error("frame state: the comfort flag is " + std::to_string(comfort));
+    state.comfort = comfort == 1;
+    state.comfortEyeSeparation_city_m = in.f64();
+    state.comfortFocus_city_m = in.f64();
+    if (state.comfort && !(state.comfortFocus_city_m > 0.0 && state.comfortEyeSeparation_city_m >= 0.0))
+        throw Error("frame state: comfort stereo with focus " + std::to_string(state.comfortFocus_city_m) + " m and eye separation " +
+                    std::to_string(state.comfortEyeSeparation_city_m) + " m");
     state.landmarks.resize(count);
     for (LandmarkState& l : state.landmarks) {
         l.offset_m[0] = in.f32();
@@ -198,7 +209,16 @@ render::FrameView frameViewOf(const FrameState& state, const render::Screen& scr
                               std::span<const render::LandmarkInstance> instances, std::span<const std::string_view> labels) {
     render::FrameView view;
     view.T_wall_city = state.T_wall_city;
-    view.eyes = render::stereoViews(screen, state.head, state.ipd_m, state.stereo, state.near_wall_m, state.near_wall_m * 1e6);
+    if (state.comfort && state.stereo != render::StereoMode::Mono) {
+        // The rig is in city metres (it follows the city, whatever the navigation's scale); the
+        // projection is the room's.
+        const double wallPerCity = render::uniformScale(state.T_wall_city);
+        view.eyes = render::convergedStereoViews(screen, state.head, state.comfortEyeSeparation_city_m * wallPerCity,
+                                                 state.comfortFocus_city_m * wallPerCity, state.stereo, state.near_wall_m,
+                                                 state.near_wall_m * 1e6);
+    } else {
+        view.eyes = render::stereoViews(screen, state.head, state.ipd_m, state.stereo, state.near_wall_m, state.near_wall_m * 1e6);
+    }
     view.loaFrom = state.loaFrom;
     view.loaTo = state.loaTo;
     view.loaBlend = state.loaBlend;

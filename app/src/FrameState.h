@@ -1,13 +1,14 @@
 #pragma once
 // One frame of the viewer as data: everything that reaches the picture and is decided once per
-// frame (navigation's T_wall_city, the head, the eye separation, the LOA and its cross-fade, the
-// dynamic landmarks' scales and displacements, the pointed landmark, the status line, the effects).
+// frame (navigation's T_wall_city, the head, the eye separation and comfort stereo's rig, the LOA
+// and its cross-fade, the dynamic landmarks' scales and displacements, the pointed landmark, the
+// status line, the effects). Rank 0 measures comfort stereo's depth and decides the rig alone.
 // A cluster's rank 0 decides it and broadcasts it; every rank, and the single-process viewer too,
 // draws each screen from it alone (frameViewOf()), so that a wall on several nodes shows the same
 // picture as one process by construction (issue 16).
 //
-// The wire format is explicit (little-endian, fixed field order, no padding), 374 bytes plus 28 a
-// dynamic landmark (the seed's ten: 654 bytes), fixed for a run, since every rank holds the same
+// The wire format is explicit (little-endian, fixed field order, no padding), 391 bytes plus 28 a
+// dynamic landmark (the seed's ten: 671 bytes), fixed for a run, since every rank holds the same
 // scene. decodeFrameState() refuses anything else with one line.
 
 #include <array>
@@ -56,6 +57,12 @@ struct FrameState {
     bool stop = false;                 ///< rank 0 ends the run after this frame
     std::string status;                ///< at most kStatusBytes - 1 bytes (longer is cut)
     std::vector<LandmarkState> landmarks;  ///< one per dynamic landmark of the scene, or none (LOA 0)
+    /// Comfort stereo (render/ComfortStereo.h) in a stereo mode: zero parallax at comfortFocus_city_m
+    /// and the eyes comfortEyeSeparation_city_m apart instead of ipd_m with zero parallax on the
+    /// screen. Both are 0 while it is off (the physical eyes).
+    bool comfort = false;
+    double comfortEyeSeparation_city_m = 0.0;
+    double comfortFocus_city_m = 0.0;
 };
 
 /// Equal on the wire: every field bit for bit (the status as far as it is sent).
@@ -72,7 +79,7 @@ std::vector<std::uint8_t> encodeFrameState(const FrameState& state);
 
 /// \throws cw::Error "frame state: ..." (one line) for a buffer that is not a state with exactly
 /// `landmarks` dynamic landmarks or none: a wrong size, a bad magic, an unknown stereo mode, a
-/// non-finite number, a status without its terminator.
+/// non-finite number, a status without its terminator, a comfort rig without a positive focus.
 FrameState decodeFrameState(std::span<const std::uint8_t> bytes, std::size_t landmarks);
 
 /// FNV-1a over the encoded state: what the ranks compare every 60 frames.

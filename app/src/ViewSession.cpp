@@ -15,9 +15,22 @@ render::CameraPose overviewPose(const glm::dvec3& centre_m, double radius_m) {
     return pose;
 }
 
+namespace {
+
+/// The screen's width over the head's distance to its plane: what comfort stereo's disparity
+/// fractions refer to.
+double widthPerDistance(const render::Screen& screen, const render::HeadPose& head) {
+    const render::ScreenBasis basis = render::screenBasis(screen);
+    const double distance_m = glm::dot(head.position_wall_m - screen.pa_m, basis.normal);
+    return basis.width_m / std::max(distance_m, render::kMinEyeToScreen_m);
+}
+
+}  // namespace
+
 ViewSession::ViewSession(const scene::SceneFile& scene, const ViewSettings& settings, render::GroundHeight ground)
     : m_settings(settings), m_ground(std::move(ground)), m_landmarks(scene.dynamicLandmarks()),
-      m_landmarkTable(scene.dynamicLandmarks()) {
+      m_landmarkTable(scene.dynamicLandmarks()),
+      m_comfort(settings.disparityBudget, widthPerDistance(render::desktopScreen(16, 9), render::desktopHead())) {
     for (const scene::SceneDynamicLandmark& landmark : m_landmarkTable) m_landmarkLabels.push_back(scene.label(landmark));
     for (const scene::SceneLoa& loa : scene.loas()) m_levels.push_back(loa.level);
     std::sort(m_levels.begin(), m_levels.end());
@@ -31,6 +44,29 @@ void ViewSession::setWall(std::vector<render::Screen> screens, const render::Hea
     if (!screens.empty()) m_screens = std::move(screens);
     m_origin = origin;
     m_head = origin;
+    m_comfort.setWidthPerDistance(widthPerDistance(m_screens.front(), m_origin));
+}
+
+void ViewSession::setComfort(bool on) {
+    if (on && !m_settings.comfort) {
+        m_comfort.reset();
+        guessComfort();
+    }
+    m_settings.comfort = on;
+}
+
+void ViewSession::measureDepth(const render::DepthImage& depth) {
+    const std::optional<render::DepthSpan> span_wall = render::measureDepthSpan(depth);
+    m_measuredSpan_city = span_wall ? std::optional(render::scaledSpan(*span_wall, m_navigator.worldScale())) : std::nullopt;
+}
+
+void ViewSession::guessComfort() {
+    // Until a frame's depth arrives: the ground straight ahead, or far off when looking level,
+    // and the nearest geometry as near as the ground under the eye.
+    const double height_m = std::max(m_navigator.heightAboveGround_m(m_ground), 1.0);
+    const double down = -std::sin(m_navigator.pose().pitch_rad);
+    const double focus_m = down > 0.05 ? height_m / down : 20.0 * height_m;
+    m_comfort.guess(focus_m, std::min(height_m, focus_m));
 }
 
 glm::dvec3 ViewSession::eye_city_m() const {
@@ -60,6 +96,9 @@ void ViewSession::jumpTo(const render::CameraPose& pose) {
     m_navigator.update({}, 0.0, m_ground);  // applies the mode's height rule
     m_loaBlend.jumpTo(wantedLoa());
     m_landmarks.settle(eye_city_m());
+    m_comfort.reset();
+    m_measuredSpan_city.reset();
+    guessComfort();
 }
 
 render::FrameView ViewSession::advance(const render::NavigationInput& input, double dt_s) {
@@ -67,6 +106,9 @@ render::FrameView ViewSession::advance(const render::NavigationInput& input, dou
     m_loaBlend.request(wantedLoa());
     m_loaBlend.update(dt_s);
     m_landmarks.update(eye_city_m(), dt_s);
+    if (!m_comfort.measured()) guessComfort();
+    m_comfort.update(m_measuredSpan_city, dt_s);
+    m_measuredSpan_city.reset();
     return frameView(0);
 }
 
@@ -98,6 +140,11 @@ FrameState ViewSession::frameState(std::uint64_t frame, double time_s, std::uint
     state.loaFrom = m_loaBlend.blending() ? m_loaBlend.from() : state.loaTo;
     state.loaBlend = m_loaBlend.blending() ? static_cast<float>(m_loaBlend.t()) : 0.0f;
     state.effects = effects;
+    if (m_settings.comfort) {
+        state.comfort = true;
+        state.comfortEyeSeparation_city_m = m_comfort.rig().eyeSeparation;
+        state.comfortFocus_city_m = m_comfort.rig().focus;
+    }
     if (m_pointer) {
         if (const std::optional<std::size_t> pointed = landmarkAt(*m_pointer)) state.pointedLandmark = static_cast<std::int32_t>(*pointed);
     }

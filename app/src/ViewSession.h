@@ -2,7 +2,8 @@
 // What the viewer shows, frame by frame, independent of where the frames go (a window, PNG files,
 // a benchmark): navigation, the LOA shown (fixed or from the camera height, blended), and the
 // dynamic landmark layout, turned into the renderer's FrameView for each physical screen of the
-// wall as seen from the (fixed or tracked) head.
+// wall as seen from the (fixed or tracked) head, with the physical eyes or comfort stereo's
+// (render/ComfortStereo.h), which it eases from the depth the frames show.
 
 #include <cstdint>
 #include <optional>
@@ -10,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include <cw/render/ComfortStereo.h>
 #include <cw/render/DynamicLandmarks.h>
 #include <cw/render/LoaSelection.h>
 #include <cw/render/Navigation.h>
@@ -29,6 +31,11 @@ struct ViewSettings {
     /// Physical near plane: 5 cm in front of the eye, so a head close to the wall still sees it;
     /// the far plane is at infinity (reversed Z).
     double near_wall_m = 0.05;
+    /// Comfort stereo (render/ComfortStereo.h) instead of the physical eyes. `citywall view` turns
+    /// it on without a wall file; a wall opts in with "comfort": true. Off, the projection and
+    /// eye separation are exactly the physical ones.
+    bool comfort = false;
+    render::DisparityBudget disparityBudget;  ///< what comfort stereo keeps the disparity within
 };
 
 /// Where the viewer looks first when no --camera is given: from the south, above the scene's
@@ -72,6 +79,16 @@ public:
     /// The scene's labels of its dynamic landmarks (frameViewOf()'s `labels`).
     std::span<const std::string_view> landmarkLabels() const noexcept { return m_landmarkLabels; }
 
+    /// Comfort stereo on or off from the next frame; turned on, it starts from the next measured depth.
+    void setComfort(bool on);
+    bool comfort() const noexcept { return m_settings.comfort; }
+    /// The depth a frame showed on screen 0 (Renderer::probedDepth()), for the next advance(): the
+    /// focus and nearest geometry comfort stereo eases toward. Without one the rig holds (or
+    /// follows a guess from the camera height until the first).
+    void measureDepth(const render::DepthImage& depth);
+    /// The comfort rig (city metres) and its budget; meaningful while comfort() is on.
+    const render::ComfortStereo& comfortStereo() const noexcept { return m_comfort; }
+
     void setFixedLoa(std::optional<std::uint32_t> level);
     std::optional<std::uint32_t> fixedLoa() const noexcept { return m_settings.fixedLoa; }
     void setMode(render::NavigationMode mode);
@@ -93,6 +110,7 @@ public:
 
 private:
     std::uint32_t wantedLoa() const;
+    void guessComfort();
 
     ViewSettings m_settings;
     render::GroundHeight m_ground;
@@ -106,6 +124,8 @@ private:
     std::vector<render::Screen> m_screens{render::desktopScreen(16, 9)};
     render::HeadPose m_origin = render::desktopHead();
     render::HeadPose m_head = render::desktopHead();
+    render::ComfortStereo m_comfort;
+    std::optional<render::DepthSpan> m_measuredSpan_city;  ///< for the next advance()
 };
 
 }  // namespace cw::app

@@ -38,6 +38,9 @@ FrameState awkwardState() {
     state.stop = true;
     state.status = "Head tracking lost (1.2 s): holding the last pose";
     state.landmarks = {{{1.5f, -2.25f}, 1.6f, 22.4f, {101.5f, 2997.75f}, 3012.5f}, {{0.0f, 0.0f}, 1.0f, 14.0f, {0.0f, 0.0f}, 9.0f}};
+    state.comfort = true;
+    state.comfortEyeSeparation_city_m = 0.1 + 0.2;
+    state.comfortFocus_city_m = 1.0 / 7.0;
     return state;
 }
 
@@ -59,6 +62,14 @@ TEST(FrameState, EveryFieldRoundTripsExactly) {
     FrameState other = state;
     other.head.position_wall_m.z = std::nextafter(2.0, 3.0);  // one bit of one number
     EXPECT_NE(frameStateHash(other), frameStateHash(state));
+    for (const auto change : {+[](FrameState& s) { s.comfort = false; },
+                              +[](FrameState& s) { s.comfortEyeSeparation_city_m = std::nextafter(s.comfortEyeSeparation_city_m, 1.0); },
+                              +[](FrameState& s) { s.comfortFocus_city_m = std::nextafter(s.comfortFocus_city_m, 1.0); }}) {
+        FrameState changed = state;
+        change(changed);
+        EXPECT_NE(frameStateHash(changed), frameStateHash(state)) << "comfort stereo's rig reaches every rank";
+        EXPECT_EQ(decodeFrameState(encodeFrameState(changed), 2), changed);
+    }
 }
 
 TEST(FrameState, TheSeedsTenLandmarksFitInAKibibyte) { EXPECT_LT(frameStateBytes(10), 1024u); }
@@ -80,21 +91,25 @@ TEST(FrameState, MalformedBuffersAreOneLineErrors) {
     std::vector<std::uint8_t> nan = good;
     const double quiet = std::numeric_limits<double>::quiet_NaN();
     std::memcpy(nan.data() + 12, &quiet, 8);  // time_s
+    std::vector<std::uint8_t> noFocus = good;
+    std::memset(noFocus.data() + 383, 0, 8);  // the comfort focus
     std::vector<std::uint8_t> unterminated = good;
     std::memset(unterminated.data() + 246, 'x', FrameState::kStatusBytes);
     const std::vector<std::pair<std::vector<std::uint8_t>, std::string>> cases = {
-        {std::vector<std::uint8_t>(good.begin(), good.end() - 1), "frame state: 429 bytes, expected 374 or 430 (2 dynamic landmarks)"},
+        {std::vector<std::uint8_t>(good.begin(), good.end() - 1), "frame state: 446 bytes, expected 391 or 447 (2 dynamic landmarks)"},
         {withByte(0, 'X'), "frame state: not a citywall frame state (bad magic)"},
         {nan, "frame state: a non-finite number at byte 12"},
         {withByte(220, 9), "frame state: unknown stereo mode 9"},
         {withByte(221, 2), "frame state: the stop flag is 2"},
         {unterminated, "frame state: the status text has no terminator"},
+        {withByte(374, 2), "frame state: the comfort flag is 2"},
+        {noFocus, "frame state: comfort stereo with focus 0.000000 m and eye separation 0.300000 m"},
     };
     for (const auto& [bytes, expected] : cases) {
         const std::string message = errorOf(bytes, 2);
         EXPECT_EQ(message, expected);
     }
-    EXPECT_EQ(errorOf(good, 3), "frame state: 430 bytes, expected 374 or 458 (3 dynamic landmarks)");
+    EXPECT_EQ(errorOf(good, 3), "frame state: 447 bytes, expected 391 or 475 (3 dynamic landmarks)");
 }
 
 TEST(FrameState, AViewFromTheDecodedStateIsTheSessionsOwn) {
@@ -127,6 +142,37 @@ TEST(FrameState, AViewFromTheDecodedStateIsTheSessionsOwn) {
     EXPECT_GT(theirs.landmarks[0].scale, 1.0f);
     EXPECT_EQ(std::memcmp(theirs.landmarks.data(), ours.landmarks.data(), sizeof(render::LandmarkInstance)), 0);
     EXPECT_EQ(theirs.statusText, "status");
+}
+
+TEST(FrameState, AComfortRigReachesTheViewOnlyInStereo) {
+    // Comfort on: the eyes are the rig's separation apart (city metres times the navigation's
+    // scale) and the screen is moved to the focus; off, the physical eyes of today, bit for bit.
+    FrameState state;
+    state.T_wall_city = glm::dmat4(0.5);
+    state.T_wall_city[3][3] = 1.0;  // a uniform scale of 0.5
+    state.head = render::desktopHead();
+    state.ipd_m = 0.064;
+    state.stereo = render::StereoMode::SideBySide;
+    const render::Screen screen = render::desktopScreen(1280, 720);
+    const auto eyesOf = [&](const FrameState& s) { return frameViewOf(s, screen, 0, {}, {}).eyes; };
+    const std::vector<render::EyeView> physical = eyesOf(state);
+    const std::vector<render::EyeView> today = render::stereoViews(screen, state.head, 0.064, state.stereo, 0.05, 0.05 * 1e6);
+    ASSERT_EQ(physical.size(), 2u);
+    for (std::size_t e = 0; e < 2; ++e) {
+        EXPECT_EQ(physical[e].projection, today[e].projection);
+        EXPECT_EQ(physical[e].T_eye_wall, today[e].T_eye_wall);
+    }
+    FrameState comfort = state;
+    comfort.comfort = true;
+    comfort.comfortEyeSeparation_city_m = 3.0;
+    comfort.comfortFocus_city_m = 80.0;
+    const std::vector<render::EyeView> converged = eyesOf(comfort);
+    ASSERT_EQ(converged.size(), 2u);
+    EXPECT_NEAR(glm::distance(converged[0].eye_wall_m, converged[1].eye_wall_m), 1.5, 1e-12);
+    EXPECT_NEAR(converged[1].frustum.eyeToScreen_m, 40.0, 1e-9);
+    comfort.stereo = render::StereoMode::Mono;
+    state.stereo = render::StereoMode::Mono;
+    EXPECT_EQ(eyesOf(comfort)[0].projection, eyesOf(state)[0].projection) << "one eye has no disparity to keep";
 }
 
 }  // namespace
