@@ -32,6 +32,7 @@ add_library(cw_app STATIC
   src/ClusterSetup.cpp
   src/DesktopControls.cpp
   src/FrameStatistics.cpp
+  src/StereoDepthLog.cpp
   src/ObjExport.cpp
   src/RenderBench.cpp
   src/WallCommand.cpp

@@ -39,6 +39,7 @@ DesktopInput mapDesktopInput(const render::InputState& input) {
         else if (key == GLFW_KEY_G) actions.mode = render::NavigationMode::Giant;
         else if (key == GLFW_KEY_V) actions.mode = render::NavigationMode::Walk;
         else if (key == GLFW_KEY_HOME) actions.resetCamera = true;
+        else if (key == GLFW_KEY_C) actions.toggleComfort = true;
     }
     return out;
 }
@@ -52,6 +53,7 @@ std::string desktopKeyHelp() {
            "Shift               faster (walk: jog)\n"
            "F / V / G           fly / walk / giant mode\n"
            "1..9                show that level of abstraction; 0: choose it from the height again\n"
+           "C                   stereo: comfort (depth kept within the disparity budget) / physical eyes\n"
            "Home                back to the start view\n"
            "Esc                 quit\n";
 }

@@ -17,6 +17,7 @@ struct ViewerActions {
     bool autoLoa = false;                  ///< 0: LOA from the camera height again
     std::optional<render::NavigationMode> mode;
     bool resetCamera = false;
+    bool toggleComfort = false;  ///< comfort stereo on / off (the physical eyes)
 };
 
 struct DesktopInput {

@@ -11,6 +11,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cw/render/ComfortStereo.h>
+
 namespace cw::app {
 namespace {
 
@@ -56,6 +58,8 @@ CommandRunner addViewCommand(CLI::App& parent) {
         std::string record;
         std::string headTarget;
         std::string handTarget;
+        std::string stereoDepth;
+        std::string disparityBudget = "-1,2";
         bool helpKeys = false;
         double clusterTimeout_s = 2.0;
     };
@@ -70,6 +74,12 @@ CommandRunner addViewCommand(CLI::App& parent) {
                      "all, none, or a list of shadows,ssao,sky,fog,tonemap,fxaa,legend (a leading - removes one from all)")
         ->capture_default_str();
     view->add_option("--ipd", raw->options.view.ipd_m, "Eye separation, metres")->capture_default_str();
+    view->add_option("--stereo-depth", raw->stereoDepth,
+                     "comfort (zero parallax at the focus, depth within --disparity-budget; the default without a wall file) or "
+                     "physical (the eyes' own separation, as head tracking needs; a wall's default unless it says \"comfort\": true)");
+    view->add_option("--disparity-budget", raw->disparityBudget,
+                     "Comfort stereo: MIN,MAX screen disparity in percent of the eye's image width (negative: in front)")
+        ->capture_default_str();
     view->add_option("--size", raw->size, "Window or frame size WIDTHxHEIGHT")->capture_default_str();
     view->add_flag("--headless", raw->options.headless, "Render offscreen (a hidden window; works under Xvfb) instead of a window");
     view->add_option("--frames", raw->options.frames,
@@ -129,6 +139,13 @@ CommandRunner addViewCommand(CLI::App& parent) {
             if (view->count("--stereo") == 0) options.view.stereo = options.wall->stereo;
             if (view->count("--ipd") == 0) options.view.ipd_m = options.wall->eyeSeparation_m;
         }
+        options.view.comfort = options.wall ? options.wall->comfort : true;
+        if (!raw->stereoDepth.empty()) {
+            if (raw->stereoDepth != "comfort" && raw->stereoDepth != "physical")
+                throw Error("--stereo-depth '" + raw->stereoDepth + "': expected comfort or physical");
+            options.view.comfort = raw->stereoDepth == "comfort";
+        }
+        options.view.disparityBudget = withContext("--disparity-budget", [&] { return render::parseDisparityBudget(raw->disparityBudget); });
         if (!raw->headTarget.empty()) options.headTarget = raw->headTarget;
         if (!raw->handTarget.empty()) options.handTarget = raw->handTarget;
         if (!options.wall && !options.headTarget) {

@@ -17,6 +17,7 @@
 
 #include "ClusterSetup.h"
 #include "DesktopControls.h"
+#include "StereoDepthLog.h"
 #include "WallTracking.h"
 
 namespace cw::app {
@@ -104,10 +105,28 @@ DrawnFrame shareFrame(ClusterLink* cluster, std::uint64_t frame, const std::func
 /// Renders screen `screen` of `frame`: the renderer's targets follow the screen's viewport size
 /// (screens of one size, the usual wall, share them without reallocating).
 render::FrameStats renderScreen(render::Renderer& renderer, const DrawnFrame& frame, const ViewSession& session,
-                                const render::WallConfig& wall, std::size_t screen) {
+                                const render::WallConfig& wall, std::size_t screen, bool probeDepth = false) {
     const render::WindowRect& viewport = wall.screens[screen].viewport;
     renderer.resize(viewport.width_px, viewport.height_px);
+    renderer.setDepthProbe(probeDepth);
     return renderer.render(frameViewOf(frame.state, session.screens()[screen], screen, frame.instances, session.landmarkLabels()));
+}
+
+/// Whether the deciding process reads back the depth of the first screen it draws each frame: for
+/// comfort stereo (on, or to be toggled on in a desktop window) and for the stats. A wall without
+/// comfort draws exactly as before.
+bool probesDepth(const ViewOptions& options) {
+    const bool mayToggle = !options.headless && (!options.wall || options.wall->comfort);
+    return options.view.stereo != render::StereoMode::Mono && (options.view.comfort || mayToggle || options.statsFile);
+}
+
+/// Comfort stereo's start: a frame of screen 0 drawn only to measure its depth, so that the first
+/// frame shown already has its rig instead of a guess.
+void settleComfort(render::Renderer& renderer, ViewSession& session, const render::WallConfig& wall) {
+    renderer.resize(wall.screens[0].viewport.width_px, wall.screens[0].viewport.height_px);
+    renderer.setDepthProbe(true);
+    renderer.render(session.frameView(0));
+    session.measureDepth(renderer.probedDepth());
 }
 
 }  // namespace
@@ -157,6 +176,9 @@ HeadlessResult runHeadless(const ViewOptions& options) {
     ManualClock frameClock;
     const double clockStart_s = frameClock.now_s();
     std::unique_ptr<WallTracking> tracking = decides ? startTracking(options, wall, frameClock) : nullptr;
+    const bool probe = decides && probesDepth(options);
+    if (probe && session.comfort()) settleComfort(*renderer, session, wall);
+    StereoDepthLog depthLog;
 
     // Only now that the scene, the renderer and the trackers stand: a run that fails before leaves
     // nothing behind.
@@ -186,11 +208,18 @@ HeadlessResult runHeadless(const ViewOptions& options) {
             return state;
         };
         const DrawnFrame drawn = shareFrame(cluster.get(), static_cast<std::uint64_t>(frame), decide, loaded.scene);
-        for (const std::size_t screen : ownScreens(wall, cluster.get())) {
+        const std::vector<std::size_t> own = ownScreens(wall, cluster.get());
+        for (const std::size_t screen : own) {
             const Clock::time_point start = Clock::now();
-            const render::FrameStats stats = renderScreen(*renderer, drawn, session, wall, screen);
+            const bool measured = probe && screen == own.front();
+            const render::FrameStats stats = renderScreen(*renderer, drawn, session, wall, screen, measured);
             glFinish();
             result.statistics.add(msSince(start), stats);
+            if (measured) {
+                const render::DepthImage depth = renderer->probedDepth();
+                session.measureDepth(depth);
+                depthLog.add(stereoDepthOf(drawn.state, session.screens()[screen], depth));
+            }
             if (options.outDirectory) {
                 render::writeImage(*options.outDirectory / frameName(frame, wall, screen), renderer->readComposed());
             }
@@ -227,6 +256,7 @@ HeadlessResult runHeadless(const ViewOptions& options) {
         stats["materials"] = result.textures.materials;
         stats["texture_layers"] = result.textures.layers;
         stats["texture_mib"] = result.textures.mib;
+        if (probe) stats["stereo_depth"] = depthLog.toJson();
         writeFileAtomically(*options.statsFile, stats.dump(2) + "\n");
     }
     return result;
@@ -255,6 +285,12 @@ public:
         if (input.actions.resetCamera) m_session.jumpTo(m_start);
         // On the desktop the window is screen 0; a wall's window spans several.
         const bool desktop = !m_options.wall;
+        if (input.actions.toggleComfort && (desktop || m_options.wall->comfort)) {
+            m_session.setComfort(!m_session.comfort());
+            m_notice = m_session.comfort() ? "Comfort stereo: depth kept within the disparity budget (C: the physical eyes)"
+                                           : "Physical stereo: the eyes' own separation, zero parallax on the screen (C: comfort)";
+            m_noticeUntil_s = m_elapsed_s + 3.0;
+        }
         m_session.setPointer(desktop ? input.pointer01 : std::nullopt);
         if (desktop && size != m_size && size.x > 0 && size.y > 0) {
             const render::WallConfig wall = wallOf(m_options, size);
@@ -278,6 +314,7 @@ public:
         }
         m_session.advance(navigation, m_dt_s);
         m_elapsed_s += m_dt_s;
+        if (status.empty() && m_elapsed_s < m_noticeUntil_s) status = m_notice;
         FrameState state = m_session.frameState(frame, m_elapsed_s, effectBits(m_options.effects), status);
         state.stop = last || m_window.shouldClose();
         return state;
@@ -295,14 +332,17 @@ private:
     Clock::time_point m_last = Clock::now();
     double m_dt_s = 0.0, m_elapsed_s = 0.0;
     std::string m_lastStatus;
+    std::string m_notice;  ///< shown in the status line for a while after a toggle
+    double m_noticeUntil_s = 0.0;
 };
 
 void showTitle(render::GlWindow& window, const ViewOptions& options, const ViewSession& session, const FrameState& state,
                double dt_s, const render::FrameStats& stats) {
     char title[256];
-    std::snprintf(title, sizeof title, "citywall - %s - %s, LOA %u%s - %.1f ms, %u draws, %.2f M triangles",
+    const char* stereo = state.stereo == render::StereoMode::Mono ? "" : state.comfort ? ", comfort stereo" : ", physical stereo";
+    std::snprintf(title, sizeof title, "citywall - %s - %s, LOA %u%s%s - %.1f ms, %u draws, %.2f M triangles",
                   options.scene.filename().c_str(), std::string(render::toString(session.navigator().mode())).c_str(), state.loaTo,
-                  session.fixedLoa() ? "" : " (auto)", dt_s * 1000.0, stats.drawCalls, stats.triangles / 1e6);
+                  session.fixedLoa() ? "" : " (auto)", stereo, dt_s * 1000.0, stats.drawCalls, stats.triangles / 1e6);
     window.setTitle(title);
 }
 
@@ -328,6 +368,8 @@ int runInteractive(const ViewOptions& options) {
                                : "no GLX_NV_swap_group here: the frame lock alone keeps the swaps together");
     session.setWall(screensOf(wall), wall.defaultHead);
     session.jumpTo(start);
+    const bool probe = (!cluster || cluster->root()) && probesDepth(options);
+    if (probe && session.comfort()) settleComfort(*renderer, session, wall);
     std::optional<InteractiveDecider> decider;
     if (!cluster || cluster->root()) decider.emplace(options, *window, session, wall, start);
     if (!options.quiet && decider) std::fprintf(stderr, "citywall: %s\n%s", window->glRenderer().c_str(), desktopKeyHelp().c_str());
@@ -349,8 +391,9 @@ int runInteractive(const ViewOptions& options) {
         const double sy = static_cast<double>(size.y) / shown.windowHeight_px;
         render::FrameStats stats;
         if (size.x > 0 && size.y > 0) {
-            for (const std::size_t screen : ownScreens(shown, cluster.get())) {
-                stats = renderScreen(*renderer, drawn, session, shown, screen);
+            const std::vector<std::size_t> own = ownScreens(shown, cluster.get());
+            for (const std::size_t screen : own) {
+                stats = renderScreen(*renderer, drawn, session, shown, screen, probe && screen == own.front());
                 const render::Viewport v = shown.screens[screen].viewport.toViewport(shown.windowHeight_px);
                 const render::Viewport scaled{static_cast<int>(std::lround(v.x_px * sx)), static_cast<int>(std::lround(v.y_px * sy)),
                                               static_cast<int>(std::lround(v.width_px * sx)), static_cast<int>(std::lround(v.height_px * sy))};
@@ -362,6 +405,8 @@ int runInteractive(const ViewOptions& options) {
             cluster->frameLock(drawn.state.frame, frameStateHash(drawn.state));
         }
         window->swapBuffers();
+        // After the swap the GPU is usually done with the probe's copy: read without a stall.
+        if (probe) session.measureDepth(renderer->probedDepth());
         const double dt_s = decider ? decider->dt_s() : 0.0;
         titleTimer_s += dt_s;
         if (decider && titleTimer_s > 0.5) {

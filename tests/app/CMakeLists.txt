@@ -70,3 +70,13 @@ cw_add_test_executable(cw_cluster_view_tests
 )
 add_dependencies(cw_cluster_view_tests citywall)
 target_compile_definitions(cw_cluster_view_tests PRIVATE CW_CITYWALL_EXE="$<TARGET_FILE:citywall>" CW_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+
+# Comfort stereo (issue 17): ViewSession and the renderer in process on baked cities, and the
+# executable's flight with --stats.
+cw_add_test_executable(cw_comfort_stereo_tests
+  SOURCES ComfortStereoGLTest.cpp
+  DEPS cw_app nlohmann_json::nlohmann_json
+  LABELS gl
+)
+add_dependencies(cw_comfort_stereo_tests citywall)
+target_compile_definitions(cw_comfort_stereo_tests PRIVATE CW_CITYWALL_EXE="$<TARGET_FILE:citywall>")

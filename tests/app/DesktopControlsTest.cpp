@@ -24,5 +24,13 @@ TEST(DesktopControls, ThePointerFollowsTheCursorUnlessTheViewIsBeingTurned) {
     EXPECT_NE(turning.navigation.yawDelta_rad, 0.0);
 }
 
+TEST(DesktopControls, CTogglesComfortStereoAndTheKeyMapSaysSo) {
+    render::InputState input;
+    EXPECT_FALSE(mapDesktopInput(input).actions.toggleComfort);
+    input.keysPressed.push_back(GLFW_KEY_C);
+    EXPECT_TRUE(mapDesktopInput(input).actions.toggleComfort);
+    EXPECT_NE(desktopKeyHelp().find("C                   stereo: comfort"), std::string::npos) << desktopKeyHelp();
+}
+
 }  // namespace
 }  // namespace cw::app

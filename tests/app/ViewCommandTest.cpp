@@ -139,6 +139,8 @@ TEST(ViewCommand, BadInputIsOneLineNamingItAndLeavesNothing) {
          "--size"},
         {"view " + scene + " --headless --record " + quoted(scratch / "rec.csv") + out, "--record"},
         {"view " + scene + " --headless --tracker vicon:udp://:800" + out, "vicon"},
+        {"view " + scene + " --headless --disparity-budget 3,1" + out, "--disparity-budget"},
+        {"view " + scene + " --headless --stereo-depth deep" + out, "--stereo-depth 'deep'"},
         {"view " + scene + " --headless --tracker replay:" + (scratch / "no-replay.csv").string() + out, "no-replay.csv"},
     };
     for (const auto& c : cases) {
@@ -176,7 +178,14 @@ TEST(ViewCommand, HeadlessWallWithATrackerWritesEveryScreenAndRecords) {
         EXPECT_EQ(image.width, 96) << name;
         EXPECT_EQ(image.height, 64) << name;
     }
-    EXPECT_EQ(readJson(scratch / "stats.json").at("frames"), 6) << "two frames of three screens";
+    const nlohmann::json stats = readJson(scratch / "stats.json");
+    EXPECT_EQ(stats.at("frames"), 6) << "two frames of three screens";
+    // A wall keeps the physical eyes: comfort stereo is a wall's own choice ("comfort": true).
+    ASSERT_EQ(stats.at("stereo_depth").size(), 2u) << "one screen measured per frame";
+    for (const nlohmann::json& frame : stats.at("stereo_depth")) {
+        EXPECT_EQ(frame.at("stereo"), "physical");
+        EXPECT_EQ(frame.at("eye_separation_m").get<double>(), 0.064);
+    }
     EXPECT_TRUE(fs::exists(scratch / "recorded.csv"));
     EXPECT_TRUE(leftoverTemporaries(scratch).empty());
 
@@ -258,7 +267,8 @@ TEST(ViewCommand, GoldenImageMono) {
 
 TEST(ViewCommand, GoldenImageSideBySideWithoutEffects) {
     CW_REQUIRE_DISPLAY();
-    expectGolden("tiny_side_by_side_plain", "--size 320x120 --loa 2 --stereo side-by-side --effects none");
+    // The physical eyes (comfort stereo, the default, is measured in ComfortStereoGLTest).
+    expectGolden("tiny_side_by_side_plain", "--size 320x120 --loa 2 --stereo side-by-side --stereo-depth physical --effects none");
 }
 
 TEST(ViewCommand, GoldenImageTexturedStreetAtLoa0) {
@@ -358,7 +368,7 @@ TEST(ViewCommand, StatsCountTheMaterials) {
 
 TEST(ViewCommand, GoldenImageAnaglyph) {
     CW_REQUIRE_DISPLAY();
-    expectGolden("tiny_anaglyph", "--size 240x160 --loa 1 --stereo anaglyph");
+    expectGolden("tiny_anaglyph", "--size 240x160 --loa 1 --stereo anaglyph --stereo-depth physical");
 }
 
 // Shares of bluish, greenish and reddish pixels in rows [top, bottom) of an RGB(A) frame.
