@@ -35,8 +35,9 @@ void writeHeadTrack(const fs::path& file, double duration_s) {
 }
 
 // The CAVE of app/walls/cave.json with small viewports: one window of three screens, or each
-// screen on a node of its own; with `headTrack`, its head tracked by a replay of that file.
-std::string caveJson(bool nodes, const fs::path& headTrack = {}) {
+// screen on a node of its own; with `headTrack`, its head tracked by a replay of that file;
+// `comfort`: a wall with comfort stereo.
+std::string caveJson(bool nodes, const fs::path& headTrack = {}, bool comfort = false) {
     const char* viewports[] = {"[0, 0, 160, 120]", "[160, 0, 160, 120]", "[320, 0, 160, 120]"};
     const char* single[] = {"[0, 0, 160, 120]", "[0, 0, 160, 120]", "[0, 0, 160, 120]"};
     const char* corners[] = {R"("pa": [-1.5, 0, 1.5], "pb": [-1.5, 0, -1.5], "pc": [-1.5, 2.4, 1.5])",
@@ -45,7 +46,8 @@ std::string caveJson(bool nodes, const fs::path& headTrack = {}) {
     const char* names[] = {"left", "front", "right"};
     std::ostringstream json;
     json << R"({"name": "cave", "window": {"size": [)" << (nodes ? "160, 120" : "480, 120")
-         << R"(]}, "eye_separation_m": 0.064, "stereo": "side-by-side", "screens": [)";
+         << R"(]}, "eye_separation_m": 0.064, "stereo": "side-by-side", )" << (comfort ? R"("comfort": true, )" : "")
+         << R"("screens": [)";
     for (int i = 0; i < 3; ++i) {
         json << (i ? ", " : "") << R"({"name": ")" << names[i] << R"(", )" << corners[i] << R"(, "viewport": )"
              << (nodes ? single[i] : viewports[i]);
@@ -126,6 +128,36 @@ TEST(ClusterView, ThreeRanksDrawBitForBitWhatOneProcessDraws) {
     ASSERT_EQ(still.awaitExit(), 0) << still.log();
     for (const char* name : {"000005_front.png", "000011_front.png"})
         EXPECT_TRUE(readText(scratch / "still" / name) != readText(scratch / "single" / name)) << name << ": the tracked head changed nothing";
+}
+
+TEST(ClusterView, AComfortWallsRigReachesEveryRank) {
+    // Rank 0 alone measures the depth (its own screen, the left one, as the single process's first
+    // screen) and decides the rig; the other ranks draw from the frame state, and their frames are
+    // the single process's bit for bit, and not the physical eyes' frames.
+    CW_REQUIRE_DISPLAY();
+    const fs::path scratch = scratchDirectory("ClusterView.Comfort");
+    std::ofstream(scratch / "single.json") << caveJson(false, {}, true);
+    std::ofstream(scratch / "nodes.json") << caveJson(true, {}, true);
+    std::ofstream(scratch / "physical.json") << caveJson(false);
+    CitywallProcess single(viewArguments(smallCity(), scratch / "single.json", scratch / "single", "4", "2"), scratch / "single.log");
+    ASSERT_EQ(single.awaitExit(), 0) << single.log();
+    CitywallProcess physical(viewArguments(smallCity(), scratch / "physical.json", scratch / "physical", "4", "2"), scratch / "physical.log");
+    ASSERT_EQ(physical.awaitExit(), 0) << physical.log();
+    std::vector<std::string> arguments = concat(mpirun(3), {CW_CITYWALL_EXE});
+    arguments = concat(arguments, viewArguments(smallCity(), scratch / "nodes.json", scratch / "cluster", "4", "2"));
+    arguments.push_back("--cluster");
+    CitywallProcess cluster(arguments, scratch / "cluster.log", CW_MPIEXEC);
+    ASSERT_EQ(cluster.awaitExit(), 0) << cluster.log();
+
+    const std::vector<std::string> expected = filesIn(scratch / "single");
+    ASSERT_EQ(expected.size(), 12u);
+    EXPECT_EQ(filesIn(scratch / "cluster"), expected);
+    int differFromPhysical = 0;
+    for (const std::string& name : expected) {
+        EXPECT_TRUE(readText(scratch / "cluster" / name) == readText(scratch / "single" / name)) << name << " differs";
+        differFromPhysical += readText(scratch / "single" / name) != readText(scratch / "physical" / name);
+    }
+    EXPECT_EQ(differFromPhysical, 12) << "comfort stereo changes every screen's frames";
 }
 
 TEST(ClusterView, ARankGivenAnotherSceneIsRefusedAtStart) {
