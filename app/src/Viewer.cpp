@@ -270,7 +270,10 @@ class InteractiveDecider {
 public:
     InteractiveDecider(const ViewOptions& options, render::GlWindow& window, ViewSession& session, const render::WallConfig& wall,
                        const render::CameraPose& start)
-        : m_options(options), m_window(window), m_session(session), m_start(start), m_tracking(startTracking(options, wall)) {}
+        : m_options(options), m_window(window), m_session(session), m_start(start), m_tracking(startTracking(options, wall)) {
+        // Where C switches the stereo, the first seconds say which one is on.
+        if (options.view.stereo != render::StereoMode::Mono && (!options.wall || options.wall->comfort)) noticeStereo();
+    }
 
     /// Commits the trackers' recording (--record). \throws cw::Error when it cannot.
     void finish() {
@@ -287,9 +290,7 @@ public:
         const bool desktop = !m_options.wall;
         if (input.actions.toggleComfort && (desktop || m_options.wall->comfort)) {
             m_session.setComfort(!m_session.comfort());
-            m_notice = m_session.comfort() ? "Comfort stereo: depth kept within the disparity budget (C: the physical eyes)"
-                                           : "Physical stereo: the eyes' own separation, zero parallax on the screen (C: comfort)";
-            m_noticeUntil_s = m_elapsed_s + 3.0;
+            noticeStereo();
         }
         m_session.setPointer(desktop ? input.pointer01 : std::nullopt);
         if (desktop && size != m_size && size.x > 0 && size.y > 0) {
@@ -323,6 +324,12 @@ public:
     double dt_s() const noexcept { return m_dt_s; }
 
 private:
+    void noticeStereo() {
+        m_notice = m_session.comfort() ? "Comfort stereo: depth kept within the disparity budget (C: the physical eyes)"
+                                       : "Physical stereo: the eyes' own separation, zero parallax on the screen (C: comfort)";
+        m_noticeUntil_s = m_elapsed_s + 3.0;
+    }
+
     const ViewOptions& m_options;
     render::GlWindow& m_window;
     ViewSession& m_session;

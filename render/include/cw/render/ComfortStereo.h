@@ -20,9 +20,11 @@
 /// viewer uses city metres).
 ///
 ///     ComfortStereo comfort(budget, 0.6 / 0.7);
-///     comfort.update(span, dt_s);  // span: measureDepthSpan() of the previous frame, in city metres
-///     views = convergedStereoViews(screen, head, comfort.rig().eyeSeparation_city_m * scale,
-///                                  comfort.rig().focus_city_m * scale, mode, near_m, far_m);
+///     // each frame, from the previous frame's depth (wall metres; city metres = wall / scale):
+///     const std::optional<DepthSpan> span_wall = measureDepthSpan(renderer.probedDepth());
+///     comfort.update(span_wall ? std::optional(scaledSpan(*span_wall, scale)) : std::nullopt, dt_s);
+///     views = convergedStereoViews(screen, head, comfort.rig().eyeSeparation * scale,
+///                                  comfort.rig().focus * scale, mode, near_m, far_m);
 
 #include <optional>
 #include <string_view>
