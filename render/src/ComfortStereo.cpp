@@ -23,9 +23,9 @@ constexpr double kMinDisparity = 1e-9;
 
 bool positiveFinite(double x) { return std::isfinite(x) && x > 0.0; }
 
-double eased(double current, double target, double dt_s, double time_s) {
+double eased(double current, double target, double dt_s, double time_s, double maxStep) {
     const double step = std::log(target / current) * (1.0 - std::exp(-dt_s / time_s));
-    const double limit = std::log(kComfortMaxStep);
+    const double limit = std::log(maxStep);
     return current * std::exp(std::clamp(step, -limit, limit));
 }
 
@@ -119,9 +119,15 @@ void ComfortStereo::update(const std::optional<DepthSpan>& measured, double dt_s
         return;
     }
     if (!(dt_s > 0.0)) return;
-    m_rig.focus = eased(m_rig.focus, measured->focus, dt_s, kFocusTime_s);
-    const double target = comfortEyeSeparation(m_budget, m_rig.focus, measured->nearest, measured->farthest, m_widthPerDistance);
-    m_rig.eyeSeparation = eased(m_rig.eyeSeparation, target, dt_s, target < m_rig.eyeSeparation ? kShrinkTime_s : kGrowTime_s);
+    // Far behind the view (see kComfortCatchUpStep): the rig's own disparity of what is seen.
+    const double w = m_widthPerDistance;
+    const bool focusFarOff = std::abs(std::log(measured->focus / m_rig.focus)) > std::log(2.0);
+    const bool overBudget = comfortDisparity(m_rig.eyeSeparation, m_rig.focus, w, measured->nearest) < 2.0 * m_budget.crossed ||
+                            comfortDisparity(m_rig.eyeSeparation, m_rig.focus, w, measured->farthest) > 2.0 * m_budget.uncrossed;
+    const double maxStep = focusFarOff && overBudget ? kComfortCatchUpStep : kComfortMaxStep;
+    m_rig.focus = eased(m_rig.focus, measured->focus, dt_s, kFocusTime_s, maxStep);
+    const double target = comfortEyeSeparation(m_budget, m_rig.focus, measured->nearest, measured->farthest, w);
+    m_rig.eyeSeparation = eased(m_rig.eyeSeparation, target, dt_s, target < m_rig.eyeSeparation ? kShrinkTime_s : kGrowTime_s, maxStep);
 }
 
 }  // namespace cw::render

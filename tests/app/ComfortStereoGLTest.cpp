@@ -181,11 +181,14 @@ TEST_F(ComfortStereoView, ARealExtractStaysWithinTheBudgetAtEveryHeight) {
 TEST(ComfortStereoFlight, TheEyeSeparationChangesSmoothlyFromTheStreetToTheOverview) {
     CW_REQUIRE_DISPLAY();
     const fs::path scratch = test::scratchDirectory("ComfortStereo.Flight");
-    // synthetic:small's centre is near the origin: from 1.7 m at its south edge up to 1,500 m.
+    // synthetic:small lies around the origin, its south edge about 2.5 km out: from 1.7 m in the
+    // open before it, looking north, back and up to 1,500 m, clear of every building (a path
+    // through one would meet a wall at a metre: comfort stereo then catches up faster, see
+    // kComfortCatchUpStep).
     std::ofstream(scratch / "flight.json") << R"({"keys": [
-        {"t": 0.0, "position": [0.0, -420.0, 1.7], "yaw_deg": 0.0, "pitch_deg": 0.0},
-        {"t": 3.0, "position": [0.0, -700.0, 150.0], "yaw_deg": 0.0, "pitch_deg": -15.0},
-        {"t": 8.0, "position": [0.0, -1800.0, 1500.0], "yaw_deg": 0.0, "pitch_deg": -40.0}]})";
+        {"t": 0.0, "position": [0.0, -2300.0, 1.7], "yaw_deg": 0.0, "pitch_deg": 0.0},
+        {"t": 3.0, "position": [0.0, -2700.0, 150.0], "yaw_deg": 0.0, "pitch_deg": -8.0},
+        {"t": 8.0, "position": [0.0, -4200.0, 1500.0], "yaw_deg": 0.0, "pitch_deg": -30.0}]})";
     const RunResult result = runCitywall("view " + quoted(smallCity()) + " --headless -q --size 256x96 --stereo side-by-side --effects none " +
                                              "--loa 1 --fps 30 --camera-path " + quoted(scratch / "flight.json") + " --stats " +
                                              quoted(scratch / "stats.json"),
@@ -211,9 +214,9 @@ TEST(ComfortStereoFlight, TheEyeSeparationChangesSmoothlyFromTheStreetToTheOverv
                 "disparity %.2f %% to %.2f %% along the way\n",
                 first, last, 100 * worstStep, worstCrossed, worstUncrossed);
     EXPECT_LE(worstStep, 0.05);
-    EXPECT_GT(last / first, 20.0) << "the overview gets its depth";
-    EXPECT_GE(frames.back().at("disparity_percent")[0].get<double>(), -1.0);
-    EXPECT_LE(frames.back().at("disparity_percent")[1].get<double>(), 2.0);
+    EXPECT_GT(last / first, 100.0) << "the overview gets its depth";
+    EXPECT_GE(worstCrossed, -1.0) << "every frame of the flight within the budget";
+    EXPECT_LE(worstUncrossed, 2.0);
 }
 
 }  // namespace

@@ -109,11 +109,15 @@ TEST(ComfortStereo, TheFirstSpanIsTakenAsItIsThenEveryStepIsEased) {
     comfort.guess(1000.0, 900.0);
     EXPECT_EQ(comfort.rig().focus, 8.0) << "a guess after a measurement is ignored";
 
-    // A teleport from the street to 2 km in one frame, back, and a pole passing right by the eye.
-    const std::vector<DepthSpan> spans = {{2000.0, 1500.0, 9000.0}, {8.0, 2.0, 300.0}, {8.0, 0.3, 300.0}};
-    double worstStep = 0.0;
+    // A teleport from the street to 2 km in one frame (the rig's small separation stays within the
+    // budget there: eased at 4 % a frame), back (too much depth: caught up, eased at 50 % a frame
+    // at most), and a pole passing right by the eye (eased at 4 % again).
+    const std::vector<std::pair<DepthSpan, double>> spans = {{{2000.0, 1500.0, 9000.0}, kComfortMaxStep},
+                                                             {{8.0, 2.0, 300.0}, kComfortCatchUpStep},
+                                                             {{8.0, 0.3, 300.0}, kComfortMaxStep}};
     ComfortRig last = comfort.rig();
-    for (const DepthSpan& span : spans) {
+    for (const auto& [span, maxStep] : spans) {
+        double worstStep = 0.0;
         for (int frame = 0; frame < 600; ++frame) {
             comfort.update(span, 1.0 / 30.0);
             const ComfortRig& rig = comfort.rig();
@@ -124,12 +128,33 @@ TEST(ComfortStereo, TheFirstSpanIsTakenAsItIsThenEveryStepIsEased) {
         EXPECT_NEAR(last.focus, span.focus, 1e-6 * span.focus) << "settled on the span";
         const double wanted = comfortEyeSeparation(budget, span.focus, span.nearest, span.farthest, kDesktopWidthPerDistance);
         EXPECT_NEAR(last.eyeSeparation, wanted, 1e-6 * wanted);
+        EXPECT_LE(worstStep, std::log(maxStep) + 1e-12) << span.focus << " " << span.nearest;
+        EXPECT_GT(worstStep, std::log(maxStep) - 1e-6) << "big enough a change to be limited: " << span.focus << " " << span.nearest;
     }
-    EXPECT_LE(worstStep, std::log(kComfortMaxStep) + 1e-12);
-    EXPECT_GT(worstStep, std::log(kComfortMaxStep) - 1e-6) << "the teleport was big enough to be limited";
     comfort.reset();
     comfort.update(DepthSpan{400.0, 100.0, 900.0}, 0.0);
     EXPECT_EQ(comfort.rig().focus, 400.0) << "after a reset the next span is taken as it is";
+}
+
+TEST(ComfortStereo, AViewThatLeftTheRigFarBehindIsCaughtUpFasterButStillEased) {
+    // Settled over the city from 2 km, then walking height (a second's drop in walk mode): the
+    // physical limit of 4 % a frame would show 1,000 times the separation for 176 frames.
+    const DisparityBudget budget;
+    ComfortStereo comfort(budget, kDesktopWidthPerDistance);
+    comfort.update(DepthSpan{2000.0, 1500.0, 3000.0}, 0.0);
+    const DepthSpan street{6.0, 2.5, 400.0};
+    ComfortRig last = comfort.rig();
+    double worstStep = 0.0;
+    int frames = 0;
+    for (; frames < 200; ++frames) {
+        comfort.update(street, 1.0 / 30.0);
+        worstStep = std::max(worstStep, std::abs(std::log(comfort.rig().eyeSeparation / last.eyeSeparation)));
+        last = comfort.rig();
+        if (comfortDisparity(last.eyeSeparation, last.focus, kDesktopWidthPerDistance, street.nearest) >= 2.0 * budget.crossed) break;
+    }
+    EXPECT_LT(frames, 30) << "back within twice the budget in under a second";
+    EXPECT_GT(worstStep, std::log(kComfortMaxStep) + 1e-3);
+    EXPECT_LE(worstStep, std::log(kComfortCatchUpStep) + 1e-12) << "eased, not jumped";
 }
 
 /// Where `point_wall` lands in `view`'s image, in fractions of its width from the left edge.

@@ -84,8 +84,13 @@ inline constexpr double kComfortMargin = 0.85;
 /// bring the far city back into the budget.
 inline constexpr double kComfortMaxInfinityShare = 3.0;
 
-/// Per frame, the eye separation and the focus never change by more than this factor.
+/// Per frame, the eye separation and the focus never change by more than this factor ...
 inline constexpr double kComfortMaxStep = 1.04;
+/// ... except while catching up with a view that left the rig far behind: the measured focus more
+/// than twice as near or as far as the rig's and the rig's disparity beyond twice the budget (a
+/// drop from the overview to walking height in a second). Eased still, by at most this factor a
+/// frame: 1,000 times less separation in 17 frames instead of 176 of double images.
+inline constexpr double kComfortCatchUpStep = 1.5;
 
 /// What the two eyes are this frame: zero parallax at `focus`, the eyes `eyeSeparation` apart.
 struct ComfortRig {
@@ -116,8 +121,8 @@ public:
     /// One frame of dt_s: eases the focus toward `measured.focus` and the eye separation toward
     /// comfortEyeSeparation() of the eased focus and the measured extremes, in log space (time
     /// constants of 0.3 s for the focus, 0.1 s shrinking and 0.5 s growing the separation, each
-    /// step at most kComfortMaxStep). The first span after reset() is taken at once; without a
-    /// span the rig holds.
+    /// step at most kComfortMaxStep, or kComfortCatchUpStep while catching up). The first span
+    /// after reset() is taken at once; without a span the rig holds.
     void update(const std::optional<DepthSpan>& measured, double dt_s) noexcept;
 
     const ComfortRig& rig() const noexcept { return m_rig; }
