@@ -535,11 +535,11 @@ FrameStats Renderer::render(const FrameView& view) noexcept {
     // The LOAs drawn: one, or both with complementary dithers while blending.
     const float blend = std::isfinite(view.loaBlend) ? std::clamp(view.loaBlend, 0.0f, 1.0f) : 0.0f;
     d.loaPasses.clear();
-    if (view.loaFrom == view.loaTo || blend <= 0.0f) d.loaPasses.push_back({view.loaFrom, 0, {}, {}});
-    else if (blend >= 1.0f) d.loaPasses.push_back({view.loaTo, 0, {}, {}});
+    if (view.loaFrom == view.loaTo || blend <= 0.0f) d.loaPasses.push_back({view.loaFrom, 0, {}, {}, {}});
+    else if (blend >= 1.0f) d.loaPasses.push_back({view.loaTo, 0, {}, {}, {}});
     else {
-        d.loaPasses.push_back({view.loaFrom, 1, {}, {}});
-        d.loaPasses.push_back({view.loaTo, 2, {}, {}});
+        d.loaPasses.push_back({view.loaFrom, 1, {}, {}, {}});
+        d.loaPasses.push_back({view.loaTo, 2, {}, {}, {}});
     }
     glProgramUniform1f(d.gbufferDiscardProgram.id(), kLoaBlend, blend);
 
