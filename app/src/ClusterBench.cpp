@@ -62,7 +62,7 @@ struct ClusterBenchOptions {
     fs::path workDirectory = fs::temp_directory_path() / "citywall-bench-cluster";
     std::string mpirun = "mpirun";
     std::optional<fs::path> lockOnlyStats;  ///< set on the ranks of the lock-only run
-    std::size_t stateBytes = 542;
+    std::size_t stateBytes = 0;             ///< set by the bench: the real run's frame state size
 };
 
 /// Runs `arguments` (argv[0] looked up on PATH) with its output into `log`; its exit status, or

@@ -262,7 +262,7 @@ TEST(ClusterView, TheBenchmarkRunsItsRanksAndMeetsItsTargets) {
                                              " --mpirun " + quoted(fs::path(CW_MPIEXEC)),
                                          scratch);
     ASSERT_EQ(result.exitCode, 0) << result.output;
-    EXPECT_NE(result.output.find("frames drawn from mismatching state: 0 (24 of 24 compared in each cluster run; target 0)"), std::string::npos) << result.output;
+    EXPECT_NE(result.output.find("frames drawn from mismatching state: 0 (24 of 24 compared; target 0)"), std::string::npos) << result.output;
     EXPECT_NE(result.output.find("bytes per frame to each rank: "), std::string::npos) << result.output;
     EXPECT_NE(result.output.find("targets met"), std::string::npos) << result.output;
 }
