@@ -192,7 +192,9 @@ void ClusterLink::stopAll(const Control& notice, int tag) {
             sent.push_back(m_impl->send(&notice, sizeof notice, live[i], tag));
             heard.push_back(m_impl->receive(&acks[i], sizeof(Control), live[i], kTagAck));
         }
-        const Clock::time_point deadline = Clock::now() + m_deadline;
+        // A rank that is alive may still be drawing its frame (a loaded machine: over a second on
+        // llvmpipe), and waits up to twice the deadline for rank 0 itself: hear it for longer.
+        const Clock::time_point deadline = Clock::now() + 3 * m_deadline;
         for (MPI_Request& request : heard) m_impl->wait(request, deadline);
         for (MPI_Request& request : sent) m_impl->wait(request, deadline);
         std::vector<MPI_Request> byes;
