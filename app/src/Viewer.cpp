@@ -129,6 +129,37 @@ void settleComfort(render::Renderer& renderer, ViewSession& session, const rende
     session.measureDepth(renderer.probedDepth());
 }
 
+/// The --stats file of a headless run: the frame statistics and what the run was, with the
+/// cluster's times and the comfort stereo's per-frame depths where there were any.
+nlohmann::json headlessStats(const ViewOptions& options, const HeadlessResult& result, const ClusterLink* cluster,
+                             const StereoDepthLog* depthLog) {
+    nlohmann::json stats = result.statistics.toJson();
+    stats["size"] = {options.size_px.x, options.size_px.y};
+    stats["stereo"] = std::string(render::toString(options.view.stereo));
+    stats["effects"] = render::toString(options.effects);
+    stats["gl_renderer"] = result.glRenderer;
+    stats["load_ms"] = {{"read", result.read_ms}, {"upload", result.upload_ms}};
+    stats["scene"] = options.scene.string();
+    stats["frame_wall_ms"] = result.frameWall_ms;
+    if (cluster) {
+        nlohmann::json& c = stats["cluster"];
+        c["ranks"] = cluster->size();
+        c["state_bytes"] = result.stateBytes;
+        c["states_compared"] = result.statesCompared;
+        c["share_us"] = nlohmann::json::array();
+        c["lock_us"] = nlohmann::json::array();
+        for (const ClusterFrameTimes& t : result.cluster) {
+            c["share_us"].push_back(t.shareState_us);
+            c["lock_us"].push_back(t.frameLock_us);
+        }
+    }
+    stats["materials"] = result.textures.materials;
+    stats["texture_layers"] = result.textures.layers;
+    stats["texture_mib"] = result.textures.mib;
+    if (depthLog) stats["stereo_depth"] = depthLog->toJson();
+    return stats;
+}
+
 }  // namespace
 
 render::WallConfig wallOf(const ViewOptions& options, glm::ivec2 windowSize_px) {
@@ -232,33 +263,8 @@ HeadlessResult runHeadless(const ViewOptions& options) {
         result.frameWall_ms.push_back(msSince(frameStart));
     }
     if (tracking) tracking->finishRecording();
-    if (options.statsFile && decides) {
-        nlohmann::json stats = result.statistics.toJson();
-        stats["size"] = {options.size_px.x, options.size_px.y};
-        stats["stereo"] = std::string(render::toString(options.view.stereo));
-        stats["effects"] = render::toString(options.effects);
-        stats["gl_renderer"] = result.glRenderer;
-        stats["load_ms"] = {{"read", result.read_ms}, {"upload", result.upload_ms}};
-        stats["scene"] = options.scene.string();
-        stats["frame_wall_ms"] = result.frameWall_ms;
-        if (cluster) {
-            nlohmann::json& c = stats["cluster"];
-            c["ranks"] = cluster->size();
-            c["state_bytes"] = result.stateBytes;
-            c["states_compared"] = result.statesCompared;
-            c["share_us"] = nlohmann::json::array();
-            c["lock_us"] = nlohmann::json::array();
-            for (const ClusterFrameTimes& t : result.cluster) {
-                c["share_us"].push_back(t.shareState_us);
-                c["lock_us"].push_back(t.frameLock_us);
-            }
-        }
-        stats["materials"] = result.textures.materials;
-        stats["texture_layers"] = result.textures.layers;
-        stats["texture_mib"] = result.textures.mib;
-        if (probe) stats["stereo_depth"] = depthLog.toJson();
-        writeFileAtomically(*options.statsFile, stats.dump(2) + "\n");
-    }
+    if (options.statsFile && decides)
+        writeFileAtomically(*options.statsFile, headlessStats(options, result, cluster.get(), probe ? &depthLog : nullptr).dump(2) + "\n");
     return result;
 }
 
