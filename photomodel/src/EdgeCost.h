@@ -53,8 +53,8 @@ struct FixedLensTerms {
 };
 
 /// The ideal normalised ray (x/z, y/z) of the distorted normalised point (xd, yd) under OpenCV's
-/// model with radial k1, k2 and the fixed terms. Solved in doubles by fixed-point iteration (as
-/// tracking::undistortedRay), then one Newton step on T from there: that step leaves the value
+/// model with radial k1, k2 and the fixed terms. Solved in doubles by tracking::undistortedRay's
+/// fixed-point iteration, then one Newton step on T from there: that step leaves the value
 /// where it is and carries the implicit derivative -J^-1 d(distort)/d(k, xd) exactly, which the
 /// iteration's own derivative approaches only as slowly as the iteration converges.
 template <typename T>
@@ -62,13 +62,11 @@ std::array<T, 2> undistortNormalised(const T& xd, const T& yd, const T& k1, cons
                                      int iterations = 30) {
     const double xd0 = scalarOf(xd), yd0 = scalarOf(yd), k10 = scalarOf(k1), k20 = scalarOf(k2);
     const auto& [p1, p2, k3] = lens;
-    double x = xd0, y = yd0;
-    for (int i = 0; i < iterations; ++i) {
-        const double r2 = x * x + y * y;
-        const double radial = 1.0 + r2 * (k10 + r2 * (k20 + r2 * k3));
-        x = (xd0 - (2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x))) / radial;
-        y = (yd0 - (p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y)) / radial;
-    }
+    tracking::CameraIntrinsics normalised;  // unit focal length, principal point at 0: normalised coordinates
+    normalised.fx = normalised.fy = 1.0;
+    normalised.distortion = {k10, k20, p1, p2, k3};
+    const glm::dvec2 ray = tracking::undistortedRay(normalised, {xd0, yd0}, iterations);
+    const double x = ray.x, y = ray.y;
     const double r2 = x * x + y * y;
     const T radial = T(1.0) + r2 * (k1 + r2 * (k2 + T(r2 * k3)));
     const T misfitX = x * radial + T(2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x)) - xd;
