@@ -65,8 +65,10 @@ struct ClusterBenchOptions {
     std::size_t stateBytes = 0;             ///< set by the bench: the real run's frame state size
 };
 
-/// Runs `arguments` (argv[0] looked up on PATH) with its output into `log`; its exit status, or
-/// -1 when it could not start or did not exit normally.
+constexpr int kNotStarted = -2;
+
+/// Runs `arguments` (argv[0] looked up on PATH) with its output into `log`; its exit status,
+/// kNotStarted when it could not start, -1 when it did not exit normally.
 int runProgram(const std::vector<std::string>& arguments, const fs::path& log) {
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
@@ -78,7 +80,7 @@ int runProgram(const std::vector<std::string>& arguments, const fs::path& log) {
     pid_t pid = 0;
     const int spawned = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&actions);
-    if (spawned != 0) return -1;
+    if (spawned != 0) return kNotStarted;
     int status = 0;
     while (::waitpid(pid, &status, 0) < 0)
         if (errno != EINTR) return -1;
@@ -182,6 +184,7 @@ std::vector<double> numbers(const nlohmann::json& array) {
 nlohmann::json runView(const std::vector<std::string>& command, const fs::path& stats, const fs::path& log, const std::string& what) {
     fs::remove(stats);
     const int status = runProgram(command, log);
+    if (status == kNotStarted) throw Error("bench cluster: cannot start '" + command.front() + "' for the " + what + " run (--mpirun names the MPI launcher)");
     if (status != 0 || !fs::exists(stats))
         throw Error("bench cluster: the " + what + " run failed (exit status " + std::to_string(status) + "): " + lastLine(log) + " (log: " +
                     log.string() + ")");
