@@ -24,10 +24,19 @@ constexpr int kTagReady = 14;
 constexpr int kTagGo = 15;
 constexpr int kTagAck = 16;
 constexpr int kTagBye = 17;
+// Rank 0's stop notice has a tag of its own: it may find a rank at any step of a frame (waiting
+// for a state, or at the lock after it has one), and every wait of a rank also listens for it.
+constexpr int kTagStop = 18;
 
 // Start-up is slower than a frame (every rank maps and uploads its scene first): rank 0 waits
 // this many frame deadlines for the others' fingerprints.
 constexpr int kStartDeadlines = 60;
+
+// A rank waits this many deadlines for rank 0's answer: rank 0 may reach the lock up to one
+// deadline after it (it draws its own tiles and writes its own files first), then waits out one
+// more for a lost rank before it can say who; the third is slack, so that a loaded machine does not
+// make a rank blame rank 0 for a fault rank 0 is about to name (seen at two on 2 cores).
+constexpr int kAnswerDeadlines = 3;
 
 enum Code : std::uint64_t { kOk = 0, kLost = 1, kDiverged = 2, kOutOfStep = 3 };
 
@@ -92,11 +101,32 @@ struct ClusterLink::Control {
 struct ClusterLink::Impl {
     MPI_Comm comm = MPI_COMM_NULL;
     bool initialisedHere = false;  // a test's main() may own MPI instead
+    Control stopNotice;
+    MPI_Request stopRequest = MPI_REQUEST_NULL;  // ranks other than 0: rank 0's stop notice, posted throughout
+
+    enum class Waited { Done, Stopped, Late };
+
+    /// Waits for `request` until `deadline`, or until rank 0's stop notice comes (then in
+    /// `stopNotice`); a request not done is cancelled.
+    Waited waitOrStop(MPI_Request& request, Clock::time_point deadline, MPI_Status* status = MPI_STATUS_IGNORE) {
+        for (int round = 0;; ++round) {
+            int done = 0;
+            check(MPI_Test(&request, &done, status));
+            if (done) return Waited::Done;
+            int stopped = 0;
+            if (stopRequest != MPI_REQUEST_NULL) check(MPI_Test(&stopRequest, &stopped, MPI_STATUS_IGNORE));
+            const bool late = !stopped && Clock::now() >= deadline;
+            if (stopped || late) {
+                MPI_Cancel(&request);
+                MPI_Request_free(&request);
+                return stopped ? Waited::Stopped : Waited::Late;
+            }
+            backOff(round);
+        }
+    }
 
     /// Waits for `request` until `deadline`; false when it is still pending then (cancelled).
     bool wait(MPI_Request& request, Clock::time_point deadline, MPI_Status* status = MPI_STATUS_IGNORE) {
-        // Spin briefly (a frame lock on one machine answers within microseconds), then sleep in
-        // growing steps: oversubscribed ranks must leave the cores to those still drawing.
         for (int round = 0;; ++round) {
             int done = 0;
             check(MPI_Test(&request, &done, status));
@@ -106,8 +136,14 @@ struct ClusterLink::Impl {
                 MPI_Request_free(&request);
                 return false;
             }
-            if (round > 200) std::this_thread::sleep_for(std::chrono::microseconds(std::min(1000, 20 * (round - 200))));
+            backOff(round);
         }
+    }
+
+    // Spin briefly (a frame lock on one machine answers within microseconds), then sleep in
+    // growing steps: oversubscribed ranks must leave the cores to those still drawing.
+    static void backOff(int round) {
+        if (round > 200) std::this_thread::sleep_for(std::chrono::microseconds(std::min(1000, 20 * (round - 200))));
     }
 
     static void check(int result) {
@@ -140,10 +176,15 @@ ClusterLink::ClusterLink(std::chrono::milliseconds deadline, std::uint64_t hashI
     MPI_Comm_set_errhandler(m_impl->comm, MPI_ERRORS_RETURN);
     MPI_Comm_rank(m_impl->comm, &m_rank);
     MPI_Comm_size(m_impl->comm, &m_size);
+    if (!root()) m_impl->stopRequest = m_impl->receive(&m_impl->stopNotice, sizeof(Control), 0, kTagStop);
 }
 
 ClusterLink::~ClusterLink() {
     if (m_failed) return;  // freeing and finalising would wait for the rank that is gone
+    if (m_impl->stopRequest != MPI_REQUEST_NULL) {
+        MPI_Cancel(&m_impl->stopRequest);
+        MPI_Request_free(&m_impl->stopRequest);
+    }
     MPI_Comm_free(&m_impl->comm);
     if (m_impl->initialisedHere) MPI_Finalize();
 }
@@ -177,7 +218,7 @@ std::string ClusterLink::messageOf(const Control& c) const {
     }
 }
 
-void ClusterLink::stopAll(const Control& notice, int tag) {
+void ClusterLink::stopAll(const Control& notice) {
     // Say it here, tell every rank still there and hear each say it, then let them go: nobody exits
     // (which makes mpirun end the job, and may drop output not yet forwarded) before all have said it.
     const std::string message = messageOf(notice);
@@ -189,12 +230,12 @@ void ClusterLink::stopAll(const Control& notice, int tag) {
     std::vector<MPI_Request> sent, heard;
     try {
         for (std::size_t i = 0; i < live.size(); ++i) {
-            sent.push_back(m_impl->send(&notice, sizeof notice, live[i], tag));
+            sent.push_back(m_impl->send(&notice, sizeof notice, live[i], kTagStop));
             heard.push_back(m_impl->receive(&acks[i], sizeof(Control), live[i], kTagAck));
         }
         // A rank that is alive may still be drawing its frame (a loaded machine: over a second on
-        // llvmpipe), and waits up to twice the deadline for rank 0 itself: hear it for longer.
-        const Clock::time_point deadline = Clock::now() + 3 * m_deadline;
+        // llvmpipe): hear it for as long as it would wait for rank 0.
+        const Clock::time_point deadline = Clock::now() + kAnswerDeadlines * m_deadline;
         for (MPI_Request& request : heard) m_impl->wait(request, deadline);
         for (MPI_Request& request : sent) m_impl->wait(request, deadline);
         std::vector<MPI_Request> byes;
@@ -212,7 +253,8 @@ void ClusterLink::stopOnNotice(const Control& notice) {
         MPI_Request ack = m_impl->send(&notice, sizeof notice, 0, kTagAck);
         Control bye;
         MPI_Request request = m_impl->receive(&bye, sizeof bye, 0, kTagBye);
-        const Clock::time_point deadline = Clock::now() + 2 * m_deadline;
+        // Rank 0 hears every live rank's ack, for up to as long, before it sends the byes.
+        const Clock::time_point deadline = Clock::now() + kAnswerDeadlines * m_deadline;
         m_impl->wait(ack, deadline);
         m_impl->wait(request, deadline);
     } catch (const ClusterError&) {
@@ -265,21 +307,20 @@ std::vector<std::uint8_t> ClusterLink::shareState(std::uint64_t frame, std::vect
             for (int r = 1; r < m_size; ++r) sent.push_back(m_impl->send(encoded.data(), static_cast<int>(encoded.size()), r, kTagState));
             for (int r = 1; r < m_size; ++r)
                 if (!m_impl->wait(sent[static_cast<std::size_t>(r - 1)], start + m_deadline))
-                    stopAll({frame, 0, kLost, static_cast<std::uint64_t>(r), 0}, kTagState);
+                    stopAll({frame, 0, kLost, static_cast<std::uint64_t>(r), 0});
         } else {
-            encoded.assign(std::max(expectedBytes, sizeof(Control)), 0);
+            encoded.assign(expectedBytes, 0);
             MPI_Request request = m_impl->receive(encoded.data(), static_cast<int>(encoded.size()), 0, kTagState);
             MPI_Status status;
-            // Rank 0 may itself be waiting out a deadline for another rank before it can say who.
-            if (!m_impl->wait(request, start + 2 * m_deadline, &status))
-                fail("cluster: rank 0 sent no frame state within " + seconds(2 * m_deadline) + " (a lost node or a hung driver); stopping");
+            switch (m_impl->waitOrStop(request, start + kAnswerDeadlines * m_deadline, &status)) {
+            case Impl::Waited::Done: break;
+            case Impl::Waited::Stopped: stopOnNotice(m_impl->stopNotice);
+            case Impl::Waited::Late:
+                fail("cluster: rank 0 sent no frame state within " + seconds(kAnswerDeadlines * m_deadline) +
+                     " (a lost node or a hung driver); stopping");
+            }
             int bytes = 0;
             MPI_Get_count(&status, MPI_BYTE, &bytes);
-            if (static_cast<std::size_t>(bytes) == sizeof(Control)) {  // no state: rank 0 stops the run
-                Control notice;
-                std::memcpy(&notice, encoded.data(), sizeof notice);
-                stopOnNotice(notice);
-            }
             encoded.resize(static_cast<std::size_t>(bytes));
         }
     } catch (const ClusterError&) {
@@ -311,7 +352,7 @@ void ClusterLink::frameLock(std::uint64_t frame, std::uint64_t stateHash) {
                 else if (theirs.frame != frame) verdict = {theirs.frame, 0, kOutOfStep, static_cast<std::uint64_t>(r), frame};
                 else if (compare && theirs.hash != stateHash) verdict = {frame, theirs.hash, kDiverged, static_cast<std::uint64_t>(r), stateHash};
             }
-            if (verdict.code != kOk) stopAll(verdict, kTagGo);
+            if (verdict.code != kOk) stopAll(verdict);
             if (compare) ++m_statesCompared;
             std::vector<MPI_Request> sent;
             for (int r = 1; r < m_size; ++r) sent.push_back(m_impl->send(&verdict, sizeof verdict, r, kTagGo));
@@ -321,11 +362,14 @@ void ClusterLink::frameLock(std::uint64_t frame, std::uint64_t stateHash) {
             MPI_Request sent = m_impl->send(&mine, sizeof mine, 0, kTagReady);
             Control go;
             MPI_Request request = m_impl->receive(&go, sizeof go, 0, kTagGo);
-            if (!m_impl->wait(request, start + 2 * m_deadline))
-                fail("cluster: rank 0 did not answer frame " + std::to_string(frame) + " within " + seconds(2 * m_deadline) +
+            switch (m_impl->waitOrStop(request, start + kAnswerDeadlines * m_deadline)) {
+            case Impl::Waited::Done: break;
+            case Impl::Waited::Stopped: stopOnNotice(m_impl->stopNotice);
+            case Impl::Waited::Late:
+                fail("cluster: rank 0 did not answer frame " + std::to_string(frame) + " within " + seconds(kAnswerDeadlines * m_deadline) +
                      " (a lost node or a hung driver); stopping");
+            }
             m_impl->wait(sent, Clock::now() + m_deadline);
-            if (go.code != kOk) stopOnNotice(go);
         }
     } catch (const ClusterError&) {
         m_failed = true;

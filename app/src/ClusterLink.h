@@ -105,7 +105,7 @@ private:
     [[noreturn]] void fail(const std::string& message);
     std::string messageOf(const Control& notice) const;
     /// Rank 0: tells every rank still there why the run stops, hears them say it, then fails.
-    [[noreturn]] void stopAll(const Control& notice, int tag);
+    [[noreturn]] void stopAll(const Control& notice);
     /// Another rank: says rank 0's notice, acknowledges it, throws it.
     [[noreturn]] void stopOnNotice(const Control& notice);
     std::unique_ptr<Impl> m_impl;

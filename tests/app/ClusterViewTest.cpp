@@ -197,28 +197,47 @@ std::optional<pid_t> rankProcess(int rank, const fs::path& directory) {
     return std::nullopt;
 }
 
-TEST(ClusterView, AKilledRankEndsTheRunOnTheOthersNamingIt) {
-    CW_REQUIRE_DISPLAY();
-    const fs::path scratch = scratchDirectory("ClusterView.Killed");
+// Runs three ranks on the small city until rank 2 has drawn frame 2, then sends rank 2 `signal`;
+// returns the exit status and the log of the run that follows.
+std::pair<std::optional<int>, std::string> runAndLoseRankTwo(const std::string& name, int signal) {
+    const fs::path scratch = scratchDirectory(name);
     std::ofstream(scratch / "nodes.json") << caveJson(true);
     fs::create_directories(scratch / "out");
     std::vector<std::string> arguments = concat(mpirun(3), {CW_CITYWALL_EXE});
     arguments = concat(arguments, viewArguments(smallCity(), scratch / "nodes.json", scratch / "out", "100000", "30"));
     arguments = concat(arguments, {"--cluster", "--cluster-timeout", "1"});
     CitywallProcess cluster(arguments, scratch / "cluster.log", CW_MPIEXEC);
-    // Once rank 2 has drawn a frame, it is lost: SIGKILL, as a node that loses power.
-    ASSERT_TRUE(cluster.awaitFile(scratch / "out" / "000002_right.png")) << cluster.log();
+    if (!cluster.awaitFile(scratch / "out" / "000002_right.png")) return {std::nullopt, "rank 2 drew no frame 2:\n" + cluster.log()};
     const std::optional<pid_t> rank2 = rankProcess(2, scratch);
-    ASSERT_TRUE(rank2) << "no rank 2 process";
-    ::kill(*rank2, SIGKILL);
+    if (!rank2) return {std::nullopt, "no rank 2 process:\n" + cluster.log()};
+    ::kill(*rank2, signal);
     const std::optional<int> exit = cluster.awaitExit();
-    ASSERT_TRUE(exit) << cluster.log();
+    return {exit, cluster.log()};
+}
+
+// A node that hangs (a frozen driver, a cable pulled: mpirun sees nothing wrong) is found by the
+// frame lock: rank 2 stopped at a frame, the others name it, in the same words.
+TEST(ClusterView, AHungRankEndsTheRunOnTheOthersNamingIt) {
+    CW_REQUIRE_DISPLAY();
+    const auto [exit, log] = runAndLoseRankTwo("ClusterView.Hung", SIGSTOP);
+    ASSERT_TRUE(exit) << log;
     EXPECT_NE(*exit, 0);
-    const std::string log = cluster.log();
-    // Ranks 0 and 1 both say it, in the same words.
     const std::regex lost("citywall: cluster: rank 2 did not finish frame [0-9]+ within 1\\.0 s \\(a lost node or a hung driver\\); stopping");
     const auto said = std::distance(std::sregex_iterator(log.begin(), log.end(), lost), std::sregex_iterator());
     EXPECT_EQ(said, 2) << log;
+}
+
+// A rank that dies (SIGKILL, as a node that loses power) mpirun notices itself and ends the job at
+// once, naming the rank; whether the others reach their deadline first is a race, so either line
+// counts, but the run must end, and fail.
+TEST(ClusterView, AKilledRankEndsTheRunNamingIt) {
+    CW_REQUIRE_DISPLAY();
+    const auto [exit, log] = runAndLoseRankTwo("ClusterView.Killed", SIGKILL);
+    ASSERT_TRUE(exit) << log;
+    EXPECT_NE(*exit, 0);
+    const bool named = log.find("citywall: cluster: rank 2 did not finish frame") != std::string::npos ||
+                       std::regex_search(log, std::regex("process rank 2 with PID [0-9]+ on node .* exited on signal 9"));
+    EXPECT_TRUE(named) << log;
 }
 
 TEST(ClusterView, TheRanksStatesAgreeOverAThousandFramesOfFlight) {
