@@ -4,7 +4,9 @@
 #include <array>
 #include <cstdio>
 #include <memory>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <unistd.h>
@@ -26,6 +28,8 @@ constexpr PaperRow kPaperTable[] = {
     {"Overall", {404.80, 67.91, 32.92, 22.91}},
 };
 constexpr double kPipelineTarget_s = 5.0;
+// LOA 1-4 (the generalize stage, wall time) on a 62k-building city, whatever its cells' sizes.
+constexpr double kLoasTarget_s = 2.0;
 constexpr double kPeakRssTarget_mb = 2048.0;
 
 double ourSeconds(const generalization::LoaTimings& timings, std::size_t row) {
@@ -44,6 +48,9 @@ bool printTable(const PreprocessOptions& options, const PreprocessResult& best) 
     std::printf("citywall bench preprocess: %s, %zu buildings, %zu road features, %u hardware threads\n",
                 options.inputs.front().c_str(), best.city.buildings.size(), best.city.roads.size(),
                 std::thread::hardware_concurrency());
+    std::printf("%-20s", "cells");
+    for (const auto& loa : loas) std::printf("   %20zu", loa.cells.size());
+    std::printf("\n");
     std::printf("%-20s", "seconds");
     for (std::size_t l = 0; l < loas.size(); ++l) std::printf("   LOA %zu paper     ours", l + 1);
     std::printf("\n");
@@ -51,9 +58,9 @@ bool printTable(const PreprocessOptions& options, const PreprocessResult& best) 
         std::printf("%-20s", kPaperTable[row].name);
         for (std::size_t l = 0; l < loas.size(); ++l) {
             if (l < 4) {
-                std::printf("   %9.2f %8.3f", kPaperTable[row].seconds[l], ourSeconds(loas[l].seconds, row));
+                std::printf("   %11.2f %8.3f", kPaperTable[row].seconds[l], ourSeconds(loas[l].seconds, row));
             } else {
-                std::printf("   %9s %8.3f", "-", ourSeconds(loas[l].seconds, row));
+                std::printf("   %11s %8.3f", "-", ourSeconds(loas[l].seconds, row));
             }
         }
         std::printf("\n");
@@ -62,10 +69,12 @@ bool printTable(const PreprocessOptions& options, const PreprocessResult& best) 
     std::printf("stages: import %.3f s, salience (%s) %.3f s, generalize %.3f s, bake %.3f s, write %.3f s\n",
                 best.seconds.import, options.salience.c_str(), best.seconds.salience, best.seconds.generalize,
                 best.seconds.bake, best.seconds.write);
+    std::printf("LOA 1-%zu (generalize): %.3f s (target <= %.1f s)\n", loas.size(), best.seconds.generalize, kLoasTarget_s);
     std::printf("input to baked file: %.3f s (target < %.1f s; paper %.2f s for LOA1-4)\n", best.seconds.total,
                 kPipelineTarget_s, 404.80 + 67.91 + 32.92 + 22.91);
     std::printf("peak RSS: %.0f MiB (target < %.0f MiB)\n", peakRss_mb(), kPeakRssTarget_mb);
-    const bool met = best.seconds.total < kPipelineTarget_s && peakRss_mb() < kPeakRssTarget_mb;
+    const bool met = best.seconds.generalize <= kLoasTarget_s && best.seconds.total < kPipelineTarget_s &&
+                     peakRss_mb() < kPeakRssTarget_mb;
     std::printf("targets %s\n", met ? "met" : "NOT met");
     return met;
 }
@@ -78,10 +87,12 @@ CommandRunner addBenchCommand(CLI::App& parent) {
 
     auto options = std::make_shared<PreprocessOptions>();
     auto runs = std::make_shared<int>(3);
-    options->inputs = {"synthetic:berlin"};
+    // Berlin's size with a metropolis's arterials, and the same buildings between a few arterials
+    // (LOA 4: a few dozen huge cells), where work per cell used to grow faster than its buildings.
+    options->inputs = {"synthetic:berlin", "synthetic:superblocks"};
     CLI::App* preprocess =
         bench->add_subcommand("preprocess", "Input to baked file through LOA1-4, beside the paper's Table 1");
-    preprocess->add_option("--input", options->inputs, "Inputs to preprocess")->capture_default_str();
+    preprocess->add_option("--input", options->inputs, "Cities to preprocess, each on its own")->capture_default_str();
     preprocess->add_option("--loas", options->generalization.loas, "Levels of abstraction")->capture_default_str();
     preprocess->add_option("--salience", options->salience, "Landmark salience: height, default or a weights FILE.json")
         ->capture_default_str();
@@ -110,14 +121,20 @@ CommandRunner addBenchCommand(CLI::App& parent) {
         }
         options->force = true;
         options->quiet = true;
-        PreprocessResult best;
-        for (int run = 0; run < *runs; ++run) {
-            PreprocessResult result = runPreprocess(*options);
-            std::fprintf(stderr, "run %d: %.3f s\n", run + 1, result.seconds.total);
-            if (run == 0 || result.seconds.total < best.seconds.total) best = std::move(result);
+        bool met = true;
+        const std::vector<std::string> cities = options->inputs;
+        for (const std::string& city : cities) {
+            options->inputs = {city};
+            PreprocessResult best;
+            for (int run = 0; run < *runs; ++run) {
+                PreprocessResult result = runPreprocess(*options);
+                std::fprintf(stderr, "%s run %d: %.3f s\n", city.c_str(), run + 1, result.seconds.total);
+                if (run == 0 || result.seconds.total < best.seconds.total) best = std::move(result);
+            }
+            met = printTable(*options, best) && met;
         }
         if (!temporary.empty()) std::filesystem::remove(temporary);
-        return printTable(*options, best) ? 0 : 1;
+        return met ? 0 : 1;
     };
 }
 

@@ -1,5 +1,6 @@
 #include "ClipperConvert.h"
 #include "core/blocks.h"
+#include "core/geometry.h"
 
 #include <gtest/gtest.h>
 
@@ -194,6 +195,44 @@ TEST(Blocks, CellWithoutBuildingsHasNoBlock) {
 
 namespace cw::generalization::core {
 namespace {
+
+TEST(Blocks, ThePathsLocatorAnswersAsPointInPaths) {
+    // A comb with many teeth (hundreds of edges, many bands) and two holes, one in a tooth.
+    Polygon comb;
+    comb.outer.push_back({0.0, 0.0});
+    comb.outer.push_back({400.0, 0.0});
+    for (int tooth = 39; tooth >= 0; --tooth) {
+        const double x = 10.0 * tooth;
+        comb.outer.push_back({x + 10.0, 60.0 + 3.0 * (tooth % 7)});
+        comb.outer.push_back({x + 5.0, 60.0 + 3.0 * (tooth % 7)});
+        comb.outer.push_back({x + 5.0, 20.0});
+        comb.outer.push_back({x, 20.0});
+    }
+    comb.holes.push_back({{50.0, 5.0}, {50.0, 15.0}, {150.0, 15.0}, {150.0, 5.0}});
+    comb.holes.push_back({{206.0, 30.0}, {206.0, 50.0}, {209.0, 50.0}, {209.0, 30.0}});
+    const ClipperLib::Paths paths = toOrientedClipperPaths(comb);
+    const PathsLocator locator(paths);
+    int inside = 0, outside = 0, boundary = 0;
+    auto check = [&](ClipperLib::IntPoint point) {
+        const int expected = pointInPaths(point, paths);
+        EXPECT_EQ(locator.locate(point), expected) << point.X << ", " << point.Y;
+        (expected > 0 ? inside : expected == 0 ? outside : boundary) += 1;
+    };
+    // A lattice over and beyond the comb: its steps hit vertices, edges and the teeth's gaps.
+    for (double x = -12.5; x <= 412.5; x += 1.25)
+        for (double y = -5.0; y <= 90.0; y += 1.25) check(toClipper(Point2{x, y}));
+    // Every vertex and every edge's midpoint lies on the boundary.
+    for (const ClipperLib::Path& path : paths)
+        for (std::size_t i = 0; i < path.size(); ++i) {
+            const ClipperLib::IntPoint a = path[i], b = path[(i + 1) % path.size()];
+            check(a);
+            if ((a.X + b.X) % 2 == 0 && (a.Y + b.Y) % 2 == 0) check({(a.X + b.X) / 2, (a.Y + b.Y) / 2});
+        }
+    EXPECT_GT(inside, 1000);
+    EXPECT_GT(outside, 1000);
+    EXPECT_GT(boundary, 100);
+    EXPECT_EQ(PathsLocator(ClipperLib::Paths{}).locate({0, 0}), 0);
+}
 
 TEST(Blocks, TiledBuiltUpAreaEqualsTheDirectClosing) {
     // 900 footprints on a jittered grid: above the tiling threshold.

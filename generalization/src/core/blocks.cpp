@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include <boost/geometry.hpp>
 #include <boost/geometry/geometries/point_xy.hpp>
@@ -275,14 +276,28 @@ void assignBuildings(const std::vector<CellBuilding>& buildings, double cellMean
     const Clock::time_point start = Clock::now();
     std::vector<double> heightSums(result.pieces.size(), 0.0);
     std::vector<Box2> pieceBoxes;
-    for (const BlockPiece& piece : result.pieces) pieceBoxes.push_back(boundsOf(piece.polygon.outer));
+    Box2 extent;
+    for (const BlockPiece& piece : result.pieces) {
+        pieceBoxes.push_back(boundsOf(piece.polygon.outer));
+        extent.add(pieceBoxes.back());
+    }
+    // A cell of thousands of buildings has thousands of pieces: a grid of about one piece per
+    // cell makes each building test the few pieces whose boxes are near it, not all of them.
+    const double cellSize_m = std::sqrt(std::max(extent.size().x * extent.size().y, 1.0) / static_cast<double>(result.pieces.size()));
+    const geometry::UniformGrid grid(geometry::GridCells::covering(extent, cellSize_m), pieceBoxes);
+    std::vector<std::optional<PathsLocator>> locators(result.pieces.size());  // built for the pieces asked about
     for (std::size_t b = 0; b < buildings.size(); ++b) {
         const Point2 where = buildings[b].point;
         const ClipperLib::IntPoint point = toClipper(where);
         int found = -1;
-        for (std::size_t p = 0; p < result.pieces.size() && found < 0; ++p)
-            if (pieceBoxes[p].squaredDistanceTo(where) == 0.0 && pointInPaths(point, result.pieces[p].paths) != 0)
+        for (const std::uint32_t p : grid.itemsAt(where)) {  // ascending: the first piece holding it wins
+            if (pieceBoxes[p].squaredDistanceTo(where) != 0.0) continue;
+            if (!locators[p]) locators[p].emplace(result.pieces[p].paths);
+            if (locators[p]->locate(point) != 0) {
                 found = static_cast<int>(p);
+                break;
+            }
+        }
         if (found < 0) {
             // Outside every piece (its ground was cut away): the nearest piece aggregates it.
             double best = std::numeric_limits<double>::infinity();

@@ -492,6 +492,9 @@ void linkToNextLoa(const std::vector<int>& parentCell, const LoaWork& nextWork, 
                 largestOfCell[c] = next.blocks[j].id;
             }
     }
+    // Built for the next-LOA blocks a probe falls into the box of: a huge cell's block is asked
+    // about by thousands of finer blocks.
+    std::vector<std::optional<PathsLocator>> locators(next.blocks.size());
     for (std::size_t i = 0; i < out.blocks.size(); ++i) {
         const int cell = located[i];
         if (cell < 0) continue;
@@ -499,9 +502,11 @@ void linkToNextLoa(const std::vector<int>& parentCell, const LoaWork& nextWork, 
         const std::uint32_t last = nextWork.blockStart[static_cast<std::size_t>(cell) + 1];
         const ClipperLib::IntPoint probe = toClipper(probes[i]);
         FeatureId target = kNoFeature;
-        for (std::uint32_t j = first; j < last && target == kNoFeature; ++j)
-            if (nextBoxes[j].contains(probes[i]) && pointInPaths(probe, toOrientedClipperPaths(next.blocks[j].polygon)) != 0)
-                target = next.blocks[j].id;
+        for (std::uint32_t j = first; j < last && target == kNoFeature; ++j) {
+            if (!nextBoxes[j].contains(probes[i])) continue;
+            if (!locators[j]) locators[j].emplace(toOrientedClipperPaths(next.blocks[j].polygon));
+            if (locators[j]->locate(probe) != 0) target = next.blocks[j].id;
+        }
         if (target == kNoFeature && largestOfCell[static_cast<std::size_t>(cell)] != kNoFeature)
             target = largestOfCell[static_cast<std::size_t>(cell)];
         out.blocks[i].generalizesTo = target;

@@ -106,6 +106,62 @@ int pointInPaths(const ClipperLib::IntPoint& point, const ClipperLib::Paths& pat
     return winding != 0 ? 1 : 0;
 }
 
+PathsLocator::PathsLocator(const ClipperLib::Paths& paths) {
+    std::size_t edgeCount = 0;
+    ClipperLib::cInt minY = std::numeric_limits<ClipperLib::cInt>::max(), maxY = std::numeric_limits<ClipperLib::cInt>::min();
+    for (const ClipperLib::Path& path : paths) {
+        edgeCount += path.size() >= 2 ? path.size() : 0;
+        for (const ClipperLib::IntPoint& point : path) minY = std::min(minY, point.Y), maxY = std::max(maxY, point.Y);
+    }
+    if (edgeCount == 0) return;
+    const std::size_t bands = std::max<std::size_t>(1, edgeCount / kEdgesPerBand);
+    m_minY = minY;
+    m_bandsPerUnit = static_cast<double>(bands) / (static_cast<double>(maxY - minY) + 1.0);
+    auto bandOf = [&](ClipperLib::cInt y) {
+        return std::min(bands - 1, static_cast<std::size_t>(static_cast<double>(y - minY) * m_bandsPerUnit));
+    };
+    // Two passes over the edges (count, then fill) file each edge under every band it spans.
+    m_start.assign(bands + 1, 0);
+    auto forEachEdge = [&](auto&& visit) {
+        for (const ClipperLib::Path& path : paths)
+            if (path.size() >= 2)
+                for (std::size_t i = 0; i < path.size(); ++i) visit(path[i], path[(i + 1) % path.size()]);
+    };
+    forEachEdge([&](const ClipperLib::IntPoint& a, const ClipperLib::IntPoint& b) {
+        for (std::size_t band = bandOf(std::min(a.Y, b.Y)); band <= bandOf(std::max(a.Y, b.Y)); ++band) ++m_start[band + 1];
+    });
+    for (std::size_t band = 1; band <= bands; ++band) m_start[band] += m_start[band - 1];
+    m_edges.resize(m_start.back());
+    std::vector<std::uint32_t> fill(m_start.begin(), m_start.end() - 1);
+    forEachEdge([&](const ClipperLib::IntPoint& a, const ClipperLib::IntPoint& b) {
+        for (std::size_t band = bandOf(std::min(a.Y, b.Y)); band <= bandOf(std::max(a.Y, b.Y)); ++band) m_edges[fill[band]++] = {a, b};
+    });
+}
+
+int PathsLocator::locate(const ClipperLib::IntPoint& point) const {
+    if (m_start.empty()) return 0;
+    const double offset = static_cast<double>(point.Y - m_minY) * m_bandsPerUnit;
+    if (!(offset >= 0.0) || offset >= static_cast<double>(m_start.size() - 1)) return 0;  // above or below every edge
+    const std::size_t band = static_cast<std::size_t>(offset);
+    int winding = 0;
+    for (std::uint32_t k = m_start[band]; k < m_start[band + 1]; ++k) {
+        const Edge& edge = m_edges[k];
+        // Exact in integers: Clipper's coordinates stay below 2^62 / 2, their differences' products
+        // are taken in 128 bits.
+        const __int128 cross = static_cast<__int128>(edge.b.X - edge.a.X) * (point.Y - edge.a.Y) -
+                               static_cast<__int128>(point.X - edge.a.X) * (edge.b.Y - edge.a.Y);
+        if (cross == 0 && std::min(edge.a.X, edge.b.X) <= point.X && point.X <= std::max(edge.a.X, edge.b.X) &&
+            std::min(edge.a.Y, edge.b.Y) <= point.Y && point.Y <= std::max(edge.a.Y, edge.b.Y))
+            return -1;
+        if (edge.a.Y <= point.Y) {
+            if (edge.b.Y > point.Y && cross > 0) ++winding;  // upward, the point left of it
+        } else if (edge.b.Y <= point.Y && cross < 0) {
+            --winding;  // downward, the point right of it
+        }
+    }
+    return winding != 0 ? 1 : 0;
+}
+
 double pathsArea_m2(const ClipperLib::Paths& paths) {
     double area = 0.0;
     for (const ClipperLib::Path& path : paths) area += ClipperLib::Area(path);

@@ -8,7 +8,9 @@
 #include "ClipperConvert.h"
 #include "geometry/Box2.h"
 
+#include <cstdint>
 #include <optional>
+#include <vector>
 
 #include <polyclipping/clipper.hpp>
 
@@ -40,6 +42,27 @@ ClipperLib::Paths toOrientedClipperPaths(const Polygon& polygon);
 /// Clipper's point-in-polygon over a polygon with holes as paths (outer positive, holes negative):
 /// 1 inside, 0 outside, -1 on a boundary.
 int pointInPaths(const ClipperLib::IntPoint& point, const ClipperLib::Paths& paths);
+
+/// pointInPaths() for many points against the same paths: their edges filed in horizontal bands
+/// of about kEdgesPerBand each, so a point visits the edges of its band, not every edge (a block of
+/// a huge cell has thousands of vertices and thousands of buildings to place). The answer is the
+/// paths' winding number at the point (non-zero: 1), -1 on an edge.
+class PathsLocator {
+public:
+    static constexpr std::size_t kEdgesPerBand = 8;
+
+    explicit PathsLocator(const ClipperLib::Paths& paths);
+    int locate(const ClipperLib::IntPoint& point) const;
+
+private:
+    struct Edge {
+        ClipperLib::IntPoint a, b;
+    };
+    ClipperLib::cInt m_minY = 0;
+    double m_bandsPerUnit = 0.0;
+    std::vector<std::uint32_t> m_start;  ///< per band, into m_edges (compressed rows)
+    std::vector<Edge> m_edges;
+};
 
 /// Absolute area of Clipper paths with signed (orientation) semantics, m^2.
 double pathsArea_m2(const ClipperLib::Paths& paths);

@@ -29,7 +29,7 @@ using detail::SourceData;
 using detail::throwInputError;
 
 constexpr std::string_view kSyntheticPrefix = "synthetic:";
-constexpr std::array<std::string_view, 3> kSyntheticNames{"tiny", "small", "berlin"};
+constexpr std::array<std::string_view, 4> kSyntheticNames{"tiny", "small", "berlin", "superblocks"};
 // Rings smaller than this are slivers of digitizing noise, not buildings (a 10 x 10 cm square).
 constexpr double kMinRingArea_m2 = 0.01;
 

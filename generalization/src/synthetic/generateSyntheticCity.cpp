@@ -44,7 +44,9 @@ CityLayout planLayout(const SyntheticCitySpec& spec) {
     const double diameter_m = 58.0 * std::sqrt(buildings) * std::max(1.0, std::pow(buildings / 5000.0, 0.13));
     layout.radius_m = diameter_m / 2.0;
     const double r = layout.radius_m;
-    if (r < 1200.0) {
+    if (spec.fewArterials) {
+        layout.rings = {{0.5, 5, "Innenring", 2, 4}, {1.0, 7, "Autobahnring", 0, 0}};
+    } else if (r < 1200.0) {
         layout.rings = {{0.3, 5, "Innenring", 4, 6}, {1.0, 7, "Autobahnring", 0, 0}};
     } else if (r < 5000.0) {
         layout.rings = {{0.16, 5, "Innenring", 6, 6}, {0.5, 7, "Stadtautobahn", 6, 5}, {1.0, 4, "Außenring", 0, 0}};
@@ -169,6 +171,7 @@ std::optional<SyntheticCitySpec> syntheticCityPreset(std::string_view name) {
     if (name == "tiny") return SyntheticCitySpec{300, 100, 0x7469u};
     if (name == "small") return SyntheticCitySpec{5000, 1100, 0x736d616cu};
     if (name == "berlin") return SyntheticCitySpec{62000, 13000, 0xbe71u};
+    if (name == "superblocks") return SyntheticCitySpec{62000, 13000, 0x5b10c5u, true};
     return std::nullopt;
 }
 
