@@ -131,6 +131,18 @@ TEST(SyntheticCity, PresetsHaveTheirSizes) {
     EXPECT_NEAR(static_cast<double>(berlin.roads.size()), 13000.0, 0.05 * 13000.0);
 }
 
+// The benchmark's second city: berlin's buildings and streets between few arterials, so that
+// the coarse LOAs have a few huge cells.
+TEST(SyntheticCity, SuperblocksHasBerlinsSizeAndFewArterials) {
+    const CityModel& superblocks = city("superblocks");
+    EXPECT_NEAR(static_cast<double>(superblocks.buildings.size()), 62000.0, 0.02 * 62000.0);
+    EXPECT_NEAR(static_cast<double>(superblocks.roads.size()), 13000.0, 0.05 * 13000.0);
+    auto arterials = [](const CityModel& model) {
+        return std::count_if(model.roads.begin(), model.roads.end(), [](const Road& road) { return road.weight >= 5; });
+    };
+    EXPECT_LT(10 * arterials(superblocks), arterials(city("berlin")));  // 4 against 104
+}
+
 TEST(SyntheticCity, PresetsSpanTheirExtents) {
     auto extent = [](const CityModel& model) {
         Box box;
