@@ -35,6 +35,7 @@ nlohmann::json makeReport(const PreprocessOptions& options, const PreprocessResu
             {"landmarks", loa.landmarks.size()},
             {"slivers_removed", loa.slivers},
             {"shrunk_cells", loa.shrunkCells},
+            {"reused_cells", loa.reusedCells},
             {"coverage", loa.coverage},
             {"seconds",
              {{"arrangement", loa.seconds.arrangement_s},

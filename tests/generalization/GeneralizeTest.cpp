@@ -266,6 +266,39 @@ TEST(Generalize, ResultsDoNotDependOnTheThreadCount) {
     }
 }
 
+// Most cells of LOA 2 are cells of LOA 1 unchanged: they take its blocks, and the result is the one
+// computing every cell gives.
+TEST(Generalize, ReusingUnchangedCellsChangesNothing) {
+    const CityModel city = generateSyntheticCity(*syntheticCityPreset("small"));
+    GeneralizationOptions fresh;
+    fresh.reuseUnchangedCells = false;
+    const GeneralizedCity a = generalize(city, GeneralizationOptions{});
+    const GeneralizedCity b = generalize(city, fresh);
+    ASSERT_EQ(a.loas.size(), b.loas.size());
+    ASSERT_GE(a.loas.size(), 2u);
+    EXPECT_GT(a.loas[1].reusedCells, a.loas[1].cells.size() / 3);  // 428 of 731
+    EXPECT_EQ(a.loas[0].reusedCells, 0u);
+    EXPECT_EQ(a.nextFeatureId, b.nextFeatureId);
+    for (std::size_t i = 0; i < a.loas.size(); ++i) {
+        EXPECT_EQ(b.loas[i].reusedCells, 0u);
+        ASSERT_EQ(a.loas[i].blocks.size(), b.loas[i].blocks.size());
+        for (std::size_t j = 0; j < a.loas[i].blocks.size(); ++j) {
+            const Block& x = a.loas[i].blocks[j];
+            const Block& y = b.loas[i].blocks[j];
+            EXPECT_EQ(x.id, y.id);
+            EXPECT_EQ(x.cell, y.cell);
+            EXPECT_EQ(x.polygon.outer, y.polygon.outer);
+            EXPECT_EQ(x.polygon.holes, y.polygon.holes);
+            EXPECT_EQ(x.height_m, y.height_m);
+            EXPECT_EQ(x.buildingCount, y.buildingCount);
+            EXPECT_EQ(x.generalizesTo, y.generalizesTo);
+        }
+        EXPECT_EQ(a.loas[i].buildingGeneralizesTo, b.loas[i].buildingGeneralizesTo);
+        EXPECT_EQ(a.loas[i].slivers, b.loas[i].slivers);
+        EXPECT_EQ(a.loas[i].shrunkCells, b.loas[i].shrunkCells);
+    }
+}
+
 TEST(Generalize, TimingsAndProgressAreReported) {
     std::vector<std::string> stages;
     const GeneralizedCity result = generalize(smallCity(), {}, [&](const std::string& stage) { stages.push_back(stage); });

@@ -69,6 +69,7 @@ struct CellBlocks {
     std::vector<int> pieceOfBuilding;  ///< per input building: index into pieces, or -1 (no piece)
     bool shrunk = false;               ///< coverage was under minCoverage: cut to the built-up area
     std::size_t slivers = 0;           ///< thin parts the opening removed + fragments under minBlockArea_m2
+    bool reused = false;               ///< copied from the same cell of the finer LOA (generalize())
     double buffering_s = 0.0;          ///< Clipper offsets (closing, opening)
     double booleanOps_s = 0.0;         ///< Clipper Boolean operations
     double pointInPolygon_s = 0.0;     ///< assigning buildings to pieces

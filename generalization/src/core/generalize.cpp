@@ -310,22 +310,20 @@ struct BlockScratch {
     std::vector<CellBuilding> cellBuildings;
 };
 
-// The blocks of one cell (core/blocks.h: Boolean operations, sparse cells, slivers). The cell's
-// ordinary buildings go in in cell order; assembleLoa() walks them in the same order.
-CellBlocks blocksOfCell(const CityModel& city, const GeneralizationOptions& options, const PreparedInputs& inputs,
-                        const LoaPlan& plan, const Obstacles& obstacles, std::size_t loa, const LoaWork& w,
-                        std::uint32_t cell, BlockScratch& s) {
+// What buildCellBlocks() gets for one cell, into `s`: its ordinary buildings in cell order (the
+// order assembleLoa() walks them in) and its obstacles.
+void gatherCellInputs(const CityModel& city, const PreparedInputs& inputs, const LoaPlan& plan, const Obstacles& obstacles,
+                      std::size_t loa, const LoaWork& w, std::uint32_t cell, BlockScratch& s) {
     s.cellBuildings.clear();
+    s.obstacles.clear();
     for (std::uint32_t i = w.cellStart[cell]; i < w.cellStart[cell + 1]; ++i) {
         const std::uint32_t b = w.buildingsByCell[i];
         if (w.isLandmark[b]) continue;
         const PreparedBuilding& building = inputs.buildings[b];
         s.cellBuildings.push_back({&building.paths, building.point, building.area_m2, city.buildings[b].height_m});
     }
-    if (s.cellBuildings.empty()) return {};  // a cell without ordinary buildings has no block
-    const Polygon& polygon = w.arrangement->cells()[cell];
-    const Box2 box = boundsOf(polygon.outer);
-    s.obstacles.clear();
+    if (s.cellBuildings.empty()) return;  // no block: the obstacles do not matter
+    const Box2 box = boundsOf(w.arrangement->cells()[cell].outer);
     obstacles.chunkGrid.query(box, s.items);
     for (std::uint32_t i : s.items)
         if (obstacles.chunks[i].weight >= plan.minRoadWeight && obstacles.chunks[i].box.overlaps(box))
@@ -333,21 +331,104 @@ CellBlocks blocksOfCell(const CityModel& city, const GeneralizationOptions& opti
     obstacles.landmarkGrids[loa].query(box, s.items);
     for (std::uint32_t b : s.items)
         if (inputs.buildings[b].box.overlaps(box)) s.obstacles.push_back(&inputs.buildings[b].paths);
+}
+
+BlockParameters blockParameters(const GeneralizationOptions& options, std::size_t loa) {
     BlockParameters parameters{options.minCoverage, options.builtUpRadius_m, options.sliverWidth_m,
                                options.minBlockArea_m2, options.simplifyTolerance_m};
     parameters.simplifyTolerance_m *= static_cast<double>(loa + 1);  // LOA n is seen from n times higher
-    return buildCellBlocks(toOrientedClipperPaths(polygon), s.obstacles, s.cellBuildings, parameters);
+    return parameters;
 }
 
-// The blocks of every (LOA, cell), largest cells first.
+// The blocks of one cell (core/blocks.h: Boolean operations, sparse cells, slivers).
+CellBlocks blocksOfCell(const CityModel& city, const GeneralizationOptions& options, const PreparedInputs& inputs,
+                        const LoaPlan& plan, const Obstacles& obstacles, std::size_t loa, const LoaWork& w,
+                        std::uint32_t cell, BlockScratch& s) {
+    gatherCellInputs(city, inputs, plan, obstacles, loa, w, cell, s);
+    if (s.cellBuildings.empty()) return {};  // a cell without ordinary buildings has no block
+    return buildCellBlocks(toOrientedClipperPaths(w.arrangement->cells()[cell]), s.obstacles, s.cellBuildings,
+                           blockParameters(options, loa));
+}
+
+// Equal rings up to where they start (two arrangements may trace one face from other vertices).
+bool sameRing(const std::vector<Point2>& a, const std::vector<Point2>& b) {
+    if (a.size() != b.size()) return false;
+    if (a.empty()) return true;
+    const auto start = std::find(b.begin(), b.end(), a.front());
+    if (start == b.end()) return false;
+    const std::size_t offset = static_cast<std::size_t>(start - b.begin());
+    for (std::size_t i = 0; i < a.size(); ++i)
+        if (a[i] != b[(i + offset) % b.size()]) return false;
+    return true;
+}
+
+bool samePolygon(const Polygon& a, const Polygon& b) {
+    if (!sameRing(a.outer, b.outer) || a.holes.size() != b.holes.size()) return false;
+    for (std::size_t h = 0; h < a.holes.size(); ++h)
+        if (!sameRing(a.holes[h], b.holes[h])) return false;
+    return true;
+}
+
+bool sameInputs(const BlockScratch& a, const BlockScratch& b) {
+    if (a.obstacles != b.obstacles || a.cellBuildings.size() != b.cellBuildings.size()) return false;
+    for (std::size_t i = 0; i < a.cellBuildings.size(); ++i)
+        if (a.cellBuildings[i].footprint != b.cellBuildings[i].footprint) return false;  // the rest follows the building
+    return true;
+}
+
+// Dropping a road class merges only the cells that road bounded: most cells of LOA n+1 are a cell of
+// LOA n unchanged, and where the same buildings and obstacles meet it and the parameters agree, so
+// do its blocks. source[loa][cell] is the (LOA, cell) whose blocks it takes, or (loa, cell) itself.
+std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> blockSources(
+    Run& run, const PreparedInputs& inputs, const std::vector<LoaPlan>& plans, const Obstacles& obstacles,
+    const std::vector<std::vector<int>>& parentCell, const std::vector<LoaWork>& work) {
+    const std::size_t loaCount = work.size();
+    std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> source(loaCount);
+    std::vector<std::vector<int>> onlyChild(loaCount);  // onlyChild[loa][cell]: its one cell of loa - 1, or -1
+    for (std::size_t loa = 0; loa < loaCount; ++loa) {
+        const std::size_t cells = work[loa].arrangement->cells().size();
+        source[loa].resize(cells);
+        for (std::uint32_t c = 0; c < cells; ++c) source[loa][c] = {static_cast<std::uint32_t>(loa), c};
+        onlyChild[loa].assign(cells, -1);
+        if (loa == 0) continue;
+        std::vector<int> children(cells, 0);
+        for (std::size_t c = 0; c < parentCell[loa - 1].size(); ++c)
+            if (const int parent = parentCell[loa - 1][c]; parent >= 0) {
+                ++children[static_cast<std::size_t>(parent)];
+                onlyChild[loa][static_cast<std::size_t>(parent)] = static_cast<int>(c);
+            }
+        for (std::size_t p = 0; p < cells; ++p)
+            if (children[p] != 1) onlyChild[loa][p] = -1;
+    }
+    std::vector<BlockScratch> mine(run.threads), theirs(run.threads);
+    for (std::size_t loa = 1; loa < loaCount && run.options.reuseUnchangedCells; ++loa) {
+        if (blockParameters(run.options, loa).simplifyTolerance_m != blockParameters(run.options, loa - 1).simplifyTolerance_m)
+            continue;
+        const std::vector<Polygon>& cells = work[loa].arrangement->cells();
+        const std::vector<Polygon>& finer = work[loa - 1].arrangement->cells();
+        parallelFor(cells.size(), run.threads, [&](std::size_t p, unsigned worker) {
+            const int child = onlyChild[loa][p];
+            if (child < 0 || !samePolygon(cells[p], finer[static_cast<std::size_t>(child)])) return;
+            const auto c = static_cast<std::uint32_t>(child);
+            gatherCellInputs(run.city, inputs, plans[loa], obstacles, loa, work[loa], static_cast<std::uint32_t>(p), mine[worker]);
+            gatherCellInputs(run.city, inputs, plans[loa - 1], obstacles, loa - 1, work[loa - 1], c, theirs[worker]);
+            if (sameInputs(mine[worker], theirs[worker])) source[loa][p] = source[loa - 1][c];
+        });
+    }
+    return source;
+}
+
+// The blocks of every (LOA, cell), largest cells first; a cell its finer LOA has unchanged takes
+// that one's blocks.
 void buildBlocks(Run& run, const PreparedInputs& inputs, const std::vector<LoaPlan>& plans, const Obstacles& obstacles,
-                 std::vector<LoaWork>& work) {
+                 const std::vector<std::vector<int>>& parentCell, std::vector<LoaWork>& work) {
+    const auto source = blockSources(run, inputs, plans, obstacles, parentCell, work);
     std::vector<std::pair<std::uint32_t, std::uint32_t>> cellTasks;  // (LOA, cell)
     for (std::size_t loa = 0; loa < work.size(); ++loa) {
         run.report("LOA " + std::to_string(loa + 1) + ": blocks");
         work[loa].cellBlocks.resize(work[loa].arrangement->cells().size());
         for (std::uint32_t c = 0; c < work[loa].cellBlocks.size(); ++c)
-            cellTasks.emplace_back(static_cast<std::uint32_t>(loa), c);
+            if (source[loa][c] == std::pair{static_cast<std::uint32_t>(loa), c}) cellTasks.emplace_back(static_cast<std::uint32_t>(loa), c);
     }
     // A few cells of thousands of buildings dominate, and handed out last they would leave one
     // worker finishing alone.
@@ -362,6 +443,15 @@ void buildBlocks(Run& run, const PreparedInputs& inputs, const std::vector<LoaPl
         work[loa].cellBlocks[cell] =
             blocksOfCell(run.city, run.options, inputs, plans[loa], obstacles, loa, work[loa], cell, scratch[worker]);
     });
+    // Copies carry no time of their own: the work was done once, in the finer LOA.
+    for (std::size_t loa = 1; loa < work.size(); ++loa)
+        for (std::uint32_t c = 0; c < work[loa].cellBlocks.size(); ++c)
+            if (const auto [from, cell] = source[loa][c]; from != loa) {
+                CellBlocks& blocks = work[loa].cellBlocks[c];
+                blocks = work[from].cellBlocks[cell];
+                blocks.buffering_s = blocks.booleanOps_s = blocks.pointInPolygon_s = 0.0;
+                blocks.reused = true;
+            }
 }
 
 // Each LOA takes a contiguous id range after the buildings', known before any is assembled, so the
@@ -386,6 +476,7 @@ void assembleCellBlocks(const CityModel& city, std::size_t c, LoaWork& w, Loa& o
     w.blockStart[c] = static_cast<std::uint32_t>(out.blocks.size());
     out.slivers += blocks.slivers;
     out.shrunkCells += blocks.shrunk ? 1 : 0;
+    out.reusedCells += blocks.reused ? 1 : 0;
     w.seconds.buffering_s += blocks.buffering_s;
     w.seconds.booleanOps_s += blocks.booleanOps_s;
     w.seconds.pointInPolygon_s += blocks.pointInPolygon_s;
@@ -558,7 +649,7 @@ GeneralizedCity generalize(const CityModel& city, const GeneralizationOptions& o
 
     // §4.2: blocks, each cell minus the buffered roads, water and landmarks, sparse cells shrunk,
     // slivers removed.
-    buildBlocks(run, inputs, plans, indexObstacles(inputs, buffers, work), work);
+    buildBlocks(run, inputs, plans, indexObstacles(inputs, buffers, work), parentCell, work);
 
     // Fig. 4: ids, and the generalizes-to links between the LOAs.
     result.nextFeatureId = assembleLoas(run, inputs, plans, stats, work, result);

@@ -80,6 +80,7 @@ struct Loa {
     std::vector<Area> water;
     std::size_t slivers = 0;             ///< thin pieces removed after the Boolean operations
     std::size_t shrunkCells = 0;         ///< sparse cells reduced to their built-up part
+    std::size_t reusedCells = 0;         ///< cells the finer LOA had unchanged (same buildings, same obstacles): its blocks copied
     double coverage = 0.0;               ///< footprint area in blocks / block area, over the LOA
     LoaTimings seconds;
 };
@@ -156,6 +157,10 @@ struct GeneralizationOptions {
     /// draw twice as slowly on Mesa's llvmpipe (its tile binning) as the many short ones they
     /// replace, so it pays only on a GPU. 0 keeps every vertex.
     double simplifyTolerance_m = 0.0;
+    /// A cell of LOA n+1 that is a cell of LOA n unchanged, with the same buildings and obstacles,
+    /// takes that cell's blocks instead of computing them again (LOA 2 of the synthetic Berlin: 2,547
+    /// of 5,746 cells). Off computes every cell: the same result, the check that copying is exact.
+    bool reuseUnchangedCells = true;
     /// Half the buffered road width per weight class (index = weight, clamped to the table).
     std::vector<double> roadHalfWidth_m{2.0, 2.5, 4.0, 5.0, 6.0, 7.5, 9.0, 12.0};
     int threads = 0;                 ///< 0: all hardware threads
