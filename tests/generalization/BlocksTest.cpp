@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace cw::generalization::core {
@@ -232,6 +233,24 @@ TEST(Blocks, ThePathsLocatorAnswersAsPointInPaths) {
     EXPECT_GT(outside, 1000);
     EXPECT_GT(boundary, 100);
     EXPECT_EQ(PathsLocator(ClipperLib::Paths{}).locate({0, 0}), 0);
+}
+
+TEST(Blocks, PolygonsAreTheSameWhereverTheirRingsStart) {
+    Polygon a = rectangle(0.0, 0.0, 10.0, 5.0);
+    a.holes.push_back({{2.0, 2.0}, {2.0, 3.0}, {3.0, 3.0}});
+    Polygon b = a;
+    std::rotate(b.outer.begin(), b.outer.begin() + 2, b.outer.end());
+    std::rotate(b.holes[0].begin(), b.holes[0].begin() + 1, b.holes[0].end());
+    EXPECT_TRUE(samePolygon(a, b));
+    Polygon reversed = a;
+    std::reverse(reversed.outer.begin(), reversed.outer.end());
+    EXPECT_FALSE(samePolygon(a, reversed));
+    Polygon moved = a;
+    moved.outer[1].x += 1e-9;
+    EXPECT_FALSE(samePolygon(a, moved));
+    Polygon withoutHole = a;
+    withoutHole.holes.clear();
+    EXPECT_FALSE(samePolygon(a, withoutHole));
 }
 
 TEST(Blocks, TiledBuiltUpAreaEqualsTheDirectClosing) {

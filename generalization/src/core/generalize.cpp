@@ -350,25 +350,6 @@ CellBlocks blocksOfCell(const CityModel& city, const GeneralizationOptions& opti
                            blockParameters(options, loa));
 }
 
-// Equal rings up to where they start (two arrangements may trace one face from other vertices).
-bool sameRing(const std::vector<Point2>& a, const std::vector<Point2>& b) {
-    if (a.size() != b.size()) return false;
-    if (a.empty()) return true;
-    const auto start = std::find(b.begin(), b.end(), a.front());
-    if (start == b.end()) return false;
-    const std::size_t offset = static_cast<std::size_t>(start - b.begin());
-    for (std::size_t i = 0; i < a.size(); ++i)
-        if (a[i] != b[(i + offset) % b.size()]) return false;
-    return true;
-}
-
-bool samePolygon(const Polygon& a, const Polygon& b) {
-    if (!sameRing(a.outer, b.outer) || a.holes.size() != b.holes.size()) return false;
-    for (std::size_t h = 0; h < a.holes.size(); ++h)
-        if (!sameRing(a.holes[h], b.holes[h])) return false;
-    return true;
-}
-
 bool sameInputs(const BlockScratch& a, const BlockScratch& b) {
     if (a.obstacles != b.obstacles || a.cellBuildings.size() != b.cellBuildings.size()) return false;
     for (std::size_t i = 0; i < a.cellBuildings.size(); ++i)

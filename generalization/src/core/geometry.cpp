@@ -162,6 +162,30 @@ int PathsLocator::locate(const ClipperLib::IntPoint& point) const {
     return winding != 0 ? 1 : 0;
 }
 
+namespace {
+
+// Equal up to the vertex each starts at; a ring that passes a vertex twice may be called different
+// (the first occurrence is tried only), which only costs a reuse.
+bool sameRing(const std::vector<Point2>& a, const std::vector<Point2>& b) {
+    if (a.size() != b.size()) return false;
+    if (a.empty()) return true;
+    const auto start = std::find(b.begin(), b.end(), a.front());
+    if (start == b.end()) return false;
+    const std::size_t offset = static_cast<std::size_t>(start - b.begin());
+    for (std::size_t i = 0; i < a.size(); ++i)
+        if (a[i] != b[(i + offset) % b.size()]) return false;
+    return true;
+}
+
+}  // namespace
+
+bool samePolygon(const Polygon& a, const Polygon& b) {
+    if (!sameRing(a.outer, b.outer) || a.holes.size() != b.holes.size()) return false;
+    for (std::size_t h = 0; h < a.holes.size(); ++h)
+        if (!sameRing(a.holes[h], b.holes[h])) return false;
+    return true;
+}
+
 double pathsArea_m2(const ClipperLib::Paths& paths) {
     double area = 0.0;
     for (const ClipperLib::Path& path : paths) area += ClipperLib::Area(path);

@@ -64,6 +64,10 @@ private:
     std::vector<Edge> m_edges;
 };
 
+/// The same rings, each up to the vertex it starts at (two arrangements may trace one face from
+/// different vertices), the holes in the same order.
+bool samePolygon(const Polygon& a, const Polygon& b);
+
 /// Absolute area of Clipper paths with signed (orientation) semantics, m^2.
 double pathsArea_m2(const ClipperLib::Paths& paths);
 
