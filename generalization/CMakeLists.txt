@@ -39,6 +39,7 @@ cw_add_module(generalization
     src/synthetic/assignHeights.cpp
     # --- generalization core (helper: core) ---
     src/core/generalize.cpp
+    src/core/loaBlocks.cpp
     src/core/prepareInputs.cpp
     src/core/RoadArrangement.cpp
     src/core/blocks.cpp
