@@ -60,7 +60,10 @@ target_link_libraries(cw_cluster_link_tests PRIVATE cw_app GTest::gtest MPI::MPI
 cw_set_warnings(cw_cluster_link_tests)
 add_test(NAME ClusterLink COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe --allow-run-as-root ${MPIEXEC_NUMPROC_FLAG} 3
          $<TARGET_FILE:cw_cluster_link_tests>)
-set_tests_properties(ClusterLink PROPERTIES TIMEOUT 300 LABELS cluster)
+# Under `./run sanitize`: full unwinding, so that OpenMPI's own allocations have stacks that reach
+# its libraries (tests/sanitize/lsan.supp) instead of ending in the components it has unloaded.
+set_tests_properties(ClusterLink PROPERTIES TIMEOUT 300 LABELS cluster
+                     ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::fast_unwind_on_malloc=0")
 
 # `view --cluster` end to end: the real executable under mpirun, headless under Xvfb.
 cw_add_test_executable(cw_cluster_view_tests
