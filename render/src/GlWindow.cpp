@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cstdio>
+#include <thread>
 
 #include <epoxy/gl.h>
 #include <GLFW/glfw3.h>
@@ -82,7 +84,15 @@ std::unique_ptr<GlWindow> GlWindow::create(const WindowOptions& options) {
                     " is not positive");
     }
     if (g_windowOpen.exchange(true)) throw Error("a GL window is already open in this process");
-    if (glfwInit() != GLFW_TRUE) {
+    // An X server that is busy or still starting (a wall node at boot; Xvfb with a suite of GL
+    // processes connecting at once) can refuse a connection for a moment, and XOpenDisplay does not
+    // wait: try a few times over about 1.5 s before saying there is no display.
+    bool initialised = glfwInit() == GLFW_TRUE;
+    for (int attempt = 0; !initialised && attempt < 5; ++attempt) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50 << attempt));
+        initialised = glfwInit() == GLFW_TRUE;
+    }
+    if (!initialised) {
         g_windowOpen = false;
         throw Error("cannot initialise GLFW (no display? set DISPLAY or run under xvfb-run): " + glfwErrorText());
     }
