@@ -197,6 +197,18 @@ TEST(Blocks, CellWithoutBuildingsHasNoBlock) {
 namespace cw::generalization::core {
 namespace {
 
+// The reference: Clipper's point-in-polygon ring by ring, each inside ring counted by its
+// orientation: 1 inside, 0 outside, -1 on a boundary.
+int pointInPaths(const ClipperLib::IntPoint& point, const ClipperLib::Paths& paths) {
+    int winding = 0;
+    for (const ClipperLib::Path& path : paths) {
+        const int where = ClipperLib::PointInPolygon(point, path);
+        if (where < 0) return -1;
+        if (where > 0) winding += ClipperLib::Orientation(path) ? 1 : -1;
+    }
+    return winding != 0 ? 1 : 0;
+}
+
 TEST(Blocks, ThePathsLocatorAnswersAsPointInPaths) {
     // A comb with many teeth (hundreds of edges, many bands) and two holes, one in a tooth.
     Polygon comb;

@@ -96,16 +96,6 @@ ClipperLib::Paths toOrientedClipperPaths(const Polygon& polygon) {
     return paths;
 }
 
-int pointInPaths(const ClipperLib::IntPoint& point, const ClipperLib::Paths& paths) {
-    int winding = 0;
-    for (const ClipperLib::Path& path : paths) {
-        const int where = ClipperLib::PointInPolygon(point, path);
-        if (where < 0) return -1;
-        if (where > 0) winding += ClipperLib::Orientation(path) ? 1 : -1;
-    }
-    return winding != 0 ? 1 : 0;
-}
-
 PathsLocator::PathsLocator(const ClipperLib::Paths& paths) {
     std::size_t edgeCount = 0;
     ClipperLib::cInt minY = std::numeric_limits<ClipperLib::cInt>::max(), maxY = std::numeric_limits<ClipperLib::cInt>::min();

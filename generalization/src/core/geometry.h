@@ -39,12 +39,8 @@ double squaredDistanceToBoundary(const Polygon& polygon, Point2 point);
 /// input's orientation: obstacles from different sources then union correctly under non-zero filling.
 ClipperLib::Paths toOrientedClipperPaths(const Polygon& polygon);
 
-/// Clipper's point-in-polygon over a polygon with holes as paths (outer positive, holes negative):
-/// 1 inside, 0 outside, -1 on a boundary.
-int pointInPaths(const ClipperLib::IntPoint& point, const ClipperLib::Paths& paths);
-
-/// pointInPaths() for many points against the same paths: their edges filed in horizontal bands
-/// of about kEdgesPerBand each, so a point visits the edges of its band, not every edge (a block of
+/// Point-in-polygon over a polygon with holes as paths (outer positive, holes negative), for many
+/// points against the same paths: their edges filed in horizontal bands of about kEdgesPerBand each, so a point visits the edges of its band, not every edge (a block of
 /// a huge cell has thousands of vertices and thousands of buildings to place). The answer is the
 /// paths' winding number at the point (non-zero: 1), -1 on an edge.
 class PathsLocator {
