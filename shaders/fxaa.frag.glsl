@@ -3,15 +3,16 @@
 // corners (each the mean of the 2x2 texels around it) gives the local edge direction; the pixel
 // is replaced by the average of two (or four, when that stays within the corners' luma range)
 // bilinear taps along the edge. Pixels whose neighbourhood contrast is below the thresholds are
-// returned exactly as they were. Input: sRGB-encoded RGBA8 (luma from perceptual rgb, as FXAA
-// expects).
+// returned exactly as they were. Input: sRGB-encoded RGBA8 with the luma of that encoded rgb in
+// alpha (tonemap.glsl's toneMapped() writes it), so a tap costs no dot product; output alpha is 1.
 //
 // Chosen over the PC quality presets for Mesa llvmpipe, which runs both sides of every branch
 // (an early exit saves nothing): no edge search, 9 nearest and 4 bilinear taps, where preset 12
-// costs about twice as much there. The corners come from nearest taps of the 3x3 neighbourhood
-// rather than FXAA's four bilinear corner taps: the same values, and about 15 % faster there.
+// costs about twice as much there. The corners come from the 3x3 neighbourhood rather than FXAA's
+// four bilinear corner taps: the same values, read with texelFetch (no filtering or wrapping
+// arithmetic: the edge clamp is one integer clamp per tap).
 
-layout(binding = 0) uniform sampler2D uColorNearest;  // the image, nearest, clamp-to-edge
+layout(binding = 0) uniform sampler2D uColorNearest;  // the image (texelFetch)
 layout(binding = 1) uniform sampler2D uColorLinear;   // the same image, bilinear, clamp-to-edge
 layout(location = 0) uniform vec2 uRcpFrame;          // 1 / the image size in pixels
 
@@ -22,22 +23,26 @@ const float kEdgeSharpness = 8.0;       // how far the outer taps reach along sh
 const float kEdgeThreshold = 0.125;     // minimum local contrast, relative to the local maximum luma
 const float kEdgeThresholdMin = 0.05;   // skips dark regions
 
-float luma(vec4 color) {
-    return dot(color.rgb, vec3(0.299, 0.587, 0.114));
+// The luma of the texel `offset` from `pixel`, the image's edge clamped.
+float lumaAt(ivec2 pixel, ivec2 offset, ivec2 last) {
+    return texelFetch(uColorNearest, clamp(pixel + offset, ivec2(0), last), 0).a;
 }
 
 void main() {
     const vec2 pos = vUv;
-    const vec4 rgbyM = textureLod(uColorNearest, pos, 0.0);
-    const float lumaM = luma(rgbyM);
-    const float lumaN = luma(textureLodOffset(uColorNearest, pos, 0.0, ivec2(0, 1)));
-    const float lumaS = luma(textureLodOffset(uColorNearest, pos, 0.0, ivec2(0, -1)));
-    const float lumaE = luma(textureLodOffset(uColorNearest, pos, 0.0, ivec2(1, 0)));
-    const float lumaW = luma(textureLodOffset(uColorNearest, pos, 0.0, ivec2(-1, 0)));
-    const float lumaNW = luma(textureLodOffset(uColorNearest, pos, 0.0, ivec2(-1, 1)));
-    const float lumaNE = luma(textureLodOffset(uColorNearest, pos, 0.0, ivec2(1, 1)));
-    const float lumaSW = luma(textureLodOffset(uColorNearest, pos, 0.0, ivec2(-1, -1)));
-    const float lumaSE = luma(textureLodOffset(uColorNearest, pos, 0.0, ivec2(1, -1)));
+    // The viewport is the image 1:1, so vUv * size is the texel's centre.
+    const ivec2 last = textureSize(uColorNearest, 0) - 1;
+    const ivec2 pixel = ivec2(pos / uRcpFrame);
+    const vec4 rgbyM = texelFetch(uColorNearest, pixel, 0);
+    const float lumaM = rgbyM.a;
+    const float lumaN = lumaAt(pixel, ivec2(0, 1), last);
+    const float lumaS = lumaAt(pixel, ivec2(0, -1), last);
+    const float lumaE = lumaAt(pixel, ivec2(1, 0), last);
+    const float lumaW = lumaAt(pixel, ivec2(-1, 0), last);
+    const float lumaNW = lumaAt(pixel, ivec2(-1, 1), last);
+    const float lumaNE = lumaAt(pixel, ivec2(1, 1), last);
+    const float lumaSW = lumaAt(pixel, ivec2(-1, -1), last);
+    const float lumaSE = lumaAt(pixel, ivec2(1, -1), last);
     // The corners (lower case), each the mean luma of the 2x2 texels around it.
     const float lumaNw = 0.25 * (lumaM + lumaN + lumaW + lumaNW);
     const float lumaNe = 0.25 * (lumaM + lumaN + lumaE + lumaNE) + 1.0 / 384.0;
@@ -63,7 +68,8 @@ void main() {
     const vec4 rgbyA = (rgbyN1 + rgbyP1) * 0.5;
     const vec4 rgbyB = (rgbyN2 + rgbyP2) * 0.25 + rgbyA * 0.5;
     // The four-tap average when it stays within the corners' luma range, else the two-tap one.
-    const float lumaB = luma(rgbyB);
+    // Alpha of a bilinear tap is the mean luma of its texels, so that of rgbyB is its luma (nearly).
+    const float lumaB = rgbyB.a;
     const vec4 smoothed = (lumaB < lumaMin || lumaB > lumaMax) ? rgbyA : rgbyB;
-    outColor = isFlat ? rgbyM : vec4(smoothed.rgb, rgbyM.a);
+    outColor = vec4(isFlat ? rgbyM.rgb : smoothed.rgb, 1.0);
 }

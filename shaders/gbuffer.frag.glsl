@@ -1,6 +1,5 @@
 #version 450 core
-// G-buffer pass: albedo + specular level (RGBA8), octahedral view-space normal (RG16_SNORM) and
-// feature id (R32UI). Abstract surfaces take one colour per draw; textured ones (facades, roofs,
+// G-buffer pass: albedo + specular level (RGBA8) and octahedral view-space normal (RG16_SNORM). Abstract surfaces take one colour per draw; textured ones (facades, roofs,
 // CAD models) compose their materials per pixel (facades.glsl) and bend the normal by the maps. Compiled with CW_DISCARD for draws that need the landmark clip zones or the
 // LOA cross-fade; without it the shader never discards, so the depth test can run early.
 // CW_NO_TEXTURES (the effect "textures" off) gives every surface its abstract colour and flat
@@ -16,12 +15,10 @@ in vec2 vPosition_m;
 in vec2 vUv_m;
 in float vWindowU;
 flat in uint vMaterial;
-flat in uint vFeatureId;
 flat in uint vSurface;
 
 layout(location = 0) out vec4 oAlbedoSpecular;
 layout(location = 1) out vec2 oNormal;
-layout(location = 2) out uint oFeatureId;
 
 #ifdef CW_DISCARD
 layout(location = 2) uniform int uDitherMode;     // 0: none, 1: the LOA faded out, 2: the LOA faded in
@@ -75,5 +72,4 @@ void main() {
 #endif
     if (!gl_FrontFacing) normal_view = -normal_view;
     oNormal = octEncode(normal_view);
-    oFeatureId = vFeatureId;
 }

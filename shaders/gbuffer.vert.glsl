@@ -22,7 +22,6 @@ out vec2 vPosition_m;  // city xy, for the landmark clip zones
 out vec2 vUv_m;
 out float vWindowU;
 flat out uint vMaterial;
-flat out uint vFeatureId;
 flat out uint vSurface;
 
 void main() {
@@ -40,6 +39,5 @@ void main() {
     vUv_m = aUv_m;
     vWindowU = aWindowU;
     vMaterial = aMaterial;
-    vFeatureId = aFeatureId;
     vSurface = aSurface;
 }

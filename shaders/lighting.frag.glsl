@@ -3,8 +3,12 @@
 // specular level) with cascaded shadows, the sky mirrored by the specular level (with CW_SKY), hemisphere ambient times SSAO, the sky where nothing was
 // drawn, and exponential distance fog toward the sky. Effects are compile-time switches
 // (CW_SHADOWS with CW_CASCADES, CW_SSAO, CW_SKY, CW_FOG), so what is off costs nothing.
+// CW_TONEMAP_OUTPUT (no bloom needs the HDR image) tone maps here (tonemap.glsl, with its CW_TONEMAP
+// and CW_LUMA_IN_ALPHA), into an 8-bit target or straight into an eye's viewport of the composed
+// image (uOrigin: its lower-left corner): one full-screen pass less.
 #include "common.glsl"
 #include "sky.glsl"
+#include "tonemap.glsl"
 
 in vec2 vUv;
 layout(location = 0) out vec4 oColour;
@@ -21,6 +25,16 @@ layout(location = 3) uniform vec3 uUp_view;           // city up, unit
 layout(location = 4) uniform vec3 uSun_city;
 layout(location = 5) uniform float uNear;             // the projection's near distance, view metres
 layout(location = 6) uniform float uFogDensityLog2_perView;  // fog density * log2(e), per view metre
+layout(location = 7) uniform ivec2 uOrigin;           // the target viewport's lower-left corner
+
+// The pixel's colour: HDR, or tone mapped with CW_TONEMAP_OUTPUT.
+vec4 outputColour(vec3 colour) {
+#ifdef CW_TONEMAP_OUTPUT
+    return toneMapped(colour);
+#else
+    return vec4(colour, 1.0);
+#endif
+}
 
 const vec3 kSunColour = vec3(1.05, 0.98, 0.88);
 const vec3 kAmbientSky = vec3(0.30, 0.34, 0.40);
@@ -62,7 +76,7 @@ float pow48(float x) {
 }
 
 void main() {
-    const ivec2 pixel = ivec2(gl_FragCoord.xy);
+    const ivec2 pixel = ivec2(gl_FragCoord.xy) - uOrigin;
     const float depth = texelFetch(uDepth, pixel, 0).r;
     // The view ray through the pixel with z = -1, from the projection's scale and off-axis shift
     // (cheaper than the inverse projection per pixel).
@@ -71,9 +85,9 @@ void main() {
     const vec3 dir_view = ray_view / rayLength;
     if (isSky(depth)) {
 #ifdef CW_SKY
-        oColour = vec4(skyWithSun(uCityFromView * dir_view, uSun_city), 1.0);
+        oColour = outputColour(skyWithSun(uCityFromView * dir_view, uSun_city));
 #else
-        oColour = vec4(kSkyHorizon, 1.0);
+        oColour = outputColour(kSkyHorizon);
 #endif
         return;
     }
@@ -117,5 +131,5 @@ void main() {
 #endif
     colour = mix(colour, fogColour, fog);
 #endif
-    oColour = vec4(colour, 1.0);
+    oColour = outputColour(colour);
 }

@@ -44,6 +44,15 @@ std::uint32_t FrameStatistics::medianTriangles() const {
     return medianOf(values);
 }
 
+double FrameStatistics::minPass_ms(render::Pass pass) const {
+    double least = 0.0;
+    for (std::size_t i = 0; i < m_stats.size(); ++i) {
+        const double ms = m_stats[i].pass_ms[static_cast<std::size_t>(pass)];
+        least = i == 0 ? ms : std::min(least, ms);
+    }
+    return least;
+}
+
 nlohmann::json FrameStatistics::toJson() const {
     nlohmann::json perFrame = nlohmann::json::array();
     std::vector<std::uint32_t> culled;

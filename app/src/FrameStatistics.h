@@ -24,6 +24,9 @@ public:
     /// Medians over the frames (counts vary with culling along a path).
     std::uint32_t medianDrawCalls() const;
     std::uint32_t medianTriangles() const;
+    /// The least of one pass's times over the frames (render::FrameStats::pass_ms; 0 unless its
+    /// passes were timed): on a shared machine, the figure least disturbed by other work.
+    double minPass_ms(render::Pass pass) const;
 
     /// {"frames", "fps_median", "frame_ms": {"min", "median", "max", "mean"}, "draw_calls",
     /// "triangles", "culled_nodes", "per_frame": [{"ms", "draw_calls", "triangles"}, ...]}.

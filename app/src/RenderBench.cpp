@@ -52,6 +52,7 @@ struct RenderBenchOptions {
     std::vector<int> osgFrames{2, 42};
     bool skipOsg = false;
     std::string effects = "all";
+    bool timePasses = false;  ///< --passes: each LOA once more, every pass waited for and timed
 };
 
 bool haveProgram(const char* name) {
@@ -172,6 +173,25 @@ bool printTextureComparison(const TextureComparison& c, std::size_t triangles) {
     return met;
 }
 
+/// One row per timed run: the median of each pass over its frames.
+void printPassTimes(const std::vector<std::pair<std::string, HeadlessResult>>& runs) {
+    if (runs.empty()) return;
+    std::printf("\nper pass, ms per frame, the least over the frames (both eyes; each pass waited for with glFinish):\n%-10s",
+                "run");
+    for (std::size_t p = 0; p < render::kPassCount; ++p) std::printf(" %9s", std::string(render::toString(render::Pass(p))).c_str());
+    std::printf(" %9s\n", "sum");
+    for (const auto& [name, result] : runs) {
+        std::printf("%-10s", name.c_str());
+        double sum_ms = 0.0;
+        for (std::size_t p = 0; p < render::kPassCount; ++p) {
+            const double ms = result.statistics.minPass_ms(render::Pass(p));
+            sum_ms += ms;
+            std::printf(" %9.1f", ms);
+        }
+        std::printf(" %9.1f\n", sum_ms);
+    }
+}
+
 PreprocessOptions benchPreprocess(const RenderBenchOptions& bench) {
     PreprocessOptions preprocess;
     preprocess.inputs = {bench.input};
@@ -220,10 +240,16 @@ int runRenderBench(const RenderBenchOptions& bench) {
     const LoadedScene loaded = loadScene(preprocess.output);
 
     std::vector<Row> rows;
+    std::vector<std::pair<std::string, HeadlessResult>> passRuns;
     std::optional<TextureComparison> textures;
     std::size_t loa0Triangles = 0;
     for (const std::uint32_t loa : bench.loas) {
         view.view.fixedLoa = loa;
+        if (bench.timePasses) {
+            ViewOptions timed = view;
+            timed.timePasses = true;
+            passRuns.emplace_back("LOA " + std::to_string(loa), runHeadless(timed));
+        }
         const std::filesystem::path obj = bench.workDirectory / ("loa" + std::to_string(loa) + ".obj");
         const std::size_t triangles = writeLoaObj(loaded.scene, loa, obj).triangles;
         if (loa == 0 && view.effects.textures) {
@@ -248,6 +274,7 @@ int runRenderBench(const RenderBenchOptions& bench) {
         met = printTextureComparison(*textures, loa0Triangles) && met;
         met = met && textures->textured.statistics.medianDrawCalls() / 2 < kTargetDrawCallsPerEye;
     }
+    printPassTimes(passRuns);
     std::printf("targets %s%s\n", met ? "met" : "NOT met", osg || rows.empty() ? "" : " (draw calls only: no osgviewer run)");
     return met ? 0 : 1;
 }
@@ -279,6 +306,7 @@ CommandRunner addRenderBenchCommand(CLI::App& bench) {
         ->check(CLI::ExistingFile);
     render->add_option("--osg-frames", options->osgFrames, "Frame counts of the two osgviewer runs")->delimiter(',')->capture_default_str();
     render->add_flag("--no-osg", options->skipOsg, "Do not run osgviewer");
+    render->add_flag("--passes", options->timePasses, "Also time every pass of each LOA (a run of its own per LOA)");
     render->add_option("--effects", options->effects, "Renderer effects (see citywall view --effects)")->capture_default_str();
     return [options, render]() { return render->parsed() ? runRenderBench(*options) : 2; };
 }

@@ -47,6 +47,7 @@ std::unique_ptr<render::Renderer> createRenderer(const scene::SceneFile& scene, 
     settings.width_px = options.size_px.x;
     settings.height_px = options.size_px.y;
     settings.effects = options.effects;
+    settings.timePasses = options.timePasses;
     return withContext(options.scene.string(), [&] { return render::Renderer::create(scene, settings); });
 }
 

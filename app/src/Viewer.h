@@ -35,6 +35,7 @@ struct ViewOptions {
     std::optional<std::filesystem::path> cameraPath;
     std::optional<glm::dvec2> pointer_px;  ///< headless: the mouse, frame pixels from the top-left corner
     bool quiet = false;
+    bool timePasses = false;          ///< RendererSettings::timePasses (benchmarks: the cost of each pass)
     /// The physical screens and their viewports (--wall); std::nullopt: the desktop monitor,
     /// following the window's size. Its window size is in size_px, its stereo and eye separation
     /// in `view`.

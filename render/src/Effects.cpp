@@ -92,4 +92,10 @@ std::string toString(const Effects& effects) {
     return text;
 }
 
+std::string_view toString(Pass pass) noexcept {
+    constexpr std::array<std::string_view, kPassCount> kNames{"shadows", "gbuffer", "ssao",  "lighting",
+                                                              "bloom",   "tonemap", "fxaa", "compose"};
+    return kNames[static_cast<std::size_t>(pass)];
+}
+
 }  // namespace cw::render

@@ -6,7 +6,6 @@ GBuffer::GBuffer(int width_px, int height_px) : m_width_px(width_px), m_height_p
     m_depth = gl::createTexture2D(GL_DEPTH_COMPONENT32F, width_px, height_px, GL_NEAREST);
     m_albedoSpecular = gl::createTexture2D(GL_RGBA8, width_px, height_px, GL_NEAREST);
     m_normal = gl::createTexture2D(GL_RG16_SNORM, width_px, height_px, GL_NEAREST);
-    m_featureId = gl::createTexture2D(GL_R32UI, width_px, height_px, GL_NEAREST);
     m_hdr = gl::createTexture2D(GL_RGBA16F, width_px, height_px, GL_NEAREST);
     m_ldr = gl::createTexture2D(GL_RGBA8, width_px, height_px, GL_LINEAR);
 
@@ -14,9 +13,8 @@ GBuffer::GBuffer(int width_px, int height_px) : m_width_px(width_px), m_height_p
     glNamedFramebufferTexture(m_geometry.id(), GL_DEPTH_ATTACHMENT, m_depth.id(), 0);
     glNamedFramebufferTexture(m_geometry.id(), GL_COLOR_ATTACHMENT0, m_albedoSpecular.id(), 0);
     glNamedFramebufferTexture(m_geometry.id(), GL_COLOR_ATTACHMENT1, m_normal.id(), 0);
-    glNamedFramebufferTexture(m_geometry.id(), GL_COLOR_ATTACHMENT2, m_featureId.id(), 0);
-    const GLenum geometryBuffers[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
-    glNamedFramebufferDrawBuffers(m_geometry.id(), 3, geometryBuffers);
+    const GLenum geometryBuffers[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+    glNamedFramebufferDrawBuffers(m_geometry.id(), 2, geometryBuffers);
 
     m_hdrFramebuffer = gl::createFramebuffer();
     glNamedFramebufferTexture(m_hdrFramebuffer.id(), GL_COLOR_ATTACHMENT0, m_hdr.id(), 0);

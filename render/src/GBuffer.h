@@ -1,8 +1,8 @@
 #pragma once
 /// \file
 /// The targets one eye is drawn through, at that eye's viewport size: the G-buffer (D32F reversed-Z
-/// depth, RGBA8 albedo + specular level, RG16_SNORM octahedral view-space normal, R32UI feature id),
-/// the RGBA16F lighting result and the RGBA8 tone-mapped image FXAA reads. Eyes of one size share
+/// depth, RGBA8 albedo + specular level, RG16_SNORM octahedral view-space normal), the RGBA16F
+/// lighting result (with bloom) and the RGBA8 tone-mapped image FXAA reads. Eyes of one size share
 /// one set, drawn one after the other.
 
 #include "gl/GlObjects.h"
@@ -20,11 +20,8 @@ public:
     GLuint depth() const noexcept { return m_depth.id(); }
     GLuint albedoSpecular() const noexcept { return m_albedoSpecular.id(); }
     GLuint normal() const noexcept { return m_normal.id(); }
-    GLuint featureId() const noexcept { return m_featureId.id(); }
     GLuint hdr() const noexcept { return m_hdr.id(); }
     GLuint ldr() const noexcept { return m_ldr.id(); }
-    /// The framebuffer whose colour attachment 0 is hdr() (bloom adds onto it).
-    GLuint hdrFramebuffer() const noexcept { return m_hdrFramebuffer.id(); }
 
     /// Binds the G-buffer framebuffer with the viewport over it and clears depth to 0 (reversed
     /// Z: the sky). Colour is not cleared: the lighting pass reads it only where depth > 0.
@@ -40,7 +37,6 @@ private:
     gl::Texture m_depth;
     gl::Texture m_albedoSpecular;
     gl::Texture m_normal;
-    gl::Texture m_featureId;
     gl::Texture m_hdr;
     gl::Texture m_ldr;
     gl::Framebuffer m_geometry;

@@ -24,6 +24,7 @@ constexpr GLint kUpView = 3;
 constexpr GLint kSunCity = 4;
 constexpr GLint kNear = 5;
 constexpr GLint kFogDensity = 6;
+constexpr GLint kOrigin = 7;
 constexpr GLint kShadowTexel = 8;
 constexpr GLint kShadowFadeStart = 9;
 constexpr GLint kShadowFadeEnd = 10;
@@ -34,6 +35,12 @@ gl::VertexArray emptyVertexArray() {
     GLuint id = 0;
     glCreateVertexArrays(1, &id);
     return gl::VertexArray(id);
+}
+
+// The defines of tonemap.glsl for `effects`.
+void addTonemapDefines(const Effects& effects, std::vector<std::string>& defines) {
+    if (effects.tonemap) defines.emplace_back("CW_TONEMAP");
+    if (effects.fxaa) defines.emplace_back("CW_LUMA_IN_ALPHA");
 }
 
 }  // namespace
@@ -47,6 +54,10 @@ LightingPass LightingPass::create(const Effects& effects, int cascades) {
     if (effects.ssao) defines.emplace_back("CW_SSAO");
     if (effects.sky) defines.emplace_back("CW_SKY");
     if (effects.fog) defines.emplace_back("CW_FOG");
+    if (!effects.bloom) {
+        defines.emplace_back("CW_TONEMAP_OUTPUT");
+        addTonemapDefines(effects, defines);
+    }
     LightingPass pass;
     pass.m_program = gl::buildProgram("fullscreen.vert.glsl", "lighting.frag.glsl", defines);
     pass.m_emptyVertexArray = emptyVertexArray();
@@ -55,8 +66,9 @@ LightingPass LightingPass::create(const Effects& effects, int cascades) {
     return pass;
 }
 
-void LightingPass::run(const GBuffer& gbuffer, const LightingInputs& inputs) const noexcept {
+void LightingPass::run(const GBuffer& gbuffer, const LightingInputs& inputs, glm::ivec2 origin_px) const noexcept {
     const GLuint program = m_program.id();
+    glProgramUniform2i(program, kOrigin, origin_px.x, origin_px.y);
     glProgramUniform4fv(program, kRay, 1, glm::value_ptr(inputs.ray));
     glProgramUniform1f(program, kNear, inputs.near_view);
     glProgramUniformMatrix3fv(program, kCityFromView, 1, GL_FALSE, glm::value_ptr(inputs.cityFromView));
@@ -79,15 +91,14 @@ void LightingPass::run(const GBuffer& gbuffer, const LightingInputs& inputs) con
                                   glm::value_ptr(inputs.shadowFromView[0]));
         glBindTextureUnit(kShadowUnit, inputs.shadowTexture);
     }
-    gbuffer.bindHdr();
     glUseProgram(program);
     glBindVertexArray(m_emptyVertexArray.id());
     glDrawArrays(GL_TRIANGLES, 0, 3);
 }
 
-TonemapPass TonemapPass::create(bool tonemap) {
+TonemapPass TonemapPass::create(const Effects& effects) {
     std::vector<std::string> defines;
-    if (tonemap) defines.emplace_back("CW_TONEMAP");
+    addTonemapDefines(effects, defines);
     TonemapPass pass;
     pass.m_program = gl::buildProgram("fullscreen.vert.glsl", "tonemap.frag.glsl", defines);
     pass.m_emptyVertexArray = emptyVertexArray();
@@ -95,9 +106,12 @@ TonemapPass TonemapPass::create(bool tonemap) {
     return pass;
 }
 
-void TonemapPass::run(GLuint hdrTexture, glm::ivec2 origin_px) const noexcept {
+void TonemapPass::run(GLuint hdrTexture, GLuint glowTexture, float glowScale, glm::ivec2 origin_px) const noexcept {
     glProgramUniform2i(m_program.id(), 0, origin_px.x, origin_px.y);
+    // No glow: texture 0 reads as black (an incomplete texture), and the scale keeps it out anyway.
+    glProgramUniform1f(m_program.id(), 2, glowTexture != 0 ? glowScale : 0.0f);
     glBindTextureUnit(0, hdrTexture);
+    glBindTextureUnit(1, glowTexture);
     glUseProgram(m_program.id());
     glBindVertexArray(m_emptyVertexArray.id());
     glDrawArrays(GL_TRIANGLES, 0, 3);

@@ -1,7 +1,8 @@
 #pragma once
 /// \file
-/// The deferred lighting of one eye (lighting.frag.glsl): G-buffer in, RGBA16F linear colour out.
-/// One program, compiled for the effects chosen at creation.
+/// The deferred lighting of one eye (lighting.frag.glsl): G-buffer in, RGBA16F linear colour out,
+/// or, without bloom, tone-mapped 8-bit colour (no pass of its own for tone mapping). One program,
+/// compiled for the effects chosen at creation; and the tone-mapping pass for when bloom is on.
 
 #include <array>
 #include <string>
@@ -40,12 +41,17 @@ struct LightingInputs {
 
 class LightingPass {
 public:
-    /// `effects` picks the variant (shadows, ssao, sky, fog); `cascades` is the shadow layers.
-    /// Throws cw::Error when the program does not build (gl::buildProgram()).
+    /// `effects` picks the variant (shadows, ssao, sky, fog; without bloom it tone maps itself, as
+    /// TonemapPass would for `effects`); `cascades` is the shadow layers. Throws cw::Error when the
+    /// program does not build (gl::buildProgram()).
     static LightingPass create(const Effects& effects, int cascades);
 
-    /// Lights `gbuffer` into its HDR target.
-    void run(const GBuffer& gbuffer, const LightingInputs& inputs) const noexcept;
+    /// Whether run() writes tone-mapped colour (for an RGBA8 target) rather than HDR (RGBA16F).
+    bool tonemaps() const noexcept { return !m_effects.bloom; }
+
+    /// Lights `gbuffer` over the current viewport of the bound draw framebuffer (the eye's size),
+    /// whose lower-left corner is origin_px.
+    void run(const GBuffer& gbuffer, const LightingInputs& inputs, glm::ivec2 origin_px) const noexcept;
 
 private:
     LightingPass() = default;
@@ -55,15 +61,17 @@ private:
     int m_cascades = 0;
 };
 
-/// Tone mapping (tonemap.frag.glsl): RGBA16F linear to RGBA8 sRGB-encoded, into the bound
-/// framebuffer's viewport, one texel per pixel.
+/// Tone mapping (tonemap.frag.glsl) after bloom: RGBA16F linear plus the bloom's glow to RGBA8
+/// sRGB-encoded, into the bound framebuffer's viewport, one texel per pixel.
 class TonemapPass {
 public:
+    /// The variant for `effects` (tone curve or clamp; the luma in alpha when FXAA follows).
     /// Throws cw::Error when the program does not build (gl::buildProgram()).
-    static TonemapPass create(bool tonemap);
+    static TonemapPass create(const Effects& effects);
 
-    /// Draws `hdrTexture` over the current viewport, whose lower-left corner is origin_px.
-    void run(GLuint hdrTexture, glm::ivec2 origin_px) const noexcept;
+    /// Draws `hdrTexture` plus `glowScale` times `glowTexture` (bilinear, any size: it spans the
+    /// viewport; 0 adds nothing) over the current viewport, whose lower-left corner is origin_px.
+    void run(GLuint hdrTexture, GLuint glowTexture, float glowScale, glm::ivec2 origin_px) const noexcept;
 
 private:
     TonemapPass() = default;

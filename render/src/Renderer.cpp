@@ -57,6 +57,29 @@ constexpr double kFogOpticalDepthPerRadius = 0.3;
 // The legend shows while a landmark is enlarged by more than this, or names the one pointed at.
 constexpr double kLegendMinScale = 1.005;
 
+/// RendererSettings::timePasses: the wall time from one mark to the next, the GL having finished
+/// everything before each mark. Off, it does nothing.
+class PassClock {
+public:
+    void start(bool enabled) noexcept {
+        m_enabled = enabled;
+        if (!m_enabled) return;
+        glFinish();
+        m_last = std::chrono::steady_clock::now();
+    }
+    void mark(FrameStats& stats, Pass pass) noexcept {
+        if (!m_enabled) return;
+        glFinish();
+        const auto now = std::chrono::steady_clock::now();
+        stats.pass_ms[static_cast<std::size_t>(pass)] += std::chrono::duration<double, std::milli>(now - m_last).count();
+        m_last = now;
+    }
+
+private:
+    bool m_enabled = false;
+    std::chrono::steady_clock::time_point m_last;
+};
+
 bool showsLegend(const FrameView& view) { return view.legendMaxScale > kLegendMinScale || !view.pointedLandmark.empty(); }
 
 /// One eye's targets; eyes of one size share them (drawn one after the other).
@@ -145,7 +168,7 @@ struct Renderer::Impl {
     GpuScene scene;
     detail::TerrainHeights terrain;  // groundHeight(): empty without terrain meshes
     detail::LightingPass lighting;
-    detail::TonemapPass tonemap;
+    std::optional<detail::TonemapPass> tonemap;  // when lighting does not tone map itself (bloom)
     std::vector<std::unique_ptr<OutputSurface>> surfaces;  // the current one first
     std::optional<detail::ShadowMaps> shadowMaps;
     std::optional<passes::FxaaPass> fxaa;
@@ -156,6 +179,7 @@ struct Renderer::Impl {
     gl::Program gbufferDiscardProgram;
     gl::Program gbufferFarProgram;
     detail::GpuTimer timer;
+    PassClock passClock;
     glm::dvec3 sun_city{0.0, 0.0, 1.0};
     double fogDensity_perCity_m = 0.0;
     std::string legendText;
@@ -178,10 +202,8 @@ struct Renderer::Impl {
     std::uint32_t drawnShadowLevel = 0;
     std::vector<LandmarkInstance> drawnLandmarks;
 
-    Impl(RendererSettings settings_, GpuScene scene_, detail::LightingPass lighting_, detail::TonemapPass tonemap_,
-         detail::StereoComposer composer_)
-        : settings(std::move(settings_)), scene(std::move(scene_)), lighting(std::move(lighting_)),
-          tonemap(std::move(tonemap_)) {
+    Impl(RendererSettings settings_, GpuScene scene_, detail::LightingPass lighting_, detail::StereoComposer composer_)
+        : settings(std::move(settings_)), scene(std::move(scene_)), lighting(std::move(lighting_)) {
         surfaces.push_back(std::make_unique<OutputSurface>(OutputSurface{std::move(composer_), {}}));
     }
 
@@ -195,7 +217,7 @@ struct Renderer::Impl {
     EyeTargets& targetsFor(const Viewport& viewport);
     void drawGeometry(const EyeFrame& eye, FrameStats& stats);
     void finishEye(const EyeFrame& eye, EyeTargets& targets, std::span<const detail::ShadowCascade> cascades,
-                   double shadowFar_m, const FrameView& view);
+                   double shadowFar_m, const FrameView& view, FrameStats& stats);
 };
 
 // Throws cw::Error when the SSAO or bloom programs do not build.
@@ -238,11 +260,10 @@ std::unique_ptr<Renderer> Renderer::create(const scene::SceneFile& scene, const 
     const RendererSettings settings = checkedSettings(settingsIn);
     GpuScene gpuScene = GpuScene::create(scene);
     detail::LightingPass lighting = detail::LightingPass::create(settings.effects, settings.shadowCascades);
-    detail::TonemapPass tonemap = detail::TonemapPass::create(settings.effects.tonemap);
     detail::StereoComposer composer =
         detail::StereoComposer::create(settings.stereo, settings.width_px, settings.height_px);
-    auto impl = std::make_unique<Impl>(settings, std::move(gpuScene), std::move(lighting), std::move(tonemap),
-                                       std::move(composer));
+    auto impl = std::make_unique<Impl>(settings, std::move(gpuScene), std::move(lighting), std::move(composer));
+    if (!impl->lighting.tonemaps()) impl->tonemap = detail::TonemapPass::create(settings.effects);
 
     // Without textures a variant of its own, not a uniform: the textured path costs nothing then.
     std::vector<std::string> defines;
@@ -438,13 +459,14 @@ void Renderer::Impl::drawGeometry(const EyeFrame& eye, FrameStats& stats) {
 
 void Renderer::Impl::finishEye(const EyeFrame& eye, EyeTargets& eyeTargets,
                                std::span<const detail::ShadowCascade> cascades, double shadowFar_m,
-                               const FrameView& view) {
+                               const FrameView& view, FrameStats& stats) {
     const GBuffer& gbuffer = eyeTargets.gbuffer;
     const Effects& effects = settings.effects;
     detail::LightingInputs inputs;
     if (effects.ssao && eyeTargets.ssao)
         inputs.aoTexture = eyeTargets.ssao->run(gbuffer.depth(), gbuffer.normal(), glm::mat4(eye.projection),
                                                 static_cast<float>(kSsaoRadius_m * eye.scale));
+    passClock.mark(stats, Pass::Ssao);
     const glm::dmat4 T_city_eye = glm::inverse(eye.T_eye_city);
     // reversedZProjection(): clip x = P00 x + P20 z, w = -z, so x / -z = (ndc.x + P20) / P00.
     inputs.ray = glm::vec4(1.0 / eye.projection[0][0], 1.0 / eye.projection[1][1], eye.projection[2][0],
@@ -470,27 +492,44 @@ void Renderer::Impl::finishEye(const EyeFrame& eye, EyeTargets& eyeTargets,
         inputs.shadowFadeStart_view = static_cast<float>(0.85 * shadowFar_m * eye.scale);
         inputs.shadowFadeEnd_view = static_cast<float>((cascades.empty() ? 0.0 : shadowFar_m) * eye.scale);
     }
-    lighting.run(gbuffer, inputs);
-    if (eyeTargets.bloom) eyeTargets.bloom->run(gbuffer.hdr(), gbuffer.hdrFramebuffer());
-
+    // Lighting, bloom and tone mapping end in the 8-bit image FXAA reads, or without FXAA straight
+    // in the eye's viewport of the composed image. Without bloom the lighting pass tone maps itself.
     const detail::EyeDestination destination = composer().destination(eye.eye);
     const Viewport& viewport = destination.viewport;
+    const auto bindEightBitTarget = [&]() -> glm::ivec2 {
+        if (fxaa) {
+            gbuffer.bindLdr();
+            return {0, 0};
+        }
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, destination.framebuffer);
+        glViewport(viewport.x_px, viewport.y_px, viewport.width_px, viewport.height_px);
+        return {viewport.x_px, viewport.y_px};
+    };
+    if (lighting.tonemaps()) {
+        lighting.run(gbuffer, inputs, bindEightBitTarget());
+        passClock.mark(stats, Pass::Lighting);
+    } else {
+        gbuffer.bindHdr();
+        lighting.run(gbuffer, inputs, {0, 0});
+        passClock.mark(stats, Pass::Lighting);
+        if (eyeTargets.bloom) eyeTargets.bloom->runChain(gbuffer.hdr());
+        passClock.mark(stats, Pass::Bloom);
+        const GLuint glow = eyeTargets.bloom ? eyeTargets.bloom->glow() : 0;
+        const float glowScale = eyeTargets.bloom ? eyeTargets.bloom->glowScale() : 0.0f;
+        tonemap->run(gbuffer.hdr(), glow, glowScale, bindEightBitTarget());
+        passClock.mark(stats, Pass::Tonemap);
+    }
     if (fxaa) {
-        gbuffer.bindLdr();
-        tonemap.run(gbuffer.hdr(), {0, 0});
         glBindFramebuffer(GL_DRAW_FRAMEBUFFER, destination.framebuffer);
         glViewport(viewport.x_px, viewport.y_px, viewport.width_px, viewport.height_px);
         fxaa->run(gbuffer.ldr(), viewport.width_px, viewport.height_px);
-    } else {
-        // No FXAA: tone map straight into the destination, no copy.
-        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, destination.framebuffer);
-        glViewport(viewport.x_px, viewport.y_px, viewport.width_px, viewport.height_px);
-        tonemap.run(gbuffer.hdr(), {viewport.x_px, viewport.y_px});
+        passClock.mark(stats, Pass::Fxaa);
     }
     if (legend && settings.stereo != StereoMode::Anaglyph && showsLegend(view))
         legend->draw(viewport.x_px, viewport.y_px, viewport.width_px, viewport.height_px);
     if (status && settings.stereo != StereoMode::Anaglyph && !view.statusText.empty())
         status->draw(viewport.x_px, viewport.y_px, viewport.width_px, viewport.height_px);
+    passClock.mark(stats, Pass::Compose);
 }
 
 FrameStats Renderer::render(const FrameView& view) noexcept {
@@ -562,6 +601,7 @@ FrameStats Renderer::render(const FrameView& view) noexcept {
     const double shadowFar_m = d.prepareShadows(view, head_city, blend < 0.5f ? view.loaFrom : view.loaTo);
     d.scene.uploadCommands();
 
+    d.passClock.start(d.settings.timePasses);
     if (d.shadowMaps) {
         stats.shadowCascades = static_cast<std::uint32_t>(d.cascades.size());
         if (!d.shadowsReused) {
@@ -570,6 +610,7 @@ FrameStats Renderer::render(const FrameView& view) noexcept {
                 stats.shadowTriangles +=
                     static_cast<std::uint32_t>(d.shadowRanges[c].triangles + d.shadowClippedRanges[c].triangles);
         }
+        d.passClock.mark(stats, Pass::Shadows);
     }
     if (d.legend) {
         char scaled[96];
@@ -600,7 +641,8 @@ FrameStats Renderer::render(const FrameView& view) noexcept {
         EyeTargets& eyeTargets = d.targetsFor(viewport);
         eyeTargets.gbuffer.bindGeometry();
         d.drawGeometry(eye, stats);
-        d.finishEye(eye, eyeTargets, d.cascades, shadowFar_m, view);
+        d.passClock.mark(stats, Pass::GBuffer);
+        d.finishEye(eye, eyeTargets, d.cascades, shadowFar_m, view, stats);
         if (d.probing && &eye == &d.eyes.back())
             d.depthProbe->capture(eyeTargets.gbuffer.depth(), viewport.width_px, viewport.height_px, eye.eye, eye.view->frustum.near_m);
     }
@@ -613,6 +655,7 @@ FrameStats Renderer::render(const FrameView& view) noexcept {
         glBindFramebuffer(GL_DRAW_FRAMEBUFFER, d.composer().composedFramebuffer());
         d.status->draw(0, 0, d.settings.width_px, d.settings.height_px);
     }
+    d.passClock.mark(stats, Pass::Compose);
 
     d.timer.end();
     // Leave GL as a plain context expects it.

@@ -334,7 +334,7 @@ TEST(FxaaPass, SmoothsAHardEdgeAndLeavesFlatRegionsExact) {
     std::vector<std::uint8_t> input;
     for (int y = 0; y < kFxaaSize_px; ++y)
         for (int x = 0; x < kFxaaSize_px; ++x)
-            for (int c = 0; c < 4; ++c) input.push_back(c == 3 ? 255 : (white(x, y) ? 255 : 0));
+            for (int c = 0; c < 4; ++c) input.push_back(white(x, y) ? 255 : 0);  // alpha: the luma
     // Linear filters on the input: the pass must not depend on the caller's texture parameters,
     // so give it nearest ones and expect bilinear behaviour anyway.
     gl::Texture ldr = gl::createTexture2D(GL_RGBA8, kFxaaSize_px, kFxaaSize_px, GL_NEAREST);

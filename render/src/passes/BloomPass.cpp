@@ -91,8 +91,8 @@ void BloomPass::resize(int eyeWidth_px, int eyeHeight_px) {
     }
 }
 
-void BloomPass::run(GLuint hdrTexture, GLuint hdrFramebuffer) noexcept {
-    assert(m_levels > 0 && "cw::render::passes::BloomPass::run(): call resize() first");
+void BloomPass::runChain(GLuint hdrTexture) noexcept {
+    assert(m_levels > 0 && "cw::render::passes::BloomPass::runChain(): call resize() first");
     if (m_levels == 0) return;
     glDisable(GL_BLEND);
     glDisable(GL_DEPTH_TEST);
@@ -123,7 +123,7 @@ void BloomPass::run(GLuint hdrTexture, GLuint hdrFramebuffer) noexcept {
         draw(target.framebuffer.id(), target.width_px, target.height_px);
     }
 
-    // Up: each level added onto the next larger one, then level 0 onto the HDR image.
+    // Up: each level added onto the next larger one.
     glEnable(GL_BLEND);
     glBlendEquation(GL_FUNC_ADD);
     glBlendFunc(GL_ONE, GL_ONE);
@@ -136,15 +136,28 @@ void BloomPass::run(GLuint hdrTexture, GLuint hdrFramebuffer) noexcept {
         glBindTextureUnit(0, source.texture.id());
         draw(target.framebuffer.id(), target.width_px, target.height_px);
     }
-    const auto [x0, y0] = texel(m_chain[0].width_px, m_chain[0].height_px);
-    glProgramUniform2f(m_compositeProgram.id(), kSourceTexel, x0, y0);
-    glProgramUniform1f(m_compositeProgram.id(), kScale, m_intensity / static_cast<float>(m_levels));
-    glUseProgram(m_compositeProgram.id());
-    glBindTextureUnit(0, m_chain[0].texture.id());
-    draw(hdrFramebuffer, m_eyeWidth_px, m_eyeHeight_px);
     glDisable(GL_BLEND);
     // A sampler left bound would silently override the caller's texture filter on this unit.
     glBindSampler(0, 0);
+}
+
+float BloomPass::glowScale() const noexcept { return m_levels > 0 ? m_intensity / static_cast<float>(m_levels) : 0.0f; }
+
+void BloomPass::run(GLuint hdrTexture, GLuint hdrFramebuffer) noexcept {
+    if (m_levels == 0) return;
+    runChain(hdrTexture);
+    glEnable(GL_BLEND);
+    glBlendEquation(GL_FUNC_ADD);
+    glBlendFunc(GL_ONE, GL_ONE);
+    glBindVertexArray(m_emptyVao.id());
+    const float texelX = 1.0f / static_cast<float>(m_chain[0].width_px);
+    const float texelY = 1.0f / static_cast<float>(m_chain[0].height_px);
+    glProgramUniform2f(m_compositeProgram.id(), kSourceTexel, texelX, texelY);
+    glProgramUniform1f(m_compositeProgram.id(), kScale, glowScale());
+    glUseProgram(m_compositeProgram.id());
+    glBindTextureUnit(0, glow());
+    draw(hdrFramebuffer, m_eyeWidth_px, m_eyeHeight_px);
+    glDisable(GL_BLEND);
 }
 
 }  // namespace cw::render::passes

@@ -29,7 +29,10 @@ struct BloomParameters {
 ///
 ///     auto bloom = passes::BloomPass::create();        // once, context current
 ///     bloom.resize(eyeWidth_px, eyeHeight_px);         // after every size change
-///     bloom.run(gbuffer.hdr(), gbuffer.hdrFramebuffer());  // after lighting, before tone mapping
+///     bloom.run(hdrTexture, hdrFramebuffer);           // after lighting, before tone mapping
+///
+/// The renderer runs only the chain (runChain()) and has its tone-mapping pass add glow() times
+/// glowScale() as it reads the HDR image: the same sum without a blended full-size pass.
 class BloomPass {
 public:
     static constexpr int kMaxLevels = 5;
@@ -54,6 +57,15 @@ public:
     /// to 0. It disables GL_DEPTH_TEST, GL_STENCIL_TEST, GL_SCISSOR_TEST and GL_CULL_FACE, uses
     /// additive blending and leaves GL_BLEND disabled.
     void run(GLuint hdrTexture, GLuint hdrFramebuffer) noexcept;
+
+    /// run() without its last step: the chain down and up from `hdrTexture`, leaving in glow()
+    /// what run() would add (times glowScale()). The same GL state changes as run(), but the draw
+    /// framebuffer is the level 0 one and blending was not left on.
+    void runChain(GLuint hdrTexture) noexcept;
+    /// Level 0 after runChain() (RGBA16F, bilinear, clamp-to-edge, half the eye size); 0 before resize().
+    GLuint glow() const noexcept { return m_chain[0].texture.id(); }
+    /// What glow() is scaled by when added to the HDR image: intensity / levels (0 before resize()).
+    float glowScale() const noexcept;
 
     /// Levels allocated by resize() (0 before), and the size of each.
     int levels() const noexcept { return m_levels; }

@@ -10,7 +10,7 @@
 
 namespace cw::render::passes {
 
-/// FXAA 3.11 (Lottes), the console variant, with luma computed from the sRGB-encoded rgb:
+/// FXAA 3.11 (Lottes), the console variant, with the luma of the sRGB-encoded rgb read from alpha:
 /// 9 nearest and 4 bilinear taps, no edge search (the PC quality presets cost about twice as
 /// much on Mesa llvmpipe, where branches save nothing). Flat regions pass through bit-exact;
 /// pixels on an edge are replaced by bilinear taps along it. Move-only; owns its GL objects (a program, an empty VAO, a nearest and a
@@ -28,9 +28,10 @@ public:
     static FxaaPass create();
 
     /// Draws the anti-aliased `ldrTexture` (GL_TEXTURE_2D, GL_RGBA8 holding sRGB-encoded colour,
-    /// not GL_SRGB8_ALPHA8, of width_px x height_px > 0) over the whole current viewport of the
-    /// currently bound draw framebuffer (write it 1:1: viewport size = texture size). Alpha is
-    /// copied. The texture's own filter state does not matter (its samplers override it).
+    /// not GL_SRGB8_ALPHA8, and in alpha its luma 0.299 r + 0.587 g + 0.114 b as tonemap.glsl writes
+    /// it, of width_px x height_px > 0) over the whole current viewport of the currently bound draw
+    /// framebuffer (write it 1:1: viewport size = texture size). Alpha out is 1. The texture's own
+    /// filter state does not matter (its samplers override it).
     ///
     /// GL state it changes and leaves changed: the current program, the vertex-array binding
     /// (its own empty VAO) and the textures bound to units 0 and 1 (both ldrTexture); the

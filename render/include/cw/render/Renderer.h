@@ -2,7 +2,7 @@
 /// \file
 /// The deferred stereo renderer (seed 001 §5): a baked scene uploaded once as one vertex and one
 /// index buffer, culled per frame into a few glMultiDrawElementsIndirect calls, drawn per eye into a
-/// G-buffer (depth, albedo + specular level, normal, feature id), lit in one screen pass (sun with
+/// G-buffer (depth, albedo + specular level, normal), lit in one screen pass (sun with
 /// cascaded shadow maps, hemisphere ambient with SSAO, sky, fog), tone mapped, anti-aliased and
 /// composed for the stereo mode. Dynamic landmarks are scaled and displaced in the vertex shaders
 /// and the blocks around them clipped (seed 000 §5).
@@ -17,6 +17,7 @@
 /// Every member needs the GL 4.5 core context that was current at create() to be current on the
 /// calling thread, and the renderer must be destroyed before that context. Not thread-safe.
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -76,6 +77,9 @@ struct RendererSettings {
     int shadowMapSize_px = 2048;  ///< edge of each cascade's square map, 256 to 8192
     int shadowCascades = 2;       ///< 2 to 4 (values outside are clamped)
     glm::dvec3 sunDirection_city{-0.4, -0.6, 0.7};  ///< toward the sun, city frame; normalised inside
+    /// Waits for each pass to finish (glFinish) and times it into FrameStats::pass_ms: what each
+    /// costs, for benchmarks. The passes then run one after the other, so frames get slower.
+    bool timePasses = false;
 };
 
 /// What one frame shows.
@@ -104,6 +108,12 @@ struct FrameView {
 /// Dynamic landmarks the shaders scale (the seed limits them to ten); later ones stay unscaled.
 inline constexpr std::size_t kMaxDynamicLandmarks = 64;
 
+/// The passes of a frame, as RendererSettings::timePasses times them (all eyes summed).
+enum class Pass : std::uint8_t { Shadows, GBuffer, Ssao, Lighting, Bloom, Tonemap, Fxaa, Compose };
+inline constexpr std::size_t kPassCount = 8;
+/// "shadows", "gbuffer", "ssao", "lighting", "bloom", "tonemap", "fxaa", "compose".
+std::string_view toString(Pass pass) noexcept;
+
 /// What render() did. Draw calls and triangles count geometry only (G-buffer and shadow passes);
 /// a glMultiDrawElementsIndirect is one draw call however many commands it holds.
 struct FrameStats {
@@ -118,6 +128,8 @@ struct FrameStats {
     std::uint32_t gbufferTriangles = 0;  ///< all eyes, ground plane included
     std::uint32_t shadowTriangles = 0;   ///< all cascades
     std::uint32_t shadowCascades = 0;    ///< cascades drawn (0 with shadows off)
+    /// With RendererSettings::timePasses: each Pass's wall time until the GL finished it, ms (0 else).
+    std::array<double, kPassCount> pass_ms{};
 };
 
 /// The deferred stereo renderer of one scene; see the file comment.
