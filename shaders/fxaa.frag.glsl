@@ -6,8 +6,7 @@
 // returned exactly as they were. Input: sRGB-encoded RGBA8 with the luma of that encoded rgb in
 // alpha (tonemap.glsl's toneMapped() writes it), so a tap costs no dot product; output alpha is 1.
 //
-// Chosen over the PC quality presets for Mesa llvmpipe, which runs both sides of every branch
-// (an early exit saves nothing): no edge search, 9 nearest and 4 bilinear taps, where preset 12
+// Chosen over the PC quality presets for Mesa llvmpipe, which runs both sides of every branch: no edge search, 9 nearest and 4 bilinear taps, where preset 12
 // costs about twice as much there. The corners come from the 3x3 neighbourhood rather than FXAA's
 // four bilinear corner taps: the same values, read with texelFetch (no filtering or wrapping
 // arithmetic: the edge clamp is one integer clamp per tap).
@@ -15,6 +14,8 @@
 layout(binding = 0) uniform sampler2D uColorNearest;  // the image (texelFetch)
 layout(binding = 1) uniform sampler2D uColorLinear;   // the same image, bilinear, clamp-to-edge
 layout(location = 0) uniform vec2 uRcpFrame;          // 1 / the image size in pixels
+
+#include "common.glsl"
 
 in vec2 vUv;
 layout(location = 0) out vec4 outColor;
@@ -52,24 +53,29 @@ void main() {
     const float lumaMin = min(min(lumaNe, lumaSe), min(lumaNw, lumaSw));
     const bool isFlat = max(lumaMax, lumaM) - min(lumaMin, lumaM) < max(kEdgeThresholdMin, lumaMax * kEdgeThreshold);
 
-    // The direction along the edge: perpendicular to the luma gradient of the four corners.
-    const vec2 halfTexel = 0.5 * uRcpFrame;
-    const float dirNwMinusSe = lumaNw - lumaSe;
-    const float dirNeMinusSw = lumaNe - lumaSw;
-    const vec2 dir = vec2(dirNwMinusSe + dirNeMinusSw, dirNwMinusSe - dirNeMinusSw);
-    const vec2 dir1 = dir * inversesqrt(max(dot(dir, dir), 1e-20));
-    const vec4 rgbyN1 = textureLod(uColorLinear, pos - dir1 * halfTexel, 0.0);
-    const vec4 rgbyP1 = textureLod(uColorLinear, pos + dir1 * halfTexel, 0.0);
-    // The outer taps reach further along edges close to an axis (up to 4 texels).
-    const float dirAbsMinTimesC = max(min(abs(dir1.x), abs(dir1.y)) * kEdgeSharpness, 1e-20);
-    const vec2 dir2 = clamp(dir1 / dirAbsMinTimesC, -2.0, 2.0);
-    const vec4 rgbyN2 = textureLod(uColorLinear, pos - dir2 * 2.0 * uRcpFrame, 0.0);
-    const vec4 rgbyP2 = textureLod(uColorLinear, pos + dir2 * 2.0 * uRcpFrame, 0.0);
-    const vec4 rgbyA = (rgbyN1 + rgbyP1) * 0.5;
-    const vec4 rgbyB = (rgbyN2 + rgbyP2) * 0.25 + rgbyA * 0.5;
-    // The four-tap average when it stays within the corners' luma range, else the two-tap one.
-    // Alpha of a bilinear tap is the mean luma of its texels, so that of rgbyB is its luma (nearly).
-    const float lumaB = rgbyB.a;
-    const vec4 smoothed = (lumaB < lumaMin || lumaB > lumaMax) ? rgbyA : rgbyB;
-    outColor = vec4(isFlat ? rgbyM.rgb : smoothed.rgb, 1.0);
+    vec3 colour = rgbyM.rgb;
+    // Only pixels on an edge take the taps along it: on llvmpipe, a block of pixels all flat (most
+    // of an image) skips them (common.glsl, CW_ONLY_WHERE).
+    CW_ONLY_WHERE(!isFlat) {
+        // The direction along the edge: perpendicular to the luma gradient of the four corners.
+        const vec2 halfTexel = 0.5 * uRcpFrame;
+        const float dirNwMinusSe = lumaNw - lumaSe;
+        const float dirNeMinusSw = lumaNe - lumaSw;
+        const vec2 dir = vec2(dirNwMinusSe + dirNeMinusSw, dirNwMinusSe - dirNeMinusSw);
+        const vec2 dir1 = dir * inversesqrt(max(dot(dir, dir), 1e-20));
+        const vec4 rgbyN1 = textureLod(uColorLinear, pos - dir1 * halfTexel, 0.0);
+        const vec4 rgbyP1 = textureLod(uColorLinear, pos + dir1 * halfTexel, 0.0);
+        // The outer taps reach further along edges close to an axis (up to 4 texels).
+        const float dirAbsMinTimesC = max(min(abs(dir1.x), abs(dir1.y)) * kEdgeSharpness, 1e-20);
+        const vec2 dir2 = clamp(dir1 / dirAbsMinTimesC, -2.0, 2.0);
+        const vec4 rgbyN2 = textureLod(uColorLinear, pos - dir2 * 2.0 * uRcpFrame, 0.0);
+        const vec4 rgbyP2 = textureLod(uColorLinear, pos + dir2 * 2.0 * uRcpFrame, 0.0);
+        const vec4 rgbyA = (rgbyN1 + rgbyP1) * 0.5;
+        const vec4 rgbyB = (rgbyN2 + rgbyP2) * 0.25 + rgbyA * 0.5;
+        // The four-tap average when it stays within the corners' luma range, else the two-tap one.
+        // Alpha of a bilinear tap is the mean luma of its texels, so that of rgbyB is its luma (nearly).
+        const float lumaB = rgbyB.a;
+        colour = (lumaB < lumaMin || lumaB > lumaMax) ? rgbyA.rgb : rgbyB.rgb;
+    }
+    outColor = vec4(colour, 1.0);
 }

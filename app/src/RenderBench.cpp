@@ -1,6 +1,7 @@
 // `citywall bench render`: our headless stereo frames of a Berlin-size city beside OpenSceneGraph's
-// osgviewer drawing the same triangles (exported as OBJ) at the same size and stereo split, and on
-// LOA 0 (the textured city as it is) the same frames with textures against without.
+// osgviewer drawing the same triangles (exported as OBJ, converted once to .osgb with osgconv) at
+// the same size and stereo split, and on LOA 0 (the textured city as it is) the same frames with
+// textures against without.
 
 #include "Commands.h"
 
@@ -47,9 +48,10 @@ struct RenderBenchOptions {
     int textureRuns = 2;
     std::optional<std::size_t> materialCount;          ///< --materials N: a library of at least N
     std::optional<std::filesystem::path> cameraPath;   ///< else the overview pose, fixed
-    // osgviewer's OBJ load takes minutes and varies by seconds between runs; the runs must differ by
-    // enough frames that their time, not that variance, is what the subtraction measures.
-    std::vector<int> osgFrames{2, 42};
+    // osgviewer's frame time: two runs on the .osgb (which loads in a fraction of a second, so its
+    // variance does not swamp the subtraction), as the issue measured it. Its load time: one run on
+    // the OBJ.
+    std::vector<int> osgFrames{10, 70};
     bool skipOsg = false;
     std::string effects = "all";
     bool timePasses = false;  ///< --passes: each LOA once more, every pass waited for and timed
@@ -60,28 +62,47 @@ bool haveProgram(const char* name) {
 }
 
 /// Wall time of one osgviewer run that stops after `frames` frames, seconds.
-double timeOsgviewer(const std::filesystem::path& obj, int frames, int width, int height) {
+double timeOsgviewer(const std::filesystem::path& model, int frames, int width, int height) {
     std::ostringstream command;
     command << "OSG_RUN_FRAME_COUNT=" << frames << " osgviewer --window 0 0 " << width << ' ' << height
-            << " --stereo HORIZONTAL_SPLIT '" << obj.string() << "' >/dev/null 2>&1";
+            << " --stereo HORIZONTAL_SPLIT '" << model.string() << "' >/dev/null 2>&1";
     const auto start = std::chrono::steady_clock::now();
     const int status = std::system(command.str().c_str());
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (status != 0) throw Error("osgviewer failed on " + obj.string() + " (exit status " + std::to_string(status) + ")");
+    if (status != 0) throw Error("osgviewer failed on " + model.string() + " (exit status " + std::to_string(status) + ")");
     return seconds;
 }
 
+/// `obj` as OpenSceneGraph's native binary (osgconv, once: kept while newer than the OBJ). Written
+/// under a temporary name and renamed, so an interrupted conversion is never taken for a finished one.
+std::filesystem::path osgbOf(const std::filesystem::path& obj) {
+    std::filesystem::path osgb = obj;
+    osgb.replace_extension(".osgb");
+    if (std::filesystem::exists(osgb) && std::filesystem::last_write_time(osgb) >= std::filesystem::last_write_time(obj))
+        return osgb;
+    std::filesystem::path partial = obj;
+    partial.replace_extension(".partial.osgb");
+    const std::string command = "osgconv '" + obj.string() + "' '" + partial.string() + "' >/dev/null 2>&1";
+    if (std::system(command.c_str()) != 0 || !std::filesystem::exists(partial)) {
+        std::filesystem::remove(partial);
+        throw Error("osgconv failed to convert " + obj.string() + " to .osgb");
+    }
+    std::filesystem::rename(partial, osgb);
+    return osgb;
+}
+
 struct OsgFigures {
-    double frame_ms = 0.0;
-    double load_s = 0.0;
+    double frame_ms = 0.0;  ///< from the .osgb runs
+    double load_s = 0.0;    ///< of the OBJ
 };
 
 OsgFigures measureOsgviewer(const std::filesystem::path& obj, const std::vector<int>& frames, int width, int height) {
-    const double shortRun_s = timeOsgviewer(obj, frames[0], width, height);
-    const double longRun_s = timeOsgviewer(obj, frames[1], width, height);
+    const std::filesystem::path osgb = osgbOf(obj);
+    const double shortRun_s = timeOsgviewer(osgb, frames[0], width, height);
+    const double longRun_s = timeOsgviewer(osgb, frames[1], width, height);
     OsgFigures figures;
     figures.frame_ms = (longRun_s - shortRun_s) / (frames[1] - frames[0]) * 1000.0;
-    figures.load_s = shortRun_s - frames[0] * figures.frame_ms / 1000.0;
+    figures.load_s = timeOsgviewer(obj, 1, width, height) - figures.frame_ms / 1000.0;
     return figures;
 }
 
@@ -116,7 +137,7 @@ bool printOsgRows(const std::vector<Row>& rows, const std::vector<int>& osgFrame
     }
     if (!rows.empty()) {
         std::printf("ours: median of render + glFinish per composed frame (both eyes, every pass); load = scene open + GPU upload.\n");
-        std::printf("osgviewer: two runs of %d and %d frames, subtracted; its load is the rest of the short run.\n",
+        std::printf("osgviewer: two runs of %d and %d frames on the .osgb, subtracted; its load: a run of one frame on the OBJ, less that frame.\n",
                     osgFrames[0], osgFrames[1]);
         std::printf("reference (issue, this machine): osgviewer %.0f s load and about %.0f ms per frame for 620k triangles;\n"
                     "targets: ours at least as fast per frame with the full deferred pipeline, load > %.0fx faster, < %u draw calls per eye.\n",
@@ -210,7 +231,7 @@ PreprocessOptions benchPreprocess(const RenderBenchOptions& bench) {
 
 int runRenderBench(const RenderBenchOptions& bench) {
     if (bench.osgFrames.size() != 2 || bench.osgFrames[0] < 1 || bench.osgFrames[1] <= bench.osgFrames[0])
-        throw Error("--osg-frames wants two frame counts, the second larger, e.g. 2,42");
+        throw Error("--osg-frames wants two frame counts, the second larger, e.g. 10,70");
     std::filesystem::create_directories(bench.workDirectory);
 
     // The scene: preprocessed once and reused while inputs and options are unchanged.
@@ -304,7 +325,7 @@ CommandRunner addRenderBenchCommand(CLI::App& bench) {
     render->add_option("--camera-path", options->cameraPath, "Camera path (JSON, as view --camera-path) for every run; "
                                                              "default: the overview pose")
         ->check(CLI::ExistingFile);
-    render->add_option("--osg-frames", options->osgFrames, "Frame counts of the two osgviewer runs")->delimiter(',')->capture_default_str();
+    render->add_option("--osg-frames", options->osgFrames, "Frame counts of the two osgviewer runs on the .osgb")->delimiter(',')->capture_default_str();
     render->add_flag("--no-osg", options->skipOsg, "Do not run osgviewer");
     render->add_flag("--passes", options->timePasses, "Also time every pass of each LOA (a run of its own per LOA)");
     render->add_option("--effects", options->effects, "Renderer effects (see citywall view --effects)")->capture_default_str();

@@ -160,7 +160,7 @@ void GpuScene::setLandmarks(std::span<const LandmarkInstance> instances) noexcep
 
 void GpuScene::addCommands(std::span<const DrawCommand> commands, MaterialMask materials,
                            const glm::vec3* sortFrom_city_m, DrawRange& plain, DrawRange& clipped, DrawRange* far,
-                           float farFrom_m) {
+                           float farFrom_m, DrawRange* abstract) {
     const std::span<const Cluster> clusters = m_layout.clusters();
     for (auto& list : m_sortScratch) list.clear();
     const auto touchesClipZone = [&](const Aabb& box) {
@@ -191,7 +191,8 @@ void GpuScene::addCommands(std::span<const DrawCommand> commands, MaterialMask m
                     glm::clamp(*sortFrom_city_m, cluster->bounds_m.min_m, cluster->bounds_m.max_m);
                 key = glm::dot(nearest - *sortFrom_city_m, nearest - *sortFrom_city_m);
             }
-            m_sortScratch[inZone ? 1 : 0].emplace_back(
+            const int list = inZone ? 1 : (abstract != nullptr && !cluster->textured ? 2 : 0);
+            m_sortScratch[list].emplace_back(
                 key, DrawCommand{cluster->indexCount, command.instanceCount, cluster->firstIndex, command.baseVertex,
                                  command.baseInstance});
         }
@@ -199,8 +200,9 @@ void GpuScene::addCommands(std::span<const DrawCommand> commands, MaterialMask m
     const bool splitFar = far != nullptr && sortFrom_city_m != nullptr;
     const float farKey = farFrom_m * farFrom_m;
     if (far) *far = DrawRange{};
-    DrawRange* ranges[2] = {&plain, &clipped};
-    for (int list = 0; list < 2; ++list) {
+    DrawRange* ranges[3] = {&plain, &clipped, abstract};
+    for (int list = 0; list < 3; ++list) {
+        if (ranges[list] == nullptr) continue;
         auto& entries = m_sortScratch[list];
         if (sortFrom_city_m)
             std::stable_sort(entries.begin(), entries.end(),

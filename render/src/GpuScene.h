@@ -81,11 +81,14 @@ public:
     /// point, so the depth test rejects hidden fragments before they are shaded; without, index
     /// order is kept. With `far` as well, the plain clusters whose nearest point lies `farFrom_m` or
     /// more from that point go to `far` instead (after `plain` in the order: still front to back),
-    /// for the G-buffer's far-field program. Neighbouring clusters that stay neighbours are merged
-    /// into one command.
+    /// for the G-buffer's far-field program. With `abstract`, the plain clusters with no textured
+    /// surface (Cluster::textured) go there instead, whatever their distance: the untextured
+    /// program draws them, which a software rasterizer runs at a fraction of the textured one's
+    /// cost (it pays for every branch of a shader). Neighbouring clusters that stay neighbours are
+    /// merged into one command.
     void addCommands(std::span<const DrawCommand> commands, MaterialMask materials, const glm::vec3* sortFrom_city_m,
                      DrawRange& plain, DrawRange& clipped, DrawRange* far = nullptr,
-                     float farFrom_m = std::numeric_limits<float>::infinity());
+                     float farFrom_m = std::numeric_limits<float>::infinity(), DrawRange* abstract = nullptr);
     /// Uploads the frame's command list (one orphaning upload per frame).
     void uploadCommands() noexcept;
 
@@ -121,7 +124,7 @@ private:
     std::uint32_t m_clipCircles = 0;
     std::vector<glm::vec3> m_circles_m;  // this frame's clip zones: centre xy, radius
     std::vector<DrawCommand> m_commands;
-    std::vector<std::pair<float, DrawCommand>> m_sortScratch[2];
+    std::vector<std::pair<float, DrawCommand>> m_sortScratch[3];  // plain, clipped, abstract
     std::size_t m_indirectCapacity = 0;
     std::optional<SceneTextures> m_textures;
 };

@@ -102,6 +102,7 @@ struct LoaPass {
     std::uint32_t level = 1;
     int ditherMode = 0;       // gbuffer.frag.glsl uDitherMode
     DrawRange singleSided;    // back faces culled, no clip zone reached
+    DrawRange abstract;       // as singleSided, clusters with no textured surface: the untextured program
     DrawRange farField;       // as singleSided, beyond farFieldFrom_m(): the far-field program
     DrawRange doubleSided;    // clusters of clipped materials reaching into a clip zone
 };
@@ -176,6 +177,7 @@ struct Renderer::Impl {
     std::optional<passes::LegendOverlay> status;  // tracking faults; created on first use
     bool statusFailed = false;                    // ... and not tried again after a failure
     gl::Program gbufferProgram;
+    gl::Program gbufferAbstractProgram;  // CW_NO_TEXTURES, for Cluster::textured false (with textures on)
     gl::Program gbufferDiscardProgram;
     gl::Program gbufferFarProgram;
     detail::GpuTimer timer;
@@ -269,6 +271,12 @@ std::unique_ptr<Renderer> Renderer::create(const scene::SceneFile& scene, const 
     std::vector<std::string> defines;
     if (!settings.effects.textures) defines.emplace_back("CW_NO_TEXTURES");
     impl->gbufferProgram = gl::buildProgram("gbuffer.vert.glsl", "gbuffer.frag.glsl", defines);
+    // A software rasterizer runs every branch of a shader, so the textured program costs its
+    // texture fetches on abstract surfaces too (LOA 1 of synthetic:small: 93 against 38 ms of
+    // G-buffer per stereo frame): clusters without a textured surface get the untextured one.
+    if (settings.effects.textures)
+        impl->gbufferAbstractProgram =
+            gl::buildProgram("gbuffer.vert.glsl", "gbuffer.frag.glsl", std::vector<std::string>{"CW_NO_TEXTURES"});
     defines.emplace_back("CW_FAR_FIELD");
     impl->gbufferFarProgram = gl::buildProgram("gbuffer.vert.glsl", "gbuffer.frag.glsl", defines);
     defines.back() = "CW_DISCARD";
@@ -408,7 +416,8 @@ double Renderer::Impl::prepareShadows(const FrameView& view, const glm::dvec3& h
 void Renderer::Impl::drawGeometry(const EyeFrame& eye, FrameStats& stats) {
     const glm::mat4 clip(eye.clip_city);
     const glm::mat3 normalMatrix = rotationOf(eye.T_eye_city, eye.scale);
-    for (const gl::Program* program : {&gbufferProgram, &gbufferDiscardProgram, &gbufferFarProgram}) {
+    for (const gl::Program* program : {&gbufferProgram, &gbufferAbstractProgram, &gbufferDiscardProgram, &gbufferFarProgram}) {
+        if (program->id() == 0) continue;
         glProgramUniformMatrix4fv(program->id(), kClipFromCity, 1, GL_FALSE, glm::value_ptr(clip));
         glProgramUniformMatrix3fv(program->id(), kViewFromCityNormal, 1, GL_FALSE, glm::value_ptr(normalMatrix));
     }
@@ -427,6 +436,12 @@ void Renderer::Impl::drawGeometry(const EyeFrame& eye, FrameStats& stats) {
             scene.draw(pass.singleSided);
             ++stats.gbufferDrawCalls;
             stats.gbufferTriangles += static_cast<std::uint32_t>(pass.singleSided.triangles);
+        }
+        if (!pass.abstract.empty()) {
+            glUseProgram(gbufferAbstractProgram.id());
+            scene.draw(pass.abstract);
+            ++stats.gbufferDrawCalls;
+            stats.gbufferTriangles += static_cast<std::uint32_t>(pass.abstract.triangles);
         }
         if (!pass.farField.empty()) {
             glUseProgram(gbufferFarProgram.id());
@@ -574,11 +589,11 @@ FrameStats Renderer::render(const FrameView& view) noexcept {
     // The LOAs drawn: one, or both with complementary dithers while blending.
     const float blend = std::isfinite(view.loaBlend) ? std::clamp(view.loaBlend, 0.0f, 1.0f) : 0.0f;
     d.loaPasses.clear();
-    if (view.loaFrom == view.loaTo || blend <= 0.0f) d.loaPasses.push_back({view.loaFrom, 0, {}, {}, {}});
-    else if (blend >= 1.0f) d.loaPasses.push_back({view.loaTo, 0, {}, {}, {}});
+    if (view.loaFrom == view.loaTo || blend <= 0.0f) d.loaPasses.push_back({.level = view.loaFrom, .ditherMode = 0});
+    else if (blend >= 1.0f) d.loaPasses.push_back({.level = view.loaTo, .ditherMode = 0});
     else {
-        d.loaPasses.push_back({view.loaFrom, 1, {}, {}, {}});
-        d.loaPasses.push_back({view.loaTo, 2, {}, {}, {}});
+        d.loaPasses.push_back({.level = view.loaFrom, .ditherMode = 1});
+        d.loaPasses.push_back({.level = view.loaTo, .ditherMode = 2});
     }
     glProgramUniform1f(d.gbufferDiscardProgram.id(), kLoaBlend, blend);
 
@@ -593,8 +608,10 @@ FrameStats Renderer::render(const FrameView& view) noexcept {
         stats.nodesCulled += cull.clustersCulled;
         const glm::vec3 sortFrom(head_city);
         // A cross-fade's passes dither with the discarding program: they stay whole.
+        const bool whole = pass.ditherMode != 0;
         d.scene.addCommands(d.culled, detail::kAllMaterials, &sortFrom, pass.singleSided, pass.doubleSided,
-                            pass.ditherMode == 0 ? &pass.farField : nullptr, farFrom_m);
+                            whole ? nullptr : &pass.farField, farFrom_m,
+                            whole || d.gbufferAbstractProgram.id() == 0 ? nullptr : &pass.abstract);
     }
 
     // Shadows: cascades fitted to the eyes' views, each culled with its light volume.

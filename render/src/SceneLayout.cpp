@@ -74,7 +74,7 @@ bool finiteBounds(const float* min_m, const float* max_m) {
 
 // Per valid mesh, what the layout needs of it.
 struct MeshEntry {
-    std::uint64_t partition;  // material << 32 | loaMask: the sort key, then morton, then mesh
+    std::uint64_t partition;  // material << 33 | textured << 32 | loaMask: the sort key, then morton, then mesh
     std::uint32_t morton;
     std::uint32_t mesh;
 };
@@ -165,7 +165,7 @@ struct LandmarkGrowth {
     }
 };
 
-// Cuts one partition (entries [begin, end) of one (material, loaMask), Morton-sorted) into
+// Cuts one partition (entries [begin, end) of one (material, textured, loaMask), Morton-sorted) into
 // quadtree cells that fit the target, then joins consecutive cells while they fit and stay
 // compact. Appends [first, last) entry ranges to `groups`.
 class PartitionCutter {
@@ -402,6 +402,9 @@ SceneLayout detail::SceneLayoutBuilder::build(const SceneTables& scene, const Sc
             continue;
         }
         const Material material = materialOf(mesh.kind, scene::vertexFlags(vertices[range[0]].normalAndFlags), mesh.groundClass);
+        const bool textured = std::any_of(range.begin(), range.end(), [&](std::uint32_t index) {
+            return scene::surfaceKind(vertices[index].surface) != scene::SurfaceKind::Abstract;
+        });
         Aabb box;
         bool unbounded = false;
         if (finiteBounds(mesh.boundsMin_m, mesh.boundsMax_m)) {
@@ -426,10 +429,12 @@ SceneLayout detail::SceneLayoutBuilder::build(const SceneTables& scene, const Sc
             maxX = std::max(maxX, box.max_m.x);
             maxY = std::max(maxY, box.max_m.y);
         }
-        entries.push_back({(std::uint64_t{static_cast<std::uint32_t>(material)} << 32) | mesh.loaMask, 0u, i});
+        entries.push_back({(std::uint64_t{static_cast<std::uint32_t>(material)} << 33) | (std::uint64_t{textured} << 32) |
+                               mesh.loaMask,
+                           0u, i});
     }
 
-    // 2. Morton order within each (material, loaMask) partition.
+    // 2. Morton order within each (material, textured, loaMask) partition.
     // One scale for both axes, so that quadtree cells are square in metres and clusters compact.
     const double extent_m = std::max(double(maxX) - minX, double(maxY) - minY);
     const double scaleX = extent_m > 0.0 ? 65535.0 / extent_m : 0.0;
@@ -483,7 +488,8 @@ SceneLayout detail::SceneLayoutBuilder::build(const SceneTables& scene, const Sc
         cluster.triangleCount = static_cast<std::uint32_t>(trianglePrefix[last] - trianglePrefix[first]);
         cluster.indexCount = 3 * cluster.triangleCount;
         cluster.loaMask = static_cast<std::uint32_t>(entries[first].partition);
-        cluster.material = static_cast<Material>(entries[first].partition >> 32);
+        cluster.material = static_cast<Material>(entries[first].partition >> 33);
+        cluster.textured = ((entries[first].partition >> 32) & 1u) != 0;
         cluster.firstMesh = first;
         cluster.meshCount = last - first;
         for (std::uint32_t i = first; i < last; ++i) {

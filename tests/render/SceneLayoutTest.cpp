@@ -240,6 +240,35 @@ TEST(SceneLayout, KeepsEveryTriangleOnceInClustersOfOnePartition) {
     }
 }
 
+TEST(SceneLayout, TexturedAndAbstractMeshesNeverShareACluster) {
+    // The grid's LOA 1 blocks, every other one with a textured surface: on all its vertices, or
+    // (block 1001) on one vertex only, which makes the whole mesh textured.
+    scene::SceneData data = gridScene();
+    const auto texture = [&](std::uint32_t featureId, bool oneVertex) {
+        for (scene::SceneVertex& vertex : data.vertices) {
+            if (vertex.featureId != featureId) continue;
+            vertex.surface = scene::packSurface(scene::SurfaceKind::Wall, 0);
+            if (oneVertex) return;
+        }
+    };
+    std::vector<bool> textured(data.meshes.size(), false);
+    for (std::size_t m = 0; m < data.meshes.size(); ++m) {
+        const std::uint32_t id = data.meshes[m].featureId;
+        if (id < 1000 || id >= 1064 || id % 2 == 0) continue;
+        texture(id, id == 1001);
+        textured[m] = true;
+    }
+    const SceneLayout layout = buildSceneLayout(tablesOf(data), {.targetClusterTriangles = 100});
+    std::size_t texturedClusters = 0;
+    for (const Cluster& cluster : layout.clusters()) {
+        texturedClusters += cluster.textured;
+        for (std::uint32_t k = cluster.firstMesh; k < cluster.firstMesh + cluster.meshCount; ++k)
+            EXPECT_EQ(textured[layout.meshOrder()[k]], cluster.textured) << "mesh " << layout.meshOrder()[k];
+    }
+    EXPECT_GE(texturedClusters, 1u);
+    EXPECT_LT(texturedClusters, layout.clusters().size());
+}
+
 TEST(SceneLayout, ClustersAreSpatiallyCompact) {
     // 48 triangles is 4 blocks: the 64 blocks of LOA 1 become about 16 clusters of neighbours, none
     // spanning more than 2 x 2 grid cells plus a neighbour's worth.

@@ -97,8 +97,8 @@ struct Aabb {
     }
 };
 
-/// A contiguous range of SceneLayout::indices() holding whole meshes of one material and one LOA
-/// mask, spatially close to each other.
+/// A contiguous range of SceneLayout::indices() holding whole meshes of one material, one LOA
+/// mask and either all abstract or all with some textured surface, spatially close to each other.
 struct Cluster {
     Aabb bounds_m;                 ///< union of its meshes' baked bounds (scene::SceneMesh::boundsMin_m/Max_m)
     Aabb cullBounds_m;             ///< what culling tests: bounds_m, grown for Material::DynamicLandmark
@@ -107,6 +107,9 @@ struct Cluster {
     std::uint32_t triangleCount = 0;
     std::uint32_t loaMask = 0;     ///< scene::SceneMesh::loaMask of every mesh in it: scene::loaBit(level)
     Material material = Material::Block;
+    /// Whether its meshes have a vertex whose surface is not SurfaceKind::Abstract (the textured
+    /// G-buffer program draws them; all-abstract clusters take the cheaper untextured one).
+    bool textured = false;
     std::uint32_t firstMesh = 0;   ///< into SceneLayout::meshOrder()
     std::uint32_t meshCount = 0;
 };
@@ -163,7 +166,7 @@ public:
     /// The reordered index buffer: the indices of every drawn mesh once, cluster after cluster.
     /// Values are scene vertex indices, unchanged.
     std::span<const std::uint32_t> indices() const noexcept { return {m_indices.get(), m_indexCount}; }
-    /// All clusters, in index buffer order, grouped by (material, loaMask).
+    /// All clusters, in index buffer order, grouped by (material, textured, loaMask).
     std::span<const Cluster> clusters() const noexcept { return m_clusters; }
     /// Scene mesh indices (into SceneTables::meshes) in index buffer order; Cluster::firstMesh
     /// and meshCount point here.
@@ -220,7 +223,8 @@ private:
 ///  1. Drops invalid meshes (see SceneLayout::skippedMeshes()) and gives each the Material of its
 ///     kind, first vertex and ground class (materialOf()). A mesh with non-finite or inverted baked bounds gets
 ///     the bounds of its vertices.
-///  2. Partitions the meshes by (material, loaMask), in that order of keys, and sorts each
+///  2. Partitions the meshes by (material, textured, loaMask), in that order of keys (textured: a
+///     vertex of the mesh has a surface other than Abstract), and sorts each
 ///     partition by the Morton code of its bounds' xy centre (16 bits per axis over the
 ///     square that holds the scene's xy bounds, so that quadtree cells are square). A mesh shared by several LOAs (a landmark) has one loaMask, so it is laid out once.
 ///  3. Cuts each partition along its Morton order into clusters of at most targetClusterTriangles:
