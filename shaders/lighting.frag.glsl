@@ -3,6 +3,9 @@
 // specular level) with cascaded shadows, the sky mirrored by the specular level (with CW_SKY), hemisphere ambient times SSAO, the sky where nothing was
 // drawn, and exponential distance fog toward the sky. Effects are compile-time switches
 // (CW_SHADOWS with CW_CASCADES, CW_SSAO, CW_SKY, CW_FOG), so what is off costs nothing.
+// CW_ONLY_SKY and CW_ONLY_GEOMETRY compile the two halves as programs of their own, drawn where the
+// depth test lets them (LightingPass): a software rasterizer runs both sides of the sky's branch in
+// every block of pixels, but skips a block the early depth test rejects as a whole.
 // CW_TONEMAP_OUTPUT (no bloom needs the HDR image) tone maps here (tonemap.glsl, with its CW_TONEMAP
 // and CW_LUMA_IN_ALPHA), into an 8-bit target or straight into an eye's viewport of the composed
 // image (uOrigin: its lower-left corner): one full-screen pass less.
@@ -83,7 +86,11 @@ void main() {
     const vec3 ray_view = vec3((vUv * 2.0 - 1.0 + uRay.zw) * uRay.xy, -1.0);
     const float rayLength = length(ray_view);
     const vec3 dir_view = ray_view / rayLength;
-    if (isSky(depth)) {
+#ifndef CW_ONLY_GEOMETRY
+#ifndef CW_ONLY_SKY
+    if (isSky(depth))
+#endif
+    {
 #ifdef CW_SKY
         oColour = outputColour(skyWithSun(uCityFromView * dir_view, uSun_city));
 #else
@@ -91,6 +98,7 @@ void main() {
 #endif
         return;
     }
+#endif
     const vec4 albedoSpecular = texelFetch(uAlbedoSpecular, pixel, 0);
     const vec3 normal_view = octDecode(texelFetch(uNormal, pixel, 0).rg);
     // Reversed Z: depth = near / -z_view.

@@ -16,10 +16,13 @@ GBuffer::GBuffer(int width_px, int height_px) : m_width_px(width_px), m_height_p
     const GLenum geometryBuffers[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
     glNamedFramebufferDrawBuffers(m_geometry.id(), 2, geometryBuffers);
 
+    // The lighting pass tests against the depth (never writing it) to light only what it shows.
     m_hdrFramebuffer = gl::createFramebuffer();
     glNamedFramebufferTexture(m_hdrFramebuffer.id(), GL_COLOR_ATTACHMENT0, m_hdr.id(), 0);
+    glNamedFramebufferTexture(m_hdrFramebuffer.id(), GL_DEPTH_ATTACHMENT, m_depth.id(), 0);
     m_ldrFramebuffer = gl::createFramebuffer();
     glNamedFramebufferTexture(m_ldrFramebuffer.id(), GL_COLOR_ATTACHMENT0, m_ldr.id(), 0);
+    glNamedFramebufferTexture(m_ldrFramebuffer.id(), GL_DEPTH_ATTACHMENT, m_depth.id(), 0);
 }
 
 void GBuffer::bindGeometry() const noexcept {

@@ -59,6 +59,13 @@ LightingPass LightingPass::create(const Effects& effects, int cascades) {
         addTonemapDefines(effects, defines);
     }
     LightingPass pass;
+    pass.m_depthTested = effects.bloom || effects.fxaa;
+    if (pass.m_depthTested) {
+        // Its targets are the G-buffer's own, with its depth attached: sky and geometry apart.
+        defines.emplace_back("CW_ONLY_SKY");
+        pass.m_skyProgram = gl::buildProgram("fullscreen.vert.glsl", "lighting.frag.glsl", defines);
+        defines.back() = "CW_ONLY_GEOMETRY";
+    }
     pass.m_program = gl::buildProgram("fullscreen.vert.glsl", "lighting.frag.glsl", defines);
     pass.m_emptyVertexArray = emptyVertexArray();
     pass.m_effects = effects;
@@ -66,21 +73,17 @@ LightingPass LightingPass::create(const Effects& effects, int cascades) {
     return pass;
 }
 
-void LightingPass::run(const GBuffer& gbuffer, const LightingInputs& inputs, glm::ivec2 origin_px) const noexcept {
-    const GLuint program = m_program.id();
+void LightingPass::setInputs(GLuint program, const LightingInputs& inputs, glm::ivec2 origin_px) const noexcept {
     glProgramUniform2i(program, kOrigin, origin_px.x, origin_px.y);
     glProgramUniform4fv(program, kRay, 1, glm::value_ptr(inputs.ray));
-    glProgramUniform1f(program, kNear, inputs.near_view);
     glProgramUniformMatrix3fv(program, kCityFromView, 1, GL_FALSE, glm::value_ptr(inputs.cityFromView));
+    glProgramUniform3fv(program, kSunCity, 1, glm::value_ptr(inputs.sun_city));
+    if (program == m_skyProgram.id()) return;  // the sky's program has no other uniform
+    glProgramUniform1f(program, kNear, inputs.near_view);
     glProgramUniform3fv(program, kSunView, 1, glm::value_ptr(inputs.sun_view));
     glProgramUniform3fv(program, kUpView, 1, glm::value_ptr(inputs.up_view));
-    glProgramUniform3fv(program, kSunCity, 1, glm::value_ptr(inputs.sun_city));
     // exp(-density d_city) = exp2(-density log2(e) d_view / scale).
     glProgramUniform1f(program, kFogDensity, inputs.fogDensity_perCity_m * inputs.cityPerView * 1.44269504f);
-    glBindTextureUnit(kDepthUnit, gbuffer.depth());
-    glBindTextureUnit(kAlbedoUnit, gbuffer.albedoSpecular());
-    glBindTextureUnit(kNormalUnit, gbuffer.normal());
-    if (m_effects.ssao) glBindTextureUnit(kAoUnit, inputs.aoTexture);
     if (m_effects.shadows) {
         const float texel = 1.0f / static_cast<float>(inputs.shadowMapSize_px);
         glProgramUniform2f(program, kShadowTexel, texel, texel);
@@ -89,11 +92,37 @@ void LightingPass::run(const GBuffer& gbuffer, const LightingInputs& inputs, glm
         glProgramUniform1fv(program, kShadowNormalOffset, m_cascades, inputs.shadowNormalOffset_view.data());
         glProgramUniformMatrix4fv(program, kShadowFromView, m_cascades, GL_FALSE,
                                   glm::value_ptr(inputs.shadowFromView[0]));
-        glBindTextureUnit(kShadowUnit, inputs.shadowTexture);
     }
-    glUseProgram(program);
+}
+
+void LightingPass::run(const GBuffer& gbuffer, const LightingInputs& inputs, glm::ivec2 origin_px) const noexcept {
+    setInputs(m_program.id(), inputs, origin_px);
+    glBindTextureUnit(kDepthUnit, gbuffer.depth());
+    glBindTextureUnit(kAlbedoUnit, gbuffer.albedoSpecular());
+    glBindTextureUnit(kNormalUnit, gbuffer.normal());
+    if (m_effects.ssao) glBindTextureUnit(kAoUnit, inputs.aoTexture);
+    if (m_effects.shadows) glBindTextureUnit(kShadowUnit, inputs.shadowTexture);
     glBindVertexArray(m_emptyVertexArray.id());
+    if (!m_depthTested) {
+        glUseProgram(m_program.id());
+        glDrawArrays(GL_TRIANGLES, 0, 3);
+        return;
+    }
+    // The screen triangle lies at depth 0, where the G-buffer holds 0 for the sky (reversed Z, its
+    // clear value): EQUAL draws the sky, LESS the geometry. The depth is read, never written, and
+    // the barrier makes the G-buffer pass's writes visible to the shaders' fetches of it.
+    setInputs(m_skyProgram.id(), inputs, origin_px);
+    glTextureBarrier();
+    glEnable(GL_DEPTH_TEST);
+    glDepthMask(GL_FALSE);
+    glDepthFunc(GL_EQUAL);
+    glUseProgram(m_skyProgram.id());
     glDrawArrays(GL_TRIANGLES, 0, 3);
+    glDepthFunc(GL_LESS);
+    glUseProgram(m_program.id());
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_DEPTH_TEST);
 }
 
 TonemapPass TonemapPass::create(const Effects& effects) {

@@ -49,13 +49,23 @@ public:
     /// Whether run() writes tone-mapped colour (for an RGBA8 target) rather than HDR (RGBA16F).
     bool tonemaps() const noexcept { return !m_effects.bloom; }
 
+    /// Whether run() needs a framebuffer with gbuffer.depth() attached (GBuffer's HDR and LDR ones
+    /// have it): with bloom or FXAA, whose input is the G-buffer's own. Without both it writes into
+    /// the composed image, which has no depth of the eye, in one program.
+    bool depthTested() const noexcept { return m_depthTested; }
+
     /// Lights `gbuffer` over the current viewport of the bound draw framebuffer (the eye's size),
-    /// whose lower-left corner is origin_px.
+    /// whose lower-left corner is origin_px. Depth tested (depthTested()): the sky's program where
+    /// the G-buffer saw nothing, the lighting's where it did, so neither pays for the other (a
+    /// software rasterizer pays for both sides of a branch, but skips blocks the depth test rejects).
     void run(const GBuffer& gbuffer, const LightingInputs& inputs, glm::ivec2 origin_px) const noexcept;
 
 private:
     LightingPass() = default;
-    gl::Program m_program;
+    void setInputs(GLuint program, const LightingInputs& inputs, glm::ivec2 origin_px) const noexcept;
+    gl::Program m_program;      ///< the geometry's when depth tested, else both
+    gl::Program m_skyProgram;   ///< depth tested: the sky's
+    bool m_depthTested = false;
     gl::VertexArray m_emptyVertexArray;
     Effects m_effects;
     int m_cascades = 0;
