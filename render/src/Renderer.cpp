@@ -461,7 +461,8 @@ void Renderer::Impl::drawGeometry(const EyeFrame& eye, FrameStats& stats) {
     }
     // The ground last, where the depth test rejects most of it before shading, pushed back by a
     // constant depth offset (negative: reversed Z) so roads and water a few centimetres above it win.
-    glUseProgram(gbufferProgram.id());
+    // It is abstract: the untextured program, where there is one.
+    glUseProgram(gbufferAbstractProgram.id() != 0 ? gbufferAbstractProgram.id() : gbufferProgram.id());
     glEnable(GL_POLYGON_OFFSET_FILL);
     glPolygonOffset(0.0f, -1.0f);
     scene.drawGround();
