@@ -7,11 +7,12 @@
 // alpha (tonemap.glsl's toneMapped() writes it), so a tap costs no dot product; output alpha is 1.
 //
 // Chosen over the PC quality presets for Mesa llvmpipe, which runs both sides of every branch: no edge search, 9 nearest and 4 bilinear taps, where preset 12
-// costs about twice as much there. The corners come from the 3x3 neighbourhood rather than FXAA's
-// four bilinear corner taps: the same values, read with texelFetch (no filtering or wrapping
-// arithmetic: the edge clamp is one integer clamp per tap).
+// costs about twice as much there. The corners come from nearest taps of the 3x3 neighbourhood
+// rather than FXAA's four bilinear corner taps: the same values, and about 15 % faster there
+// (texelFetch with a clamp is no faster than a nearest tap there; four gathers of the luma are not
+// either).
 
-layout(binding = 0) uniform sampler2D uColorNearest;  // the image (texelFetch)
+layout(binding = 0) uniform sampler2D uColorNearest;  // the image, nearest, clamp-to-edge
 layout(binding = 1) uniform sampler2D uColorLinear;   // the same image, bilinear, clamp-to-edge
 layout(location = 0) uniform vec2 uRcpFrame;          // 1 / the image size in pixels
 
@@ -24,26 +25,18 @@ const float kEdgeSharpness = 8.0;       // how far the outer taps reach along sh
 const float kEdgeThreshold = 0.125;     // minimum local contrast, relative to the local maximum luma
 const float kEdgeThresholdMin = 0.05;   // skips dark regions
 
-// The luma of the texel `offset` from `pixel`, the image's edge clamped.
-float lumaAt(ivec2 pixel, ivec2 offset, ivec2 last) {
-    return texelFetch(uColorNearest, clamp(pixel + offset, ivec2(0), last), 0).a;
-}
-
 void main() {
     const vec2 pos = vUv;
-    // The viewport is the image 1:1, so vUv * size is the texel's centre.
-    const ivec2 last = textureSize(uColorNearest, 0) - 1;
-    const ivec2 pixel = ivec2(pos / uRcpFrame);
-    const vec4 rgbyM = texelFetch(uColorNearest, pixel, 0);
+    const vec4 rgbyM = textureLod(uColorNearest, pos, 0.0);
     const float lumaM = rgbyM.a;
-    const float lumaN = lumaAt(pixel, ivec2(0, 1), last);
-    const float lumaS = lumaAt(pixel, ivec2(0, -1), last);
-    const float lumaE = lumaAt(pixel, ivec2(1, 0), last);
-    const float lumaW = lumaAt(pixel, ivec2(-1, 0), last);
-    const float lumaNW = lumaAt(pixel, ivec2(-1, 1), last);
-    const float lumaNE = lumaAt(pixel, ivec2(1, 1), last);
-    const float lumaSW = lumaAt(pixel, ivec2(-1, -1), last);
-    const float lumaSE = lumaAt(pixel, ivec2(1, -1), last);
+    const float lumaN = textureLodOffset(uColorNearest, pos, 0.0, ivec2(0, 1)).a;
+    const float lumaS = textureLodOffset(uColorNearest, pos, 0.0, ivec2(0, -1)).a;
+    const float lumaE = textureLodOffset(uColorNearest, pos, 0.0, ivec2(1, 0)).a;
+    const float lumaW = textureLodOffset(uColorNearest, pos, 0.0, ivec2(-1, 0)).a;
+    const float lumaNW = textureLodOffset(uColorNearest, pos, 0.0, ivec2(-1, 1)).a;
+    const float lumaNE = textureLodOffset(uColorNearest, pos, 0.0, ivec2(1, 1)).a;
+    const float lumaSW = textureLodOffset(uColorNearest, pos, 0.0, ivec2(-1, -1)).a;
+    const float lumaSE = textureLodOffset(uColorNearest, pos, 0.0, ivec2(1, -1)).a;
     // The corners (lower case), each the mean luma of the 2x2 texels around it.
     const float lumaNw = 0.25 * (lumaM + lumaN + lumaW + lumaNW);
     const float lumaNe = 0.25 * (lumaM + lumaN + lumaE + lumaNE) + 1.0 / 384.0;
