@@ -1,8 +1,11 @@
 #version 450 core
 // One step up the bloom chain (BloomPass), drawn with additive blending (GL_ONE, GL_ONE) onto the
-// next larger level: a 3x3 tent (1 2 1 / 2 4 2 / 1 2 1, / 16) of bilinear taps one source texel
-// apart, which Jimenez 2014 pairs with the 13-tap downsample. Each level thus ends up holding
-// itself plus everything blurrier, and the largest one the sum of all.
+// next larger level: four bilinear taps half a source texel off diagonally, each the mean of a
+// 2x2 box, together the 3x3 tent (1 2 1 / 2 4 2 / 1 2 1, / 16) that Jimenez 2014 pairs with the
+// 13-tap downsample, exactly at texel centres and a little tighter between them. Nine taps one
+// texel apart cost 9 ms more per stereo 1920x1080 frame on llvmpipe, for a frame that differed
+// by at most 2 (sum of rgb) with the sun in view. Each level thus ends up holding itself plus
+// everything blurrier, and the largest one the sum of all.
 //
 // With CW_BLOOM_COMPOSITE (the last step, onto the full-size HDR image) it takes one bilinear tap
 // instead: the half-size source is already smooth, and nine taps per full-size pixel would cost
@@ -21,10 +24,7 @@ void main() {
 #ifdef CW_BLOOM_COMPOSITE
     const vec3 colour = tap(vec2(0.0));
 #else
-    vec3 colour = 4.0 * tap(vec2(0.0));
-    colour += 2.0 * (tap(vec2(-1.0, 0.0)) + tap(vec2(1.0, 0.0)) + tap(vec2(0.0, -1.0)) + tap(vec2(0.0, 1.0)));
-    colour += tap(vec2(-1.0, -1.0)) + tap(vec2(1.0, -1.0)) + tap(vec2(-1.0, 1.0)) + tap(vec2(1.0, 1.0));
-    colour *= 1.0 / 16.0;
+    const vec3 colour = 0.25 * (tap(vec2(-0.5, -0.5)) + tap(vec2(0.5, -0.5)) + tap(vec2(-0.5, 0.5)) + tap(vec2(0.5, 0.5)));
 #endif
     // Alpha 0: the blend leaves the target's alpha as it was.
     oColour = vec4(uScale * colour, 0.0);

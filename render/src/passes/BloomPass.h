@@ -21,8 +21,8 @@ struct BloomParameters {
 
 /// The mip chain of Jimenez 2014 (Call of Duty: Advanced Warfare): the HDR image thresholded with a
 /// soft knee into a half-size level (its 4-tap box; each input clamped, NaN to black), four
-/// more 13-tap steps down to 1/32, then 3x3 tent steps back up with additive blending, and the
-/// half-size sum added onto the HDR image with intensity / levels. All RGBA16F; nothing changes
+/// more 13-tap steps down to 1/32, then 3x3 tent steps (four bilinear taps) back up with additive
+/// blending, and the half-size sum added onto the HDR image with intensity / levels. All RGBA16F; nothing changes
 /// from frame to frame but the input, so golden images stay stable. Fewer levels on small images
 /// (a level is made while both sides stay at least kMinLevelSize_px). Move-only; owns its GL
 /// objects, so it needs the context that created it from create() until it is destroyed.
