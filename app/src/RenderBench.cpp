@@ -34,6 +34,11 @@ constexpr double kReferenceOsgLoad_s = 143.0;
 constexpr double kReferenceOsgFrame_ms = 100.0;
 constexpr double kTargetLoadRatio = 100.0;
 constexpr std::uint32_t kTargetDrawCallsPerEye = 200;
+// Issue 18's reference, synthetic:small at 1920x1080 side by side: osgviewer against citywall with
+// every effect and with none (ms per frame).
+constexpr double kReferenceSmallOsgFrame_ms = 46.4;
+constexpr double kReferenceSmallAllEffects_ms = 119.0;
+constexpr double kReferenceSmallNoEffects_ms = 49.7;
 // Issue 12: textured LOA 0 costs at most 1.3 times the same frames with abstract colours.
 constexpr double kTargetTexturedRatio = 1.3;
 
@@ -139,9 +144,11 @@ bool printOsgRows(const std::vector<Row>& rows, const std::vector<int>& osgFrame
         std::printf("ours: median of render + glFinish per composed frame (both eyes, every pass); load = scene open + GPU upload.\n");
         std::printf("osgviewer: two runs of %d and %d frames on the .osgb, subtracted; its load: a run of one frame on the OBJ, less that frame.\n",
                     osgFrames[0], osgFrames[1]);
-        std::printf("reference (issue, this machine): osgviewer %.0f s load and about %.0f ms per frame for 620k triangles;\n"
+        std::printf("reference (issues, this machine): osgviewer %.0f s load and about %.0f ms per frame for 620k triangles;\n"
+                    "  synthetic:small: osgviewer %.1f ms per frame, ours %.0f ms with every effect, %.1f ms with none;\n"
                     "targets: ours at least as fast per frame with the full deferred pipeline, load > %.0fx faster, < %u draw calls per eye.\n",
-                    kReferenceOsgLoad_s, kReferenceOsgFrame_ms, kTargetLoadRatio, kTargetDrawCallsPerEye);
+                    kReferenceOsgLoad_s, kReferenceOsgFrame_ms, kReferenceSmallOsgFrame_ms, kReferenceSmallAllEffects_ms,
+                    kReferenceSmallNoEffects_ms, kTargetLoadRatio, kTargetDrawCallsPerEye);
     }
     return met;
 }
