@@ -178,7 +178,8 @@ void GpuScene::addCommands(std::span<const DrawCommand> commands, MaterialMask m
                                         [](const Cluster& c, std::uint32_t first) { return c.firstIndex < first; });
         const std::uint32_t end = command.firstIndex + command.count;
         if (cluster == clusters.end() || cluster->firstIndex != command.firstIndex) {
-            m_sortScratch[0].emplace_back(0.0f, command);  // not cluster-aligned: keep it whole
+            // Not cluster-aligned: keep it whole.
+            m_sortScratch[0].push_back({0.0f, static_cast<std::uint32_t>(m_sortScratch[0].size()), command});
             continue;
         }
         for (; cluster != clusters.end() && cluster->firstIndex < end; ++cluster) {
@@ -190,11 +191,13 @@ void GpuScene::addCommands(std::span<const DrawCommand> commands, MaterialMask m
                 const glm::vec3 nearest =
                     glm::clamp(*sortFrom_city_m, cluster->bounds_m.min_m, cluster->bounds_m.max_m);
                 key = glm::dot(nearest - *sortFrom_city_m, nearest - *sortFrom_city_m);
+                // A non-finite head would give NaN, which std::sort must never compare.
+                if (!(key >= 0.0f)) key = std::numeric_limits<float>::infinity();
             }
             const int list = inZone ? 1 : (abstract != nullptr && !cluster->textured ? 2 : 0);
-            m_sortScratch[list].emplace_back(
-                key, DrawCommand{cluster->indexCount, command.instanceCount, cluster->firstIndex, command.baseVertex,
-                                 command.baseInstance});
+            m_sortScratch[list].push_back({key, static_cast<std::uint32_t>(m_sortScratch[list].size()),
+                                           DrawCommand{cluster->indexCount, command.instanceCount, cluster->firstIndex,
+                                                       command.baseVertex, command.baseInstance}});
         }
     }
     const bool splitFar = far != nullptr && sortFrom_city_m != nullptr;
@@ -205,12 +208,13 @@ void GpuScene::addCommands(std::span<const DrawCommand> commands, MaterialMask m
         if (ranges[list] == nullptr) continue;
         auto& entries = m_sortScratch[list];
         if (sortFrom_city_m)
-            std::stable_sort(entries.begin(), entries.end(),
-                             [](const auto& a, const auto& b) { return a.first < b.first; });
+            std::sort(entries.begin(), entries.end(), [](const SortEntry& a, const SortEntry& b) {
+                return a.key != b.key ? a.key < b.key : a.sequence < b.sequence;
+            });
         DrawRange* range = ranges[list];
         *range = DrawRange{};
         range->first = static_cast<std::uint32_t>(m_commands.size());
-        for (const auto& [key, command] : entries) {
+        for (const auto& [key, sequence, command] : entries) {
             if (list == 0 && splitFar && range != far && key >= farKey) {
                 range = far;
                 range->first = static_cast<std::uint32_t>(m_commands.size());

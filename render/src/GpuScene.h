@@ -124,7 +124,14 @@ private:
     std::uint32_t m_clipCircles = 0;
     std::vector<glm::vec3> m_circles_m;  // this frame's clip zones: centre xy, radius
     std::vector<DrawCommand> m_commands;
-    std::vector<std::pair<float, DrawCommand>> m_sortScratch[3];  // plain, clipped, abstract
+    /// A command with its sort key and its place in the list: sorting by both is a stable sort
+    /// by key that allocates nothing (std::stable_sort takes a buffer per call).
+    struct SortEntry {
+        float key;
+        std::uint32_t sequence;
+        DrawCommand command;
+    };
+    std::vector<SortEntry> m_sortScratch[3];  // plain, clipped, abstract
     std::size_t m_indirectCapacity = 0;
     std::optional<SceneTextures> m_textures;
 };

@@ -185,6 +185,7 @@ struct Renderer::Impl {
     glm::dvec3 sun_city{0.0, 0.0, 1.0};
     double fogDensity_perCity_m = 0.0;
     std::string legendText;
+    std::string legendScratch;  // this frame's legend, compared with legendText
     std::optional<detail::DepthProbe> depthProbe;  // comfort stereo's focus; made at the first request
     bool probing = false;
     // Per-frame scratch, kept so that a frame allocates nothing once warm.
@@ -387,7 +388,7 @@ double Renderer::Impl::prepareShadows(const FrameView& view, const glm::dvec3& h
     cascadeSettings.casterMax_m = glm::dvec3(casters.max_m);
     cascadeEyes.clear();
     for (const EyeFrame& eye : eyes) cascadeEyes.push_back({eye.T_eye_city, eye.view->frustum});
-    cascades = detail::fitCascades(cascadeEyes, cascadeSettings);
+    detail::fitCascades(cascadeEyes, cascadeSettings, cascades);
     for (const detail::ShadowCascade& cascade : cascades) shadowClips.push_back(cascade.clip_city);
 
     const std::size_t landmarkCount = std::min(view.landmarks.size(), kMaxDynamicLandmarks);
@@ -561,7 +562,7 @@ FrameStats Renderer::render(const FrameView& view) noexcept {
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
 
     // The eyes this mode draws, each with its view (a short list repeats its last eye).
-    const std::vector<Eye> slots = eyesOf(d.settings.stereo);
+    const std::span<const Eye> slots = eyesOf(d.settings.stereo);
     d.eyes.clear();
     d.clips.clear();
     for (std::size_t i = 0; i < slots.size() && !view.eyes.empty(); ++i) {
@@ -631,10 +632,15 @@ FrameStats Renderer::render(const FrameView& view) noexcept {
         d.passClock.mark(stats, Pass::Shadows);
     }
     if (d.legend) {
+        // Composed in a kept buffer: a frame allocates nothing once warm.
         char scaled[96];
         std::snprintf(scaled, sizeof scaled, "Landmarks exaggerated up to %.1f\u00d7", view.legendMaxScale);
-        std::string text = view.legendMaxScale > kLegendMinScale ? scaled : "";
-        if (!view.pointedLandmark.empty()) text = std::string(view.pointedLandmark) + (text.empty() ? "" : " \u2014 " + text);
+        std::string& text = d.legendScratch;
+        text.assign(view.pointedLandmark);
+        if (view.legendMaxScale > kLegendMinScale) {
+            if (!text.empty()) text += " \u2014 ";
+            text += scaled;
+        }
         if (d.legendText != text) {
             d.legendText = text;
             d.legend->setText(d.legendText);
@@ -651,7 +657,7 @@ FrameStats Renderer::render(const FrameView& view) noexcept {
                 std::fprintf(stderr, "citywall: renderer: status overlay: %s\n", failure.what());
             }
         }
-        if (d.status) d.status->setText(std::string(view.statusText));
+        if (d.status) d.status->setText(view.statusText);
     }
 
     for (const EyeFrame& eye : d.eyes) {

@@ -19,17 +19,43 @@ double quantizedRadius(double radius_m) noexcept {
 
 }  // namespace
 
+namespace {
+
+// Split i of count (practicalSplits()), the first and last exactly near_m and far_m.
+double practicalSplit(double near_m, double far_m, int count, double lambda, int i) {
+    if (i <= 0) return near_m;
+    if (i >= count) return far_m;
+    const double t = static_cast<double>(i) / count;
+    const double logarithmic = near_m * std::pow(far_m / near_m, t);
+    const double uniform = near_m + (far_m - near_m) * t;
+    return lambda * logarithmic + (1.0 - lambda) * uniform;
+}
+
+// Calls visit(corner_city) for the eight corners of every eye's frustum slice between the eye
+// depths depthNear_city and depthFar_city (city metres along each eye's -z).
+template <typename Visit>
+void forEachSliceCorner(std::span<const CascadeEye> eyes, double depthNear_city, double depthFar_city, Visit&& visit) {
+    for (const CascadeEye& eye : eyes) {
+        const double scale = glm::length(glm::dvec3(eye.T_eye_city[0]));  // wall metres per city metre
+        const glm::dmat4 T_city_eye = glm::inverse(eye.T_eye_city);
+        const Frustum& f = eye.frustum;
+        for (const double depth_city : {depthNear_city, depthFar_city}) {
+            // The frustum's near-plane rectangle scaled out to this eye depth.
+            const double depth_eye = depth_city * scale;
+            const double k = depth_eye / f.near_m;
+            for (const double x : {f.left_m * k, f.right_m * k})
+                for (const double y : {f.bottom_m * k, f.top_m * k})
+                    visit(glm::dvec3(T_city_eye * glm::dvec4(x, y, -depth_eye, 1.0)));
+        }
+    }
+}
+
+}  // namespace
+
 std::vector<double> practicalSplits(double near_m, double far_m, int count, double lambda) {
     count = std::max(count, 1);
     std::vector<double> splits(static_cast<std::size_t>(count) + 1);
-    for (int i = 0; i <= count; ++i) {
-        const double t = static_cast<double>(i) / count;
-        const double logarithmic = near_m * std::pow(far_m / near_m, t);
-        const double uniform = near_m + (far_m - near_m) * t;
-        splits[static_cast<std::size_t>(i)] = lambda * logarithmic + (1.0 - lambda) * uniform;
-    }
-    splits.front() = near_m;
-    splits.back() = far_m;
+    for (int i = 0; i <= count; ++i) splits[static_cast<std::size_t>(i)] = practicalSplit(near_m, far_m, count, lambda, i);
     return splits;
 }
 
@@ -42,9 +68,14 @@ glm::dmat4 lightFrame(const glm::dvec3& towardSun_city) noexcept {
 
 std::vector<ShadowCascade> fitCascades(std::span<const CascadeEye> eyes, const CascadeSettings& settings) {
     std::vector<ShadowCascade> cascades;
-    if (eyes.empty()) return cascades;
-    const std::vector<double> splits =
-        practicalSplits(settings.near_m, settings.far_m, settings.cascades, settings.lambda);
+    fitCascades(eyes, settings, cascades);
+    return cascades;
+}
+
+void fitCascades(std::span<const CascadeEye> eyes, const CascadeSettings& settings, std::vector<ShadowCascade>& cascades) {
+    cascades.clear();
+    if (eyes.empty()) return;
+    const int count = std::max(settings.cascades, 1);
     const glm::dmat4 T_light_city = lightFrame(settings.towardSun_city);
 
     std::array<glm::dvec3, 8> casterCorners{};
@@ -55,35 +86,28 @@ std::vector<ShadowCascade> fitCascades(std::span<const CascadeEye> eyes, const C
         casterCorners[static_cast<std::size_t>(i)] = glm::dvec3(T_light_city * glm::dvec4(corner, 1.0));
     }
 
-    std::vector<glm::dvec3> corners;
-    for (std::size_t c = 0; c + 1 < splits.size(); ++c) {
-        corners.clear();
-        for (const CascadeEye& eye : eyes) {
-            const double scale = glm::length(glm::dvec3(eye.T_eye_city[0]));  // wall metres per city metre
-            const glm::dmat4 T_city_eye = glm::inverse(eye.T_eye_city);
-            const Frustum& f = eye.frustum;
-            for (const double depth_city : {splits[c], splits[c + 1]}) {
-                // The frustum's near-plane rectangle scaled out to this eye depth.
-                const double depth_eye = depth_city * scale;
-                const double k = depth_eye / f.near_m;
-                for (const double x : {f.left_m * k, f.right_m * k})
-                    for (const double y : {f.bottom_m * k, f.top_m * k})
-                        corners.push_back(glm::dvec3(T_city_eye * glm::dvec4(x, y, -depth_eye, 1.0)));
-            }
-        }
+    for (int c = 0; c < count; ++c) {
+        const double sliceNear_m = practicalSplit(settings.near_m, settings.far_m, count, settings.lambda, c);
+        const double sliceFar_m = practicalSplit(settings.near_m, settings.far_m, count, settings.lambda, c + 1);
         // Mean and largest distance of the corners move rigidly with the eyes, so a turning view
-        // keeps the sphere's size (and the map's texel size) exactly.
+        // keeps the sphere's size (and the map's texel size) exactly. Two walks over the corners
+        // rather than a list of them: a frame allocates nothing.
         glm::dvec3 centre(0.0);
-        for (const glm::dvec3& corner : corners) centre += corner;
-        centre /= static_cast<double>(corners.size());
+        std::size_t corners = 0;
+        forEachSliceCorner(eyes, sliceNear_m, sliceFar_m, [&](const glm::dvec3& corner) {
+            centre += corner;
+            ++corners;
+        });
+        centre /= static_cast<double>(corners);
         double radius = 0.0;
-        for (const glm::dvec3& corner : corners) radius = std::max(radius, glm::distance(corner, centre));
+        forEachSliceCorner(eyes, sliceNear_m, sliceFar_m,
+                           [&](const glm::dvec3& corner) { radius = std::max(radius, glm::distance(corner, centre)); });
         // Room for the snap below (the centre moves by up to sqrt(2) texels).
         radius = quantizedRadius(radius * (1.0 + 4.0 / std::max(settings.mapSize_px, 16)));
 
         ShadowCascade cascade;
-        cascade.near_m = splits[c];
-        cascade.far_m = splits[c + 1];
+        cascade.near_m = sliceNear_m;
+        cascade.far_m = sliceFar_m;
         cascade.T_light_city = T_light_city;
         cascade.texel_m = 2.0 * radius / settings.mapSize_px;
         // Snap the centre to whole texels of a grid fixed in the light frame: the map then moves
@@ -107,7 +131,6 @@ std::vector<ShadowCascade> fitCascades(std::span<const CascadeEye> eyes, const C
         cascade.radius_m = radius;
         cascades.push_back(cascade);
     }
-    return cascades;
 }
 
 double shadowDistance_m(double height_m, double minDistance_m, double maxDistance_m) noexcept {

@@ -59,6 +59,8 @@ glm::dmat4 lightFrame(const glm::dvec3& towardSun_city) noexcept;
 /// The cascades covering the slices of every eye's frustum (all eyes share the split depths,
 /// measured along each eye's own -z axis in city metres: eye depth / uniform scale).
 std::vector<ShadowCascade> fitCascades(std::span<const CascadeEye> eyes, const CascadeSettings& settings);
+/// The same into `cascades` (cleared first; its storage is kept, so a warm renderer allocates nothing).
+void fitCascades(std::span<const CascadeEye> eyes, const CascadeSettings& settings, std::vector<ShadowCascade>& cascades);
 
 /// The shadowed view distance for a camera `height_m` above the ground: three times the
 /// height, within [minDistance_m, maxDistance_m].

@@ -185,9 +185,11 @@ Viewport eyeViewport(StereoMode mode, Eye eye, int width_px, int height_px) noex
     return Viewport{0, 0, width_px, height_px};
 }
 
-std::vector<Eye> eyesOf(StereoMode mode) {
-    if (mode == StereoMode::Mono) return {Eye::Mono};
-    return {Eye::Left, Eye::Right};
+std::span<const Eye> eyesOf(StereoMode mode) noexcept {
+    static constexpr Eye kMono[] = {Eye::Mono};
+    static constexpr Eye kStereo[] = {Eye::Left, Eye::Right};
+    if (mode == StereoMode::Mono) return kMono;
+    return kStereo;
 }
 
 // Eric Dubois, "Conversion of a Stereo Pair to Anaglyph with the Least-Squares Projection Method"

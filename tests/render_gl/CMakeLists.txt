@@ -16,3 +16,10 @@ cw_add_test_executable(cw_render_gl_tests
 # PassesGLTest reaches the renderer's private passes (render/src), as generalization's tests do.
 target_include_directories(cw_render_gl_tests PRIVATE ${PROJECT_SOURCE_DIR}/render/src)
 target_link_libraries(cw_render_gl_tests PRIVATE PkgConfig::EPOXY)
+
+# Its own executable: it replaces the global operator new to count allocations.
+cw_add_test_executable(cw_render_allocation_gl_tests
+  SOURCES RendererAllocationGLTest.cpp
+  DEPS cw::render
+  LABELS gl
+)

@@ -106,7 +106,7 @@ LegendOverlay LegendOverlay::create(PanelStyle style) {
     return LegendOverlay(std::move(program), gl::createVertexArray(), style);
 }
 
-void LegendOverlay::setText(const std::string& text) {
+void LegendOverlay::setText(std::string_view text) {
     if (text == m_text) return;
     m_text = text;
     m_rasterValid = false;

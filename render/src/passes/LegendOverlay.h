@@ -6,6 +6,7 @@
 #include <epoxy/gl.h>
 
 #include <string>
+#include <string_view>
 
 #include "gl/GlObjects.h"
 
@@ -37,7 +38,7 @@ public:
     /// The line to show (UTF-8); empty shows nothing. The panel is rasterised again at the next
     /// draw() only when the text (or the viewport height, hence the text size) has changed, so
     /// calling this every frame with the same text costs a string compare.
-    void setText(const std::string& text);
+    void setText(std::string_view text);
 
     /// Blends the panel into the currently bound draw framebuffer, in the lower-left corner of
     /// the given viewport (framebuffer pixels), clipped to that viewport. Both eyes of a wall

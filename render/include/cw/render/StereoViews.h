@@ -24,6 +24,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <span>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -179,8 +180,9 @@ struct Viewport {
 /// each half back over the whole screen.
 Viewport eyeViewport(StereoMode mode, Eye eye, int width_px, int height_px) noexcept;
 
-/// The eyes a mode renders: {Mono} for StereoMode::Mono, {Left, Right} for the others.
-std::vector<Eye> eyesOf(StereoMode mode);
+/// The eyes a mode renders: {Mono} for StereoMode::Mono, {Left, Right} for the others (constant
+/// tables: nothing is allocated per frame).
+std::span<const Eye> eyesOf(StereoMode mode) noexcept;
 
 /// Dubois' least-squares red-cyan anaglyph matrix for the left eye: out_rgb = duboisLeftMatrix() *
 /// left_rgb + duboisRightMatrix() * right_rgb, on linear (not sRGB-encoded) colour, then clamped
