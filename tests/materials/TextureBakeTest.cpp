@@ -2,7 +2,6 @@
 #include <cw/materials/TextureBake.h>
 
 #include <algorithm>
-#include <chrono>
 #include <memory>
 #include <set>
 
@@ -115,14 +114,24 @@ TEST(TextureBake, TintedVariantsCostNoLayers) {
     EXPECT_EQ(withTintedVariants(base, 3).materials.size(), base.materials.size());
 }
 
-TEST(TextureBake, BuiltInLibraryAt512IsFast) {
+// How long this takes is `citywall bench preprocess`'s bake stage; a test decides by results only.
+TEST(TextureBake, BuiltInLibraryAt512HasTheLayersOfEverySize) {
     const MaterialLibrary library = builtInMaterialLibrary();
-    const auto start = std::chrono::steady_clock::now();
+    const BakedTextures small = bakeTextures(library, 64);
     const BakedTextures baked = bakeTextures(library, 512);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::printf("bakeTextures(builtInMaterialLibrary(), 512): %u+%u+%u layers in %.3f s\n", baked.albedoLayers(),
-                baked.normalLayers(), baked.ormLayers(), seconds);
-    EXPECT_LT(seconds, 5.0);   // generous: sanitizer and debug builds run this too
+    std::printf("bakeTextures(builtInMaterialLibrary(), 512): %u+%u+%u layers\n", baked.albedoLayers(), baked.normalLayers(),
+                baked.ormLayers());
+    EXPECT_EQ(baked.layerSize, 512u);
+    EXPECT_GT(baked.albedoLayers(), 0u);
+    EXPECT_EQ(baked.albedoLayers(), small.albedoLayers());
+    EXPECT_EQ(baked.normalLayers(), small.normalLayers());
+    EXPECT_EQ(baked.ormLayers(), small.ormLayers());
+    EXPECT_EQ(baked.albedo.size(), std::size_t{512} * 512 * 4 * baked.albedoLayers());
+    ASSERT_EQ(baked.materials.size(), library.materials.size());
+    for (std::size_t m = 0; m < baked.materials.size(); ++m) {
+        EXPECT_EQ(baked.materials[m].albedo, small.materials[m].albedo) << library.materials[m].name;
+        EXPECT_LT(baked.materials[m].albedo, static_cast<std::int32_t>(baked.albedoLayers())) << library.materials[m].name;
+    }
 }
 
 /// The CC0 textures in shared/data/textures (SOURCES.md "textures/"), sizes from OSM2World's style.
