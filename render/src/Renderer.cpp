@@ -97,6 +97,20 @@ struct OutputSurface {
 };
 constexpr std::size_t kMaxOutputSurfaces = 4;
 
+/// What one set of shadow maps (detail::ShadowMaps::addSet()) holds: it is drawn again only when
+/// the light volumes, the LOA or the landmark instances of a frame differ from all sets'. A wall
+/// draws each screen in turn with cascades fitted to that screen's eyes, so each screen keeps a
+/// set (up to kMaxShadowSets): a still view redraws no shadow, and screens whose cascades are the
+/// same share one.
+struct ShadowSet {
+    bool valid = false;
+    std::uint32_t level = 0;
+    std::vector<glm::dmat4> clips;
+    std::vector<LandmarkInstance> landmarks;
+    std::uint64_t lastUsed = 0;  // the frame counter when it was last drawn or read
+};
+constexpr std::size_t kMaxShadowSets = 4;
+
 /// What one LOA contributes to the G-buffer pass of a frame.
 struct LoaPass {
     std::uint32_t level = 1;
@@ -198,12 +212,11 @@ struct Renderer::Impl {
     std::vector<glm::dmat4> shadowClips;
     std::vector<detail::ShadowCascade> cascades;
     std::vector<detail::CascadeEye> cascadeEyes;
-    // What the shadow maps hold: they are drawn again only when one of these changes.
+    // What each set of shadow maps holds, and the set this frame reads.
+    std::vector<ShadowSet> shadowSets;
+    std::size_t shadowSet = 0;
     bool shadowsReused = false;
-    bool shadowsValid = false;
-    std::vector<glm::dmat4> drawnShadowClips;
-    std::uint32_t drawnShadowLevel = 0;
-    std::vector<LandmarkInstance> drawnLandmarks;
+    std::uint64_t frameCounter = 0;
 
     Impl(RendererSettings settings_, GpuScene scene_, detail::LightingPass lighting_, detail::StereoComposer composer_)
         : settings(std::move(settings_)), scene(std::move(scene_)), lighting(std::move(lighting_)) {
@@ -217,6 +230,7 @@ struct Renderer::Impl {
 
     void allocateTargets();
     double prepareShadows(const FrameView& view, const glm::dvec3& head_city, std::uint32_t level);
+    std::size_t chooseShadowSet();
     EyeTargets& targetsFor(const Viewport& viewport);
     void drawGeometry(const EyeFrame& eye, FrameStats& stats);
     void finishEye(const EyeFrame& eye, EyeTargets& targets, std::span<const detail::ShadowCascade> cascades,
@@ -285,6 +299,7 @@ std::unique_ptr<Renderer> Renderer::create(const scene::SceneFile& scene, const 
 
     if (settings.effects.shadows) {
         impl->shadowMaps = detail::ShadowMaps::create(settings.shadowMapSize_px, settings.shadowCascades);
+        impl->shadowSets.resize(1);
     }
     if (settings.effects.fxaa) impl->fxaa = passes::FxaaPass::create();
     if (settings.effects.legend) impl->legend = passes::LegendOverlay::create();
@@ -392,12 +407,19 @@ double Renderer::Impl::prepareShadows(const FrameView& view, const glm::dvec3& h
     for (const detail::ShadowCascade& cascade : cascades) shadowClips.push_back(cascade.clip_city);
 
     const std::size_t landmarkCount = std::min(view.landmarks.size(), kMaxDynamicLandmarks);
-    const bool sameLandmarks =
-        landmarkCount == drawnLandmarks.size() &&
-        (landmarkCount == 0 ||
-         std::memcmp(view.landmarks.data(), drawnLandmarks.data(), landmarkCount * sizeof(LandmarkInstance)) == 0);
-    shadowsReused = shadowsValid && level == drawnShadowLevel && shadowClips == drawnShadowClips && sameLandmarks;
-    if (shadowsReused) return shadowFar_m;
+    const auto holdsThisFrame = [&](const ShadowSet& set) {
+        return set.valid && set.level == level && set.clips == shadowClips && set.landmarks.size() == landmarkCount &&
+               (landmarkCount == 0 ||
+                std::memcmp(view.landmarks.data(), set.landmarks.data(), landmarkCount * sizeof(LandmarkInstance)) == 0);
+    };
+    const auto held = std::find_if(shadowSets.begin(), shadowSets.end(), holdsThisFrame);
+    if (held != shadowSets.end()) {
+        shadowsReused = true;
+        shadowSet = static_cast<std::size_t>(held - shadowSets.begin());
+        held->lastUsed = frameCounter;
+        return shadowFar_m;
+    }
+    shadowSet = chooseShadowSet();
 
     const SceneLayout& layout = scene.layout();
     for (const glm::dmat4& clip : shadowClips) {
@@ -407,11 +429,27 @@ double Renderer::Impl::prepareShadows(const FrameView& view, const glm::dvec3& h
         shadowRanges.push_back(plain);
         shadowClippedRanges.push_back(clipped);
     }
-    shadowsValid = true;
-    drawnShadowLevel = level;
-    drawnShadowClips = shadowClips;
-    drawnLandmarks.assign(view.landmarks.begin(), view.landmarks.begin() + static_cast<std::ptrdiff_t>(landmarkCount));
+    ShadowSet& drawn = shadowSets[shadowSet];
+    drawn.valid = true;
+    drawn.level = level;
+    drawn.clips = shadowClips;
+    drawn.landmarks.assign(view.landmarks.begin(), view.landmarks.begin() + static_cast<std::ptrdiff_t>(landmarkCount));
+    drawn.lastUsed = frameCounter;
     return shadowFar_m;
+}
+
+/// The set to draw this frame's shadows into: an empty one, a new one while there are fewer than
+/// kMaxShadowSets, else the one least recently used.
+std::size_t Renderer::Impl::chooseShadowSet() {
+    for (std::size_t i = 0; i < shadowSets.size(); ++i)
+        if (!shadowSets[i].valid) return i;
+    if (shadowSets.size() < kMaxShadowSets) {
+        shadowSets.emplace_back();
+        return shadowMaps->addSet();
+    }
+    const auto oldest = std::min_element(shadowSets.begin(), shadowSets.end(),
+                                         [](const ShadowSet& a, const ShadowSet& b) { return a.lastUsed < b.lastUsed; });
+    return static_cast<std::size_t>(oldest - shadowSets.begin());
 }
 
 void Renderer::Impl::drawGeometry(const EyeFrame& eye, FrameStats& stats) {
@@ -504,7 +542,7 @@ void Renderer::Impl::finishEye(const EyeFrame& eye, EyeTargets& eyeTargets,
             inputs.shadowNormalOffset_view[c] =
                 static_cast<float>(kShadowNormalOffset_texels * cascades[c].texel_m * eye.scale);
         }
-        inputs.shadowTexture = shadowMaps->texture();
+        inputs.shadowTexture = shadowMaps->texture(shadowSet);
         inputs.shadowMapSize_px = shadowMaps->size_px();
         inputs.shadowFadeStart_view = static_cast<float>(0.85 * shadowFar_m * eye.scale);
         inputs.shadowFadeEnd_view = static_cast<float>((cascades.empty() ? 0.0 : shadowFar_m) * eye.scale);
@@ -553,6 +591,7 @@ FrameStats Renderer::render(const FrameView& view) noexcept {
     const auto start = std::chrono::steady_clock::now();
     Impl& d = *m_impl;
     FrameStats stats;
+    ++d.frameCounter;
     d.timer.begin();
     glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
     glDisable(GL_BLEND);
@@ -624,7 +663,8 @@ FrameStats Renderer::render(const FrameView& view) noexcept {
     if (d.shadowMaps) {
         stats.shadowCascades = static_cast<std::uint32_t>(d.cascades.size());
         if (!d.shadowsReused) {
-            stats.shadowDrawCalls = d.shadowMaps->render(d.scene, d.shadowClips, d.shadowRanges, d.shadowClippedRanges);
+            stats.shadowDrawCalls =
+                d.shadowMaps->render(d.shadowSet, d.scene, d.shadowClips, d.shadowRanges, d.shadowClippedRanges);
             for (std::size_t c = 0; c < d.shadowRanges.size(); ++c)
                 stats.shadowTriangles +=
                     static_cast<std::uint32_t>(d.shadowRanges[c].triangles + d.shadowClippedRanges[c].triangles);

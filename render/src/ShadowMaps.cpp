@@ -15,21 +15,29 @@ ShadowMaps ShadowMaps::create(int size_px, int cascades) {
     maps.m_program = gl::buildProgram("shadow.vert.glsl", "shadow.frag.glsl", {});
     const std::string clipDefines[] = {"CW_CLIP"};
     maps.m_clipProgram = gl::buildProgram("shadow.vert.glsl", "shadow.frag.glsl", clipDefines);
-
-    maps.m_texture = gl::createTexture2D(GL_DEPTH_COMPONENT32F, size_px, size_px, GL_LINEAR, cascades);
-    glTextureParameteri(maps.m_texture.id(), GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
-    glTextureParameteri(maps.m_texture.id(), GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
-    for (int layer = 0; layer < cascades; ++layer) {
-        gl::Framebuffer framebuffer = gl::createFramebuffer();
-        glNamedFramebufferTextureLayer(framebuffer.id(), GL_DEPTH_ATTACHMENT, maps.m_texture.id(), 0, layer);
-        glNamedFramebufferDrawBuffer(framebuffer.id(), GL_NONE);
-        maps.m_layers.push_back(std::move(framebuffer));
-    }
+    maps.addSet();
     return maps;
 }
 
-std::uint32_t ShadowMaps::render(const GpuScene& scene, std::span<const glm::dmat4> clip_city,
+std::size_t ShadowMaps::addSet() {
+    Set set;
+    set.texture = gl::createTexture2D(GL_DEPTH_COMPONENT32F, m_size_px, m_size_px, GL_LINEAR, m_cascades);
+    glTextureParameteri(set.texture.id(), GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+    glTextureParameteri(set.texture.id(), GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+    for (int layer = 0; layer < m_cascades; ++layer) {
+        gl::Framebuffer framebuffer = gl::createFramebuffer();
+        glNamedFramebufferTextureLayer(framebuffer.id(), GL_DEPTH_ATTACHMENT, set.texture.id(), 0, layer);
+        glNamedFramebufferDrawBuffer(framebuffer.id(), GL_NONE);
+        set.layers.push_back(std::move(framebuffer));
+    }
+    m_sets.push_back(std::move(set));
+    return m_sets.size() - 1;
+}
+
+std::uint32_t ShadowMaps::render(std::size_t set, const GpuScene& scene, std::span<const glm::dmat4> clip_city,
                                  std::span<const DrawRange> plain, std::span<const DrawRange> clipped) const noexcept {
+    if (set >= m_sets.size()) return 0;
+    const std::vector<gl::Framebuffer>& layers = m_sets[set].layers;
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     glDepthMask(GL_TRUE);
@@ -42,9 +50,9 @@ std::uint32_t ShadowMaps::render(const GpuScene& scene, std::span<const glm::dma
     scene.bind();
     std::uint32_t drawCalls = 0;
     const float one = 1.0f;
-    for (std::size_t c = 0; c < m_layers.size() && c < clip_city.size(); ++c) {
-        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m_layers[c].id());
-        glClearNamedFramebufferfv(m_layers[c].id(), GL_DEPTH, 0, &one);
+    for (std::size_t c = 0; c < layers.size() && c < clip_city.size(); ++c) {
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, layers[c].id());
+        glClearNamedFramebufferfv(layers[c].id(), GL_DEPTH, 0, &one);
         const glm::mat4 clip(clip_city[c]);
         for (const auto& [program, ranges] : {std::pair{&m_program, plain}, std::pair{&m_clipProgram, clipped}}) {
             if (c >= ranges.size() || ranges[c].empty()) continue;

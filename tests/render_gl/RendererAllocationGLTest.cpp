@@ -69,11 +69,18 @@ TEST(RendererAllocation, AWarmRendererAllocatesNothingPerFrame) {
         view.legendMaxScale = 1.5;
         view.pointedLandmark = "Fernsehturm, a landmark with a label longer than a short string";
         view.statusText = "Head tracking lost (1.2 s): holding the last pose";
-        // Warm: the first frames size the scratch lists, compile nothing more, rasterise the texts.
-        for (int frame = 0; frame < 3; ++frame) renderer->render(view);
-        for (int frame = 0; frame < 5; ++frame) {
-            // The camera moves, so culling, sorting and the shadow cascades change every frame.
+        // The camera moves, so culling, sorting and the shadow cascades change every frame.
+        const auto moveTo = [&](int frame) {
             view.T_wall_city = cw::test::lookingNorth({0.5 * frame, -20.0 - frame, 12.0 + 0.25 * frame});
+        };
+        // Warm: the first frames size the scratch lists, make every set of shadow maps (one per
+        // screen of a wall, four), rasterise the texts.
+        for (int frame = 0; frame < 6; ++frame) {
+            moveTo(frame);
+            renderer->render(view);
+        }
+        for (int frame = 6; frame < 11; ++frame) {
+            moveTo(frame);
             EXPECT_EQ(allocationsOf([&] { renderer->render(view); }), 0u) << "frame " << frame;
         }
     }

@@ -509,6 +509,30 @@ TEST(Renderer, ATallBlockCastsItsShadowAwayFromTheSun) {
     const FrameStats moved = renderer->render(frameOf(StereoMode::Mono, lookingDown({3.0, 0.0, 150.0})));
     EXPECT_EQ(moved.shadowDrawCalls, 2u);
     expectNoGlError();
+
+    // The screens of a wall, drawn in turn every frame, each with cascades of its own: each keeps
+    // its set of maps, so a still wall draws no shadow after its first frame, and each screen's
+    // image stays what it was alone.
+    const FrameStats back = renderer->render(view);
+    EXPECT_EQ(back.shadowDrawCalls, 0u) << "the first view's maps were kept";
+    EXPECT_EQ(renderer->readComposed().pixels, image.pixels);
+    std::vector<FrameView> screens;
+    for (int s = 0; s < 4; ++s) screens.push_back(frameOf(StereoMode::Mono, lookingDown({10.0 * s, -40.0, 150.0 + 5 * s})));
+    std::vector<Image> firstImages;
+    for (int frame = 0; frame < 3; ++frame) {
+        for (int s = 0; s < 4; ++s) {
+            const FrameStats drawn = renderer->render(screens[static_cast<std::size_t>(s)]);
+            EXPECT_EQ(drawn.shadowDrawCalls, frame == 0 ? 2u : 0u) << "frame " << frame << ", screen " << s;
+            if (frame == 0) firstImages.push_back(renderer->readComposed());
+            else EXPECT_EQ(renderer->readComposed().pixels, firstImages[static_cast<std::size_t>(s)].pixels) << "screen " << s;
+        }
+    }
+    // A fifth light volume takes the set used longest ago: the first screen's, drawn again next.
+    EXPECT_EQ(renderer->render(frameOf(StereoMode::Mono, lookingDown({-50.0, 0.0, 170.0}))).shadowDrawCalls, 2u);
+    EXPECT_EQ(renderer->render(screens[0]).shadowDrawCalls, 2u);
+    EXPECT_EQ(renderer->render(screens[3]).shadowDrawCalls, 0u);
+    EXPECT_EQ(renderer->readComposed().pixels, firstImages[3].pixels);
+    expectNoGlError();
 }
 
 TEST(Renderer, RejectsBadSettingsWithOneLine) {
