@@ -5,12 +5,12 @@
 #include <cw/generalization/generalize.h>
 
 #include "core/RoadArrangement.h"
+#include "core/Stopwatch.h"
 #include "core/blocks.h"
 #include "geometry/Box2.h"
 #include "geometry/UniformGrid.h"
 #include "parallel.h"
 
-#include <chrono>
 #include <cstdint>
 #include <mutex>
 #include <optional>
@@ -20,10 +20,6 @@
 #include <polyclipping/clipper.hpp>
 
 namespace cw::generalization::core {
-
-using Clock = std::chrono::steady_clock;
-
-inline double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
 /// What every phase reads: the input, the options, the worker count and the progress sink (which
 /// the workers share, so it is called under a lock).

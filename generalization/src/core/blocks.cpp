@@ -1,11 +1,11 @@
 #include "core/blocks.h"
 
 #include "ClipperConvert.h"
+#include "core/Stopwatch.h"
 #include "geometry/UniformGrid.h"
 #include "geometry/convexHull.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <optional>
 
@@ -16,10 +16,6 @@
 namespace cw::generalization::core {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
 ClipperLib::Path linePath(const std::vector<Point2>& line, std::size_t first, std::size_t last) {
     ClipperLib::Path path;
