@@ -8,12 +8,11 @@ target_compile_definitions(cw_test_support INTERFACE
   CW_DEFAULT_TEST_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
   CW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# cw_add_test_executable(<name> SOURCES ... DEPS ... [LABELS ...] [RESOURCE_LOCK ...]
-# [ENVIRONMENT_MODIFICATION ...]): one GoogleTest executable, each test its own ctest test. GL tests
-# (files *GLTest.cpp) carry the label `gl`. Tests naming the same RESOURCE_LOCK never run at once
-# (ctest -j keeps the rest parallel). ENVIRONMENT_MODIFICATION is ctest's, for every test of it.
+# cw_add_test_executable(<name> SOURCES ... DEPS ... [LABELS ...] [RESOURCE_LOCK ...]): one
+# GoogleTest executable, each test its own ctest test. GL tests (files *GLTest.cpp) carry the label
+# `gl`. Tests naming the same RESOURCE_LOCK never run at once (ctest -j keeps the rest parallel).
 function(cw_add_test_executable name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS;RESOURCE_LOCK;ENVIRONMENT_MODIFICATION" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS;RESOURCE_LOCK" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} cw_test_support GTest::gtest GTest::gtest_main)
   cw_set_warnings(${name})
@@ -28,9 +27,6 @@ function(cw_add_test_executable name)
   endif()
   if(ARG_RESOURCE_LOCK)
     list(APPEND properties RESOURCE_LOCK "${ARG_RESOURCE_LOCK}")
-  endif()
-  if(ARG_ENVIRONMENT_MODIFICATION)
-    list(APPEND properties ENVIRONMENT_MODIFICATION "${ARG_ENVIRONMENT_MODIFICATION}")
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
 endfunction()

@@ -65,13 +65,11 @@ add_test(NAME ClusterLink COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe --allow-
 set_tests_properties(ClusterLink PROPERTIES TIMEOUT 300 LABELS cluster
                      ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::fast_unwind_on_malloc=0")
 
-# `view --cluster` end to end: the real executable under mpirun, headless under Xvfb. Its ranks
-# unwind fully under `./run sanitize`, as ClusterLink's do (the same OpenMPI allocations at exit).
+# `view --cluster` end to end: the real executable under mpirun, headless under Xvfb.
 cw_add_test_executable(cw_cluster_view_tests
   SOURCES ClusterViewTest.cpp
   DEPS cw::scene nlohmann_json::nlohmann_json
   LABELS gl cluster
-  ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::fast_unwind_on_malloc=0"
 )
 add_dependencies(cw_cluster_view_tests citywall)
 target_compile_definitions(cw_cluster_view_tests PRIVATE CW_CITYWALL_EXE="$<TARGET_FILE:citywall>" CW_MPIEXEC="${MPIEXEC_EXECUTABLE}")
