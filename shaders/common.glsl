@@ -1,11 +1,4 @@
-// Shared by every pass: G-buffer encodings, the depth convention, and CW_ONLY_WHERE.
-
-// `CW_ONLY_WHERE(condition) { ... }`: an if for a SIMD software rasterizer. Mesa's llvmpipe runs a
-// block of pixels in lanes and both sides of an if under a lane mask, so a pixel pays for every
-// branch written; but it leaves a loop as soon as no lane of the block is still in it. This is a
-// loop run at most once: what it guards costs nothing in blocks where no pixel needs it (on a GPU it
-// is the if it says).
-#define CW_ONLY_WHERE(condition) for (bool cwOnce = (condition); cwOnce; cwOnce = false)
+// Shared by every pass: G-buffer encodings and the depth convention.
 //
 // Depth is reversed Z with an infinite far plane and glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE):
 // depth = near / -z_view, 1 at the near plane, 0 at infinity; 0 is also the clear value (sky).

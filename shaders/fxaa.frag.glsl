@@ -16,8 +16,6 @@ layout(binding = 0) uniform sampler2D uColorNearest;  // the image, nearest, cla
 layout(binding = 1) uniform sampler2D uColorLinear;   // the same image, bilinear, clamp-to-edge
 layout(location = 0) uniform vec2 uRcpFrame;          // 1 / the image size in pixels
 
-#include "common.glsl"
-
 in vec2 vUv;
 layout(location = 0) out vec4 outColor;
 
@@ -47,9 +45,9 @@ void main() {
     const bool isFlat = max(lumaMax, lumaM) - min(lumaMin, lumaM) < max(kEdgeThresholdMin, lumaMax * kEdgeThreshold);
 
     vec3 colour = rgbyM.rgb;
-    // Only pixels on an edge take the taps along it: on llvmpipe, a block of pixels all flat (most
-    // of an image) skips them (common.glsl, CW_ONLY_WHERE).
-    CW_ONLY_WHERE(!isFlat) {
+    // Only pixels on an edge take the taps along it (a GPU skips them elsewhere; llvmpipe, which
+    // runs both sides of a branch, pays them everywhere).
+    if (!isFlat) {
         // The direction along the edge: perpendicular to the luma gradient of the four corners.
         const vec2 halfTexel = 0.5 * uRcpFrame;
         const float dirNwMinusSe = lumaNw - lumaSe;

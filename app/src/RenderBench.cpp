@@ -78,6 +78,20 @@ double timeOsgviewer(const std::filesystem::path& model, int frames, int width, 
     return seconds;
 }
 
+/// The triangles of LOA `level` of `scene` (read from `scenePath`), written as `obj` unless an OBJ
+/// newer than the scene file is there already (it is written atomically): a new OBJ would make its
+/// .osgb stale, and osgconv takes as long as osgviewer's OBJ load (minutes for a Berlin-size city).
+std::size_t loaObj(const scene::SceneFile& scene, const std::filesystem::path& scenePath, std::uint32_t level,
+                   const std::filesystem::path& obj) {
+    if (std::filesystem::exists(obj) && std::filesystem::last_write_time(obj) >= std::filesystem::last_write_time(scenePath)) {
+        std::size_t triangles = 0;
+        for (const scene::SceneMesh& mesh : scene.meshes())
+            if ((mesh.loaMask & scene::loaBit(level)) != 0) triangles += mesh.indexCount / 3;
+        return triangles;
+    }
+    return writeLoaObj(scene, level, obj).triangles;
+}
+
 /// `obj` as OpenSceneGraph's native binary (osgconv, once: kept while newer than the OBJ). Written
 /// under a temporary name and renamed, so an interrupted conversion is never taken for a finished one.
 std::filesystem::path osgbOf(const std::filesystem::path& obj) {
@@ -278,8 +292,9 @@ int runRenderBench(const RenderBenchOptions& bench) {
             timed.timePasses = true;
             passRuns.emplace_back("LOA " + std::to_string(loa), runHeadless(timed));
         }
-        const std::filesystem::path obj = bench.workDirectory / ("loa" + std::to_string(loa) + ".obj");
-        const std::size_t triangles = writeLoaObj(loaded.scene, loa, obj).triangles;
+        const std::filesystem::path obj =
+            bench.workDirectory / (preprocess.output.stem().string() + "-loa" + std::to_string(loa) + ".obj");
+        const std::size_t triangles = loaObj(loaded.scene, preprocess.output, loa, obj);
         if (loa == 0 && view.effects.textures) {
             // osgviewer would draw LOA 0 without its textures: the fair comparison is our own.
             textures = compareTextures(view, bench.textureRuns);
